@@ -1,0 +1,7 @@
+file(GLOB RODPERC_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${RODPERC_BENCH})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE rodperc_physics)
+  rodperc_warnings(${name})
+endforeach()

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the Debian packages rodperc needs that are missing (apt-get update once, then
+# apt-get install -y of only the absent ones). Safe to re-run; a no-op when all are present.
+set -euo pipefail
+pkgs=(build-essential cmake git libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools
+      libeigen3-dev nlohmann-json3-dev libgtest-dev googletest
+      python3 python3-numpy python3-scipy python3-matplotlib python3-h5py)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,36 @@
+#pragma once
+// Physical parameters (CGS, as in the paper) and the dimensionless scales of the store.
+// Internally every kernel works in reduced units: length d_L, time T = sqrt(d_L/g),
+// mass m_L = rho pi d_L^3 / 6 (one bed sphere). Forces are then in m_L g, g = 1.
+#include <cmath>
+#include <numbers>
+
+namespace rodperc {
+
+struct Material {
+  double d_L_cm = 0.2;        // bed sphere diameter [cm]
+  double rho_g_cm3 = 1.0;     // density of both species [g/cm^3]
+  double k_n_dyn_cm = 1e5;    // normal spring [dyn/cm]
+  double gamma_n_g_s = 0.47;  // normal dashpot [g/s]
+  double g_cm_s2 = 981.0;     // gravity [cm/s^2], along -z
+
+  double T_s() const { return std::sqrt(d_L_cm / g_cm_s2); }
+  double V_cm_s() const { return std::sqrt(g_cm_s2 * d_L_cm); }
+  double m_L_g() const { return rho_g_cm3 * std::numbers::pi * d_L_cm * d_L_cm * d_L_cm / 6.0; }
+  // k_n in reduced units m_L g / d_L.
+  double k_n_reduced() const { return k_n_dyn_cm * d_L_cm / (m_L_g() * g_cm_s2); }
+  // gamma_n in reduced units m_L / T.
+  double gamma_n_reduced() const { return gamma_n_g_s * T_s() / m_L_g(); }
+};
+
+// Linear spring-dashpot contact of two masses, physics.md section 1.
+struct ContactTiming {
+  double m_eff_g;
+  double t_c_s;  // contact duration
+  double e;      // normal restitution
+};
+
+// Throws InputError if the contact is overdamped (4 m_eff k_n <= gamma_n^2).
+ContactTiming contact_timing(double m_eff_g, const Material& mat);
+
+}  // namespace rodperc

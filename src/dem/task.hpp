@@ -1,0 +1,110 @@
+#pragma once
+// The inputs and the result of one percolation task (physics.md sections 6 and 7).
+// Plain structs: the store decides how they land on disk. Units in the names: _d_L, _T, _V
+// (V = sqrt(g d_L)), _deg.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/units.hpp"
+#include "geometry/rod_geometry.hpp"
+
+namespace rodperc {
+
+struct RunParams {
+  int n_rods = 1000;
+  double t_end_T = 200.0;
+  double sample_dt_T = 0.05;
+  double dt_fraction = 1.0 / 50.0;      // dt = t_c * dt_fraction
+  double trap_window_T = 1.2;           // window of the mean |v_z| criterion
+  double trap_threshold_V = 2.2e-4;     // |v_z| threshold
+  double confirm_window_T = 5.0;        // whole-motion confirmation before freezing
+  double percolating_vz_V = 2.2e-2;     // |v_z| above this (and below z = -d_L) = percolating
+  double percolating_depth_d_L = 1.0;   // centre of mass below z = -this
+  bool clip_attractive = false;         // clip the spring-dashpot force at zero
+  double skin_d_L = 0.08;               // candidate-list skin
+  int contact_sample_per_rod = 8;       // bounded random sample of contact points, per rod
+  double max_overlap_fraction = 0.5;    // overlap / d_S beyond which the task fails (runaway)
+};
+
+struct TaskInput {
+  double size_ratio = 7.0;  // R
+  double A = 3.01;          // aspect ratio; Lstar = A / R
+  int n = 5;                // constituents (kAutoN: the paper's rule)
+  std::uint64_t seed = 1;   // rod initial conditions (and the default bed)
+  Material material;
+  RunParams run;
+};
+
+// Histogram layout shared by the task result and the index.
+constexpr int kThetaBins = 18;         // rod polar angle, 0..90 deg, 5 deg bins
+constexpr int kContactAngleBins = 36;  // contact polar angle on the bed sphere, 0..180 deg
+constexpr int kMaxZ = 16;              // contacts at trap above this are counted in the last bin
+constexpr int kTrapContactSlots = 16;  // contact polar angles stored per trapped rod
+
+struct RodResult {
+  std::uint8_t trapped = 0;       // confirmed (or still stopped at the end of the run)
+  double trap_time_T = -1;        // start of the trap window; -1 if not trapped
+  double trap_depth_d_L = 0;      // -z at the start of the trap window
+  std::int32_t Z_trap = 0;        // constituent-bed-sphere contacts at trap
+  std::int32_t distinct_trap = 0; // distinct bed spheres touched at trap
+  double theta_trap_deg = 0;      // polar angle of the axis, folded to [0, 90]
+  double psi_trap_deg = 0;        // azimuth, [-180, 180]
+  double contact_polar_trap_deg[kTrapContactSlots];  // first Z_trap entries valid, NaN padded
+  double entry_time_T = -1;       // centre of mass first crosses z = 0; -1 if never
+  double inst_trap_time_T = -1;   // paper's instantaneous criterion: first |v_z| < threshold in bed
+  double inst_trap_depth_d_L = 0;
+  std::int32_t false_stops = 0;   // window criterion met, then moved on
+  double final_z_d_L = 0;
+  std::uint8_t frozen = 0;        // confirmed and no longer integrated
+};
+
+struct PercolatingStats {
+  // Over percolating samples (taken every sample_dt).
+  std::int64_t samples = 0;
+  std::int64_t theta_hist[kThetaBins] = {};
+  double vz_sum_by_theta_V[kThetaBins] = {};
+  std::int64_t contact_angle_hist[kContactAngleBins] = {};
+  double Z_sum = 0;  // sum of Z over samples: <Z> = Z_sum / samples
+  // Raw moments of v (units V) and of the rotational energy (units m_L g d_L), so that
+  // K_rot/K_tra about the mean velocity follows exactly (physics.md section 7).
+  double v_sum[3] = {};
+  double vv_sum[6] = {};  // xx, yy, zz, xy, xz, yz
+  double v2v_sum[3] = {};  // |v|^2 v
+  double v4_sum = 0;       // |v|^4
+  double omega2_sum = 0;   // |omega|^2, units 1/T^2
+  double Erot2_sum = 0;    // (I omega^2 / 2)^2
+  void add(const PercolatingStats& o);
+};
+
+struct TaskResult {
+  TaskInput input;
+  RodGeometry geometry;
+  std::string bed_id;
+  std::string status = "done";  // "done" or "failed"
+  std::string failure_reason;
+
+  std::vector<RodResult> rods;
+  PercolatingStats perc;
+  // Contact points (unit vectors from the bed sphere centre) of percolating samples.
+  std::vector<float> contact_points;  // x y z triples
+  // Trajectories, row-major [rod][sample]: z [d_L], theta [deg], v_z [V].
+  int n_samples = 0;
+  std::vector<float> traj_z_d_L, traj_theta_deg, traj_vz_V;
+
+  std::int64_t steps = 0;         // time steps taken
+  std::int64_t rod_steps = 0;     // rod-steps integrated (frozen rods excluded)
+  double t_reached_T = 0;
+  double wall_s = 0;
+  std::int64_t kinetic_stats_samples = 0;
+
+  // Derived.
+  int trapped_count() const;
+  double trap_depth_mean_d_L() const;  // NaN if none trapped
+  // K_rot / K_tra from the moments (NaN if no samples).
+  double Krot_over_Ktra() const;
+  double v_rms_V() const;
+  double omega_rms_T() const;
+};
+
+}  // namespace rodperc

@@ -1,0 +1,48 @@
+#pragma once
+// Glued-sphere rod of physics.md section 2. Lengths carry their unit in the name:
+// _d_L (bed diameters) or _cm; masses _g or _m_L (bed-sphere masses).
+#include <vector>
+
+#include "core/units.hpp"
+
+namespace rodperc {
+
+constexpr int kMaxConstituents = 64;
+
+struct RodGeometry {
+  double size_ratio;  // R = d_L / d_S (> 1)
+  double A;           // aspect ratio l / d_S
+  double Lstar;       // l / d_L = A / R
+  int n;              // constituent spheres
+
+  double d_S_d_L;      // constituent diameter
+  double l_d_L;        // end-to-end length
+  double delta_d_L;    // overlap of neighbouring constituents (0 for n = 1)
+  double half_axis_d_L;  // distance from centre to the outermost constituent centre
+  std::vector<double> offsets_d_L;  // s_k along u from the centre of mass
+
+  double M_g;            // uniform cylinder (n >= 2) or sphere (n = 1)
+  double I_perp_g_cm2;   // about an axis through the centre, perpendicular to u
+  double M_m_L;          // M in units of m_L
+  double I_perp_m_L_d_L2;  // I_perp in m_L d_L^2
+
+  ContactTiming contact;  // constituent vs bed sphere (m_eff of m_S and m_L)
+  double dt_s;            // t_c * dt_fraction
+  double dt_T;            // dt in units of T
+
+  bool is_sphere() const { return n == 1; }
+
+  // Throws InputError naming the value and the valid range.
+  static RodGeometry from_A(double R, double A, int n, const Material& mat,
+                            double dt_fraction = 1.0 / 50.0);
+  static RodGeometry from_Lstar(double R, double Lstar, int n, const Material& mat,
+                                double dt_fraction = 1.0 / 50.0);
+};
+
+// The paper's rule (physics.md section 2): 1 for A = 1, 5 for 1 < A < 5, 11 for A >= 5.
+int auto_constituents(double A);
+
+// n = 0 means "auto" in the from_* factories.
+constexpr int kAutoN = 0;
+
+}  // namespace rodperc
