@@ -49,40 +49,44 @@ target_include_directories(rodperc_physics PUBLIC src ${CMAKE_BINARY_DIR}/genera
 target_link_libraries(rodperc_physics PUBLIC Eigen3::Eigen)
 rodperc_warnings(rodperc_physics)
 
+# A library of the files of some folders; INTERFACE while a folder is still empty.
+function(rodperc_library name)
+  cmake_parse_arguments(ARG "" "" "GLOBS;DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${ARG_GLOBS})
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+    rodperc_warnings(${name})
+  else()
+    add_library(${name} INTERFACE)
+    target_link_libraries(${name} INTERFACE ${ARG_DEPS})
+  endif()
+endfunction()
+
 # Derived results (fits). Physics result types + Eigen only.
-file(GLOB RODPERC_INDEX_SRC CONFIGURE_DEPENDS src/index/*.cpp)
-add_library(rodperc_index STATIC ${RODPERC_INDEX_SRC})
-target_link_libraries(rodperc_index PUBLIC rodperc_physics)
-rodperc_warnings(rodperc_index)
+rodperc_library(rodperc_index GLOBS src/index/*.cpp DEPS rodperc_physics)
 
 # Sweep files, task table, manifests.
-file(GLOB RODPERC_SWEEP_SRC CONFIGURE_DEPENDS src/sweep/*.cpp)
-add_library(rodperc_sweep STATIC ${RODPERC_SWEEP_SRC})
-target_link_libraries(rodperc_sweep PUBLIC rodperc_physics nlohmann_json::nlohmann_json)
-rodperc_warnings(rodperc_sweep)
+rodperc_library(rodperc_sweep GLOBS src/sweep/*.cpp DEPS rodperc_physics nlohmann_json::nlohmann_json)
 
 # HDF5 store (parallel through MPI-IO).
-file(GLOB RODPERC_STORE_SRC CONFIGURE_DEPENDS src/store/*.cpp)
-add_library(rodperc_store STATIC ${RODPERC_STORE_SRC})
-target_include_directories(rodperc_store PUBLIC ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(rodperc_store PUBLIC ${HDF5_C_DEFINITIONS} H5_USE_110_API)
-target_link_libraries(rodperc_store PUBLIC rodperc_physics rodperc_index rodperc_sweep
-  ${HDF5_C_LIBRARIES} MPI::MPI_C nlohmann_json::nlohmann_json)
-rodperc_warnings(rodperc_store)
+add_library(rodperc_hdf5 INTERFACE)
+target_include_directories(rodperc_hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(rodperc_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+target_link_libraries(rodperc_hdf5 INTERFACE ${HDF5_C_LIBRARIES} MPI::MPI_C)
+rodperc_library(rodperc_store GLOBS src/store/*.cpp
+  DEPS rodperc_physics rodperc_index rodperc_sweep rodperc_hdf5 nlohmann_json::nlohmann_json)
 
 # Master/worker campaigns.
-file(GLOB RODPERC_CAMPAIGN_SRC CONFIGURE_DEPENDS src/campaign/*.cpp)
-if(RODPERC_CAMPAIGN_SRC)
-  add_library(rodperc_campaign STATIC ${RODPERC_CAMPAIGN_SRC})
-  target_link_libraries(rodperc_campaign PUBLIC rodperc_store rodperc_sweep MPI::MPI_C)
-  rodperc_warnings(rodperc_campaign)
-endif()
+rodperc_library(rodperc_campaign GLOBS src/campaign/*.cpp DEPS rodperc_store rodperc_sweep MPI::MPI_C)
 
 file(GLOB RODPERC_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
-add_executable(rodperc ${RODPERC_CLI_SRC})
-target_link_libraries(rodperc PRIVATE rodperc_store rodperc_sweep rodperc_index
-  $<$<TARGET_EXISTS:rodperc_campaign>:rodperc_campaign> nlohmann_json::nlohmann_json)
-rodperc_warnings(rodperc)
+if(RODPERC_CLI_SRC)
+  add_executable(rodperc ${RODPERC_CLI_SRC})
+  target_link_libraries(rodperc PRIVATE rodperc_store rodperc_sweep rodperc_index
+    rodperc_campaign nlohmann_json::nlohmann_json)
+  rodperc_warnings(rodperc)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -14,7 +14,7 @@ foreach(src ${RODPERC_TESTS})
     target_link_libraries(${name} PRIVATE rodperc_sweep GTest::gtest GTest::gtest_main)
   else()
     target_link_libraries(${name} PRIVATE rodperc_store rodperc_sweep rodperc_index
-      $<$<TARGET_EXISTS:rodperc_campaign>:rodperc_campaign> GTest::gtest GTest::gtest_main)
+      rodperc_campaign GTest::gtest GTest::gtest_main)
   endif()
   target_compile_definitions(${name} PRIVATE
     RODPERC_BIN="$<TARGET_FILE:rodperc>" RODPERC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -30,7 +30,7 @@ file(GLOB RODPERC_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/te
 if(RODPERC_MPI_TESTS)
   add_executable(test_mpi ${RODPERC_MPI_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_main.cpp)
   target_link_libraries(test_mpi PRIVATE rodperc_store rodperc_sweep
-    $<$<TARGET_EXISTS:rodperc_campaign>:rodperc_campaign> GTest::gtest MPI::MPI_C)
+    rodperc_campaign GTest::gtest MPI::MPI_C)
   target_compile_definitions(test_mpi PRIVATE RODPERC_BIN="$<TARGET_FILE:rodperc>"
     RODPERC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   foreach(np 1 2 4)
