@@ -1,0 +1,259 @@
+#include "dem/percolation_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/random.hpp"
+#include "dem/bed_image_grid.hpp"
+#include "dem/rod_integrator.hpp"
+#include "dem/trap_detector.hpp"
+
+namespace rodperc {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void check_run_params(const RunParams& p) {
+  auto bad = [](const std::string& name, double v, const std::string& range) {
+    std::ostringstream os;
+    os << name << " = " << v << " is invalid: " << range;
+    throw InputError(os.str());
+  };
+  if (p.n_rods < 1 || p.n_rods > 100000000) bad("rods", p.n_rods, "need 1 <= rods <= 1e8");
+  if (!(p.t_end_T > 0) || !std::isfinite(p.t_end_T)) bad("t_end", p.t_end_T, "need 0 < t_end (units of T)");
+  if (!(p.sample_dt_T > 0) || !(p.sample_dt_T <= p.t_end_T)) bad("sample_dt", p.sample_dt_T, "need 0 < sample_dt <= t_end");
+  if (!(p.trap_window_T > 0)) bad("trap_window", p.trap_window_T, "need > 0");
+  if (!(p.trap_threshold_V > 0)) bad("trap_threshold", p.trap_threshold_V, "need > 0");
+  if (!(p.confirm_window_T >= 0)) bad("confirm_window", p.confirm_window_T, "need >= 0");
+  if (!(p.percolating_vz_V >= 0)) bad("percolating_vz", p.percolating_vz_V, "need >= 0");
+  if (!(p.skin_d_L > 0) || p.skin_d_L > 1) bad("skin", p.skin_d_L, "need 0 < skin <= 1 d_L");
+  if (p.contact_sample_per_rod < 0 || p.contact_sample_per_rod > 1000)
+    bad("contact_sample_per_rod", p.contact_sample_per_rod, "need 0..1000");
+  if (!(p.max_overlap_fraction > 0)) bad("max_overlap_fraction", p.max_overlap_fraction, "need > 0");
+}
+
+// theta in [0, 90] after folding u and -u; psi in [-180, 180] of the folded axis.
+void axis_angles(const double u[3], double& theta_deg, double& psi_deg) {
+  const double sgn = u[2] < 0 ? -1.0 : 1.0;
+  theta_deg = std::acos(std::fmin(1.0, std::fabs(u[2]))) * kRadToDeg;
+  psi_deg = std::atan2(sgn * u[1], sgn * u[0]) * kRadToDeg;
+}
+
+int bin_of(double x, double lo, double hi, int bins) {
+  int b = static_cast<int>((x - lo) / (hi - lo) * bins);
+  return b < 0 ? 0 : (b >= bins ? bins - 1 : b);
+}
+
+bool finite_state(const RodState& s) {
+  double acc = 0;
+  for (int c = 0; c < 3; ++c) acc += s.r[c] + s.u[c] + s.v[c] + s.w[c];
+  return std::isfinite(acc);
+}
+
+// Contacts at rest (trap): Z, distinct spheres, polar angles on the bed spheres.
+void record_trap_contacts(const RodIntegrator& integ, RodResult& rr) {
+  int Z = 0;
+  std::int32_t distinct = 0;
+  int last_cand[kMaxConstituents * 8];
+  int n_last = 0;
+  integ.for_each_contact([&](const Contact& c) {
+    if (Z < kTrapContactSlots) rr.contact_polar_trap_deg[Z] = std::acos(std::fmax(-1.0, std::fmin(1.0, c.n[2]))) * kRadToDeg;
+    ++Z;
+    bool seen = false;
+    for (int i = 0; i < n_last; ++i) seen = seen || last_cand[i] == c.candidate;
+    if (!seen && n_last < kMaxConstituents * 8) {
+      last_cand[n_last++] = c.candidate;
+      ++distinct;
+    }
+  });
+  rr.Z_trap = Z;
+  rr.distinct_trap = distinct;
+}
+
+}  // namespace
+
+RodGeometry task_geometry(const TaskInput& in) {
+  check_run_params(in.run);
+  return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction);
+}
+
+RodState initial_rod_state(const PeriodicBox& box, const RodGeometry& geom, std::uint64_t seed,
+                           std::int64_t rod) {
+  RandomStream rs(seed, StreamKind::Rod, static_cast<std::uint64_t>(rod));
+  RodState s;
+  s.r[0] = rs.uniform() * box.Lx_d_L;
+  s.r[1] = rs.uniform() * box.Ly_d_L;
+  s.r[2] = 1.0 + 0.5 * geom.l_d_L;
+  rs.unit_vector(s.u[0], s.u[1], s.u[2]);
+  return s;
+}
+
+TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_end,
+                    const RodProgress& progress, const InitialState& initial) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TaskResult res;
+  res.input = in;
+  res.geometry = task_geometry(in);
+  res.bed_id = bed.id;
+  const RodGeometry& g = res.geometry;
+  const RunParams& rp = in.run;
+  if (rod_end < 0) rod_end = rp.n_rods;
+  if (rod_begin < 0 || rod_begin > rod_end || rod_end > rp.n_rods)
+    throw InputError("rod range [" + std::to_string(rod_begin) + ", " + std::to_string(rod_end) +
+                     ") is outside [0, " + std::to_string(rp.n_rods) + ")");
+  res.input.n = g.n;
+
+  const BedImageGrid grid(bed);
+  const DynamicsParams dyn = make_dynamics(g, in.material, rp.clip_attractive, rp.skin_d_L,
+                                           rp.max_overlap_fraction);
+  const double dt = g.dt_T;
+  const std::int64_t n_steps = static_cast<std::int64_t>(std::ceil(rp.t_end_T / dt - 1e-9));
+  const std::int64_t sample_steps = std::max<std::int64_t>(1, std::llround(rp.sample_dt_T / dt));
+  const int n_samples = static_cast<int>(n_steps / sample_steps) + 1;
+  const int n_rods = rod_end - rod_begin;
+  res.n_samples = n_samples;
+  res.rods.resize(n_rods);
+  res.traj_z_d_L.assign(static_cast<std::size_t>(n_rods) * n_samples, 0.f);
+  res.traj_theta_deg.assign(res.traj_z_d_L.size(), 0.f);
+  res.traj_vz_V.assign(res.traj_z_d_L.size(), 0.f);
+  const double half_l = 0.5 * g.l_d_L;
+  const double thr = rp.trap_threshold_V;
+
+  RodIntegrator integ(grid, g, dyn);
+  std::int64_t max_steps = 0;
+  for (int ir = 0; ir < n_rods; ++ir) {
+    const std::int64_t rod = rod_begin + ir;
+    RodResult& rr = res.rods[ir];
+    for (double& a : rr.contact_polar_trap_deg) a = kNaN;
+    integ.reset(initial ? initial(rod) : initial_rod_state(bed.box, g, in.seed, rod));
+    TrapDetector td(dt, rp.trap_window_T, rp.confirm_window_T, thr);
+    RandomStream sample_rng(in.seed, StreamKind::ContactSample, static_cast<std::uint64_t>(rod));
+    std::int64_t contact_seen = 0;
+    std::vector<float> reservoir;  // this rod's bounded sample of contact points
+    reservoir.reserve(3 * static_cast<std::size_t>(rp.contact_sample_per_rod));
+    float* tz = &res.traj_z_d_L[static_cast<std::size_t>(ir) * n_samples];
+    float* tth = &res.traj_theta_deg[static_cast<std::size_t>(ir) * n_samples];
+    float* tvz = &res.traj_vz_V[static_cast<std::size_t>(ir) * n_samples];
+    auto sample = [&](int j) {
+      const RodState& s = integ.state();
+      double th, psi;
+      axis_angles(s.u, th, psi);
+      tz[j] = static_cast<float>(s.r[2]);
+      tth[j] = static_cast<float>(th);
+      tvz[j] = static_cast<float>(s.v[2]);
+      const bool moving = td.state() == TrapDetector::State::Moving;
+      if (rr.entry_time_T >= 0 && rr.inst_trap_time_T < 0 && s.r[2] < 0 && std::fabs(s.v[2]) < thr) {
+        rr.inst_trap_time_T = static_cast<double>(j * sample_steps) * dt;
+        rr.inst_trap_depth_d_L = -s.r[2];
+      }
+      if (!(moving && s.r[2] < -rp.percolating_depth_d_L && std::fabs(s.v[2]) > rp.percolating_vz_V)) return;
+      PercolatingStats& ps = res.perc;
+      ++ps.samples;
+      const int tb = bin_of(th, 0, 90, kThetaBins);
+      ++ps.theta_hist[tb];
+      ps.vz_sum_by_theta_V[tb] += s.v[2];
+      const double vx = s.v[0], vy = s.v[1], vz = s.v[2];
+      const double v2 = vx * vx + vy * vy + vz * vz;
+      ps.v_sum[0] += vx; ps.v_sum[1] += vy; ps.v_sum[2] += vz;
+      ps.vv_sum[0] += vx * vx; ps.vv_sum[1] += vy * vy; ps.vv_sum[2] += vz * vz;
+      ps.vv_sum[3] += vx * vy; ps.vv_sum[4] += vx * vz; ps.vv_sum[5] += vy * vz;
+      ps.v2v_sum[0] += v2 * vx; ps.v2v_sum[1] += v2 * vy; ps.v2v_sum[2] += v2 * vz;
+      ps.v4_sum += v2 * v2;
+      const double w2 = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
+      const double erot = 0.5 * g.I_perp_m_L_d_L2 * w2;
+      ps.omega2_sum += w2;
+      ps.Erot2_sum += erot * erot;
+      int Z = 0;
+      integ.for_each_contact([&](const Contact& c) {
+        ++Z;
+        const double polar = std::acos(std::fmax(-1.0, std::fmin(1.0, c.n[2]))) * kRadToDeg;
+        ++ps.contact_angle_hist[bin_of(polar, 0, 180, kContactAngleBins)];
+        // Reservoir sampling (Algorithm R), per rod so that the sample is rank-independent.
+        const std::int64_t k = rp.contact_sample_per_rod;
+        std::int64_t slot = contact_seen < k ? contact_seen
+                                             : static_cast<std::int64_t>(sample_rng.uniform() * static_cast<double>(contact_seen + 1));
+        ++contact_seen;
+        if (slot < k) {
+          if (static_cast<std::size_t>(3 * slot) >= reservoir.size()) reservoir.resize(3 * (slot + 1));
+          for (int a = 0; a < 3; ++a) reservoir[3 * slot + a] = static_cast<float>(c.n[a]);
+        }
+      });
+      ps.Z_sum += Z;
+    };
+
+    sample(0);
+    std::int64_t step = 0;
+    bool failed = false;
+    std::string why;
+    for (step = 1; step <= n_steps; ++step) {
+      if (!integ.step()) {
+        failed = true;
+        std::ostringstream os;
+        os << "rod " << rod << " at t = " << static_cast<double>(step) * dt
+           << " T: runaway overlap " << integ.max_overlap_d_L() / g.d_S_d_L
+           << " d_S exceeds max_overlap_fraction = " << rp.max_overlap_fraction
+           << " (time step too large or forces non-physical)";
+        why = os.str();
+        break;
+      }
+      const RodState& s = integ.state();
+      if (rr.entry_time_T < 0 && s.r[2] < 0) rr.entry_time_T = static_cast<double>(step) * dt;
+      if (td.state() == TrapDetector::State::Stopped) {
+        const double speed = std::sqrt(s.v[0] * s.v[0] + s.v[1] * s.v[1] + s.v[2] * s.v[2]);
+        const double spin = std::sqrt(s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2]) * half_l;
+        td.feed_motion(speed, spin);
+      }
+      td.feed_vz(step, s.r[2], std::fabs(s.v[2]));
+      if (step % sample_steps == 0) {
+        if (!finite_state(s)) {
+          failed = true;
+          why = "rod " + std::to_string(rod) + " at t = " + std::to_string(static_cast<double>(step) * dt) +
+                " T: non-finite state";
+          break;
+        }
+        sample(static_cast<int>(step / sample_steps));
+      }
+      if (td.state() == TrapDetector::State::Confirmed) break;
+    }
+    if (failed) {
+      res.status = "failed";
+      res.failure_reason = why;
+      res.rods.resize(ir + 1);
+      break;
+    }
+    const std::int64_t last = std::min(step, n_steps);
+    max_steps = std::max(max_steps, last);
+    res.rod_steps += last;
+    const RodState& s = integ.state();
+    if (td.stopped_or_confirmed()) {
+      rr.trapped = 1;
+      rr.frozen = td.state() == TrapDetector::State::Confirmed ? 1 : 0;
+      rr.trap_time_T = td.stop_time_T();
+      rr.trap_depth_d_L = td.stop_depth_d_L();
+      axis_angles(s.u, rr.theta_trap_deg, rr.psi_trap_deg);
+      record_trap_contacts(integ, rr);
+      // A frozen rod stays where it is: its remaining samples repeat the frozen state.
+      for (int j = static_cast<int>(last / sample_steps) + 1; j < n_samples; ++j) {
+        tz[j] = static_cast<float>(s.r[2]);
+        tth[j] = tth[last / sample_steps];
+        tvz[j] = 0.f;
+      }
+    }
+    rr.false_stops = td.false_stops();
+    rr.final_z_d_L = s.r[2];
+    res.contact_points.insert(res.contact_points.end(), reservoir.begin(), reservoir.end());
+    if (progress) progress(ir + 1);
+  }
+  res.steps = max_steps;
+  res.t_reached_T = static_cast<double>(max_steps) * dt;
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace rodperc

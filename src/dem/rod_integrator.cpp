@@ -1,0 +1,174 @@
+#include "dem/rod_integrator.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+
+namespace rodperc {
+
+DynamicsParams make_dynamics(const RodGeometry& geom, const Material& mat, bool clip_attractive,
+                             double skin_d_L, double max_overlap_fraction) {
+  DynamicsParams p;
+  p.law = LinearSpringDashpot{mat.k_n_reduced(), mat.gamma_n_reduced(), clip_attractive};
+  p.gravity = 1.0;
+  p.dt_T = geom.dt_T;
+  if (!(skin_d_L > 0) || skin_d_L > 1.0)
+    throw InputError("skin_d_L = " + std::to_string(skin_d_L) + " is invalid: need 0 < skin <= 1 d_L");
+  p.skin_d_L = skin_d_L;
+  p.max_overlap_d_L = max_overlap_fraction * geom.d_S_d_L;
+  return p;
+}
+
+RodIntegrator::RodIntegrator(const BedImageGrid& grid, const RodGeometry& geom,
+                             const DynamicsParams& p)
+    : grid_(grid), p_(p), n_(geom.n) {
+  for (int k = 0; k < n_; ++k) s_k_[k] = geom.offsets_d_L[k];
+  half_axis_ = geom.half_axis_d_L;
+  d_S_ = geom.d_S_d_L;
+  M_ = geom.M_m_L;
+  I_ = geom.I_perp_m_L_d_L2;
+  inv_M_ = 1.0 / M_;
+  inv_I_ = 1.0 / I_;
+  cand_.x.reserve(64);
+  cand_.y.reserve(64);
+  cand_.z.reserve(64);
+  cand_.reach.reserve(64);
+  cand_.reach2.reserve(64);
+  cand_.sphere.reserve(64);
+}
+
+void RodIntegrator::reset(const RodState& s) {
+  s_ = s;
+  grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
+  compute_forces();
+}
+
+void RodIntegrator::rebuild_if_needed() {
+  // A constituent centre moves by at most |dr| + h |du|; the list is exact while that stays
+  // below the skin. Testing each half against skin/2 avoids two square roots per step.
+  const double dr0 = s_.r[0] - cand_.r0[0], dr1 = s_.r[1] - cand_.r0[1], dr2 = s_.r[2] - cand_.r0[2];
+  const double du0 = s_.u[0] - cand_.u0[0], du1 = s_.u[1] - cand_.u0[1], du2 = s_.u[2] - cand_.u0[2];
+  const double half = 0.5 * p_.skin_d_L;
+  const double lim2 = half * half;
+  if (dr0 * dr0 + dr1 * dr1 + dr2 * dr2 > lim2 ||
+      half_axis_ * half_axis_ * (du0 * du0 + du1 * du1 + du2 * du2) > lim2) {
+    grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
+  }
+}
+
+void RodIntegrator::compute_forces() {
+  double Fx = 0, Fy = 0, Fz = -M_ * p_.gravity;
+  double Tx = 0, Ty = 0, Tz = 0;
+  int contacts = 0;
+  double max_alpha = 0;
+  const double rx = s_.r[0], ry = s_.r[1], rz = s_.r[2];
+  const double ux = s_.u[0], uy = s_.u[1], uz = s_.u[2];
+  const double h = half_axis_;
+  const std::size_t nc = cand_.size();
+  const double* cx = cand_.x.data();
+  const double* cy = cand_.y.data();
+  const double* cz = cand_.z.data();
+  const double* reach2 = cand_.reach2.data();
+  for (std::size_t i = 0; i < nc; ++i) {
+    // Capsule filter: distance from the sphere centre to the axis segment.
+    const double dx = cx[i] - rx, dy = cy[i] - ry, dz = cz[i] - rz;
+    const double t = std::clamp(dx * ux + dy * uy + dz * uz, -h, h);
+    const double px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
+    if (px * px + py * py + pz * pz >= reach2[i]) continue;
+    const double reach = cand_.reach[i];
+    for (int k = 0; k < n_; ++k) {
+      const double s = s_k_[k];
+      const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;  // x_k - X_j
+      const double d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 >= reach2[i]) continue;
+      const double d = std::sqrt(d2);
+      const double inv_d = 1.0 / d;
+      const double nx = ex * inv_d, ny = ey * inv_d, nz = ez * inv_d;
+      const double alpha = reach - d;
+      // Constituent velocity v + omega x (s u).
+      const double ax = s * ux, ay = s * uy, az = s * uz;
+      const double vkx = s_.v[0] + (s_.w[1] * az - s_.w[2] * ay);
+      const double vky = s_.v[1] + (s_.w[2] * ax - s_.w[0] * az);
+      const double vkz = s_.v[2] + (s_.w[0] * ay - s_.w[1] * ax);
+      const double alpha_dot = -(vkx * nx + vky * ny + vkz * nz);
+      const double f = p_.law.force(alpha, alpha_dot);
+      const double fx = f * nx, fy = f * ny, fz = f * nz;
+      Fx += fx;
+      Fy += fy;
+      Fz += fz;
+      Tx += ay * fz - az * fy;
+      Ty += az * fx - ax * fz;
+      Tz += ax * fy - ay * fx;
+      ++contacts;
+      max_alpha = std::max(max_alpha, alpha);
+    }
+  }
+  F_[0] = Fx; F_[1] = Fy; F_[2] = Fz;
+  T_[0] = Tx; T_[1] = Ty; T_[2] = Tz;
+  contacts_ = contacts;
+  max_alpha_ = max_alpha;
+}
+
+bool RodIntegrator::step() {
+  const double dt = p_.dt_T;
+  const double hm = 0.5 * dt * inv_M_, hi = 0.5 * dt * inv_I_;
+  RodState& s = s_;
+  for (int c = 0; c < 3; ++c) {
+    s.v[c] += hm * F_[c];
+    s.w[c] += hi * T_[c];
+    s.r[c] += dt * s.v[c];
+  }
+  // Rotate u by |w| dt about w. Since w is perpendicular to u: u' = u cos a + (w^ x u) sin a.
+  const double w2 = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
+  if (w2 > 0.0) {
+    const double a2 = w2 * dt * dt;
+    double c, sa_over_w;  // cos a and sin(a) / |w|
+    if (a2 < 1e-4) {
+      // Taylor to a^6: exact to round-off for a < 0.01 and much cheaper than sin/cos.
+      c = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
+      sa_over_w = dt * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0))));
+    } else {
+      const double wn = std::sqrt(w2);
+      c = std::cos(wn * dt);
+      sa_over_w = std::sin(wn * dt) / wn;
+    }
+    const double cx = s.w[1] * s.u[2] - s.w[2] * s.u[1];
+    const double cy = s.w[2] * s.u[0] - s.w[0] * s.u[2];
+    const double cz = s.w[0] * s.u[1] - s.w[1] * s.u[0];
+    double ux = s.u[0] * c + cx * sa_over_w;
+    double uy = s.u[1] * c + cy * sa_over_w;
+    double uz = s.u[2] * c + cz * sa_over_w;
+    // One Newton step for 1/sqrt(|u|^2) near 1: error O((|u|^2 - 1)^2), below round-off.
+    const double q = 0.5 * (3.0 - (ux * ux + uy * uy + uz * uz));
+    s.u[0] = ux * q;
+    s.u[1] = uy * q;
+    s.u[2] = uz * q;
+  }
+  rebuild_if_needed();
+  compute_forces();
+  for (int c = 0; c < 3; ++c) {
+    s.v[c] += hm * F_[c];
+    s.w[c] += hi * T_[c];
+  }
+  // Keep omega perpendicular to u (removes round-off spin about the axis).
+  const double wu = s.w[0] * s.u[0] + s.w[1] * s.u[1] + s.w[2] * s.u[2];
+  for (int c = 0; c < 3; ++c) s.w[c] -= wu * s.u[c];
+  return max_alpha_ <= p_.max_overlap_d_L;
+}
+
+double RodIntegrator::kinetic_energy() const {
+  double v2 = 0, w2 = 0;
+  for (int c = 0; c < 3; ++c) {
+    v2 += s_.v[c] * s_.v[c];
+    w2 += s_.w[c] * s_.w[c];
+  }
+  return 0.5 * M_ * v2 + 0.5 * I_ * w2;
+}
+
+double RodIntegrator::elastic_energy() const {
+  double e = 0;
+  for_each_contact([&](const Contact& c) { e += 0.5 * p_.law.k_n * c.alpha * c.alpha; });
+  return e;
+}
+
+}  // namespace rodperc

@@ -1,0 +1,93 @@
+#pragma once
+// One rod against a frozen bed: contact forces and the symplectic step (physics.md 3, 4).
+// The hot loop works on plain arrays (the rod's CandidateList) and allocates nothing: the
+// candidate vectors keep their capacity between rebuilds.
+#include <cmath>
+#include <cstdint>
+
+#include "dem/bed_image_grid.hpp"
+#include "dem/contact_law.hpp"
+#include "dem/rod_state.hpp"
+#include "geometry/rod_geometry.hpp"
+
+namespace rodperc {
+
+struct DynamicsParams {
+  LinearSpringDashpot law;
+  double gravity = 1.0;   // in units of g (1 in a real run; 0 for isolated collision tests)
+  double dt_T = 0;
+  double skin_d_L = 0.08;
+  double max_overlap_d_L = 0;  // runaway overlap: the step reports failure beyond it
+};
+
+DynamicsParams make_dynamics(const RodGeometry& geom, const Material& mat, bool clip_attractive,
+                             double skin_d_L, double max_overlap_fraction);
+
+// A contact of constituent k with a candidate bed-sphere image.
+struct Contact {
+  int constituent;
+  int candidate;   // slot in the candidate list (one image of one bed sphere)
+  int sphere;      // bed sphere index
+  double n[3];     // unit normal from the bed sphere centre to the constituent centre
+  double alpha;    // overlap [d_L]
+};
+
+class RodIntegrator {
+ public:
+  RodIntegrator(const BedImageGrid& grid, const RodGeometry& geom, const DynamicsParams& p);
+
+  // Sets the state, builds the candidate list and evaluates the forces at the new state.
+  void reset(const RodState& s);
+
+  // One velocity-Verlet step (MercuryDPM's order: half kick, drift and rotation, forces with
+  // the half-step velocities, half kick). Returns false on a runaway overlap.
+  bool step();
+
+  const RodState& state() const { return s_; }
+  const CandidateList& candidates() const { return cand_; }
+  const double* force() const { return F_; }   // total force incl. gravity [m_L g]
+  const double* torque() const { return T_; }  // about the centre [m_L g d_L]
+  int contacts() const { return contacts_; }  // constituent-sphere pairs in the last force call
+  double max_overlap_d_L() const { return max_alpha_; }
+
+  // Energies in m_L g d_L: for the energy-conservation check.
+  double kinetic_energy() const;
+  double elastic_energy() const;
+
+  // Calls f(const Contact&) for every contact at the current state (not used in the step).
+  template <class F>
+  void for_each_contact(F&& f) const;
+
+ private:
+  void compute_forces();
+  void rebuild_if_needed();
+
+  const BedImageGrid& grid_;
+  DynamicsParams p_;
+  int n_;
+  double s_k_[kMaxConstituents];
+  double half_axis_, d_S_, inv_M_, inv_I_, M_, I_;
+  RodState s_;
+  double F_[3] = {0, 0, 0}, T_[3] = {0, 0, 0};
+  CandidateList cand_;
+  int contacts_ = 0;
+  double max_alpha_ = 0;
+};
+
+template <class F>
+void RodIntegrator::for_each_contact(F&& f) const {
+  const double* u = s_.u;
+  for (std::size_t i = 0; i < cand_.size(); ++i) {
+    const double dx = cand_.x[i] - s_.r[0], dy = cand_.y[i] - s_.r[1], dz = cand_.z[i] - s_.r[2];
+    for (int k = 0; k < n_; ++k) {
+      const double ex = s_k_[k] * u[0] - dx, ey = s_k_[k] * u[1] - dy, ez = s_k_[k] * u[2] - dz;
+      const double d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 >= cand_.reach2[i]) continue;
+      const double d = std::sqrt(d2);
+      Contact c{k, static_cast<int>(i), cand_.sphere[i], {ex / d, ey / d, ez / d}, cand_.reach[i] - d};
+      f(c);
+    }
+  }
+}
+
+}  // namespace rodperc
