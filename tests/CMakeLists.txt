@@ -16,9 +16,9 @@ foreach(src ${RODPERC_TESTS})
     target_link_libraries(${name} PRIVATE rodperc_store rodperc_sweep rodperc_index
       rodperc_campaign GTest::gtest GTest::gtest_main)
   endif()
-  target_compile_definitions(${name} PRIVATE
-    RODPERC_BIN="$<TARGET_FILE:rodperc>" RODPERC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  if(NOT name MATCHES "^test_(physics|bed|dem|sweep)_")
+  target_compile_definitions(${name} PRIVATE RODPERC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(TARGET rodperc AND NOT name MATCHES "^test_(physics|bed|dem|sweep)_")
+    target_compile_definitions(${name} PRIVATE RODPERC_BIN="$<TARGET_FILE:rodperc>")
     add_dependencies(${name} rodperc)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
