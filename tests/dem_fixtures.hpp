@@ -1,0 +1,61 @@
+#pragma once
+// Hand-made beds and one-rod drivers for the DEM tests.
+#include <array>
+#include <vector>
+
+#include "bed/bed.hpp"
+#include "dem/rod_integrator.hpp"
+
+namespace rodperc::testing {
+
+inline Bed bed_of(PeriodicBox box, const std::vector<std::array<double, 3>>& centres,
+                  double d = 1.0) {
+  Bed b;
+  b.box = box;
+  for (const auto& c : centres) {
+    b.x.push_back(box.wrap_x(c[0]));
+    b.y.push_back(box.wrap_y(c[1]));
+    b.z.push_back(box.wrap_z(c[2]));
+    b.d.push_back(d);
+  }
+  b.id = "test";
+  return b;
+}
+
+// Head-on hit of a sphere on a fixed bed sphere without gravity: returns v_out / v_in and the
+// number of steps in contact.
+struct Collision {
+  double e;
+  int contact_steps;
+};
+
+// `phase` in [0, 1) sets where in a time step the contact begins.
+inline Collision head_on(double R, bool clip, double phase = 0.5) {
+  const Material mat;
+  const RodGeometry g = RodGeometry::from_A(R, 1, 1, mat);
+  const Bed bed = bed_of({10, 10, 10}, {{{5, 5, -5}}});
+  const BedImageGrid grid(bed);
+  DynamicsParams p = make_dynamics(g, mat, clip, 0.08, 0.5);
+  p.gravity = 0;
+  RodIntegrator integ(grid, g, p);
+  RodState s;
+  s.r[0] = 5;
+  s.r[1] = 5;
+  s.r[2] = -5 + 0.5 * (1 + g.d_S_d_L) + (10 + phase) * g.dt_T;
+  s.v[2] = -1.0;
+  integ.reset(s);
+  int in_contact = 0;
+  bool touched = false;
+  for (int i = 0; i < 100000; ++i) {
+    integ.step();
+    if (integ.contacts() > 0) {
+      touched = true;
+      ++in_contact;
+    } else if (touched) {
+      break;
+    }
+  }
+  return {integ.state().v[2] / 1.0, in_contact};
+}
+
+}  // namespace rodperc::testing
