@@ -18,6 +18,11 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// With dissipation the mechanical energy of a rod can only fall (up to the O(dt^2) integration
+// error, ~1e-6 M g d_L at dt = t_c/50). A rise of more than this (in M g d_L, i.e. a gain of
+// 0.1 d_L of height) means the integration is unstable: the task fails instead of reporting
+// rods shot out of the bed.
+constexpr double kEnergyGrowthLimit = 0.1;
 
 void check_run_params(const RunParams& p) {
   auto bad = [](const std::string& name, double v, const std::string& range) {
@@ -185,9 +190,11 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
         }
       });
       ps.Z_sum += Z;
+      ps.samples_in_contact += Z > 0;
     };
 
     sample(0);
+    const double energy0 = integ.kinetic_energy() + g.M_m_L * integ.state().r[2];
     std::int64_t step = 0;
     bool failed = false;
     std::string why;
@@ -211,10 +218,16 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
       }
       td.feed_vz(step, s.r[2], std::fabs(s.v[2]));
       if (step % sample_steps == 0) {
-        if (!finite_state(s)) {
+        const double energy = integ.kinetic_energy() + g.M_m_L * s.r[2];
+        if (!finite_state(s) || energy > energy0 + kEnergyGrowthLimit * g.M_m_L) {
           failed = true;
-          why = "rod " + std::to_string(rod) + " at t = " + std::to_string(static_cast<double>(step) * dt) +
-                " T: non-finite state";
+          std::ostringstream os;
+          os << "rod " << rod << " at t = " << static_cast<double>(step) * dt << " T: "
+             << (finite_state(s) ? "mechanical energy grew by " : "non-finite state")
+             << (finite_state(s) ? (energy - energy0) / g.M_m_L : 0.0)
+             << (finite_state(s) ? " M g d_L (runaway: time step too large, dt_fraction = " : " (dt_fraction = ")
+             << rp.dt_fraction << ")";
+          why = os.str();
           break;
         }
         sample(static_cast<int>(step / sample_steps));

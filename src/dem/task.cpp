@@ -13,6 +13,7 @@ void PercolatingStats::add(const PercolatingStats& o) {
   }
   for (int i = 0; i < kContactAngleBins; ++i) contact_angle_hist[i] += o.contact_angle_hist[i];
   Z_sum += o.Z_sum;
+  samples_in_contact += o.samples_in_contact;
   for (int i = 0; i < 3; ++i) {
     v_sum[i] += o.v_sum[i];
     v2v_sum[i] += o.v2v_sum[i];

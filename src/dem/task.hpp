@@ -66,6 +66,9 @@ struct PercolatingStats {
   double vz_sum_by_theta_V[kThetaBins] = {};
   std::int64_t contact_angle_hist[kContactAngleBins] = {};
   double Z_sum = 0;  // sum of Z over samples: <Z> = Z_sum / samples
+  // Samples with at least one contact: the paper's <Z> (1 to 2) is Z_sum / samples_in_contact;
+  // rods are in free flight most of the time, so Z_sum / samples is ~0.05.
+  std::int64_t samples_in_contact = 0;
   // Raw moments of v (units V) and of the rotational energy (units m_L g d_L), so that
   // K_rot/K_tra about the mean velocity follows exactly (physics.md section 7).
   double v_sum[3] = {};

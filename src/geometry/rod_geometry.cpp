@@ -66,9 +66,9 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
        << ": need 1 < A <= n (L* in (" << 1.0 / R << ", " << n / R << "])";
     throw InputError(os.str());
   }
-  if (!std::isfinite(dt_fraction) || !(dt_fraction > 0.0) || dt_fraction > 1.0) {
+  if (!std::isfinite(dt_fraction) || !(dt_fraction > 0.0) || dt_fraction > 100.0) {
     std::ostringstream os;
-    os << "dt_fraction = " << dt_fraction << " is invalid: need 0 < dt_fraction <= 1";
+    os << "dt_fraction = " << dt_fraction << " is invalid: need 0 < dt_fraction <= 100 (t_c/50 = 0.02 is the default)";
     throw InputError(os.str());
   }
   if (n >= 2) A = std::fmin(A, static_cast<double>(n));

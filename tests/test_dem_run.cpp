@@ -1,0 +1,145 @@
+// run_task as a whole: determinism, rod independence, observables.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "bed/bed_protocol.hpp"
+#include "core/error.hpp"
+#include "dem/percolation_run.hpp"
+
+using namespace rodperc;
+
+namespace {
+const Bed& small_bed() {
+  static const Bed bed = make_bed_for_seed(1, 300, Material{});
+  return bed;
+}
+
+TaskInput task(int rods, double t_end, double Lstar = 0.71) {
+  TaskInput in;
+  in.size_ratio = 7;
+  in.A = Lstar * 7;
+  in.n = kAutoN;
+  in.seed = 3;
+  in.run.n_rods = rods;
+  in.run.t_end_T = t_end;
+  return in;
+}
+
+bool same_rod(const RodResult& a, const RodResult& b) {
+  // Bitwise: NaN padding included.
+  return std::memcmp(&a, &b, sizeof(RodResult)) == 0;
+}
+}  // namespace
+
+TEST(PercolationRun, BitIdenticalAcrossTwoRuns) {
+  const TaskResult a = run_task(small_bed(), task(40, 6));
+  const TaskResult b = run_task(small_bed(), task(40, 6));
+  ASSERT_EQ(a.rods.size(), b.rods.size());
+  for (std::size_t i = 0; i < a.rods.size(); ++i) EXPECT_TRUE(same_rod(a.rods[i], b.rods[i])) << i;
+  EXPECT_EQ(a.traj_z_d_L, b.traj_z_d_L);
+  EXPECT_EQ(a.traj_vz_V, b.traj_vz_V);
+  EXPECT_EQ(a.contact_points, b.contact_points);
+  EXPECT_EQ(std::memcmp(&a.perc, &b.perc, sizeof(PercolatingStats)), 0);
+  EXPECT_EQ(a.rod_steps, b.rod_steps);
+}
+
+TEST(PercolationRun, RodsZeroTo99IdenticalIn100And200RodRuns) {
+  const TaskResult a = run_task(small_bed(), task(100, 3));
+  const TaskResult b = run_task(small_bed(), task(200, 3));
+  ASSERT_EQ(a.n_samples, b.n_samples);
+  for (int i = 0; i < 100; ++i) EXPECT_TRUE(same_rod(a.rods[i], b.rods[i])) << i;
+  const std::size_t n = 100 * static_cast<std::size_t>(a.n_samples);
+  EXPECT_TRUE(std::equal(a.traj_z_d_L.begin(), a.traj_z_d_L.end(), b.traj_z_d_L.begin()));
+  EXPECT_EQ(a.traj_z_d_L.size(), n);
+  // A block [100, 200) run alone equals the tail of the 200-rod run.
+  const TaskResult c = run_task(small_bed(), task(200, 3), 100, 200);
+  for (int i = 0; i < 100; ++i) EXPECT_TRUE(same_rod(c.rods[i], b.rods[100 + i])) << i;
+}
+
+TEST(PercolationRun, RodsEnterTheBedAndObservablesAreConsistent) {
+  const TaskResult r = run_task(small_bed(), task(30, 45, 1.0));
+  ASSERT_EQ(r.status, "done") << r.failure_reason;
+  const double fall_T = std::sqrt(2.0 * (1.0 + 0.5 * r.geometry.l_d_L));  // free fall to z = 0
+  int entered = 0;
+  for (const RodResult& rr : r.rods) {
+    if (rr.entry_time_T >= 0) {
+      ++entered;
+      // Free fall until the first touch of a bed sphere's top: never earlier than free fall.
+      EXPECT_GE(rr.entry_time_T, fall_T - 1e-3);
+    }
+    if (rr.trapped) {
+      EXPECT_GE(rr.trap_time_T, rr.entry_time_T);
+      EXPECT_GE(rr.Z_trap, 2);
+      EXPECT_LE(rr.distinct_trap, rr.Z_trap);
+      EXPECT_GE(rr.theta_trap_deg, 0);
+      EXPECT_LE(rr.theta_trap_deg, 90);
+      for (int k = 0; k < std::min(rr.Z_trap, kTrapContactSlots); ++k) {
+        EXPECT_GE(rr.contact_polar_trap_deg[k], 0);
+        EXPECT_LE(rr.contact_polar_trap_deg[k], 180);
+      }
+      EXPECT_NEAR(rr.trap_depth_d_L, -rr.final_z_d_L, 0.5);  // stopping distance is short
+    }
+  }
+  EXPECT_EQ(entered, 30);
+  // L* = 1 rods at R = 7 trap within a few d_L (paper: ~all above 15 d_L).
+  // Frictionless rods rock in their cage for tens of T before the window criterion holds.
+  EXPECT_GT(r.trapped_count(), 12);
+  // Z of trapped rods: 5 (paper): 3 translations + 2 rotations blocked by frictionless contacts.
+  int five = 0;
+  for (const RodResult& rr : r.rods) five += rr.trapped && rr.Z_trap == 5;
+  EXPECT_GE(five, r.trapped_count() * 2 / 3);
+  EXPECT_EQ(r.traj_z_d_L.size(), r.rods.size() * static_cast<std::size_t>(r.n_samples));
+}
+
+TEST(PercolationRun, ShortRodsPercolateAndFillTheStatistics) {
+  const TaskResult r = run_task(small_bed(), task(40, 10, 0.43));
+  ASSERT_EQ(r.status, "done");
+  EXPECT_GT(r.perc.samples, 1000);
+  std::int64_t hist = 0, contacts = 0;
+  for (auto h : r.perc.theta_hist) hist += h;
+  for (auto h : r.perc.contact_angle_hist) contacts += h;
+  EXPECT_EQ(hist, r.perc.samples);
+  EXPECT_EQ(static_cast<double>(contacts), r.perc.Z_sum);
+  const double meanZ = r.perc.Z_sum / static_cast<double>(r.perc.samples);
+  EXPECT_GT(meanZ, 0.005);  // mostly free flight
+  EXPECT_LT(meanZ, 0.5);
+  const double meanZ_contact = r.perc.Z_sum / static_cast<double>(r.perc.samples_in_contact);
+  EXPECT_GE(meanZ_contact, 1.0);  // the paper's <Z>: 1 to 2
+  EXPECT_LT(meanZ_contact, 2.5);
+  const double k = r.Krot_over_Ktra();
+  EXPECT_GT(k, 0.0);
+  EXPECT_LT(k, 3.0);
+  EXPECT_LE(r.contact_points.size(), 3u * 8u * 40u);
+  for (std::size_t i = 0; i + 2 < r.contact_points.size(); i += 3) {
+    const double n2 = r.contact_points[i] * r.contact_points[i] +
+                      r.contact_points[i + 1] * r.contact_points[i + 1] +
+                      r.contact_points[i + 2] * r.contact_points[i + 2];
+    EXPECT_NEAR(n2, 1.0, 1e-5);
+  }
+}
+
+TEST(PercolationRun, AbsurdTimeStepFailsWithAReason) {
+  TaskInput in = task(3, 5, 0.43);
+  in.run.dt_fraction = 30.0;  // dt = 30 t_c: contacts explode
+  const TaskResult r = run_task(small_bed(), in);
+  EXPECT_EQ(r.status, "failed");
+  EXPECT_TRUE(r.failure_reason.find("runaway") != std::string::npos) << r.failure_reason;
+  EXPECT_NE(r.failure_reason.find("rod 0"), std::string::npos) << r.failure_reason;
+  in.run.dt_fraction = 1.0;  // dt = t_c: unstable, the energy of bounced rods grows
+  EXPECT_EQ(run_task(small_bed(), in).status, "failed");
+}
+
+TEST(PercolationRun, InvalidInputsAreRefusedBeforeWork) {
+  TaskInput in = task(0, 5);
+  EXPECT_THROW(run_task(small_bed(), in), InputError);
+  in = task(10, -1);
+  EXPECT_THROW(run_task(small_bed(), in), InputError);
+  in = task(10, 5);
+  in.A = 6;  // > n = 5
+  in.n = 5;
+  EXPECT_THROW(run_task(small_bed(), in), InputError);
+  in = task(10, 5);
+  EXPECT_THROW(run_task(small_bed(), in, 5, 20), InputError);
+}
