@@ -202,3 +202,35 @@ TEST(InitialConditions, IsotropicOrientationsFlatInCosTheta) {
   EXPECT_EQ(initial_rod_state(box, g, 9, 5).u[0], initial_rod_state(box, g, 9, 5).u[0]);
   EXPECT_NE(initial_rod_state(box, g, 9, 5).u[0], initial_rod_state(box, g, 10, 5).u[0]);
 }
+
+TEST(Integrator, FreeFlightSkippingChangesNothing) {
+  // Skipping the contact search in provable free flight must give the trajectory of the full
+  // search (up to the summation order of simultaneous contacts, which the horizon here avoids).
+  const Bed bed = make_bed_for_seed(2, 300, Material{});
+  const BedImageGrid grid(bed);
+  const Material mat;
+  for (double A : {1.0, 3.01, 7.0}) {
+    const RodGeometry g = RodGeometry::from_A(7, A, auto_constituents(A), mat);
+    DynamicsParams fast = make_dynamics(g, mat, false, 0.08, 0.5), full = fast;
+    full.skip_free_flight = false;
+    for (int rod = 0; rod < 6; ++rod) {
+      RodIntegrator a(grid, g, fast), b(grid, g, full);
+      a.reset(initial_rod_state(bed.box, g, 11, rod));
+      b.reset(initial_rod_state(bed.box, g, 11, rod));
+      std::int64_t skipped = 0, contact_steps = 0;
+      for (int i = 0; i < 80000; ++i) {
+        skipped += a.free_flight_steps_left() > 0;
+        a.step();
+        b.step();
+        contact_steps += b.contacts() > 0;
+        ASSERT_EQ(a.contacts(), b.contacts()) << "A " << A << " rod " << rod << " step " << i;
+      }
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(a.state().r[k], b.state().r[k], 1e-9);
+        EXPECT_NEAR(a.state().v[k], b.state().v[k], 1e-9);
+      }
+      EXPECT_GT(skipped, 20000) << "free flight must actually be skipped";
+      EXPECT_GT(contact_steps, 0);
+    }
+  }
+}

@@ -196,6 +196,7 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     sample(0);
     const double energy0 = integ.kinetic_energy() + g.M_m_L * integ.state().r[2];
     std::int64_t step = 0;
+    std::int64_t to_sample = sample_steps;  // countdown: no integer division in the step loop
     bool failed = false;
     std::string why;
     for (step = 1; step <= n_steps; ++step) {
@@ -217,7 +218,8 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
         td.feed_motion(speed, spin);
       }
       td.feed_vz(step, s.r[2], std::fabs(s.v[2]));
-      if (step % sample_steps == 0) {
+      if (--to_sample == 0) {
+        to_sample = sample_steps;
         const double energy = integ.kinetic_energy() + g.M_m_L * s.r[2];
         if (!finite_state(s) || energy > energy0 + kEnergyGrowthLimit * g.M_m_L) {
           failed = true;

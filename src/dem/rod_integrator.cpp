@@ -39,8 +39,35 @@ RodIntegrator::RodIntegrator(const BedImageGrid& grid, const RodGeometry& geom,
 
 void RodIntegrator::reset(const RodState& s) {
   s_ = s;
+  free_steps_ = 0;
   grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
   compute_forces();
+}
+
+void RodIntegrator::plan_free_flight(double min_clearance) {
+  // Spheres outside the list are at least skin - (|dr| + h |du|) away from every constituent.
+  const double dr = std::sqrt((s_.r[0] - cand_.r0[0]) * (s_.r[0] - cand_.r0[0]) +
+                              (s_.r[1] - cand_.r0[1]) * (s_.r[1] - cand_.r0[1]) +
+                              (s_.r[2] - cand_.r0[2]) * (s_.r[2] - cand_.r0[2]));
+  const double du = std::sqrt((s_.u[0] - cand_.u0[0]) * (s_.u[0] - cand_.u0[0]) +
+                              (s_.u[1] - cand_.u0[1]) * (s_.u[1] - cand_.u0[1]) +
+                              (s_.u[2] - cand_.u0[2]) * (s_.u[2] - cand_.u0[2]));
+  // 0.9: margin for round-off and for the half-step velocity lag of the bound below.
+  const double budget = 0.9 * std::min(min_clearance, p_.skin_d_L - dr - half_axis_ * du);
+  if (!(budget > 0)) {
+    free_steps_ = 0;
+    return;
+  }
+  // In free flight omega is constant and v changes by gravity only, so after a time tau every
+  // constituent has moved at most (|v| + h |omega|) tau + g tau^2 / 2.
+  double speed = std::sqrt(s_.v[0] * s_.v[0] + s_.v[1] * s_.v[1] + s_.v[2] * s_.v[2]) +
+                       half_axis_ * std::sqrt(s_.w[0] * s_.w[0] + s_.w[1] * s_.w[1] + s_.w[2] * s_.w[2]);
+  const double g = std::fabs(p_.gravity);
+  speed += g * p_.dt_T;  // the half-step velocity lags the end-of-step one by g dt / 2
+  const double tau = g > 0 ? 2.0 * budget / (speed + std::sqrt(speed * speed + 2.0 * g * budget))
+                           : (speed > 0 ? budget / speed : 1e6);
+  // One step less than the bound: the position is updated before the next force evaluation.
+  free_steps_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::min(tau / p_.dt_T, 1e6)) - 1);
 }
 
 void RodIntegrator::rebuild_if_needed() {
@@ -69,12 +96,20 @@ void RodIntegrator::compute_forces() {
   const double* cy = cand_.y.data();
   const double* cz = cand_.z.data();
   const double* reach2 = cand_.reach2.data();
+  // Smallest (capsule distance^2 - reach^2) over the candidates: positive means no contact.
+  double min_clear2 = 1e300;
+  std::size_t min_i = 0;
   for (std::size_t i = 0; i < nc; ++i) {
     // Capsule filter: distance from the sphere centre to the axis segment.
     const double dx = cx[i] - rx, dy = cy[i] - ry, dz = cz[i] - rz;
     const double t = std::clamp(dx * ux + dy * uy + dz * uz, -h, h);
     const double px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
-    if (px * px + py * py + pz * pz >= reach2[i]) continue;
+    const double clear2 = px * px + py * py + pz * pz - reach2[i];
+    if (clear2 < min_clear2) {
+      min_clear2 = clear2;
+      min_i = i;
+    }
+    if (clear2 >= 0.0) continue;
     const double reach = cand_.reach[i];
     for (int k = 0; k < n_; ++k) {
       const double s = s_k_[k];
@@ -107,6 +142,13 @@ void RodIntegrator::compute_forces() {
   T_[0] = Tx; T_[1] = Ty; T_[2] = Tz;
   contacts_ = contacts;
   max_alpha_ = max_alpha;
+  if (contacts == 0 && p_.skip_free_flight) {
+    // Clearance of the nearest candidate: sqrt(d^2) - reach, with d^2 = clear2 + reach^2.
+    const double clearance = nc ? std::sqrt(min_clear2 + reach2[min_i]) - cand_.reach[min_i] : 1e300;
+    plan_free_flight(clearance);
+  } else {
+    free_steps_ = 0;
+  }
 }
 
 bool RodIntegrator::step() {
@@ -144,8 +186,12 @@ bool RodIntegrator::step() {
     s.u[1] = uy * q;
     s.u[2] = uz * q;
   }
-  rebuild_if_needed();
-  compute_forces();
+  if (free_steps_ > 0) {
+    --free_steps_;  // F_ = gravity, T_ = 0 still hold from the last evaluation
+  } else {
+    rebuild_if_needed();
+    compute_forces();
+  }
   for (int c = 0; c < 3; ++c) {
     s.v[c] += hm * F_[c];
     s.w[c] += hi * T_[c];

@@ -18,6 +18,7 @@ struct DynamicsParams {
   double dt_T = 0;
   double skin_d_L = 0.08;
   double max_overlap_d_L = 0;  // runaway overlap: the step reports failure beyond it
+  bool skip_free_flight = true;  // skip the contact search while no contact can begin
 };
 
 DynamicsParams make_dynamics(const RodGeometry& geom, const Material& mat, bool clip_attractive,
@@ -40,7 +41,9 @@ class RodIntegrator {
   void reset(const RodState& s);
 
   // One velocity-Verlet step (MercuryDPM's order: half kick, drift and rotation, forces with
-  // the half-step velocities, half kick). Returns false on a runaway overlap.
+  // the half-step velocities, half kick). Returns false on a runaway overlap. While the rod is
+  // provably in free flight (its clearance to every bed sphere exceeds the distance it can
+  // travel) the contact search is skipped.
   bool step();
 
   const RodState& state() const { return s_; }
@@ -48,6 +51,7 @@ class RodIntegrator {
   const double* force() const { return F_; }   // total force incl. gravity [m_L g]
   const double* torque() const { return T_; }  // about the centre [m_L g d_L]
   int contacts() const { return contacts_; }  // constituent-sphere pairs in the last force call
+  std::int64_t free_flight_steps_left() const { return free_steps_; }
   double max_overlap_d_L() const { return max_alpha_; }
 
   // Energies in m_L g d_L: for the energy-conservation check.
@@ -61,6 +65,7 @@ class RodIntegrator {
  private:
   void compute_forces();
   void rebuild_if_needed();
+  void plan_free_flight(double min_clearance);
 
   const BedImageGrid& grid_;
   DynamicsParams p_;
@@ -72,6 +77,9 @@ class RodIntegrator {
   CandidateList cand_;
   int contacts_ = 0;
   double max_alpha_ = 0;
+  // Steps left in which no contact can begin (free flight): forces are gravity alone, exactly
+  // what compute_forces would return, so skipping the contact search changes nothing.
+  std::int64_t free_steps_ = 0;
 };
 
 template <class F>

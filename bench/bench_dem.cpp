@@ -1,0 +1,66 @@
+// Cost of the DEM in the percolating phase: ns per rod-step and per constituent-sphere-step,
+// one core. Rods start inside the bed (uniform random positions at depth 2..Lz-1 d_L, at rest,
+// rejecting overlaps) so that the timed steps are all percolation, not free fall.
+//   bench_dem [rods] [t_end_T]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "bed/bed_protocol.hpp"
+#include "core/random.hpp"
+#include "dem/percolation_run.hpp"
+
+using namespace rodperc;
+
+static RodState inside_bed(const Bed& bed, const RodGeometry& g, std::int64_t rod) {
+  RandomStream rs(12345, StreamKind::Rod, static_cast<std::uint64_t>(rod));
+  for (;;) {
+    RodState s;
+    s.r[0] = rs.uniform() * bed.box.Lx_d_L;
+    s.r[1] = rs.uniform() * bed.box.Ly_d_L;
+    s.r[2] = -2.0 - rs.uniform() * (bed.box.Lz_d_L - 3.0);
+    rs.unit_vector(s.u[0], s.u[1], s.u[2]);
+    bool clear = true;
+    for (std::size_t j = 0; j < bed.size() && clear; ++j) {
+      for (double off : g.offsets_d_L) {
+        double d[3] = {s.r[0] + off * s.u[0] - bed.x[j], s.r[1] + off * s.u[1] - bed.y[j],
+                       s.r[2] + off * s.u[2] - bed.z[j]};
+        d[0] = PeriodicBox::min_image(d[0], bed.box.Lx_d_L);
+        d[1] = PeriodicBox::min_image(d[1], bed.box.Ly_d_L);
+        d[2] = PeriodicBox::min_image(d[2], bed.box.Lz_d_L);
+        const double reach = 0.5 * (g.d_S_d_L + bed.d[j]);
+        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach) clear = false;
+      }
+    }
+    if (clear) return s;
+  }
+}
+
+int main(int argc, char** argv) {
+  const int rods = argc > 1 ? std::atoi(argv[1]) : 200;
+  const double t_end = argc > 2 ? std::atof(argv[2]) : 2.0;
+  const Bed bed = make_bed_for_seed(1, 3000, Material{});
+  struct Case { double R, Lstar; int n; } cases[] = {{7, 0.43, 5}, {7, 1.0, 11}};
+  for (const Case& c : cases) {
+    TaskInput in;
+    in.size_ratio = c.R;
+    in.A = c.Lstar * c.R;
+    in.n = c.n;
+    in.run.n_rods = rods;
+    in.run.t_end_T = t_end;
+    in.run.confirm_window_T = 1e9;  // never freeze: every rod-step is timed work
+    const RodGeometry g = task_geometry(in);
+    std::vector<RodState> starts;  // placed before timing: rejection sampling is slow
+    for (int i = 0; i < rods; ++i) starts.push_back(inside_bed(bed, g, i));
+    auto start = [&](std::int64_t rod) { return starts[static_cast<std::size_t>(rod)]; };
+    const auto t0 = std::chrono::steady_clock::now();
+    const TaskResult r = run_task(bed, in, 0, -1, {}, start);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double per_rod_step = s / static_cast<double>(r.rod_steps) * 1e9;
+    std::printf("R=%g L*=%g n=%d: %lld rod-steps in %.2f s: %.2f ns/rod-step, %.2f ns/constituent-sphere-step, <Z>=%.3f\n",
+                c.R, c.Lstar, c.n, static_cast<long long>(r.rod_steps), s, per_rod_step,
+                per_rod_step / c.n, r.perc.samples ? r.perc.Z_sum / static_cast<double>(r.perc.samples) : 0.0);
+  }
+  return 0;
+}
