@@ -1,0 +1,421 @@
+#include "sweep/sweep_spec.hpp"
+
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <variant>
+
+#include "bed/bed_protocol.hpp"
+#include "core/error.hpp"
+#include "sweep/json_reader.hpp"
+
+namespace rodperc {
+
+using nlohmann::json;
+namespace ji = json_input;
+
+double round12(double x) {
+  if (!std::isfinite(x)) return x;
+  char buf[48];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 12);
+  double y = 0.0;
+  std::from_chars(buf, r.ptr, y);
+  return y == 0.0 ? 0.0 : y;  // fold -0
+}
+
+namespace {
+
+// One table per parameter struct: reading, writing and the list of known keys come from the
+// same lines, so a field added to the struct needs one line here and nothing else.
+// (The struct defaults are the spec's defaults; the bounds are what the physics allows.)
+template <class S>
+struct Field {
+  const char* name;
+  std::variant<double S::*, int S::*, bool S::*> member;
+  ji::Bounds bounds;  // ints: bounds.lo and bounds.hi as inclusive integer limits
+};
+
+const std::vector<Field<Material>>& material_fields() {
+  static const std::vector<Field<Material>> f = {
+      {"d_L_cm", &Material::d_L_cm, ji::positive()},
+      {"rho_g_cm3", &Material::rho_g_cm3, ji::positive()},
+      {"k_n_dyn_cm", &Material::k_n_dyn_cm, ji::positive()},
+      {"gamma_n_g_s", &Material::gamma_n_g_s, ji::non_negative()},
+      {"g_cm_s2", &Material::g_cm_s2, ji::positive()},
+  };
+  return f;
+}
+
+const std::vector<Field<RunParams>>& run_fields() {
+  static const std::vector<Field<RunParams>> f = {
+      {"n_rods", &RunParams::n_rods, ji::closed(1, 10'000'000)},
+      {"t_end_T", &RunParams::t_end_T, ji::open_closed(0, 1e7)},
+      {"sample_dt_T", &RunParams::sample_dt_T, ji::positive()},
+      // Up to 100 as in RodGeometry: absurd steps are how tests force numerical failures.
+      {"dt_fraction", &RunParams::dt_fraction, ji::open_closed(0, 100)},
+      {"trap_window_T", &RunParams::trap_window_T, ji::positive()},
+      {"trap_threshold_V", &RunParams::trap_threshold_V, ji::positive()},
+      {"confirm_window_T", &RunParams::confirm_window_T, ji::non_negative()},
+      {"percolating_vz_V", &RunParams::percolating_vz_V, ji::positive()},
+      {"percolating_depth_d_L", &RunParams::percolating_depth_d_L, ji::non_negative()},
+      {"clip_attractive", &RunParams::clip_attractive, {}},
+      {"skin_d_L", &RunParams::skin_d_L, ji::closed(0, 10)},
+      {"contact_sample_per_rod", &RunParams::contact_sample_per_rod, ji::closed(0, 1'000'000)},
+      {"max_overlap_fraction", &RunParams::max_overlap_fraction, ji::positive()},
+  };
+  return f;
+}
+
+const std::vector<Field<BedProtocol>>& bed_fields() {
+  static const std::vector<Field<BedProtocol>> f = {
+      {"n_bed", &BedProtocol::n_bed, ji::closed(10, 100'000'000)},
+      {"phi_initial", &BedProtocol::phi_initial, ji::open_closed(0, 0.3)},
+      {"aspect_x", &BedProtocol::aspect_x, ji::positive()},
+      {"aspect_y", &BedProtocol::aspect_y, ji::positive()},
+      {"aspect_z", &BedProtocol::aspect_z, ji::positive()},
+      {"strain_compress", &BedProtocol::strain_compress, ji::open_closed(0, 0.1)},
+      {"phi_max", &BedProtocol::phi_max, ji::open(0, 0.74)},
+      {"strain_decompress", &BedProtocol::strain_decompress, ji::open_closed(0, 0.1)},
+      {"phi_final", &BedProtocol::phi_final, ji::open(0, 0.74)},
+      {"dt_fraction", &BedProtocol::dt_fraction, ji::open_closed(0, 0.2)},
+      {"gamma_b_fraction", &BedProtocol::gamma_b_fraction, ji::non_negative()},
+      {"affine", &BedProtocol::affine, {}},
+      {"relax_ke_pe_ratio", &BedProtocol::relax_ke_pe_ratio, ji::open(0, 1)},
+      {"max_relax_steps", &BedProtocol::max_relax_steps, ji::closed(0, 2'000'000'000)},
+  };
+  return f;
+}
+
+template <class S>
+json fields_to_json(const S& s, const std::vector<Field<S>>& fields) {
+  json j = json::object();
+  for (const auto& f : fields) std::visit([&](auto m) { j[f.name] = s.*m; }, f.member);
+  return j;
+}
+
+template <class S>
+void fields_from_json(S& s, const json& j, const std::string& path,
+                      const std::vector<Field<S>>& fields) {
+  std::vector<std::string> names;
+  for (const auto& f : fields) names.emplace_back(f.name);
+  const ji::Object obj(j, path, names);
+  for (const auto& f : fields) {
+    if (!obj.has(f.name)) continue;
+    const json& v = obj[f.name];
+    const std::string p = obj.at(f.name);
+    if (auto* d = std::get_if<double S::*>(&f.member)) {
+      s.*(*d) = ji::read_number(v, p, f.name, f.bounds);
+    } else if (auto* i = std::get_if<int S::*>(&f.member)) {
+      s.*(*i) = static_cast<int>(ji::read_integer(v, p, f.name, static_cast<long long>(f.bounds.lo),
+                                                  static_cast<long long>(f.bounds.hi)));
+    } else {
+      s.*std::get<bool S::*>(f.member) = ji::read_bool(v, p);
+    }
+  }
+}
+
+[[noreturn]] void refuse_value(const std::string& path, const std::string& name, double x,
+                               const std::string& why) {
+  ji::fail(path, name + " = " + ji::number_text(x) + " is invalid: " + why);
+}
+
+// A list of numbers, a single number, or a range {"from","to","step"|"count"}.
+std::vector<double> read_axis(const json& v, const std::string& path, const std::string& name,
+                              ji::Bounds b) {
+  std::vector<double> out;
+  if (v.is_number()) {
+    out.push_back(ji::read_number(v, path, name, b));
+  } else if (v.is_array()) {
+    if (v.empty()) ji::fail(path, "empty list: give at least one " + name);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      out.push_back(ji::read_number(v[i], ji::join(path, i), name, b));
+  } else if (v.is_object()) {
+    const ji::Object o(v, path, {"from", "to", "step", "count"});
+    const double from = ji::read_number(o.required("from"), o.at("from"), name, b);
+    const double to = ji::read_number(o.required("to"), o.at("to"), name, b);
+    if (to < from) refuse_value(o.at("to"), "to", to, "a range needs to >= from");
+    if (o.has("step") == o.has("count"))
+      ji::fail(path, "a range needs exactly one of \"step\" and \"count\"");
+    constexpr long long kMaxPoints = 100000;
+    if (o.has("step")) {
+      const double step = ji::read_number(o["step"], o.at("step"), "step", ji::positive());
+      const double span = (to - from) / step;
+      if (span >= kMaxPoints) ji::fail(o.at("step"), "the range has more than 100000 points");
+      const auto k =
+          static_cast<long long>(std::floor(span + 1e-9));  // to itself, despite round-off
+      for (long long i = 0; i <= k; ++i)
+        out.push_back(round12(from + static_cast<double>(i) * step));
+    } else {
+      const auto count = ji::read_integer(o["count"], o.at("count"), "count", 1, kMaxPoints);
+      for (long long i = 0; i < count; ++i)
+        out.push_back(i == count - 1 && count > 1
+                          ? to
+                          : round12(from + (to - from) * static_cast<double>(i) /
+                                               static_cast<double>(std::max(count - 1, 1LL))));
+    }
+    for (double x : out)
+      if (!b.contains(x)) refuse_value(path, name, x, name + " must be " + b.describe());
+  } else {
+    ji::fail(path,
+             "expected a number, a list of numbers or a range {\"from\", \"to\", "
+             "\"step\" or \"count\"}, got " +
+                 ji::brief(v));
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (out[i] == out[k])
+        refuse_value(
+            v.is_array() ? ji::join(path, i) : path, name, out[i],
+            "it appears twice (index " + std::to_string(k) + " and " + std::to_string(i) + ")");
+  return out;
+}
+
+int read_n_value(const json& v, const std::string& path) {
+  if (v.is_string()) {
+    if (v.get<std::string>() == "auto") return kAutoN;
+    ji::fail(path, "expected an integer or \"auto\", got " + ji::brief(v));
+  }
+  return static_cast<int>(ji::read_integer(v, path, "n", 1, kMaxConstituents));
+}
+
+std::vector<int> read_n(const json& v, const std::string& path) {
+  std::vector<int> out;
+  if (!v.is_array()) {
+    out.push_back(read_n_value(v, path));
+    return out;
+  }
+  if (v.empty()) ji::fail(path, "empty list: give at least one n, or \"auto\"");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const int n = read_n_value(v[i], ji::join(path, i));
+    for (int m : out)
+      if (m == n) ji::fail(ji::join(path, i), "n = " + ji::brief(v[i]) + " appears twice");
+    out.push_back(n);
+  }
+  return out;
+}
+
+json n_to_json(int n) { return n == kAutoN ? json("auto") : json(n); }
+
+std::vector<std::uint64_t> read_seeds(const json& v, const std::string& path) {
+  std::vector<std::uint64_t> out;
+  if (v.is_object()) {
+    const ji::Object o(v, path, {"count", "first"});
+    const auto count = ji::read_integer(o.required("count"), o.at("count"), "count", 1, 1'000'000);
+    const std::uint64_t first =
+        o.has("first") ? ji::read_u64(o["first"], o.at("first"), "first") : 1;
+    if (first > UINT64_MAX - static_cast<std::uint64_t>(count - 1))
+      ji::fail(o.at("first"), "first + count - 1 exceeds 2^64 - 1");
+    for (long long i = 0; i < count; ++i) out.push_back(first + static_cast<std::uint64_t>(i));
+    return out;
+  }
+  if (!v.is_array()) {
+    out.push_back(ji::read_u64(v, path, "seed"));
+    return out;
+  }
+  if (v.empty()) ji::fail(path, "empty list: give at least one seed");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto s = ji::read_u64(v[i], ji::join(path, i), "seed");
+    for (auto t : out)
+      if (t == s) ji::fail(ji::join(path, i), "seed " + std::to_string(s) + " appears twice");
+    out.push_back(s);
+  }
+  return out;
+}
+
+const ji::Bounds kRBounds = ji::open(1, 1e308);
+const ji::Bounds kLstarBounds = ji::positive();
+const ji::Bounds kABounds = ji::closed(1, kMaxConstituents);
+
+// Exactly one of "Lstar" and "A"; returns which, and the JSON value.
+bool read_length_key(const ji::Object& o) {
+  if (o.has("Lstar") && o.has("A")) ji::fail(o.at("A"), "give either \"Lstar\" or \"A\", not both");
+  if (!o.has("Lstar") && !o.has("A")) ji::fail(o.at("Lstar"), "missing: give \"Lstar\" or \"A\"");
+  return o.has("Lstar");
+}
+
+GridSpec read_grid(const json& v, const std::string& path) {
+  const ji::Object o(v, path, {"R", "Lstar", "A", "n", "seeds"});
+  GridSpec g;
+  g.path = path;
+  g.R = read_axis(o.required("R"), o.at("R"), "R", kRBounds);
+  g.by_Lstar = read_length_key(o);
+  g.values = g.by_Lstar ? read_axis(o["Lstar"], o.at("Lstar"), "Lstar", kLstarBounds)
+                        : read_axis(o["A"], o.at("A"), "A", kABounds);
+  g.n = o.has("n") ? read_n(o["n"], o.at("n")) : std::vector<int>{kAutoN};
+  g.seeds = o.has("seeds") ? read_seeds(o["seeds"], o.at("seeds")) : std::vector<std::uint64_t>{1};
+  return g;
+}
+
+ExplicitTask read_task(const json& v, const std::string& path) {
+  const ji::Object o(v, path, {"R", "Lstar", "A", "n", "seed"});
+  ExplicitTask t;
+  t.path = path;
+  t.R = ji::read_number(o.required("R"), o.at("R"), "R", kRBounds);
+  t.by_Lstar = read_length_key(o);
+  t.value = t.by_Lstar ? ji::read_number(o["Lstar"], o.at("Lstar"), "Lstar", kLstarBounds)
+                       : ji::read_number(o["A"], o.at("A"), "A", kABounds);
+  t.n = o.has("n") ? read_n_value(o["n"], o.at("n")) : kAutoN;
+  t.seed = o.has("seed") ? ji::read_u64(o["seed"], o.at("seed"), "seed") : 1;
+  return t;
+}
+
+void check_cross_fields(const SweepSpec& s, const std::string& base) {
+  const auto& b = s.bed;
+  if (!(b.phi_max > b.phi_initial))
+    refuse_value(base + "/bed/phi_max", "phi_max", b.phi_max,
+                 "need phi_max > phi_initial = " + ji::number_text(b.phi_initial));
+  if (!(b.phi_final <= b.phi_max))
+    refuse_value(base + "/bed/phi_final", "phi_final", b.phi_final,
+                 "need phi_final <= phi_max = " + ji::number_text(b.phi_max));
+  if (s.run.sample_dt_T > s.run.t_end_T)
+    refuse_value(base + "/run/sample_dt_T", "sample_dt_T", s.run.sample_dt_T,
+                 "need sample_dt_T <= t_end_T = " + ji::number_text(s.run.t_end_T));
+  try {  // the bed builder's own checks (box size against n_bed, ...), as a backstop
+    validate_bed_protocol(b);
+  } catch (const InputError& e) {
+    ji::fail(base + "/bed", e.what());
+  }
+  try {  // bed-bed contacts (m_eff = m_L / 2) must be underdamped; rod contacts are per task
+    const double m_L = s.material.m_L_g();
+    contact_timing(0.5 * m_L, s.material);
+  } catch (const InputError& e) {
+    ji::fail(base + "/material", std::string("bed contacts: ") + e.what());
+  }
+}
+
+}  // namespace
+
+json material_to_json(const Material& m) { return fields_to_json(m, material_fields()); }
+json run_to_json(const RunParams& r) { return fields_to_json(r, run_fields()); }
+json bed_to_json(const BedProtocol& b) { return fields_to_json(b, bed_fields()); }
+
+json SweepSpec::to_json() const {
+  json j;
+  j["rodperc_sweep"] = kSweepFormatVersion;
+  j["name"] = name;
+  j["description"] = description;
+  j["material"] = material_to_json(material);
+  j["bed"] = bed_to_json(bed);
+  j["run"] = run_to_json(run);
+  j["skip_invalid"] = skip_invalid;
+  json grid_list = json::array();
+  for (const auto& g : grids) {
+    json gj;
+    gj["R"] = g.R;
+    gj[g.by_Lstar ? "Lstar" : "A"] = g.values;
+    if (g.n.size() == 1 && g.n[0] == kAutoN) {
+      gj["n"] = "auto";
+    } else {
+      gj["n"] = json::array();
+      for (int n : g.n) gj["n"].push_back(n_to_json(n));
+    }
+    gj["seeds"] = g.seeds;
+    grid_list.push_back(gj);
+  }
+  j["grid"] = grid_list.size() == 1 ? grid_list[0] : grid_list;
+  j["tasks"] = json::array();
+  for (const auto& t : tasks)
+    j["tasks"].push_back({{"R", t.R},
+                          {t.by_Lstar ? "Lstar" : "A", t.value},
+                          {"n", n_to_json(t.n)},
+                          {"seed", t.seed}});
+  return j;
+}
+
+SweepSpec SweepSpec::from_json(const json& j, const std::string& source) {
+  return from_json_at(j, source, "");
+}
+
+SweepSpec SweepSpec::from_json_at(const json& j, const std::string& source,
+                                  const std::string& base) {
+  try {
+    const ji::Object o(j, base,
+                       {"rodperc_sweep", "name", "description", "material", "bed", "run", "grid",
+                        "tasks", "skip_invalid"});
+    SweepSpec s;
+    s.source = source;
+    if (o.has("rodperc_sweep") &&
+        ji::read_integer(o["rodperc_sweep"], o.at("rodperc_sweep"), "rodperc_sweep", 0,
+                         LLONG_MAX) != kSweepFormatVersion)
+      ji::fail(o.at("rodperc_sweep"), "sweep format " + ji::brief(o["rodperc_sweep"]) +
+                                          " is not known to this rodperc (it reads format " +
+                                          std::to_string(kSweepFormatVersion) + ")");
+    if (o.has("name")) s.name = ji::read_string(o["name"], o.at("name"));
+    if (o.has("description"))
+      s.description = ji::read_string(o["description"], o.at("description"));
+    if (o.has("skip_invalid"))
+      s.skip_invalid = ji::read_bool(o["skip_invalid"], o.at("skip_invalid"));
+    if (o.has("material"))
+      fields_from_json(s.material, o["material"], o.at("material"), material_fields());
+    if (o.has("run")) fields_from_json(s.run, o["run"], o.at("run"), run_fields());
+    if (o.has("bed")) {
+      if (o["bed"].is_object() && o["bed"].contains("seed"))
+        ji::fail(ji::join(o.at("bed"), "seed"),
+                 "not allowed: each task's bed is built with the task's own seed (one bed per "
+                 "seed); set seeds in \"grid\" or \"tasks\"");
+      fields_from_json(s.bed, o["bed"], o.at("bed"), bed_fields());
+    }
+    if (o.has("grid")) {
+      const json& g = o["grid"];
+      if (g.is_array()) {
+        for (std::size_t i = 0; i < g.size(); ++i)
+          s.grids.push_back(read_grid(g[i], ji::join(o.at("grid"), i)));
+      } else {
+        s.grids.push_back(read_grid(g, o.at("grid")));
+      }
+    }
+    if (o.has("tasks")) {
+      const json& t = o["tasks"];
+      if (!t.is_array()) ji::fail(o.at("tasks"), "expected a list of tasks, got " + ji::brief(t));
+      for (std::size_t i = 0; i < t.size(); ++i)
+        s.tasks.push_back(read_task(t[i], ji::join(o.at("tasks"), i)));
+    }
+    if (s.grids.empty() && s.tasks.empty())
+      ji::fail(o.at("grid"), "missing: the sweep defines no tasks; give \"grid\" and/or \"tasks\"");
+    check_cross_fields(s, base);
+    return s;
+  } catch (const InputError& e) {
+    if (source.empty() || source.front() == '<') throw;
+    throw InputError(std::string(e.what()) + " (in " + source + ")");
+  }
+}
+
+SweepSpec SweepSpec::parse(const std::string& text, const std::string& source) {
+  return from_json(ji::parse_strict(text, source), source);
+}
+
+SweepSpec SweepSpec::from_file(const std::string& path) {
+  return parse(ji::read_text_file(path), path);
+}
+
+std::vector<std::string> diff_json(const json& a, const json& b, const std::string& path) {
+  std::vector<std::string> out;
+  if (a == b) return out;
+  auto append = [&out](std::vector<std::string> more) {
+    out.insert(out.end(), more.begin(), more.end());
+  };
+  if (a.is_object() && b.is_object()) {
+    for (const auto& item : a.items()) {
+      const std::string p = ji::join(path, item.key());
+      if (!b.contains(item.key()))
+        out.push_back(p + ": " + ji::brief(item.value(), 120) + " vs absent");
+      else
+        append(diff_json(item.value(), b.at(item.key()), p));
+    }
+    for (const auto& item : b.items())
+      if (!a.contains(item.key()))
+        out.push_back(ji::join(path, item.key()) + ": absent vs " + ji::brief(item.value(), 120));
+  } else if (a.is_array() && b.is_array() && a.size() == b.size()) {
+    for (std::size_t i = 0; i < a.size(); ++i) append(diff_json(a[i], b[i], ji::join(path, i)));
+  } else {
+    out.push_back(ji::shown(path) + ": " + ji::brief(a, 120) + " vs " + ji::brief(b, 120));
+  }
+  return out;
+}
+
+std::vector<std::string> diff_specs(const SweepSpec& a, const SweepSpec& b) {
+  return diff_json(a.to_json(), b.to_json());
+}
+
+}  // namespace rodperc

@@ -1,0 +1,219 @@
+// Sweep files: the shipped ones parse and expand as documented; bad input is refused with the
+// JSON path of the offending value first; the canonical form is stable and diffs name paths.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "core/error.hpp"
+#include "sweep/sweep_spec.hpp"
+#include "sweep/task_table.hpp"
+
+namespace rodperc {
+namespace {
+
+std::string sweep_file(const std::string& name) {
+  return std::string(RODPERC_SOURCE_DIR) + "/sweeps/" + name;
+}
+
+// A minimal valid sweep with `extra` spliced into the top-level object.
+std::string with(const std::string& extra) {
+  return R"({"grid": {"R": [7], "Lstar": [0.43]})" + (extra.empty() ? "" : ", " + extra) + "}";
+}
+
+// Parses and expands; expects an InputError whose message starts with `path` + ": ".
+std::string refused(const std::string& text, const std::string& path) {
+  try {
+    expand(SweepSpec::parse(text));
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << "message: " << msg;
+    return msg;
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return "";
+}
+
+struct Shipped {
+  const char* file;
+  std::size_t tasks, beds, skipped;
+  double max_rod_steps;
+};
+
+TEST(SweepSpec, ShippedSweepsParseAndExpand) {
+  const Shipped expected[] = {
+      {"tiny.json", 6, 2, 0, 2e8},
+      {"demo.json", 32, 2, 0, 1.2e10},
+      {"phase_diagram.json", 470, 5, 10, 3e12},
+      {"r7_lengths.json", 55, 5, 0, 3e11},
+      {"n_independence.json", 24, 3, 2, 1.5e11},
+  };
+  for (const auto& e : expected) {
+    SCOPED_TRACE(e.file);
+    const SweepSpec s = SweepSpec::from_file(sweep_file(e.file));
+    const TaskTable t = expand(s);
+    EXPECT_EQ(t.tasks.size(), e.tasks);
+    EXPECT_EQ(t.beds().size(), e.beds);
+    EXPECT_EQ(t.skipped.size(), e.skipped);
+    EXPECT_LT(static_cast<double>(t.total_est_rod_steps()), e.max_rod_steps);
+  }
+  // And every file in sweeps/, including ones added later.
+  for (const auto& f :
+       std::filesystem::directory_iterator(std::string(RODPERC_SOURCE_DIR) + "/sweeps")) {
+    if (f.path().extension() != ".json") continue;
+    SCOPED_TRACE(f.path().string());
+    EXPECT_NO_THROW(expand(SweepSpec::from_file(f.path().string())));
+  }
+}
+
+TEST(SweepSpec, PhaseDiagramCoversThePaperGrid) {
+  const TaskTable t = expand(SweepSpec::from_file(sweep_file("phase_diagram.json")));
+  int spheres = 0;
+  for (const auto& task : t.tasks) {
+    EXPECT_GE(task.input.A, 1.0);
+    EXPECT_LE(task.input.A, 10.0);
+    EXPECT_EQ(task.input.run.n_rods, 1000);
+    spheres += task.input.n == 1;
+  }
+  EXPECT_EQ(spheres, 7 * 5);  // the sphere limit at every R, 5 seeds
+}
+
+TEST(SweepSpec, DefaultsAreTheStructDefaults) {
+  const SweepSpec s = SweepSpec::parse(with(""));
+  EXPECT_EQ(s.to_json()["run"], run_to_json(RunParams{}));
+  EXPECT_EQ(s.to_json()["bed"], bed_to_json(BedProtocol{}));
+  EXPECT_EQ(s.to_json()["material"], material_to_json(Material{}));
+  EXPECT_FALSE(s.skip_invalid);
+  ASSERT_EQ(s.grids.size(), 1u);
+  EXPECT_EQ(s.grids[0].n, std::vector<int>{kAutoN});
+  EXPECT_EQ(s.grids[0].seeds, std::vector<std::uint64_t>{1});
+  EXPECT_EQ(s.to_json()["grid"]["n"], "auto");
+}
+
+TEST(SweepSpec, CanonicalFormIsIdempotent) {
+  for (const char* f : {"tiny.json", "demo.json", "phase_diagram.json", "n_independence.json"}) {
+    const SweepSpec a = SweepSpec::from_file(sweep_file(f));
+    const SweepSpec b = SweepSpec::from_json(a.to_json());
+    EXPECT_EQ(a.to_json().dump(), b.to_json().dump()) << f;
+    EXPECT_TRUE(diff_specs(a, b).empty()) << f;
+  }
+}
+
+TEST(SweepSpec, RangesExpandToCleanLists) {
+  const SweepSpec s = SweepSpec::parse(
+      R"({"grid": {"R": {"from": 5, "to": 7, "count": 5}, "Lstar": {"from": 0.1, "to": 0.5, "step": 0.1},
+          "n": [5, "auto"], "seeds": {"count": 3, "first": 10}}})");
+  const auto& g = s.grids.at(0);
+  EXPECT_EQ(g.R, (std::vector<double>{5, 5.5, 6, 6.5, 7}));
+  EXPECT_EQ(g.values,
+            (std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5}));  // exactly, no 0.30000000000000004
+  EXPECT_EQ(g.n, (std::vector<int>{5, kAutoN}));
+  EXPECT_EQ(g.seeds, (std::vector<std::uint64_t>{10, 11, 12}));
+  EXPECT_EQ(s.to_json()["grid"]["Lstar"].dump(), "[0.1,0.2,0.3,0.4,0.5]");
+  EXPECT_EQ(s.to_json()["grid"]["n"].dump(), "[5,\"auto\"]");
+}
+
+TEST(SweepSpec, UnknownKeysAreRefusedWithTheirPath) {
+  EXPECT_NE(refused(with(R"("grd": 1)"), "/grd").find("did you mean \"grid\""), std::string::npos);
+  EXPECT_NE(refused(with(R"("run": {"n_rod": 10})"), "/run/n_rod").find("n_rods"),
+            std::string::npos);
+  refused(with(R"("material": {"k_n": 1e5})"), "/material/k_n");
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43], "seed": [1]}})", "/grid/seed");
+  refused(R"({"grid": {"R": {"from": 5, "to": 7, "stop": 1}, "Lstar": [0.43]}})", "/grid/R/stop");
+  refused(R"({"tasks": [{"R": 7, "Lstar": 0.43, "seeds": 1}]})", "/tasks/0/seeds");
+  refused(R"({"grid": [{"R": [7], "Lstar": [0.43]}, {"R": [7], "L": [0.5]}]})", "/grid/1/L");
+  EXPECT_NE(refused(with(R"("bed": {"seed": 3})"), "/bed/seed").find("task's own seed"),
+            std::string::npos);
+}
+
+TEST(SweepSpec, WrongTypesAreRefusedWithTheirPath) {
+  EXPECT_NE(refused(with(R"("run": {"n_rods": "100"})"), "/run/n_rods").find("expected an integer"),
+            std::string::npos);
+  refused(with(R"("run": {"n_rods": 10.5})"), "/run/n_rods");
+  refused(with(R"("run": {"clip_attractive": 1})"), "/run/clip_attractive");
+  refused(with(R"("material": {"k_n_dyn_cm": null})"), "/material/k_n_dyn_cm");
+  refused(with(R"("name": 3)"), "/name");
+  refused(with(R"("skip_invalid": "yes")"), "/skip_invalid");
+  refused(with(R"("run": [])"), "/run");
+  refused(with(R"("tasks": {"R": 7})"), "/tasks");
+  refused(R"({"grid": {"R": [7, "8"], "Lstar": [0.43]}})", "/grid/R/1");
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43], "n": "five"}})", "/grid/n");
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": [1.5]}})", "/grid/seeds/0");
+  refused(R"([1, 2])", "/");
+  // Integral floats are integers: JSON has one number type.
+  EXPECT_EQ(SweepSpec::parse(with(R"("run": {"n_rods": 1e3})")).run.n_rods, 1000);
+}
+
+TEST(SweepSpec, OutOfRangeValuesAreRefusedWithTheirPath) {
+  EXPECT_EQ(refused(R"({"grid": {"R": [7, 8, 0.5], "Lstar": [0.43]}})", "/grid/R/2"),
+            "/grid/R/2: R = 0.5 is invalid: R must be > 1");
+  refused(R"({"grid": {"R": {"from": 0.5, "to": 7, "step": 1}, "Lstar": [0.43]}})", "/grid/R/from");
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43, -0.1]}})", "/grid/Lstar/1");
+  refused(R"({"grid": {"R": [7], "A": [0.5]}})", "/grid/A/0");
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43], "n": [5, 65]}})", "/grid/n/1");
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": [1, -2]}})", "/grid/seeds/1");
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": {"count": 0}}})", "/grid/seeds/count");
+  refused(with(R"("run": {"t_end_T": -1})"), "/run/t_end_T");
+  refused(with(R"("run": {"n_rods": 0})"), "/run/n_rods");
+  refused(with(R"("run": {"dt_fraction": 200})"), "/run/dt_fraction");
+  refused(with(R"("run": {"t_end_T": 1, "sample_dt_T": 2})"), "/run/sample_dt_T");
+  refused(with(R"("material": {"gamma_n_g_s": -0.1})"), "/material/gamma_n_g_s");
+  refused(with(R"("material": {"gamma_n_g_s": 1e3})"), "/material");  // overdamped bed contacts
+  refused(with(R"("bed": {"phi_final": 0.7})"), "/bed/phi_final");    // above phi_max
+  refused(with(R"("bed": {"n_bed": 5})"), "/bed/n_bed");
+  refused(with(R"("rodperc_sweep": 2)"), "/rodperc_sweep");
+}
+
+TEST(SweepSpec, StructuralMistakesAreRefusedWithTheirPath) {
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43], "A": [3]}})", "/grid/A");
+  refused(R"({"grid": {"R": [7]}})", "/grid/Lstar");
+  refused(R"({"grid": {"Lstar": [0.43]}})", "/grid/R");
+  refused(R"({"grid": {"R": [], "Lstar": [0.43]}})", "/grid/R");
+  refused(R"({"grid": {"R": [7, 8, 7], "Lstar": [0.43]}})", "/grid/R/2");
+  refused(R"({"grid": {"R": {"from": 5, "to": 7}, "Lstar": [0.43]}})", "/grid/R");
+  refused(R"({"grid": {"R": {"from": 7, "to": 5, "step": 1}, "Lstar": [0.43]}})", "/grid/R/to");
+  refused(R"({"name": "nothing"})", "/grid");
+  refused(R"({"tasks": [{"R": 7}]})", "/tasks/0/Lstar");
+  // A duplicate key would otherwise silently keep only one of its values.
+  const std::string dup = refused(with(R"("run": {"n_rods": 10, "n_rods": 20})"), "/run/n_rods");
+  EXPECT_NE(dup.find("duplicate key"), std::string::npos);
+  refused(R"({"grid": [{"R": [7], "Lstar": [0.43]}, {"R": [7], "R": [8], "Lstar": [0.43]}]})",
+          "/grid/1/R");
+}
+
+TEST(SweepSpec, SyntaxErrorsAndFilesNameTheSource) {
+  try {
+    SweepSpec::parse("{\"grid\": ", "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bad.json: not valid JSON", 0), 0u) << e.what();
+  }
+  EXPECT_THROW(SweepSpec::from_file(sweep_file("no_such_sweep.json")), InputError);
+  try {
+    SweepSpec::parse(R"({"grid": {"R": [0.5], "Lstar": [0.43]}})", "x.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/grid/R/0: R = 0.5 is invalid: R must be > 1 (in x.json)");
+  }
+}
+
+TEST(SweepSpec, DiffNamesEveryDifferingPathWithBothValues) {
+  const SweepSpec a = SweepSpec::from_file(sweep_file("tiny.json"));
+  EXPECT_TRUE(diff_specs(a, a).empty());
+  SweepSpec b = a;
+  b.run.t_end_T = 9;
+  b.grids[0].values[1] = 0.9;
+  b.bed.affine = false;
+  const auto d = diff_specs(a, b);
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_EQ(d[0], "/bed/affine: true vs false");
+  EXPECT_EQ(d[1], "/grid/Lstar/1: 1.0 vs 0.9");
+  EXPECT_EQ(d[2], "/run/t_end_T: 8.0 vs 9.0");
+  b = a;
+  b.grids[0].seeds.push_back(3);
+  ASSERT_EQ(diff_specs(a, b).size(), 1u);
+  EXPECT_EQ(diff_specs(a, b)[0], "/grid/seeds: [1,2] vs [1,2,3]");
+}
+
+}  // namespace
+}  // namespace rodperc

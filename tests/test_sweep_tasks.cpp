@@ -1,0 +1,213 @@
+// Task tables: deterministic expansion order, n = auto, skip_invalid, stable and unique ids,
+// one bed per seed, cost estimates and largest-first dispatch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "bed/bed_protocol.hpp"
+#include "core/error.hpp"
+#include "geometry/rod_geometry.hpp"
+#include "sweep/task_table.hpp"
+
+namespace rodperc {
+namespace {
+
+TaskTable table_of(const std::string& text) { return expand(SweepSpec::parse(text)); }
+
+std::string refusal(const std::string& text) {
+  try {
+    table_of(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return "";
+}
+
+TEST(SweepTasks, Fnv1aMatchesTheReferenceVectors) {
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ULL);
+  EXPECT_EQ(hex16(0x00ab), "00000000000000ab");
+}
+
+// If this fails, the hashing or the canonical task JSON changed: every store and manifest
+// written before names its tasks differently. Change it only on purpose (and bump
+// "rodperc_task" in task_canonical_json when the meaning of an input changes).
+TEST(SweepTasks, IdOfTheDefaultTaskIsPinned) {
+  const Task t = make_task(TaskInput{}, BedProtocol{});
+  EXPECT_EQ(t.id, "ccc6eb7b63fad80c");
+  EXPECT_EQ(t.id.size(), 16u);
+  const Task again = make_task(TaskInput{}, BedProtocol{}, 7);
+  EXPECT_EQ(again.id, t.id);  // the id does not depend on the position
+}
+
+// The sweep reads, writes and hashes exactly the fields of its tables in sweep_spec.cpp. A field
+// added to one of these structs but not to its table would be silently left at its default and
+// left out of the task id: this size check catches that (update it together with the table).
+TEST(SweepTasks, ParameterTablesCoverTheStructs) {
+  EXPECT_EQ(sizeof(Material), 40u) << "add the new Material field to material_fields()";
+  EXPECT_EQ(sizeof(RunParams), 104u) << "add the new RunParams field to run_fields()";
+  EXPECT_EQ(sizeof(BedProtocol), 120u) << "add the new BedProtocol field to bed_fields()";
+  EXPECT_EQ(material_to_json(Material{}).size(), 5u);
+  EXPECT_EQ(run_to_json(RunParams{}).size(), 13u);
+  EXPECT_EQ(bed_to_json(BedProtocol{}).size(), 14u);  // all but the seed
+}
+
+// Grid order: R outermost, then L* (or A), then n, then seed; explicit tasks after.
+TEST(SweepTasks, ExpansionOrder) {
+  const TaskTable t = table_of(R"({"grid": {"R": [7, 8], "Lstar": [0.43, 1.0], "n": [16, "auto"],
+      "seeds": [3, 1]}, "tasks": [{"R": 10, "A": 1, "seed": 9}]})");
+  ASSERT_EQ(t.tasks.size(), 2u * 2u * 2u * 2u + 1u);
+  int k = 0;
+  for (double R : {7.0, 8.0})
+    for (double L : {0.43, 1.0})
+      for (int n : {16, kAutoN})
+        for (std::uint64_t seed : {3u, 1u}) {
+          const Task& task = t.tasks[static_cast<std::size_t>(k)];
+          EXPECT_EQ(task.index, k);
+          EXPECT_EQ(task.input.size_ratio, R);
+          EXPECT_EQ(task.Lstar, L);
+          EXPECT_EQ(task.input.A, round12(L * R));
+          EXPECT_EQ(task.input.n, n == kAutoN ? auto_constituents(L * R) : n);
+          EXPECT_EQ(task.input.seed, seed);
+          EXPECT_EQ(task.origin, "/grid");
+          ++k;
+        }
+  EXPECT_EQ(t.tasks.back().origin, "/tasks/0");
+  EXPECT_EQ(t.tasks.back().input.n, 1);  // A = 1: a sphere by the paper's rule
+  EXPECT_EQ(t.tasks.back().input.seed, 9u);
+  // The same file expands identically every time.
+  const TaskTable u = table_of(R"({"grid": {"R": [7, 8], "Lstar": [0.43, 1.0], "n": [16, "auto"],
+      "seeds": [3, 1]}, "tasks": [{"R": 10, "A": 1, "seed": 9}]})");
+  for (std::size_t i = 0; i < t.tasks.size(); ++i) EXPECT_EQ(t.tasks[i].id, u.tasks[i].id);
+}
+
+TEST(SweepTasks, AutoNFollowsThePapersRule) {
+  const TaskTable t = table_of(R"({"grid": {"R": [7], "A": [1, 3.01, 4.99, 5, 7]}})");
+  ASSERT_EQ(t.tasks.size(), 5u);
+  EXPECT_EQ(t.tasks[0].input.n, 1);
+  EXPECT_EQ(t.tasks[1].input.n, 5);
+  EXPECT_EQ(t.tasks[2].input.n, 5);
+  EXPECT_EQ(t.tasks[3].input.n, 11);
+  EXPECT_EQ(t.tasks[4].input.n, 11);
+  // The sphere limit written as L* = 1/R (rounded) is the same task as A = 1.
+  const TaskTable s = table_of(R"({"grid": {"R": [7], "Lstar": [0.142857142857]}})");
+  EXPECT_EQ(s.tasks.at(0).input.n, 1);
+  EXPECT_EQ(s.tasks.at(0).id, t.tasks[0].id);
+}
+
+TEST(SweepTasks, InvalidCombinationsAreRefusedOrSkipped) {
+  const std::string grid = R"("grid": {"R": [5, 7], "Lstar": [0.1, 0.43], "seeds": {"count": 3}})";
+  const std::string msg = refusal("{" + grid + "}");
+  EXPECT_EQ(msg.rfind("/grid/Lstar/0: L* = 0.1 with R = 5 (/grid/R/0), n = auto: ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("skip_invalid"), std::string::npos);
+
+  const TaskTable t = table_of("{" + grid + R"(, "skip_invalid": true})");
+  EXPECT_EQ(t.tasks.size(), 2u * 3u);  // L* = 0.43 at both R, three seeds
+  ASSERT_EQ(t.skipped.size(), 2u);     // L* = 0.1 at both R (A < 1)
+  EXPECT_EQ(t.skipped[0].rfind("/grid/Lstar/0: L* = 0.1 with R = 5", 0), 0u);
+  for (std::size_t i = 0; i < t.tasks.size(); ++i) EXPECT_EQ(t.tasks[i].index, static_cast<int>(i));
+
+  // n < A is a geometry error too.
+  EXPECT_EQ(refusal(R"({"grid": {"R": [7], "Lstar": [1], "n": [5]}})").rfind("/grid/Lstar/0: ", 0),
+            0u);
+  // An explicit task is what the user asked for: refused even with skip_invalid.
+  const std::string ex =
+      refusal(R"({"tasks": [{"R": 7, "Lstar": 1, "n": 5}], "skip_invalid": true})");
+  EXPECT_EQ(ex.rfind("/tasks/0: ", 0), 0u) << ex;
+}
+
+TEST(SweepTasks, IdsAreUniqueAndDuplicatesRefused) {
+  const TaskTable t =
+      expand(SweepSpec::from_file(std::string(RODPERC_SOURCE_DIR) + "/sweeps/phase_diagram.json"));
+  std::set<std::string> ids;
+  for (const auto& task : t.tasks) ids.insert(task.id);
+  EXPECT_EQ(ids.size(), t.tasks.size());
+
+  // L* = 0.43 at R = 7 and A = 3.01 are the same task.
+  const std::string msg = refusal(
+      R"({"grid": {"R": [7], "Lstar": [0.43], "n": [5]}, "tasks": [{"R": 7, "A": 3.01, "n": 5}]})");
+  EXPECT_EQ(msg.rfind("/tasks/0: ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("same inputs as task 0 from /grid"), std::string::npos) << msg;
+  // Two grids overlapping in one point.
+  EXPECT_NE(
+      refusal(R"({"grid": [{"R": [7, 8], "A": [1]}, {"R": [8], "A": [1]}]})").find("same inputs"),
+      std::string::npos);
+}
+
+TEST(SweepTasks, IdsChangeWithEveryPhysicalInput) {
+  const Task base = make_task(TaskInput{}, BedProtocol{});
+  std::set<std::string> ids{base.id};
+  auto differs = [&](TaskInput in, BedProtocol bed) {
+    const std::string id = make_task(in, bed).id;
+    EXPECT_TRUE(ids.insert(id).second);
+  };
+  TaskInput in;
+  BedProtocol bed;
+  in.size_ratio = 8, differs(in, bed), in = TaskInput{};
+  in.A = 3.5, differs(in, bed), in = TaskInput{};
+  in.n = 11, differs(in, bed), in = TaskInput{};
+  in.seed = 2, differs(in, bed), in = TaskInput{};
+  in.material.k_n_dyn_cm = 2e5, differs(in, bed), in = TaskInput{};
+  in.run.t_end_T = 100, differs(in, bed), in = TaskInput{};
+  in.run.clip_attractive = true, differs(in, bed), in = TaskInput{};
+  in.run.n_rods = 999, differs(in, bed), in = TaskInput{};
+  bed.n_bed = 2000, differs(in, bed), bed = BedProtocol{};
+  bed.affine = false, differs(in, bed), bed = BedProtocol{};
+  // The protocol's own seed is ignored: a task's bed always has the task's seed.
+  bed.seed = 99;
+  EXPECT_EQ(make_task(in, bed).id, base.id);
+}
+
+TEST(SweepTasks, OneBedPerSeed) {
+  const TaskTable t = table_of(R"({"bed": {"n_bed": 400},
+      "grid": {"R": [7, 10], "Lstar": [0.43, 1.0], "seeds": {"count": 3, "first": 5}}})");
+  const auto beds = t.beds();
+  ASSERT_EQ(beds.size(), 3u);
+  for (std::size_t i = 0; i < beds.size(); ++i) {
+    EXPECT_EQ(beds[i].protocol.seed, 5u + i);
+    EXPECT_EQ(beds[i].protocol.n_bed, 400);
+    EXPECT_EQ(beds[i].id, bed_protocol_id(beds[i].protocol, Material{}));
+  }
+  for (const auto& task : t.tasks) {
+    EXPECT_EQ(task.bed.protocol.seed, task.input.seed);
+    EXPECT_EQ(task.bed.id, beds[task.input.seed - 5].id);
+  }
+}
+
+TEST(SweepTasks, CostIsRodsTimesSteps) {
+  const TaskTable t = table_of(R"({"run": {"n_rods": 100, "t_end_T": 10},
+      "grid": {"R": [7, 10], "Lstar": [0.43]}})");
+  for (const auto& task : t.tasks) {
+    const RodGeometry g =
+        RodGeometry::from_A(task.input.size_ratio, task.input.A, task.input.n, Material{});
+    EXPECT_EQ(task.est_rod_steps, 100 * static_cast<std::int64_t>(std::ceil(10 / g.dt_T)));
+  }
+  // physics.md: about 20,100 steps per T at R = 7, 32,700 at R = 10.
+  EXPECT_NEAR(static_cast<double>(t.tasks[0].est_rod_steps), 100 * 10 * 20100.0, 100 * 10 * 100.0);
+  EXPECT_NEAR(static_cast<double>(t.tasks[1].est_rod_steps), 100 * 10 * 32700.0, 100 * 10 * 100.0);
+  EXPECT_EQ(t.total_est_rod_steps(), t.tasks[0].est_rod_steps + t.tasks[1].est_rod_steps);
+}
+
+TEST(SweepTasks, DispatchLargestFirstTiesByIndex) {
+  // R = 10 has the smallest time step, so the most steps; more rods cost more.
+  const TaskTable t = table_of(R"({"grid": {"R": [7, 10], "Lstar": [0.43, 1.0], "seeds": [1, 2]},
+      "tasks": [{"R": 7, "A": 1}]})");
+  const auto order = t.dispatch_order();
+  ASSERT_EQ(order.size(), t.tasks.size());
+  EXPECT_EQ(order, (std::vector<int>{4, 5, 6, 7, 0, 1, 2, 3, 8}));
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const Task& a = t.tasks[static_cast<std::size_t>(order[i - 1])];
+    const Task& b = t.tasks[static_cast<std::size_t>(order[i])];
+    EXPECT_TRUE(a.est_rod_steps > b.est_rod_steps ||
+                (a.est_rod_steps == b.est_rod_steps && a.index < b.index));
+  }
+  EXPECT_EQ(t.find(t.tasks[3].id), &t.tasks[3]);
+  EXPECT_EQ(t.find("0000000000000000"), nullptr);
+}
+
+}  // namespace
+}  // namespace rodperc
