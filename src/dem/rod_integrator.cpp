@@ -29,6 +29,7 @@ RodIntegrator::RodIntegrator(const BedImageGrid& grid, const RodGeometry& geom,
   I_ = geom.I_perp_m_L_d_L2;
   inv_M_ = 1.0 / M_;
   inv_I_ = 1.0 / I_;
+  half_g_dt_ = 0.5 * p_.gravity * p_.dt_T;
   cand_.x.reserve(64);
   cand_.y.reserve(64);
   cand_.z.reserve(64);
@@ -42,6 +43,8 @@ void RodIntegrator::reset(const RodState& s) {
   free_steps_ = 0;
   grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
   compute_forces();
+  rot_w2_ = s_.w[0] * s_.w[0] + s_.w[1] * s_.w[1] + s_.w[2] * s_.w[2];
+  if (rot_w2_ > 0.0) rotation_coefficients(rot_w2_, rot_c_, rot_s_);
 }
 
 void RodIntegrator::plan_free_flight(double min_clearance) {
@@ -84,7 +87,7 @@ void RodIntegrator::rebuild_if_needed() {
 }
 
 void RodIntegrator::compute_forces() {
-  double Fx = 0, Fy = 0, Fz = -M_ * p_.gravity;
+  double Fx = 0, Fy = 0, Fz = 0;  // contact forces only; gravity is applied in the kicks
   double Tx = 0, Ty = 0, Tz = 0;
   int contacts = 0;
   double max_alpha = 0;
@@ -151,54 +154,52 @@ void RodIntegrator::compute_forces() {
   }
 }
 
-bool RodIntegrator::step() {
+void RodIntegrator::rotation_coefficients(double w2, double& c, double& sa_over_w) const {
+  const double dt = p_.dt_T;
+  const double a2 = w2 * dt * dt;
+  if (a2 < 1e-4) {
+    // Taylor to a^6: exact to round-off for a < 0.01 and much cheaper than sin/cos.
+    c = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
+    sa_over_w = dt * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0))));
+  } else {
+    const double wn = std::sqrt(w2);
+    c = std::cos(wn * dt);
+    sa_over_w = std::sin(wn * dt) / wn;
+  }
+}
+
+bool RodIntegrator::full_step() {
   const double dt = p_.dt_T;
   const double hm = 0.5 * dt * inv_M_, hi = 0.5 * dt * inv_I_;
   RodState& s = s_;
   for (int c = 0; c < 3; ++c) {
     s.v[c] += hm * F_[c];
     s.w[c] += hi * T_[c];
-    s.r[c] += dt * s.v[c];
   }
-  // Rotate u by |w| dt about w. Since w is perpendicular to u: u' = u cos a + (w^ x u) sin a.
+  s.v[2] -= half_g_dt_;
+  for (int c = 0; c < 3; ++c) s.r[c] += dt * s.v[c];
   const double w2 = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
   if (w2 > 0.0) {
-    const double a2 = w2 * dt * dt;
-    double c, sa_over_w;  // cos a and sin(a) / |w|
-    if (a2 < 1e-4) {
-      // Taylor to a^6: exact to round-off for a < 0.01 and much cheaper than sin/cos.
-      c = 1.0 - a2 * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
-      sa_over_w = dt * (1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0))));
-    } else {
-      const double wn = std::sqrt(w2);
-      c = std::cos(wn * dt);
-      sa_over_w = std::sin(wn * dt) / wn;
-    }
-    const double cx = s.w[1] * s.u[2] - s.w[2] * s.u[1];
-    const double cy = s.w[2] * s.u[0] - s.w[0] * s.u[2];
-    const double cz = s.w[0] * s.u[1] - s.w[1] * s.u[0];
-    double ux = s.u[0] * c + cx * sa_over_w;
-    double uy = s.u[1] * c + cy * sa_over_w;
-    double uz = s.u[2] * c + cz * sa_over_w;
-    // One Newton step for 1/sqrt(|u|^2) near 1: error O((|u|^2 - 1)^2), below round-off.
-    const double q = 0.5 * (3.0 - (ux * ux + uy * uy + uz * uz));
-    s.u[0] = ux * q;
-    s.u[1] = uy * q;
-    s.u[2] = uz * q;
+    rotation_coefficients(w2, rot_c_, rot_s_);
+    rotate_axis();
   }
-  if (free_steps_ > 0) {
-    --free_steps_;  // F_ = gravity, T_ = 0 still hold from the last evaluation
-  } else {
-    rebuild_if_needed();
-    compute_forces();
-  }
+  rebuild_if_needed();
+  compute_forces();
   for (int c = 0; c < 3; ++c) {
     s.v[c] += hm * F_[c];
     s.w[c] += hi * T_[c];
   }
-  // Keep omega perpendicular to u (removes round-off spin about the axis).
-  const double wu = s.w[0] * s.u[0] + s.w[1] * s.u[1] + s.w[2] * s.u[2];
-  for (int c = 0; c < 3; ++c) s.w[c] -= wu * s.u[c];
+  s.v[2] -= half_g_dt_;
+  if (contacts_ > 0) {
+    // Keep omega perpendicular to u (removes the round-off spin a torque kick leaves). In free
+    // flight omega is untouched and the rotation about omega keeps it perpendicular.
+    const double wu = s.w[0] * s.u[0] + s.w[1] * s.u[1] + s.w[2] * s.u[2];
+    for (int c = 0; c < 3; ++c) s.w[c] -= wu * s.u[c];
+  }
+  // The rotation coefficients of this omega serve the free-flight steps that may follow.
+  const double w2_end = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
+  rot_w2_ = w2_end;
+  if (w2_end > 0.0) rotation_coefficients(w2_end, rot_c_, rot_s_);
   return max_alpha_ <= p_.max_overlap_d_L;
 }
 

@@ -2,6 +2,7 @@
 // One rod against a frozen bed: contact forces and the symplectic step (physics.md 3, 4).
 // The hot loop works on plain arrays (the rod's CandidateList) and allocates nothing: the
 // candidate vectors keep their capacity between rebuilds.
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -44,12 +45,19 @@ class RodIntegrator {
   // the half-step velocities, half kick). Returns false on a runaway overlap. While the rod is
   // provably in free flight (its clearance to every bed sphere exceeds the distance it can
   // travel) the contact search is skipped.
-  bool step();
+  bool step() {
+    if (free_steps_ > 0) {
+      free_step();
+      return true;
+    }
+    return full_step();
+  }
 
   const RodState& state() const { return s_; }
   const CandidateList& candidates() const { return cand_; }
-  const double* force() const { return F_; }   // total force incl. gravity [m_L g]
-  const double* torque() const { return T_; }  // about the centre [m_L g d_L]
+  // Total force incl. gravity [m_L g] and torque about the centre [m_L g d_L].
+  std::array<double, 3> force() const { return {F_[0], F_[1], F_[2] - M_ * p_.gravity}; }
+  const double* torque() const { return T_; }
   int contacts() const { return contacts_; }  // constituent-sphere pairs in the last force call
   std::int64_t free_flight_steps_left() const { return free_steps_; }
   double max_overlap_d_L() const { return max_alpha_; }
@@ -63,6 +71,33 @@ class RodIntegrator {
   void for_each_contact(F&& f) const;
 
  private:
+  bool full_step();
+  // A step without contact forces: bitwise what full_step does when no contact exists (v_x,
+  // v_y and omega are untouched, v_z feels gravity, u turns with the cached coefficients).
+  void free_step() {
+    --free_steps_;
+    RodState& s = s_;
+    s.v[2] -= half_g_dt_;
+    for (int c = 0; c < 3; ++c) s.r[c] += p_.dt_T * s.v[c];
+    if (rot_w2_ > 0.0) rotate_axis();
+    s.v[2] -= half_g_dt_;
+  }
+  // u <- u cos a + (w x u) sin(a)/|w| (w perpendicular to u), renormalised.
+  void rotate_axis() {
+    RodState& s = s_;
+    const double cx = s.w[1] * s.u[2] - s.w[2] * s.u[1];
+    const double cy = s.w[2] * s.u[0] - s.w[0] * s.u[2];
+    const double cz = s.w[0] * s.u[1] - s.w[1] * s.u[0];
+    const double ux = s.u[0] * rot_c_ + cx * rot_s_;
+    const double uy = s.u[1] * rot_c_ + cy * rot_s_;
+    const double uz = s.u[2] * rot_c_ + cz * rot_s_;
+    // One Newton step for 1/sqrt(|u|^2) near 1: error O((|u|^2 - 1)^2), below round-off.
+    const double q = 0.5 * (3.0 - (ux * ux + uy * uy + uz * uz));
+    s.u[0] = ux * q;
+    s.u[1] = uy * q;
+    s.u[2] = uz * q;
+  }
+  void rotation_coefficients(double w2, double& c, double& sa_over_w) const;
   void compute_forces();
   void rebuild_if_needed();
   void plan_free_flight(double min_clearance);
@@ -73,7 +108,9 @@ class RodIntegrator {
   double s_k_[kMaxConstituents];
   double half_axis_, d_S_, inv_M_, inv_I_, M_, I_;
   RodState s_;
-  double F_[3] = {0, 0, 0}, T_[3] = {0, 0, 0};
+  double F_[3] = {0, 0, 0}, T_[3] = {0, 0, 0};  // contact force and torque (gravity apart)
+  double half_g_dt_ = 0;
+  double rot_w2_ = 0, rot_c_ = 1, rot_s_ = 0;  // rotation coefficients of the current omega
   CandidateList cand_;
   int contacts_ = 0;
   double max_alpha_ = 0;
