@@ -1,0 +1,146 @@
+#include "bed/bed_text_io.hpp"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "bed/bed_protocol.hpp"  // StableHash
+#include "core/error.hpp"
+
+namespace rodperc {
+namespace {
+
+[[noreturn]] void fail(const std::string& name, long line, const std::string& what) {
+  throw InputError(name + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what);
+}
+
+// Whitespace- and comma-separated tokens of a line, comment stripped.
+std::vector<std::string> tokens(std::string s) {
+  if (auto h = s.find('#'); h != std::string::npos) s.erase(h);
+  for (char& c : s)
+    if (c == ',') c = ' ';
+  std::istringstream is(s);
+  std::vector<std::string> t;
+  for (std::string w; is >> w;) t.push_back(w);
+  return t;
+}
+
+double number(const std::string& tok, const std::string& name, long line, const std::string& what) {
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  if (b != e && *b == '+') ++b;  // from_chars rejects a leading '+'
+  double v = 0;
+  const auto [p, ec] = std::from_chars(b, e, v);
+  if (ec != std::errc() || p != e) fail(name, line, what + " '" + tok + "' is not a number");
+  if (!std::isfinite(v)) fail(name, line, what + " '" + tok + "' is not finite");
+  return v;
+}
+
+// Into [0, L) (shift = 0) or [-L, 0) (shift = -L); values already inside are kept bit-exact.
+double into(double v, double L, double shift) {
+  if (v >= shift && v < shift + L) return v;
+  double w = PeriodicBox::wrap(v - shift, L) + shift;
+  return (w >= shift + L) ? shift : w;
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  const auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
+  return std::string(buf, p);
+}
+
+}  // namespace
+
+std::string bed_content_id(const Bed& bed) {
+  StableHash h;
+  h.add_string("rodperc-bed-content-v1");
+  for (double L : {bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L}) h.add_double(L);
+  h.add_u64(bed.size());
+  for (std::size_t i = 0; i < bed.size(); ++i)
+    for (double v : {bed.x[i], bed.y[i], bed.z[i], bed.d[i]}) h.add_double(v);
+  return h.hex();
+}
+
+Bed read_bed_text_stream(std::istream& in, const std::string& name) {
+  Bed bed;
+  bool have_box = false;
+  long lineno = 0;
+  static const char* axis[3] = {"Lx", "Ly", "Lz"};
+  static const char* col[4] = {"x", "y", "z", "d"};
+  for (std::string line; std::getline(in, line);) {
+    ++lineno;
+    const auto t = tokens(line);
+    if (t.empty()) continue;
+    if (t[0] == "box") {
+      if (have_box) fail(name, lineno, "a second 'box' line");
+      if (t.size() != 4) fail(name, lineno, "expected 'box Lx Ly Lz' (3 numbers), got " + std::to_string(t.size() - 1));
+      double L[3];
+      for (int a = 0; a < 3; ++a) {
+        L[a] = number(t[a + 1], name, lineno, std::string("box side ") + axis[a]);
+        if (!(L[a] > 0)) fail(name, lineno, std::string("box side ") + axis[a] + " = " + t[a + 1] + " must be positive");
+      }
+      bed.box = PeriodicBox{L[0], L[1], L[2]};
+      have_box = true;
+      continue;
+    }
+    if (!have_box) fail(name, lineno, "expected the 'box Lx Ly Lz' line before the spheres");
+    if (t.size() != 3 && t.size() != 4)
+      fail(name, lineno, "expected 3 or 4 numbers (x y z [d]), got " + std::to_string(t.size()));
+    double v[4] = {0, 0, 0, 1.0};
+    for (std::size_t k = 0; k < t.size(); ++k) v[k] = number(t[k], name, lineno, std::string("column ") + col[k]);
+    if (!(v[3] > 0)) fail(name, lineno, "diameter d = " + t[3] + " must be positive");
+    bed.x.push_back(into(v[0], bed.box.Lx_d_L, 0.0));
+    bed.y.push_back(into(v[1], bed.box.Ly_d_L, 0.0));
+    bed.z.push_back(into(v[2], bed.box.Lz_d_L, -bed.box.Lz_d_L));
+    bed.d.push_back(v[3]);
+  }
+  if (in.bad()) fail(name, 0, "read error");
+  if (!have_box) fail(name, 0, "no 'box Lx Ly Lz' line");
+  if (bed.x.empty()) fail(name, 0, "no spheres");
+  bed.origin = "import:" + name;
+  bed.id = bed_content_id(bed);
+  return bed;
+}
+
+Bed read_bed_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open bed file '" + path + "'");
+  return read_bed_text_stream(in, path);
+}
+
+void write_bed_text(const Bed& bed, const std::string& path) {
+  const std::size_t n = bed.size();
+  if (bed.y.size() != n || bed.z.size() != n || bed.d.size() != n)
+    throw InputError("write_bed_text: x, y, z and d have different lengths");
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw RuntimeFailure("cannot write bed file '" + path + "' (temporary '" + tmp + "')");
+    out << "# rodperc bed: " << n << " spheres, id " << bed.id << ", origin " << bed.origin << "\n"
+        << "# lengths in d_L; periodic in x, y, z; columns x y z d\n"
+        << "box " << shortest(bed.box.Lx_d_L) << ' ' << shortest(bed.box.Ly_d_L) << ' '
+        << shortest(bed.box.Lz_d_L) << '\n';
+    for (std::size_t i = 0; i < n; ++i)
+      out << shortest(bed.x[i]) << ' ' << shortest(bed.y[i]) << ' ' << shortest(bed.z[i]) << ' '
+          << shortest(bed.d[i]) << '\n';
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw RuntimeFailure("writing bed file '" + path + "' failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw RuntimeFailure("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  }
+}
+
+}  // namespace rodperc

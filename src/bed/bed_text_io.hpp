@@ -1,0 +1,31 @@
+#pragma once
+// Text import/export of beds (physics.md section 5), so that packings made elsewhere (another
+// DEM code, X-ray tomography) can be used. Format, lengths in d_L:
+//
+//   # comment (anything after '#' is ignored; blank lines too)
+//   box Lx Ly Lz        periodic in x, y and z; must come before the spheres
+//   x y z [d]           one sphere per line; d defaults to 1
+//
+// Numbers are separated by whitespace and/or commas. Positions are wrapped into the bed
+// convention x in [0, Lx), y in [0, Ly), z in [-Lz, 0) (a file in z in [0, Lz) is fine).
+#include <istream>
+#include <string>
+
+#include "bed/bed.hpp"
+
+namespace rodperc {
+
+// Throws InputError "<name>:<line>: <what is wrong>" on malformed input. The id is a hash of
+// the parsed box and spheres; origin is "import:<name>".
+Bed read_bed_text_stream(std::istream& in, const std::string& name);
+Bed read_bed_text(const std::string& path);
+
+// Shortest round-trip decimal for every number (reading it back gives the same doubles).
+// Written to a temporary file beside path and renamed, so a failure leaves no partial file.
+// Throws RuntimeFailure naming the path when it cannot write.
+void write_bed_text(const Bed& bed, const std::string& path);
+
+// The id an imported bed gets: hash of the box and the spheres.
+std::string bed_content_id(const Bed& bed);
+
+}  // namespace rodperc

@@ -1,0 +1,218 @@
+// Text import/export of beds, and bed statistics on configurations with known answers.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "bed/bed_stats.hpp"
+#include "bed/bed_text_io.hpp"
+#include "core/error.hpp"
+#include "core/random.hpp"
+
+using namespace rodperc;
+namespace fs = std::filesystem;
+
+namespace {
+
+Bed parse(const std::string& text, const std::string& name = "t.txt") {
+  std::istringstream in(text);
+  return read_bed_text_stream(in, name);
+}
+
+// The InputError message of parsing text ("" if it parsed).
+std::string parse_error(const std::string& text) {
+  try {
+    parse(text, "bad.txt");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("rodperc_bed_text_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+Bed two_spheres(double x1, double x2, double d1 = 1.0, double d2 = 1.0) {
+  Bed b;
+  b.box = PeriodicBox{10, 10, 10};
+  b.x = {x1, x2}, b.y = {1, 1}, b.z = {-1, -1}, b.d = {d1, d2};
+  return b;
+}
+
+}  // namespace
+
+TEST(BedTextIo, RoundTripIsBitExact) {
+  // Awkward doubles: thirds, tiny and huge exponents, -0, values next to the box edge.
+  Bed b;
+  b.box = PeriodicBox{11.330000000000002, 1.0 / 3.0 * 34.0, 20.39412345678901};
+  RandomStream rng(42, StreamKind::Bed, 99);
+  for (int i = 0; i < 500; ++i) {
+    b.x.push_back(rng.uniform() * b.box.Lx_d_L);
+    b.y.push_back(rng.uniform() * b.box.Ly_d_L);
+    b.z.push_back(-rng.uniform() * b.box.Lz_d_L - 1e-300);
+    b.d.push_back(0.5 + rng.uniform());
+  }
+  b.x.push_back(-0.0), b.y.push_back(std::nextafter(b.box.Ly_d_L, 0.0)), b.z.push_back(-b.box.Lz_d_L);
+  b.d.push_back(5e-324);
+  b.id = "abc";
+  b.origin = "protocol";
+  const fs::path dir = temp_dir();
+  const std::string path = (dir / "bed.txt").string();
+  write_bed_text(b, path);
+  const Bed r = read_bed_text(path);
+  ASSERT_EQ(r.size(), b.size());
+  EXPECT_EQ(r.box.Lx_d_L, b.box.Lx_d_L);
+  EXPECT_EQ(r.box.Ly_d_L, b.box.Ly_d_L);
+  EXPECT_EQ(r.box.Lz_d_L, b.box.Lz_d_L);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_EQ(std::signbit(r.x[i]), std::signbit(b.x[i])) << i;
+    ASSERT_EQ(r.x[i], b.x[i]) << i;
+    ASSERT_EQ(r.y[i], b.y[i]) << i;
+    ASSERT_EQ(r.z[i], b.z[i]) << i;
+    ASSERT_EQ(r.d[i], b.d[i]) << i;
+  }
+  EXPECT_EQ(r.origin, "import:" + path);
+  EXPECT_EQ(r.id, bed_content_id(r));
+  // Writing the imported bed again gives the same content, hence the same id.
+  write_bed_text(r, path);
+  EXPECT_EQ(read_bed_text(path).id, r.id);
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "bed.txt");  // no temp left
+  fs::remove_all(dir);
+}
+
+TEST(BedTextIo, SeparatorsCommentsAndOptionalDiameter) {
+  const Bed a = parse(
+      "# made by hand\n"
+      "\n"
+      "box 4, 5,6   # trailing comment\n"
+      "1,2,-3\n"
+      "  1.5\t2.5 -3.5 0.5\n"
+      "# another comment\n"
+      "+2, 1e0 , -1.25e+0, 2\n");
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_EQ(a.box.Lx_d_L, 4);
+  EXPECT_EQ(a.box.Ly_d_L, 5);
+  EXPECT_EQ(a.box.Lz_d_L, 6);
+  EXPECT_EQ(a.x[0], 1); EXPECT_EQ(a.y[0], 2); EXPECT_EQ(a.z[0], -3); EXPECT_EQ(a.d[0], 1.0);
+  EXPECT_EQ(a.x[1], 1.5); EXPECT_EQ(a.d[1], 0.5);
+  EXPECT_EQ(a.x[2], 2); EXPECT_EQ(a.y[2], 1); EXPECT_EQ(a.z[2], -1.25); EXPECT_EQ(a.d[2], 2);
+  EXPECT_EQ(a.origin, "import:t.txt");
+  // Same numbers, other formatting: same id; one number changed: another id.
+  const Bed b = parse("box 4 5 6\n1 2 -3 1\n1.5 2.5 -3.5 0.5\n2 1 -1.25 2\n");
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_NE(a.id, parse("box 4 5 6\n1 2 -3 1\n1.5 2.5 -3.5 0.5\n2 1 -1.5 2\n").id);
+}
+
+TEST(BedTextIo, PositionsAreWrappedIntoTheBox) {
+  const Bed a = parse("box 2 4 8\n-0.25 4 0.5\n2 -4 8\n0.5 1 -8\n");
+  EXPECT_EQ(a.x[0], 1.75); EXPECT_EQ(a.y[0], 0); EXPECT_EQ(a.z[0], -7.5);
+  EXPECT_EQ(a.x[1], 0); EXPECT_EQ(a.y[1], 0); EXPECT_EQ(a.z[1], -8);
+  EXPECT_EQ(a.z[2], -8);  // inside [-Lz, 0): kept
+}
+
+TEST(BedTextIo, ErrorsNameFileLineAndProblem) {
+  auto has = [](const std::string& msg, const std::string& needle) {
+    return msg.find(needle) != std::string::npos;
+  };
+  std::string m = parse_error("# no box\n1 2 -3\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "box")) << m;
+  m = parse_error("box 4 4 4\n1 two -3\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "'two' is not a number") && has(m, "column y")) << m;
+  m = parse_error("box 4 4 4\n1 2 -3 1 5\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "3 or 4 numbers")) << m;
+  m = parse_error("box 4 4 4\n1 2\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "got 2")) << m;
+  m = parse_error("box 4 0 4\n1 2 -3\n");
+  EXPECT_TRUE(has(m, "bad.txt:1:") && has(m, "Ly") && has(m, "positive")) << m;
+  m = parse_error("box 4 4\n");
+  EXPECT_TRUE(has(m, "bad.txt:1:") && has(m, "box Lx Ly Lz")) << m;
+  m = parse_error("box 4 4 4\n1 2 -3 -1\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "diameter")) << m;
+  m = parse_error("box 4 4 4\n\n1 2 -3 nan\n");
+  EXPECT_TRUE(has(m, "bad.txt:3:") && has(m, "not finite")) << m;
+  m = parse_error("box 4 4 4\nbox 4 4 4\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "second")) << m;
+  m = parse_error("box 4 4 4\n# only comments\n");
+  EXPECT_TRUE(has(m, "bad.txt") && has(m, "no spheres")) << m;
+  m = parse_error("");
+  EXPECT_TRUE(has(m, "no 'box")) << m;
+  EXPECT_THROW(read_bed_text("/nonexistent/dir/bed.txt"), InputError);
+}
+
+TEST(BedTextIo, FailedWriteLeavesNothing) {
+  const Bed b = two_spheres(1, 3);
+  EXPECT_THROW(write_bed_text(b, "/nonexistent/dir/bed.txt"), RuntimeFailure);
+  const fs::path dir = temp_dir();
+  const fs::path target = dir / "sub";
+  fs::create_directories(target);  // a directory in the way: the rename must fail
+  EXPECT_THROW(write_bed_text(b, target.string()), RuntimeFailure);
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) { ++entries; EXPECT_EQ(e.path(), target); }
+  EXPECT_EQ(entries, 1u);
+  fs::remove_all(dir);
+}
+
+TEST(BedStats, TwoSpheresGapAndOverlapAreExact) {
+  BedStats s = compute_bed_stats(two_spheres(1.0, 2.5));
+  EXPECT_EQ(s.nn_distance[0], 1.5);
+  EXPECT_EQ(s.nn_gap[1], 0.5);
+  EXPECT_EQ(s.median_nn_gap, 0.5);
+  EXPECT_EQ(s.max_overlap, 0.0);
+  EXPECT_EQ(s.overlapping_pairs, 0);
+  s = compute_bed_stats(two_spheres(1.0, 1.75));
+  EXPECT_EQ(s.nn_gap[0], -0.25);
+  EXPECT_EQ(s.max_overlap, 0.25);
+  EXPECT_EQ(s.overlapping_pairs, 1);
+  // Across the periodic boundary, polydisperse: contact distance (1 + 0.5)/2 = 0.75.
+  s = compute_bed_stats(two_spheres(0.25, 9.5, 1.0, 0.5));
+  EXPECT_EQ(s.nn_distance[0], 0.75);
+  EXPECT_EQ(s.nn_gap[0], 0.0);
+  EXPECT_EQ(s.max_overlap, 0.0);
+  // One sphere: its nearest neighbour is its own image.
+  Bed one = two_spheres(1, 1);
+  one.x.pop_back(), one.y.pop_back(), one.z.pop_back(), one.d.pop_back();
+  s = compute_bed_stats(one);
+  EXPECT_EQ(s.nn_distance[0], 10.0);
+  EXPECT_EQ(s.nn_gap[0], 9.0);
+}
+
+TEST(BedStats, SimpleCubicLattice) {
+  // 6 x 6 x 6 touching unit spheres, spacing 1: phi = pi/6, every gap 0, g(r) peak at r = 1.
+  Bed b;
+  b.box = PeriodicBox{6, 6, 6};
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k) b.x.push_back(i + 0.5), b.y.push_back(j + 0.5), b.z.push_back(-k - 0.5), b.d.push_back(1);
+  const BedStats s = compute_bed_stats(b, 4.0, 96);  // r_max clamped to L/2 = 3; width 1/32
+  EXPECT_NEAR(s.phi, std::numbers::pi / 6.0, 1e-14);
+  EXPECT_EQ(s.r_max, 3.0);
+  EXPECT_EQ(s.median_nn_distance, 1.0);
+  EXPECT_EQ(s.median_nn_gap, 0.0);
+  EXPECT_EQ(s.max_overlap, 0.0);
+  // Bin [1, 1 + 1/32) holds the 6 neighbours at r = 1 (number density 1); nothing below it.
+  // (The 12 at sqrt 2 give a slightly higher g: the lattice's peak is not at contact.)
+  ASSERT_EQ(s.g_r_centres[32], 1.0 + 1.0 / 64.0);
+  const double r0 = 1.0, r1 = 1.0 + 1.0 / 32.0;
+  EXPECT_NEAR(s.g_r[32], 6.0 / (4.0 / 3.0 * std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0)), 1e-9);
+  for (int k = 0; k < 32; ++k) EXPECT_EQ(s.g_r[k], 0.0) << k;
+  long total = 0;
+  for (long c : s.gap_hist) total += c;
+  EXPECT_EQ(total, 216);
+  // Same lattice through the cell-list path (bigger box, r_max small enough for 3+ cells).
+  const BedStats c = compute_bed_stats(b, 1.5, 48);
+  EXPECT_EQ(c.median_nn_distance, 1.0);
+  EXPECT_NEAR(c.g_r[32], s.g_r[32], 1e-9);
+  EXPECT_NEAR(c.g_peak, s.g_peak, 1e-9);  // the sqrt 2 shell, within both ranges
+}
+
+TEST(BedStats, RefusesEmptyBed) {
+  EXPECT_THROW(compute_bed_stats(Bed{}), InputError);
+}
