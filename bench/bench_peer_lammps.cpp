@@ -13,12 +13,15 @@
 //     and inertia, centre-of-mass velocity, angular momentum, image flags), DIR/in.lmp and
 //     DIR/info.txt (scales and parameters, key = value).
 //
-//   bench_peer_lammps run --state DIR/state.bin --steps N --sample S [--rods K] [--traj PREFIX]
+//   bench_peer_lammps run --state DIR/state.bin --steps N --sample S [--rods K] [--repeat R]
+//                         [--traj PREFIX]
 //     Runs run_task from that state (rods never frozen, so every rod-step is work, as in
 //     LAMMPS) for N steps, sampling every S steps; prints
 //       rodperc_ns_per_rod_step <x> rod_steps <n> wall_s <s>
 //     and, with --traj, writes PREFIX_vz.txt and PREFIX_z.txt (one row per rod, samples 0..N/S,
-//     units V and d_L). --rods K runs only the first K rods (the instruction count uses this).
+//     units V and d_L). --rods K runs only the first K rods (the instruction count uses this);
+//     --repeat R runs it R times back to back and reports the median.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -396,14 +399,29 @@ int cmd_run(const Args& args) {
   in.run.t_end_T = static_cast<double>(steps) * g0.dt_T;
   in.run.sample_dt_T = static_cast<double>(sample) * g0.dt_T;
   auto start = [&](std::int64_t rod) { return states[static_cast<std::size_t>(rod)]; };
-  const auto t0 = std::chrono::steady_clock::now();
-  const TaskResult r = run_task(bed, in, 0, -1, {}, start);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (r.status != "done") die("run_task failed: " + r.failure_reason);
+  // --repeat k: k back-to-back runs (identical results), the median wall time is reported.
+  const int repeat = std::max(1, std::atoi(args.get("--repeat", "1").c_str()));
+  std::vector<double> walls;
+  TaskResult r;
+  for (int k = 0; k < repeat; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r = run_task(bed, in, 0, -1, {}, start);
+    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (r.status != "done") die("run_task failed: " + r.failure_reason);
+  }
   if (r.rod_steps != static_cast<std::int64_t>(rods) * steps)
     die("rod-steps " + std::to_string(r.rod_steps) + " != rods * steps (a rod was frozen?)");
-  std::printf("rodperc_ns_per_rod_step %.4f rod_steps %lld wall_s %.4f\n",
+  std::vector<double> sorted = walls;
+  std::sort(sorted.begin(), sorted.end());
+  const double s = sorted[sorted.size() / 2];
+  std::printf("rodperc_ns_per_rod_step %.4f rod_steps %lld wall_s %.4f",
               s / static_cast<double>(r.rod_steps) * 1e9, static_cast<long long>(r.rod_steps), s);
+  if (repeat > 1) {
+    std::printf(" (median of %d:", repeat);
+    for (double w : walls) std::printf(" %.2f", w / static_cast<double>(r.rod_steps) * 1e9);
+    std::printf(")");
+  }
+  std::printf("\n");
   const std::string traj = args.get("--traj");
   if (!traj.empty()) {
     const int ns = r.n_samples;

@@ -41,9 +41,15 @@ def read_info(path):
     return info
 
 
+def by_repeat(pattern):
+    """Files name_<rep>.ext in repeat order."""
+    files = glob.glob(pattern)
+    return sorted(files, key=lambda p: int(re.search(r"_(\d+)\.[a-z]+$", p).group(1)))
+
+
 def rodperc_times(case_dir):
     out = []
-    for p in sorted(glob.glob(os.path.join(case_dir, "rp_*.out"))):
+    for p in by_repeat(os.path.join(case_dir, "rp_*.out")):
         m = re.search(r"rodperc_ns_per_rod_step ([0-9.eE+-]+)", open(p).read())
         if m:
             out.append(float(m.group(1)))
@@ -52,7 +58,7 @@ def rodperc_times(case_dir):
 
 def lammps_times(case_dir, rods):
     out = []
-    for p in sorted(glob.glob(os.path.join(case_dir, "lmp_*.log"))):
+    for p in by_repeat(os.path.join(case_dir, "lmp_*.log")):
         t, steps, _ = lmpdump.loop_time(p)
         out.append(t / (steps * rods) * 1e9)
     return out
@@ -98,7 +104,10 @@ def main(work):
               f"({steps[-1] * info['dt_T']:.3f} T) from the same state (start |dz| <= {start_dz:.1e} d_L)")
         print(f"  cost [ns/rod-step]  rodperc {med_rp:8.2f}  (repeats: {', '.join(f'{x:.2f}' for x in t_rp)})")
         print(f"                      LAMMPS  {med_lmp:8.2f}  (repeats: {', '.join(f'{x:.1f}' for x in t_lmp)})")
-        print(f"                      ratio   {speedups[case]:8.1f}")
+        k = min(len(t_rp), len(t_lmp))
+        paired = [t_lmp[i] / t_rp[i] for i in range(k)]
+        print(f"                      ratio   {speedups[case]:8.1f}  (of the medians; repeat by repeat: "
+              f"{', '.join(f'{x:.1f}' for x in paired)}; of the minima: {min(t_lmp) / min(t_rp):.1f})")
         pr, pl = physics(rvz, rz), physics(lvz, lz)
         for key in pr:
             (a, ea, va), (b, eb, vb) = pr[key], pl[key]

@@ -14,8 +14,9 @@
 #      reach a percolating state; writes that state and the equivalent LAMMPS data file, fix
 #      rigid/small infile and input (bench/bench_peer_lammps.cpp says what each holds);
 #   2. K repeats, alternating the two codes (order flipped every repeat): `lmp` serial
-#      (cost = its Loop time) and bench_peer_lammps run (cost = wall time of run_task), the same
-#      number of steps from the same state;
+#      (cost = its Loop time) and bench_peer_lammps run (cost = wall time of run_task, median of
+#      3 back-to-back runs, since one takes under a second), the same number of steps from the
+#      same state;
 #   3. compare.py: medians, ratios, physics (mean v_z over the window, stalled fraction, depth
 #      gained, each with its error). The last line printed is
 #        speedup vs lammps per rod-step: n=5 X.X, n=11 Y.Y
@@ -84,7 +85,7 @@ for rep in $(seq 1 "$REPEATS"); do
     run_rp() {
       local traj=()
       [ "$rep" -eq 1 ] && traj=(--traj "$d/rp")
-      "$DRV" run --state "$d/state.bin" --steps "$N" --sample "$S" "${traj[@]}" > "$d/rp_$rep.out"
+      "$DRV" run --state "$d/state.bin" --steps "$N" --sample "$S" --repeat 3 "${traj[@]}" > "$d/rp_$rep.out"
       log "$c repeat $rep: rodperc $(cat "$d/rp_$rep.out")"
     }
     if [ $((rep % 2)) -eq 1 ]; then run_lmp; run_rp; else run_rp; run_lmp; fi
