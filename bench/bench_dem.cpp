@@ -1,7 +1,7 @@
 // Cost of the DEM in the percolating phase: ns per rod-step and per constituent-sphere-step,
 // one core. Rods start inside the bed (uniform random positions at depth 2..Lz-1 d_L, at rest,
 // rejecting overlaps) so that the timed steps are all percolation, not free fall.
-//   bench_dem [rods] [t_end_T]
+//   bench_dem [rods] [t_end_T] [n_bed]   (instruction counts: a small n_bed under callgrind)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -40,7 +40,8 @@ static RodState inside_bed(const Bed& bed, const RodGeometry& g, std::int64_t ro
 int main(int argc, char** argv) {
   const int rods = argc > 1 ? std::atoi(argv[1]) : 200;
   const double t_end = argc > 2 ? std::atof(argv[2]) : 2.0;
-  const Bed bed = make_bed_for_seed(1, 3000, Material{});
+  const int n_bed = argc > 3 ? std::atoi(argv[3]) : 3000;
+  const Bed bed = make_bed_for_seed(1, n_bed, Material{});
   struct Case { double R, Lstar; int n; } cases[] = {{7, 0.43, 5}, {7, 1.0, 11}};
   for (const Case& c : cases) {
     TaskInput in;

@@ -1,0 +1,30 @@
+#!/bin/bash
+# Run (or resume) a rodperc campaign with srun. Set the account and partition below (remove one
+# '#' from each line) or pass them: sbatch -A ACCOUNT -p PARTITION jobs/sweep.sbatch
+# Choose the sweep and store with environment variables:
+#   SWEEP=sweeps/phase_diagram.json STORE=campaign.h5 sbatch jobs/sweep.sbatch
+# Submitting the same job again resumes: finished tasks are kept, the rest runs.
+##SBATCH --account=YOUR_ACCOUNT
+##SBATCH --partition=YOUR_PARTITION
+#SBATCH --job-name=rodperc-sweep
+#SBATCH --ntasks=64
+#SBATCH --time=24:00:00
+#SBATCH --output=rodperc-sweep-%j.out
+set -uo pipefail
+
+SWEEP=${SWEEP:-sweeps/phase_diagram.json}
+STORE=${STORE:-campaign.h5}
+RODPERC=${RODPERC:-$(command -v rodperc || echo build/rodperc)}
+# Field notes (framework.md): a second open of a file the job holds is refused by HDF5's file
+# locking; collective MPI-IO can hang under OMPIO, ROMIO does not.
+export HDF5_USE_FILE_LOCKING=FALSE
+export OMPI_MCA_io=${OMPI_MCA_io:-romio321}
+
+srun "$RODPERC" sweep "$SWEEP" --store "$STORE" --progress-interval 60
+rc=$?
+case $rc in
+  0) echo "rodperc: campaign $STORE complete" ;;
+  3) echo "rodperc: stopped early; resubmit this job to finish $STORE" ;;
+  4) echo "rodperc: finished with failed tasks: rodperc status $STORE" ;;
+esac
+exit $rc
