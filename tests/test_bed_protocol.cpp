@@ -43,7 +43,8 @@ bool identical(const Bed& a, const Bed& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
     if (a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.z[i] != b.z[i] || a.d[i] != b.d[i]) return false;
-  return a.box.Lx_d_L == b.box.Lx_d_L && a.box.Ly_d_L == b.box.Ly_d_L && a.box.Lz_d_L == b.box.Lz_d_L;
+  return a.box.Lx_d_L == b.box.Lx_d_L && a.box.Ly_d_L == b.box.Ly_d_L &&
+         a.box.Lz_d_L == b.box.Lz_d_L;
 }
 
 void expect_refused(const BedProtocol& p, const std::string& needle) {
@@ -62,8 +63,9 @@ void expect_refused(const BedProtocol& p, const std::string& needle) {
 TEST(BedProtocol, DefaultBedReachesPaperBoxAndPhi) {
   const auto& d = default_bed();
   RecordProperty("build_wall_s", std::to_string(d.wall_s));
-  std::printf("default bed: box %.4f x %.4f x %.4f, phi %.6f, %ld steps, %.2f s\n", d.bed.box.Lx_d_L,
-              d.bed.box.Ly_d_L, d.bed.box.Lz_d_L, d.bed.packing_fraction(), d.log.total_steps(), d.wall_s);
+  std::printf("default bed: box %.4f x %.4f x %.4f, phi %.6f, %ld steps, %.2f s\n",
+              d.bed.box.Lx_d_L, d.bed.box.Ly_d_L, d.bed.box.Lz_d_L, d.bed.packing_fraction(),
+              d.log.total_steps(), d.wall_s);
   ASSERT_EQ(d.bed.size(), 3000u);
   EXPECT_NEAR(d.bed.packing_fraction(), 0.600, 1e-4);
   EXPECT_NEAR(d.bed.box.Lx_d_L, 11.33, 0.01);
@@ -97,8 +99,10 @@ TEST(BedProtocol, StagesAreLogged) {
 
 TEST(BedProtocol, RelaxedBedHasNearContactsAndNoOverlaps) {
   const auto& s = default_bed().stats;
-  std::printf("default bed: g(r) peak at %.3f (g = %.2f), median NN %.5f, median gap %.5f, max overlap %.3g\n",
-              s.g_peak_r, s.g_peak, s.median_nn_distance, s.median_nn_gap, s.max_overlap);
+  std::printf(
+      "default bed: g(r) peak at %.3f (g = %.2f), median NN %.5f, median gap %.5f, max overlap "
+      "%.3g\n",
+      s.g_peak_r, s.g_peak, s.median_nn_distance, s.median_nn_gap, s.max_overlap);
   EXPECT_LT(s.max_overlap, 1e-2);
   EXPECT_GE(s.g_peak_r, 1.0);
   EXPECT_LE(s.g_peak_r, 1.05);

@@ -35,7 +35,10 @@ std::string parse_error(const std::string& text) {
 }
 
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("rodperc_bed_text_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() /
+      ("rodperc_bed_text_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+       "_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
@@ -60,7 +63,8 @@ TEST(BedTextIo, RoundTripIsBitExact) {
     b.z.push_back(-rng.uniform() * b.box.Lz_d_L - 1e-300);
     b.d.push_back(0.5 + rng.uniform());
   }
-  b.x.push_back(-0.0), b.y.push_back(std::nextafter(b.box.Ly_d_L, 0.0)), b.z.push_back(-b.box.Lz_d_L);
+  b.x.push_back(-0.0), b.y.push_back(std::nextafter(b.box.Ly_d_L, 0.0)),
+      b.z.push_back(-b.box.Lz_d_L);
   b.d.push_back(5e-324);
   b.id = "abc";
   b.origin = "protocol";
@@ -84,7 +88,8 @@ TEST(BedTextIo, RoundTripIsBitExact) {
   // Writing the imported bed again gives the same content, hence the same id.
   write_bed_text(r, path);
   EXPECT_EQ(read_bed_text(path).id, r.id);
-  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "bed.txt");  // no temp left
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename(), "bed.txt");  // no temp left
   fs::remove_all(dir);
 }
 
@@ -101,9 +106,16 @@ TEST(BedTextIo, SeparatorsCommentsAndOptionalDiameter) {
   EXPECT_EQ(a.box.Lx_d_L, 4);
   EXPECT_EQ(a.box.Ly_d_L, 5);
   EXPECT_EQ(a.box.Lz_d_L, 6);
-  EXPECT_EQ(a.x[0], 1); EXPECT_EQ(a.y[0], 2); EXPECT_EQ(a.z[0], -3); EXPECT_EQ(a.d[0], 1.0);
-  EXPECT_EQ(a.x[1], 1.5); EXPECT_EQ(a.d[1], 0.5);
-  EXPECT_EQ(a.x[2], 2); EXPECT_EQ(a.y[2], 1); EXPECT_EQ(a.z[2], -1.25); EXPECT_EQ(a.d[2], 2);
+  EXPECT_EQ(a.x[0], 1);
+  EXPECT_EQ(a.y[0], 2);
+  EXPECT_EQ(a.z[0], -3);
+  EXPECT_EQ(a.d[0], 1.0);
+  EXPECT_EQ(a.x[1], 1.5);
+  EXPECT_EQ(a.d[1], 0.5);
+  EXPECT_EQ(a.x[2], 2);
+  EXPECT_EQ(a.y[2], 1);
+  EXPECT_EQ(a.z[2], -1.25);
+  EXPECT_EQ(a.d[2], 2);
   EXPECT_EQ(a.origin, "import:t.txt");
   // Same numbers, other formatting: same id; one number changed: another id.
   const Bed b = parse("box 4 5 6\n1 2 -3 1\n1.5 2.5 -3.5 0.5\n2 1 -1.25 2\n");
@@ -113,8 +125,12 @@ TEST(BedTextIo, SeparatorsCommentsAndOptionalDiameter) {
 
 TEST(BedTextIo, PositionsAreWrappedIntoTheBox) {
   const Bed a = parse("box 2 4 8\n-0.25 4 0.5\n2 -4 8\n0.5 1 -8\n");
-  EXPECT_EQ(a.x[0], 1.75); EXPECT_EQ(a.y[0], 0); EXPECT_EQ(a.z[0], -7.5);
-  EXPECT_EQ(a.x[1], 0); EXPECT_EQ(a.y[1], 0); EXPECT_EQ(a.z[1], -8);
+  EXPECT_EQ(a.x[0], 1.75);
+  EXPECT_EQ(a.y[0], 0);
+  EXPECT_EQ(a.z[0], -7.5);
+  EXPECT_EQ(a.x[1], 0);
+  EXPECT_EQ(a.y[1], 0);
+  EXPECT_EQ(a.z[1], -8);
   EXPECT_EQ(a.z[2], -8);  // inside [-Lz, 0): kept
 }
 
@@ -155,7 +171,10 @@ TEST(BedTextIo, FailedWriteLeavesNothing) {
   fs::create_directories(target);  // a directory in the way: the rename must fail
   EXPECT_THROW(write_bed_text(b, target.string()), RuntimeFailure);
   std::size_t entries = 0;
-  for (const auto& e : fs::directory_iterator(dir)) { ++entries; EXPECT_EQ(e.path(), target); }
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++entries;
+    EXPECT_EQ(e.path(), target);
+  }
   EXPECT_EQ(entries, 1u);
   fs::remove_all(dir);
 }
@@ -190,7 +209,8 @@ TEST(BedStats, SimpleCubicLattice) {
   b.box = PeriodicBox{6, 6, 6};
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j)
-      for (int k = 0; k < 6; ++k) b.x.push_back(i + 0.5), b.y.push_back(j + 0.5), b.z.push_back(-k - 0.5), b.d.push_back(1);
+      for (int k = 0; k < 6; ++k)
+        b.x.push_back(i + 0.5), b.y.push_back(j + 0.5), b.z.push_back(-k - 0.5), b.d.push_back(1);
   const BedStats s = compute_bed_stats(b, 4.0, 96);  // r_max clamped to L/2 = 3; width 1/32
   EXPECT_NEAR(s.phi, std::numbers::pi / 6.0, 1e-14);
   EXPECT_EQ(s.r_max, 3.0);
@@ -201,7 +221,8 @@ TEST(BedStats, SimpleCubicLattice) {
   // (The 12 at sqrt 2 give a slightly higher g: the lattice's peak is not at contact.)
   ASSERT_EQ(s.g_r_centres[32], 1.0 + 1.0 / 64.0);
   const double r0 = 1.0, r1 = 1.0 + 1.0 / 32.0;
-  EXPECT_NEAR(s.g_r[32], 6.0 / (4.0 / 3.0 * std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0)), 1e-9);
+  EXPECT_NEAR(s.g_r[32], 6.0 / (4.0 / 3.0 * std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0)),
+              1e-9);
   for (int k = 0; k < 32; ++k) EXPECT_EQ(s.g_r[k], 0.0) << k;
   long total = 0;
   for (long c : s.gap_hist) total += c;
@@ -213,6 +234,4 @@ TEST(BedStats, SimpleCubicLattice) {
   EXPECT_NEAR(c.g_peak, s.g_peak, 1e-9);  // the sqrt 2 shell, within both ranges
 }
 
-TEST(BedStats, RefusesEmptyBed) {
-  EXPECT_THROW(compute_bed_stats(Bed{}), InputError);
-}
+TEST(BedStats, RefusesEmptyBed) { EXPECT_THROW(compute_bed_stats(Bed{}), InputError); }

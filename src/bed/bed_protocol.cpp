@@ -60,7 +60,8 @@ constexpr double kMinSide = 2.0 * (1.0 + kSkin);
 using Vec3 = std::array<double, 3>;
 
 Vec3 box_for_phi(const BedProtocol& p, double phi) {
-  const double c = std::cbrt(p.n_bed * kSphereVolume / phi / (p.aspect_x * p.aspect_y * p.aspect_z));
+  const double c =
+      std::cbrt(p.n_bed * kSphereVolume / phi / (p.aspect_x * p.aspect_y * p.aspect_z));
   return {p.aspect_x * c, p.aspect_y * c, p.aspect_z * c};
 }
 
@@ -103,25 +104,30 @@ class BedSim {
       id[i] = static_cast<int>(i);
     }
     rebuild();
-    compute_forces();
+    add_contact_forces();  // onto f = 0: at rest, no drag
   }
 
   // One velocity-Verlet step; when new_box is given the box (and, if affine, every position
   // relative to the centre) is rescaled to it after the position update, before the forces.
   // Velocity-dependent forces (dashpot, drag) use the half-step velocity.
   void step(const Vec3* new_box) {
-    const double h = 0.5 * dt_, dt = dt_;
+    const double h = 0.5 * dt_, dt = dt_, gb = gb_;
     const std::size_t n = size();
     V4* __restrict rp = r.data();
     V4* __restrict vp = v.data();
-    const V4* __restrict fp = f.data();
+    V4* __restrict fp = f.data();
     for (std::size_t i = 0; i < n; ++i) {
-      vp[i].x += h * fp[i].x, vp[i].y += h * fp[i].y, vp[i].z += h * fp[i].z, vp[i].w += h * fp[i].w;
-      rp[i].x += dt * vp[i].x, rp[i].y += dt * vp[i].y, rp[i].z += dt * vp[i].z, rp[i].w += dt * vp[i].w;
+      vp[i].x += h * fp[i].x, vp[i].y += h * fp[i].y, vp[i].z += h * fp[i].z,
+          vp[i].w += h * fp[i].w;
+      rp[i].x += dt * vp[i].x, rp[i].y += dt * vp[i].y, rp[i].z += dt * vp[i].z,
+          rp[i].w += dt * vp[i].w;
+      // The next forces start from the background drag; the contacts add on.
+      fp[i].x = -gb * vp[i].x, fp[i].y = -gb * vp[i].y, fp[i].z = -gb * vp[i].z,
+      fp[i].w = -gb * vp[i].w;
     }
     if (new_box) rescale(*new_box);
     if (list_stale()) rebuild();
-    compute_forces();
+    add_contact_forces();
     double ek = 0;
     for (std::size_t i = 0; i < n; ++i) {
       V4& q = v[i];
@@ -200,7 +206,8 @@ class BedSim {
   void rebuild() {
     ++rebuilds;
     const std::size_t n = size();
-    for (V4& p : r) p.x = wrap_centred(p.x, L[0]), p.y = wrap_centred(p.y, L[1]), p.z = wrap_centred(p.z, L[2]);
+    for (V4& p : r)
+      p.x = wrap_centred(p.x, L[0]), p.y = wrap_centred(p.y, L[1]), p.z = wrap_centred(p.z, L[2]);
     const double rl = 1.0 + kSkin, rl2 = rl * rl;
     int nc[3];
     for (int a = 0; a < 3; ++a) nc[a] = static_cast<int>(L[a] / rl);
@@ -251,13 +258,11 @@ class BedSim {
 
   // One sweep of the list, grouped by i (the list is built i by i) so that i's force sums
   // in registers. (Measured: faster here than splitting into branch-free passes.)
-  void compute_forces() {
-    const std::size_t n = size(), np = pi_.size();
+  void add_contact_forces() {
+    const std::size_t np = pi_.size();
     V4 shift[27];
     for (int c = 0; c < 27; ++c)
       shift[c] = V4{(c / 9 - 1) * L[0], (c / 3 % 3 - 1) * L[1], (c % 3 - 1) * L[2], 0};
-    for (std::size_t i = 0; i < n; ++i)  // background drag
-      f[i] = V4{-gb_ * v[i].x, -gb_ * v[i].y, -gb_ * v[i].z, 0};
     double ep = 0;
     for (std::size_t p = 0; p < np;) {
       const auto i = static_cast<std::size_t>(pi_[p]);
@@ -266,17 +271,18 @@ class BedSim {
       for (; p < np && static_cast<std::size_t>(pi_[p]) == i; ++p) {
         const auto j = static_cast<std::size_t>(pj_[p]);
         const V4& sh = shift[code_[p]];
-        const double dx = ri.x - r[j].x + sh.x, dy = ri.y - r[j].y + sh.y, dz = ri.z - r[j].z + sh.z;
+        const double dx = ri.x - r[j].x + sh.x, dy = ri.y - r[j].y + sh.y,
+                     dz = ri.z - r[j].z + sh.z;
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= 1.0) continue;
-        // Overlap alpha = 1 - |d|, n = d/|d| (j -> i), alpha_dot = -(v_i - v_j).n,
-        // force on i (k alpha + gamma alpha_dot) n.
-        const double d = std::sqrt(d2), inv = 1.0 / d, alpha = 1.0 - d;
-        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-        const double vn = (vi.x - v[j].x) * nx + (vi.y - v[j].y) * ny + (vi.z - v[j].z) * nz;
-        const double fn = k_ * alpha - gn_ * vn;
-        fxi += fn * nx, fyi += fn * ny, fzi += fn * nz;
-        f[j].x -= fn * nx, f[j].y -= fn * ny, f[j].z -= fn * nz;
+        // Overlap alpha = 1 - |d|, n = d/|d| (j -> i), alpha_dot = -(v_i - v_j).n, force on i
+        // (k alpha + gamma alpha_dot) n = s d with s = (k alpha |d| - gamma (v_i - v_j).d) / d^2.
+        // (1/d^2 rather than 1/|d|: the division need not wait for the square root.)
+        const double d = std::sqrt(d2), inv2 = 1.0 / d2, alpha = 1.0 - d;
+        const double dv = (vi.x - v[j].x) * dx + (vi.y - v[j].y) * dy + (vi.z - v[j].z) * dz;
+        const double s = k_ * alpha * d * inv2 - gn_ * dv * inv2;
+        fxi += s * dx, fyi += s * dy, fzi += s * dz;
+        f[j].x -= s * dx, f[j].y -= s * dy, f[j].z -= s * dz;
         ep += alpha * alpha;
       }
       f[i].x += fxi, f[i].y += fyi, f[i].z += fzi;
@@ -309,8 +315,8 @@ std::vector<Vec3> place_random(const Vec3& L, int n, std::uint64_t seed) {
   for (int i = 0; i < n; ++i) {
     for (long tries = 1;; ++tries) {
       if (tries > max_tries)
-        throw RuntimeFailure("bed protocol: random placement failed at sphere " + std::to_string(i) +
-                             "; lower phi_initial");
+        throw RuntimeFailure("bed protocol: random placement failed at sphere " +
+                             std::to_string(i) + "; lower phi_initial");
       Vec3 p;
       for (int a = 0; a < 3; ++a) p[a] = (rng.uniform() - 0.5) * L[a];
       bool bad = false;
@@ -319,8 +325,9 @@ std::vector<Vec3> place_random(const Vec3& L, int n, std::uint64_t seed) {
         for (int ox = -1; ox <= 1 && !bad; ++ox)
           for (int oy = -1; oy <= 1 && !bad; ++oy)
             for (int oz = -1; oz <= 1 && !bad; ++oz) {
-              const int c = (((cx + ox + nc[0]) % nc[0]) * nc[1] + (cy + oy + nc[1]) % nc[1]) * nc[2] +
-                            (cz + oz + nc[2]) % nc[2];
+              const int c =
+                  (((cx + ox + nc[0]) % nc[0]) * nc[1] + (cy + oy + nc[1]) % nc[1]) * nc[2] +
+                  (cz + oz + nc[2]) % nc[2];
               for (int j = head[c]; j >= 0 && !bad; j = next[j]) bad = overlaps(p, j);
             }
       } else {
@@ -353,7 +360,8 @@ void validate_bed_protocol(const BedProtocol& p) {
   auto finite_pos = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (p.n_bed < 1) refuse("n_bed", p.n_bed, "n_bed >= 1");
   for (auto [name, v] : {std::pair<const char*, double>{"aspect_x", p.aspect_x},
-                         {"aspect_y", p.aspect_y}, {"aspect_z", p.aspect_z}})
+                         {"aspect_y", p.aspect_y},
+                         {"aspect_z", p.aspect_z}})
     if (!finite_pos(v)) refuse(name, v, "> 0 and finite");
   if (!(finite_pos(p.phi_initial) && p.phi_initial <= 0.3))
     refuse("phi_initial", p.phi_initial, "0 < phi_initial <= 0.3 (random placement)");
@@ -377,7 +385,8 @@ void validate_bed_protocol(const BedProtocol& p) {
   if (side <= kMinSide) {
     std::ostringstream os;
     os << "bed protocol: n_bed = " << p.n_bed << " gives a smallest box side of " << side
-       << " d_L at phi_max; valid range: a smallest side above " << kMinSide << " d_L (raise n_bed)";
+       << " d_L at phi_max; valid range: a smallest side above " << kMinSide
+       << " d_L (raise n_bed)";
     throw InputError(os.str());
   }
 }
@@ -388,9 +397,9 @@ std::string bed_protocol_id(const BedProtocol& p, const Material& mat) {
   h.add_string("rodperc-bed-protocol-v1");
   h.add_u64(p.seed);
   h.add_u64(static_cast<std::uint64_t>(p.n_bed));
-  for (double v : {p.phi_initial, p.aspect_x, p.aspect_y, p.aspect_z, p.strain_compress, p.phi_max,
-                   p.strain_decompress, p.phi_final, p.dt_fraction, p.gamma_b_fraction,
-                   p.relax_ke_pe_ratio})
+  for (double v :
+       {p.phi_initial, p.aspect_x, p.aspect_y, p.aspect_z, p.strain_compress, p.phi_max,
+        p.strain_decompress, p.phi_final, p.dt_fraction, p.gamma_b_fraction, p.relax_ke_pe_ratio})
     h.add_double(v);
   h.add_u64(p.affine ? 1 : 0);
   h.add_u64(static_cast<std::uint64_t>(p.max_relax_steps));
@@ -458,8 +467,9 @@ Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log) {
 
   for (const auto& q : s.r)
     if (!(std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)))
-      throw RuntimeFailure("bed protocol: the simulation diverged (non-finite positions); "
-                           "lower dt_fraction or the strain per step");
+      throw RuntimeFailure(
+          "bed protocol: the simulation diverged (non-finite positions); "
+          "lower dt_fraction or the strain per step");
 
   Bed bed;
   bed.box = {s.L[0], s.L[1], s.L[2]};

@@ -13,7 +13,7 @@ namespace rodperc {
 
 // One stage of the build, as it ended.
 struct BedStageLog {
-  std::string name;       // "compress", "relax_max", "decompress", "relax_final"
+  std::string name;  // "compress", "relax_max", "decompress", "relax_final"
   long steps = 0;
   double phi = 0;         // packing fraction at the end of the stage
   double e_kin = 0;       // [m_L g d_L]
@@ -27,7 +27,7 @@ struct BedStageLog {
 
 struct BedBuildLog {
   std::vector<BedStageLog> stages;
-  double dt_T = 0, dt_s = 0;  // bed time step
+  double dt_T = 0, dt_s = 0;   // bed time step
   double gamma_b_reduced = 0;  // background drag [m_L / T]
   long neighbour_rebuilds = 0;
   double e_kin_final = 0, e_pot_final = 0;

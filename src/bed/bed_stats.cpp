@@ -55,13 +55,15 @@ BedStats compute_bed_stats(const Bed& bed, double r_max_d_L, int bins) {
     const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double gap = r - 0.5 * (bed.d[i] + bed.d[j]);
     if (histogram) {
-      if (r < s.r_max) count[std::min(static_cast<std::size_t>(r / width), count.size() - 1)] += 1.0;
+      if (r < s.r_max)
+        count[std::min(static_cast<std::size_t>(r / width), count.size() - 1)] += 1.0;
       if (gap < 0) {
         ++s.overlapping_pairs;
         s.max_overlap = std::max(s.max_overlap, -gap);
       }
     }
-    s.nn_distance[i] = std::min(s.nn_distance[i], r), s.nn_distance[j] = std::min(s.nn_distance[j], r);
+    s.nn_distance[i] = std::min(s.nn_distance[i], r),
+    s.nn_distance[j] = std::min(s.nn_distance[j], r);
     s.nn_gap[i] = std::min(s.nn_gap[i], gap), s.nn_gap[j] = std::min(s.nn_gap[j], gap);
   };
 
@@ -89,8 +91,9 @@ BedStats compute_bed_stats(const Bed& bed, double r_max_d_L, int bins) {
       for (int ox = -1; ox <= 1; ++ox)
         for (int oy = -1; oy <= 1; ++oy)
           for (int oz = -1; oz <= 1; ++oz) {
-            const int c = (((cx + ox + nc[0]) % nc[0]) * nc[1] + (cy + oy + nc[1]) % nc[1]) * nc[2] +
-                          (cz + oz + nc[2]) % nc[2];
+            const int c =
+                (((cx + ox + nc[0]) % nc[0]) * nc[1] + (cy + oy + nc[1]) % nc[1]) * nc[2] +
+                (cz + oz + nc[2]) % nc[2];
             for (int j = head[c]; j >= 0; j = next[j])
               if (static_cast<std::size_t>(j) > i) visit(i, static_cast<std::size_t>(j), true);
           }

@@ -79,11 +79,15 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
     if (t.empty()) continue;
     if (t[0] == "box") {
       if (have_box) fail(name, lineno, "a second 'box' line");
-      if (t.size() != 4) fail(name, lineno, "expected 'box Lx Ly Lz' (3 numbers), got " + std::to_string(t.size() - 1));
+      if (t.size() != 4)
+        fail(name, lineno,
+             "expected 'box Lx Ly Lz' (3 numbers), got " + std::to_string(t.size() - 1));
       double L[3];
       for (int a = 0; a < 3; ++a) {
         L[a] = number(t[a + 1], name, lineno, std::string("box side ") + axis[a]);
-        if (!(L[a] > 0)) fail(name, lineno, std::string("box side ") + axis[a] + " = " + t[a + 1] + " must be positive");
+        if (!(L[a] > 0))
+          fail(name, lineno,
+               std::string("box side ") + axis[a] + " = " + t[a + 1] + " must be positive");
       }
       bed.box = PeriodicBox{L[0], L[1], L[2]};
       have_box = true;
@@ -93,7 +97,8 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
     if (t.size() != 3 && t.size() != 4)
       fail(name, lineno, "expected 3 or 4 numbers (x y z [d]), got " + std::to_string(t.size()));
     double v[4] = {0, 0, 0, 1.0};
-    for (std::size_t k = 0; k < t.size(); ++k) v[k] = number(t[k], name, lineno, std::string("column ") + col[k]);
+    for (std::size_t k = 0; k < t.size(); ++k)
+      v[k] = number(t[k], name, lineno, std::string("column ") + col[k]);
     if (!(v[3] > 0)) fail(name, lineno, "diameter d = " + t[3] + " must be positive");
     bed.x.push_back(into(v[0], bed.box.Lx_d_L, 0.0));
     bed.y.push_back(into(v[1], bed.box.Ly_d_L, 0.0));
@@ -121,7 +126,8 @@ void write_bed_text(const Bed& bed, const std::string& path) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw RuntimeFailure("cannot write bed file '" + path + "' (temporary '" + tmp + "')");
+    if (!out)
+      throw RuntimeFailure("cannot write bed file '" + path + "' (temporary '" + tmp + "')");
     out << "# rodperc bed: " << n << " spheres, id " << bed.id << ", origin " << bed.origin << "\n"
         << "# lengths in d_L; periodic in x, y, z; columns x y z d\n"
         << "box " << shortest(bed.box.Lx_d_L) << ' ' << shortest(bed.box.Ly_d_L) << ' '
