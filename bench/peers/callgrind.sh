@@ -34,6 +34,9 @@ command -v valgrind > /dev/null || { echo "callgrind.sh: valgrind missing (apt-g
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release > "$BUILD.cmake.log" 2>&1 || { cat "$BUILD.cmake.log" >&2; exit 1; }
 cmake --build "$BUILD" --target bench_peer_lammps -j "$JOBS" > "$BUILD.build.log" 2>&1 || { tail -40 "$BUILD.build.log" >&2; exit 1; }
 DRV="$BUILD/bench/bench_peer_lammps"
+# The bed cache is keyed by bed_protocol_id; drop entries older than the driver too, so that a
+# rebuilt bed algorithm whose id was not bumped is never read stale.
+[ -d "$BUILD/peer-beds" ] && find "$BUILD/peer-beds" -name 'bed-*.bin' ! -newer "$DRV" -delete
 WORK="$BUILD/peer-callgrind"
 mkdir -p "$WORK"
 
