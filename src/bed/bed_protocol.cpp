@@ -349,9 +349,11 @@ std::vector<Vec3> place_random(const Vec3& L, int n, std::uint64_t seed) {
 // Relaxed: kinetic energy negligible against the elastic energy (the paper's
 // E_kin / E_pot < ratio), or, once the overlaps have (nearly) gone and that ratio means
 // nothing, against a reference energy: E_pot <= ratio e_ref and E_kin < ratio e_ref.
-bool relaxed(const BedSim& s, double ratio, double e_ref) {
-  if (s.e_kin < ratio * s.e_pot) return true;
-  return s.e_pot <= ratio * e_ref && s.e_kin < ratio * e_ref;
+enum class Relaxed { no, by_ratio, by_ref };
+Relaxed relaxed(const BedSim& s, double ratio, double e_ref) {
+  if (s.e_kin < ratio * s.e_pot) return Relaxed::by_ratio;
+  if (s.e_pot <= ratio * e_ref && s.e_kin < ratio * e_ref) return Relaxed::by_ref;
+  return Relaxed::no;
 }
 
 }  // namespace
@@ -442,23 +444,29 @@ Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log) {
   };
   auto relax = [&](const char* name, double e_ref) {
     long steps = 0;
-    while (steps < p.max_relax_steps && !relaxed(s, p.relax_ke_pe_ratio, e_ref)) {
+    Relaxed how;
+    while ((how = relaxed(s, p.relax_ke_pe_ratio, e_ref)) == Relaxed::no &&
+           steps < p.max_relax_steps) {
       s.step(nullptr);
       ++steps;
     }
-    record(name, steps, relaxed(s, p.relax_ke_pe_ratio, e_ref));
+    record(name, steps, how != Relaxed::no);
     lg.stages.back().e_ref = e_ref;
+    return how;
   };
 
   record("compress", scale_to(p.phi_max, 1.0 - p.strain_compress, false), true);
-  relax("relax_max", s.e_kin + s.e_pot);
-  // The elastic energy of the relaxed bed at phi_max is what the decompression releases:
-  // the energy scale of the final relaxation, where E_pot itself goes to zero.
-  const double e_ref = s.e_pot > 0 ? s.e_pot : s.e_kin + s.e_pot;
+  // Energy scale where E_pot ~ 0 (an unjammed bed): one m_L g d_L per sphere.
+  const double e_unit = static_cast<double>(p.n_bed);
+  const Relaxed how = relax("relax_max", e_unit);
+  // The final relaxation, where E_pot goes to zero, stops at the kinetic energy that counted
+  // as negligible at phi_max: ratio times the elastic energy of the relaxed jammed bed (what
+  // the decompression releases); the per-sphere scale if phi_max was not jammed.
+  const double e_ref = (how == Relaxed::by_ratio && s.e_pot > 0) ? s.e_pot : e_unit;
   long nd = 0;
   if (p.phi_final < p.phi_max) nd = scale_to(p.phi_final, 1.0 + p.strain_decompress, true);
   record("decompress", nd, true);
-  relax("relax_final", e_ref > 0 ? e_ref : s.e_kin + s.e_pot);
+  relax("relax_final", e_ref);
 
   lg.neighbour_rebuilds = s.rebuilds;
   lg.e_kin_final = s.e_kin, lg.e_pot_final = s.e_pot;

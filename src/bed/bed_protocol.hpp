@@ -20,8 +20,8 @@ struct BedStageLog {
   double e_pot = 0;       // elastic energy of the overlaps [m_L g d_L]
   bool converged = true;  // relaxations: stopping criterion met before max_relax_steps
   // Relaxations stop when e_kin < ratio * e_pot, or, once e_pot <= ratio * e_ref, when
-  // e_kin < ratio * e_ref. e_ref: the stage's initial energy for relax_max; the elastic
-  // energy of the relaxed bed at phi_max for relax_final.
+  // e_kin < ratio * e_ref. e_ref: n_bed m_L g d_L for relax_max; for relax_final the elastic
+  // energy of the relaxed jammed bed at phi_max (n_bed m_L g d_L if it was not jammed).
   double e_ref = 0;
 };
 
