@@ -211,3 +211,25 @@ TEST(SweepTasks, DispatchLargestFirstTiesByIndex) {
 
 }  // namespace
 }  // namespace rodperc
+
+TEST(SweepTasks, ExplicitTaskRunOverrideChangesOnlyThatTask) {
+  const rodperc::SweepSpec s = rodperc::SweepSpec::parse(R"({
+    "run": {"n_rods": 10, "t_end_T": 2},
+    "tasks": [{"R": 7, "Lstar": 0.43, "seed": 1},
+              {"R": 7, "Lstar": 0.43, "seed": 1, "run": {"dt_fraction": 30}}]
+  })");
+  const rodperc::TaskTable t = rodperc::expand(s);
+  ASSERT_EQ(t.tasks.size(), 2u);
+  EXPECT_EQ(t.tasks[0].input.run.dt_fraction, 0.02);
+  EXPECT_EQ(t.tasks[1].input.run.dt_fraction, 30.0);
+  EXPECT_EQ(t.tasks[1].input.run.n_rods, 10);
+  EXPECT_NE(t.tasks[0].id, t.tasks[1].id);
+  // Canonical JSON keeps the override (round trip).
+  EXPECT_EQ(rodperc::SweepSpec::from_json(s.to_json()).to_json(), s.to_json());
+  try {
+    rodperc::SweepSpec::parse(R"({"tasks": [{"R": 7, "Lstar": 0.43, "run": {"dt_fraction": -1}}]})");
+    ADD_FAILURE() << "accepted a negative dt_fraction";
+  } catch (const rodperc::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/tasks/0/run/dt_fraction"), std::string::npos) << e.what();
+  }
+}

@@ -248,7 +248,7 @@ GridSpec read_grid(const json& v, const std::string& path) {
 }
 
 ExplicitTask read_task(const json& v, const std::string& path) {
-  const ji::Object o(v, path, {"R", "Lstar", "A", "n", "seed"});
+  const ji::Object o(v, path, {"R", "Lstar", "A", "n", "seed", "run"});
   ExplicitTask t;
   t.path = path;
   t.R = ji::read_number(o.required("R"), o.at("R"), "R", kRBounds);
@@ -257,6 +257,11 @@ ExplicitTask read_task(const json& v, const std::string& path) {
                        : ji::read_number(o["A"], o.at("A"), "A", kABounds);
   t.n = o.has("n") ? read_n_value(o["n"], o.at("n")) : kAutoN;
   t.seed = o.has("seed") ? ji::read_u64(o["seed"], o.at("seed"), "seed") : 1;
+  if (o.has("run")) {
+    RunParams probe;
+    fields_from_json(probe, o["run"], o.at("run"), run_fields());  // validates names and ranges
+    t.run_override = o["run"];
+  }
   return t;
 }
 
@@ -288,6 +293,12 @@ void check_cross_fields(const SweepSpec& s, const std::string& base) {
 
 json material_to_json(const Material& m) { return fields_to_json(m, material_fields()); }
 json run_to_json(const RunParams& r) { return fields_to_json(r, run_fields()); }
+
+RunParams apply_run_override(const RunParams& base, const ExplicitTask& t) {
+  RunParams r = base;
+  if (!t.run_override.empty()) fields_from_json(r, t.run_override, t.path + "/run", run_fields());
+  return r;
+}
 json bed_to_json(const BedProtocol& b) { return fields_to_json(b, bed_fields()); }
 
 json SweepSpec::to_json() const {
@@ -316,10 +327,11 @@ json SweepSpec::to_json() const {
   j["grid"] = grid_list.size() == 1 ? grid_list[0] : grid_list;
   j["tasks"] = json::array();
   for (const auto& t : tasks)
-    j["tasks"].push_back({{"R", t.R},
-                          {t.by_Lstar ? "Lstar" : "A", t.value},
-                          {"n", n_to_json(t.n)},
-                          {"seed", t.seed}});
+  {
+    json tj = {{"R", t.R}, {t.by_Lstar ? "Lstar" : "A", t.value}, {"n", n_to_json(t.n)}, {"seed", t.seed}};
+    if (!t.run_override.empty()) tj["run"] = t.run_override;
+    j["tasks"].push_back(tj);
+  }
   return j;
 }
 

@@ -34,8 +34,14 @@ struct ExplicitTask {
   double value = 0.43;  // L* or A
   int n = kAutoN;
   std::uint64_t seed = 1;
+  // Run parameters of this task that differ from the sweep's "run" (e.g. a dt_fraction of a
+  // convergence study), as given: an object of "run" keys, validated; empty when none.
+  nlohmann::json run_override = nlohmann::json::object();
   std::string path;  // "/tasks/3", for messages only
 };
+
+// The sweep's run parameters with an explicit task's overrides applied.
+RunParams apply_run_override(const RunParams& base, const ExplicitTask& t);
 
 struct SweepSpec {
   std::string name;

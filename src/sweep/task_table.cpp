@@ -182,6 +182,7 @@ TaskTable expand(const SweepSpec& spec) {
     in.A = e.by_Lstar ? round12(e.value * e.R) : e.value;
     in.n = e.n;
     in.seed = e.seed;
+    in.run = apply_run_override(spec.run, e);
     try {  // explicit tasks are never skipped: the user asked for this one
       RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction);
     } catch (const InputError& err) {
