@@ -17,7 +17,7 @@
 //                         [--traj PREFIX]
 //     Runs run_task from that state (rods never frozen, so every rod-step is work, as in
 //     LAMMPS) for N steps, sampling every S steps; prints
-//       rodperc_ns_per_rod_step <x> rod_steps <n> wall_s <s>
+//       rodperc_ns_per_rod_step <wall> rodperc_cpu_ns_per_rod_step <cpu> rod_steps <n> wall_s <s>
 //     and, with --traj, writes PREFIX_vz.txt and PREFIX_z.txt (one row per rod, samples 0..N/S,
 //     units V and d_L). --rods K runs only the first K rods (the instruction count uses this);
 //     --repeat R runs it R times back to back and reports the median.
@@ -28,6 +28,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -60,6 +61,12 @@ struct Args {
     return false;
   }
 };
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 [[noreturn]] void die(const std::string& msg) {
   std::fprintf(stderr, "bench_peer_lammps: %s\n", msg.c_str());
@@ -401,21 +408,28 @@ int cmd_run(const Args& args) {
   auto start = [&](std::int64_t rod) { return states[static_cast<std::size_t>(rod)]; };
   // --repeat k: k back-to-back runs (identical results), the median wall time is reported.
   const int repeat = std::max(1, std::atoi(args.get("--repeat", "1").c_str()));
-  std::vector<double> walls;
+  // Wall time and the process's CPU time (on a shared machine the wall time also counts the
+  // time slices other processes take; LAMMPS reports both as Loop time and "% CPU use").
+  std::vector<double> walls, cpus;
   TaskResult r;
   for (int k = 0; k < repeat; ++k) {
+    const double c0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     r = run_task(bed, in, 0, -1, {}, start);
     walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    cpus.push_back(cpu_seconds() - c0);
     if (r.status != "done") die("run_task failed: " + r.failure_reason);
   }
   if (r.rod_steps != static_cast<std::int64_t>(rods) * steps)
     die("rod-steps " + std::to_string(r.rod_steps) + " != rods * steps (a rod was frozen?)");
-  std::vector<double> sorted = walls;
-  std::sort(sorted.begin(), sorted.end());
-  const double s = sorted[sorted.size() / 2];
-  std::printf("rodperc_ns_per_rod_step %.4f rod_steps %lld wall_s %.4f",
-              s / static_cast<double>(r.rod_steps) * 1e9, static_cast<long long>(r.rod_steps), s);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double s = median(walls), cs = median(cpus);
+  std::printf("rodperc_ns_per_rod_step %.4f rodperc_cpu_ns_per_rod_step %.4f rod_steps %lld wall_s %.4f",
+              s / static_cast<double>(r.rod_steps) * 1e9, cs / static_cast<double>(r.rod_steps) * 1e9,
+              static_cast<long long>(r.rod_steps), s);
   if (repeat > 1) {
     std::printf(" (median of %d:", repeat);
     for (double w : walls) std::printf(" %.2f", w / static_cast<double>(r.rod_steps) * 1e9);

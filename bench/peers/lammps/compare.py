@@ -1,6 +1,11 @@
 """Costs and physics of rodperc against LAMMPS, from the files run.sh leaves in WORK.
 
-    /usr/bin/python3 compare.py WORK
+    /usr/bin/python3 compare.py WORK [--clock cpu|wall]
+
+The ratio printed last is of the median costs in CPU time by default: on a shared machine the
+wall time also counts the time slices that other processes take (LAMMPS prints it as "% CPU
+use" under its Loop time; CPU time = Loop time * that fraction). --clock wall uses the Loop time
+and rodperc's wall time instead. Both are printed.
 
 WORK/<case>/info.txt           scales and parameters (bench_peer_lammps prepare)
 WORK/<case>/lmp_<rep>.log      LAMMPS logs ("Loop time of ...")
@@ -48,19 +53,23 @@ def by_repeat(pattern):
 
 
 def rodperc_times(case_dir):
+    """[(wall, cpu)] ns per rod-step, one per repeat."""
     out = []
     for p in by_repeat(os.path.join(case_dir, "rp_*.out")):
-        m = re.search(r"rodperc_ns_per_rod_step ([0-9.eE+-]+)", open(p).read())
-        if m:
-            out.append(float(m.group(1)))
+        text = open(p).read()
+        w = re.search(r"rodperc_ns_per_rod_step ([0-9.eE+-]+)", text)
+        c = re.search(r"rodperc_cpu_ns_per_rod_step ([0-9.eE+-]+)", text)
+        if w and c:
+            out.append((float(w.group(1)), float(c.group(1))))
     return out
 
 
 def lammps_times(case_dir, rods):
+    """[(wall, cpu)] ns per rod-step, one per repeat."""
     out = []
     for p in by_repeat(os.path.join(case_dir, "lmp_*.log")):
-        t, steps, _ = lmpdump.loop_time(p)
-        out.append(t / (steps * rods) * 1e9)
+        wall, cpu, steps, _ = lmpdump.loop_time(p)
+        out.append((wall / (steps * rods) * 1e9, cpu / (steps * rods) * 1e9))
     return out
 
 
@@ -77,8 +86,8 @@ def physics(vz, z):
     }
 
 
-def main(work):
-    speedups = {}
+def main(work, clock):
+    speedups, results = {}, {}
     ok = True
     for case in ("n5", "n11"):
         d = os.path.join(work, case)
@@ -88,8 +97,14 @@ def main(work):
         t_rp, t_lmp = rodperc_times(d), lammps_times(d, rods)
         if not t_rp or not t_lmp:
             raise SystemExit("missing timings in " + d)
-        med_rp, med_lmp = float(np.median(t_rp)), float(np.median(t_lmp))
+        med = {}
+        for ci, clk in enumerate(("wall", "cpu")):
+            rp = [t[ci] for t in t_rp]
+            lm = [t[ci] for t in t_lmp]
+            med[clk] = (float(np.median(rp)), float(np.median(lm)), rp, lm)
+        med_rp, med_lmp = med[clock][0], med[clock][1]
         speedups[case] = med_lmp / med_rp
+        results[case] = {clk: (v[0], v[1], v[1] / v[0]) for clk, v in med.items()}
 
         frames = lmpdump.read_dump_local(os.path.join(d, "lmp_dump_1.txt"))
         steps = sorted(frames)
@@ -102,12 +117,15 @@ def main(work):
 
         print(f"R = {info['R']:g}, L* = {info['Lstar']:g}, n = {int(info['n'])}: {rods} rods, {steps[-1]} steps "
               f"({steps[-1] * info['dt_T']:.3f} T) from the same state (start |dz| <= {start_dz:.1e} d_L)")
-        print(f"  cost [ns/rod-step]  rodperc {med_rp:8.2f}  (repeats: {', '.join(f'{x:.2f}' for x in t_rp)})")
-        print(f"                      LAMMPS  {med_lmp:8.2f}  (repeats: {', '.join(f'{x:.1f}' for x in t_lmp)})")
-        k = min(len(t_rp), len(t_lmp))
-        paired = [t_lmp[i] / t_rp[i] for i in range(k)]
-        print(f"                      ratio   {speedups[case]:8.1f}  (of the medians; repeat by repeat: "
-              f"{', '.join(f'{x:.1f}' for x in paired)}; of the minima: {min(t_lmp) / min(t_rp):.1f})")
+        for clk in ("cpu", "wall"):
+            m_rp, m_lmp, rp, lm = med[clk]
+            k = min(len(rp), len(lm))
+            what = "CPU time" if clk == "cpu" else "wall time (LAMMPS: Loop time)"
+            print(f"  cost [ns/rod-step], {what}{'  <- used for the ratio' if clk == clock else ''}")
+            print(f"      rodperc {m_rp:8.2f}  (repeats: {', '.join(f'{x:.2f}' for x in rp)})")
+            print(f"      LAMMPS  {m_lmp:8.1f}  (repeats: {', '.join(f'{x:.1f}' for x in lm)})")
+            print(f"      ratio   {m_lmp / m_rp:8.1f}  (of the medians; repeat by repeat: "
+                  f"{', '.join(f'{lm[i] / rp[i]:.1f}' for i in range(k))}; of the minima: {min(lm) / min(rp):.1f})")
         pr, pl = physics(rvz, rz), physics(lvz, lz)
         for key in pr:
             (a, ea, va), (b, eb, vb) = pr[key], pl[key]
@@ -123,11 +141,19 @@ def main(work):
         print(f"  per-rod |v_z| difference [V]: median {np.median(same[:, -1]):.2e}, "
               f"rods within 1e-3 V at the end: {(same[:, -1] < 1e-3).mean() * 100:.0f}%")
     print("physics: " + ("agree within statistical errors" if ok else "DISAGREE (see above)"))
+    for clk in ("cpu", "wall"):
+        print(f"{clk:4s} ns/rod-step: " + "; ".join(
+            f"{c}: rodperc {results[c][clk][0]:.2f}, LAMMPS {results[c][clk][1]:.1f}, ratio {results[c][clk][2]:.1f}"
+            for c in ("n5", "n11")))
     print(f"speedup vs lammps per rod-step: n=5 {speedups['n5']:.1f}, n=11 {speedups['n11']:.1f}")
     return 0 if ok else 1
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    clock = "cpu"
+    if len(args) == 3 and args[1] == "--clock" and args[2] in ("cpu", "wall"):
+        clock = args[2]
+    elif len(args) != 1:
         raise SystemExit(__doc__)
-    sys.exit(main(sys.argv[1]))
+    sys.exit(main(args[0], clock))

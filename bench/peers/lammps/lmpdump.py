@@ -28,9 +28,14 @@ def read_dump_local(path):
 
 
 def loop_time(log_path):
-    """(seconds, steps, atoms) from 'Loop time of X on P procs for N steps with M atoms'."""
+    """(wall seconds, CPU seconds, steps, atoms) from 'Loop time of X on P procs for N steps with
+    M atoms' and the 'Y% CPU use with ...' line that follows it (CPU = X * Y / 100)."""
     with open(log_path) as f:
-        m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", f.read())
+        text = f.read()
+    m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
     if not m:
         raise RuntimeError("no Loop time in " + log_path)
-    return float(m.group(1)), int(m.group(3)), int(m.group(4))
+    c = re.search(r"([0-9.]+)% CPU use", text[m.end():])
+    wall = float(m.group(1))
+    cpu = wall * float(c.group(1)) / 100.0 if c else float("nan")
+    return wall, cpu, int(m.group(3)), int(m.group(4))

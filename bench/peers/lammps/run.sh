@@ -2,10 +2,13 @@
 # rodperc against LAMMPS on the same rods, the same bed and the same percolating state, one core.
 #
 #   bench/peers/lammps/run.sh [--rods N] [--samples M] [--repeats K] [--equil-steps E]
-#                             [--build DIR] [--work DIR] [--jobs J]
+#                             [--build DIR] [--work DIR] [--jobs J] [--clock cpu|wall]
 #
 # Defaults: 1000 rods, M = 20 samples of 1006 steps (20120 steps = 1.0 T), K = 3 repeats,
 # E = 40240 equilibration steps (2 T), build dir <repo>/build-peer, work dir <build>/peer-lammps.
+# --clock: the ratio on the last line is of CPU times (default; LAMMPS: Loop time x its "% CPU
+# use") or of wall times (LAMMPS: Loop time). Both are printed; on a shared machine the wall
+# time also counts the time slices other processes take.
 # Not part of CI. Installs Debian's lammps with apt when `lmp` is missing, builds
 # bench_peer_lammps (cmake Release), then for (R = 7, L* = 0.43, n = 5) and (R = 7, L* = 1,
 # n = 11):
@@ -14,9 +17,9 @@
 #      reach a percolating state; writes that state and the equivalent LAMMPS data file, fix
 #      rigid/small infile and input (bench/bench_peer_lammps.cpp says what each holds);
 #   2. K repeats, alternating the two codes (order flipped every repeat): `lmp` serial
-#      (cost = its Loop time) and bench_peer_lammps run (cost = wall time of run_task, median of
-#      3 back-to-back runs, since one takes under a second), the same number of steps from the
-#      same state;
+#      (cost: its Loop time and "% CPU use") and bench_peer_lammps run (cost: wall and CPU time
+#      of run_task, medians of 3 back-to-back runs, since one takes under a second), the same
+#      number of steps from the same state;
 #   3. compare.py: medians, ratios, physics (mean v_z over the window, stalled fraction, depth
 #      gained, each with its error). The last line printed is
 #        speedup vs lammps per rod-step: n=5 X.X, n=11 Y.Y
@@ -32,6 +35,7 @@ EQUIL=40240
 BUILD="$ROOT/build-peer"
 WORK=""
 JOBS=2
+CLOCK=cpu
 while [ $# -gt 0 ]; do
   case "$1" in
     --rods) RODS=$2; shift 2 ;;
@@ -41,7 +45,8 @@ while [ $# -gt 0 ]; do
     --build) BUILD=$2; shift 2 ;;
     --work) WORK=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    --clock) CLOCK=$2; shift 2 ;;
+    -h|--help) sed -n '2,30p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -96,4 +101,4 @@ for rep in $(seq 1 "$REPEATS"); do
 done
 
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?'); rodperc $(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo nogit)"
-/usr/bin/python3 "$HERE/compare.py" "$WORK"
+/usr/bin/python3 "$HERE/compare.py" "$WORK" --clock "$CLOCK"
