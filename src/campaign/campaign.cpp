@@ -1,0 +1,387 @@
+#include "campaign/campaign.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "bed/bed_protocol.hpp"
+#include "bed/bed_stats.hpp"
+#include "campaign/polling.hpp"
+#include "campaign/progress.hpp"
+#include "campaign/protocol.hpp"
+#include "core/error.hpp"
+#include "core/version.hpp"
+#include "dem/percolation_run.hpp"
+#include "store/store.hpp"
+
+namespace rodperc::campaign {
+
+std::atomic<bool> g_stop_requested{false};
+
+namespace {
+
+void on_stop_signal(int) { g_stop_requested.store(true); }
+
+// ---- agreement between ranks: rank 0 decides, everyone throws the same error ----
+
+void bcast_string(std::string& s, MPI_Comm comm) {
+  long long n = static_cast<long long>(s.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, comm);
+  s.resize(static_cast<std::size_t>(n));
+  if (n) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, comm);
+}
+
+// Runs f on rank 0 only; an exception there is rethrown, with the same type, on every rank.
+template <class F>
+void on_root_agreed(MPI_Comm comm, F&& f) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  int kind = 0;  // 0 ok, 2 input error, 1 runtime failure
+  std::string msg;
+  if (rank == 0) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      kind = 2;
+      msg = e.what();
+    } catch (const std::exception& e) {
+      kind = 1;
+      msg = e.what();
+    }
+  }
+  MPI_Bcast(&kind, 1, MPI_INT, 0, comm);
+  if (kind == 0) return;
+  bcast_string(msg, comm);
+  if (kind == 2) throw InputError(msg);
+  throw RuntimeFailure(msg);
+}
+
+store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
+                                 const std::string& manifest) {
+  store::StoreLayoutSpec s;
+  s.kind = "campaign";
+  s.material = spec.material;
+  const auto beds = table.beds();
+  std::map<std::string, int> bed_index;
+  for (const BedKey& b : beds) {
+    store::BedSlot slot;
+    slot.id = b.id;
+    slot.n_spheres = b.protocol.n_bed;
+    slot.origin = "protocol";
+    slot.protocol = b.protocol;
+    bed_index[b.id] = static_cast<int>(s.beds.size());
+    s.beds.push_back(slot);
+  }
+  for (const Task& t : table.tasks) s.tasks.push_back({t.id, t.input, bed_index.at(t.bed.id)});
+  s.meta["sweep"] = spec.to_json().dump(2);
+  if (!manifest.empty()) s.meta["manifest"] = manifest;
+  return s;
+}
+
+// The store at `path` must hold this sweep (as created from it) and every task of `table`.
+void check_existing_store(const std::string& path, const SweepSpec& spec, const TaskTable& table,
+                          const Options& opt) {
+  std::unique_ptr<store::StoreReader> r;
+  try {
+    r = std::make_unique<store::StoreReader>(path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError("store " + path + " cannot be opened (" + e.what() +
+                     "); it is not a rodperc store or it is damaged: move it away to start afresh");
+  }
+  if (r->info().kind != "campaign")
+    throw InputError("store " + path + " is a '" + r->info().kind +
+                     "' store (rodperc run), not a campaign store: choose another --store");
+  const std::string stored = r->meta("sweep");
+  if (stored.empty()) throw InputError("store " + path + " records no sweep definition");
+  nlohmann::json a, b = spec.to_json();
+  try {
+    a = nlohmann::json::parse(stored);
+  } catch (const std::exception&) {
+    throw InputError("store " + path + ": its recorded sweep definition is unreadable");
+  }
+  std::vector<std::string> diffs;
+  for (const std::string& d : diff_json(a, b))
+    if (d.rfind("/description", 0) != 0 && d.rfind("/name", 0) != 0) diffs.push_back(d);
+  if (!diffs.empty()) {
+    std::ostringstream os;
+    os << "store " << path << " holds another sweep (store vs file): ";
+    for (std::size_t i = 0; i < diffs.size() && i < 6; ++i) os << (i ? "; " : "") << diffs[i];
+    if (diffs.size() > 6) os << "; ... (" << diffs.size() << " differences)";
+    os << ". Use another --store, or the sweep file the store was made from";
+    throw InputError(os.str());
+  }
+  for (const Task& t : table.tasks)
+    if (r->info().task_row(t.id) < 0)
+      throw InputError("store " + path + " has no task " + t.id + " (R = " + std::to_string(t.input.size_ratio) +
+                       ", L* = " + std::to_string(t.Lstar) + "): it was made by another sweep or code version");
+  if (r->info().code_version != kCodeVersion && !opt.allow_code_version_change)
+    throw InputError("store " + path + " was written by rodperc " + r->info().code_version +
+                     ", this is " + kCodeVersion +
+                     ": mixing versions breaks reproducibility (pass --allow-version-change to resume anyway)");
+}
+
+struct Plan {
+  std::vector<int> rows;          // to run, in dispatch order (store rows)
+  std::vector<std::int64_t> cost;  // by store row
+  std::vector<int> bed_of_row;
+  std::vector<char> bed_written;   // by bed index
+  int total = 0, done = 0, failed = 0;
+  std::int64_t total_cost = 0, done_cost = 0;
+};
+
+Plan make_plan(store::StoreWriter& w, const TaskTable& table, const Options& opt) {
+  Plan p;
+  const auto& info = w.info();
+  p.cost.assign(info.tasks.size(), 0);
+  p.bed_of_row.assign(info.tasks.size(), 0);
+  for (std::size_t i = 0; i < info.tasks.size(); ++i) p.bed_of_row[i] = info.tasks[i].bed_index;
+  for (std::size_t b = 0; b < info.beds.size(); ++b)
+    p.bed_written.push_back(w.verify_bed(static_cast<int>(b)).state == store::TaskState::Done);
+  for (int pos : table.dispatch_order()) {
+    const Task& t = table.tasks[static_cast<std::size_t>(pos)];
+    const int row = info.task_row(t.id);
+    p.cost[static_cast<std::size_t>(row)] = t.est_rod_steps;
+    ++p.total;
+    p.total_cost += t.est_rod_steps;
+    const store::TaskStatus st = w.verify_task(row);
+    if (st.state == store::TaskState::Done) {
+      ++p.done;
+      p.done_cost += t.est_rod_steps;
+    } else if (st.state == store::TaskState::Failed && !opt.retry_failed) {
+      ++p.failed;
+      p.done_cost += t.est_rod_steps;
+    } else {
+      p.rows.push_back(row);
+    }
+  }
+  return p;
+}
+
+// The worker's side of one task: bed (built once per worker), run, write.
+class TaskRunner {
+ public:
+  TaskRunner(store::StoreWriter& w, const TaskTable& table, int rank) : w_(w), rank_(rank) {
+    for (const Task& t : table.tasks) by_id_[t.id] = &t;
+  }
+  // Returns the report for the master.
+  Report run(int row, bool write_bed) {
+    const store::TaskLayout& lay = w_.info().tasks[static_cast<std::size_t>(row)];
+    const Task& task = *by_id_.at(lay.id);
+    const Bed& bed = bed_for(lay.bed_index, task);
+    if (write_bed) w_.write_bed(lay.bed_index, bed, compute_bed_stats(bed));
+    w_.begin_task(row);
+    Report rep;
+    rep.row = row;
+    try {
+      const TaskResult res = run_task(bed, task.input);
+      if (res.status == "done") {
+        w_.write_task(row, res, rank_);
+        rep.kind = static_cast<std::int64_t>(ReportKind::Done);
+        rep.trapped = res.trapped_count();
+      } else {
+        w_.mark_failed(row, res.failure_reason, rank_);
+        rep.kind = static_cast<std::int64_t>(ReportKind::Failed);
+      }
+    } catch (const std::exception& e) {
+      w_.mark_failed(row, e.what(), rank_);
+      rep.kind = static_cast<std::int64_t>(ReportKind::Failed);
+    }
+    return rep;
+  }
+  const std::set<int>& beds_held() const { return held_; }
+
+ private:
+  const Bed& bed_for(int index, const Task& task) {
+    auto it = beds_.find(index);
+    if (it != beds_.end()) return it->second;
+    Bed bed = build_bed(task.bed.protocol, task.input.material);
+    const std::string& want = w_.info().beds[static_cast<std::size_t>(index)].id;
+    if (bed.id != want)
+      throw RuntimeFailure("bed built for " + want + " has id " + bed.id + " (code version mismatch?)");
+    held_.insert(index);
+    return beds_.emplace(index, std::move(bed)).first->second;
+  }
+
+  store::StoreWriter& w_;
+  int rank_;
+  std::map<std::string, const Task*> by_id_;
+  std::map<int, Bed> beds_;
+  std::set<int> held_;
+};
+
+// ---- master ----
+
+struct Dispatcher {
+  Plan& plan;
+  std::vector<int> pending;  // rows, largest first
+  std::vector<std::set<int>> beds_of_worker;
+  std::vector<char> bed_claimed;
+
+  Dispatcher(Plan& p, int ranks) : plan(p), pending(p.rows), beds_of_worker(static_cast<std::size_t>(ranks)),
+                                   bed_claimed(p.bed_written) {}
+
+  // Largest-first, but a task whose bed the worker already holds is preferred when it costs at
+  // least half as much as the head of the queue (a bed costs seconds to build).
+  Assignment next(int worker) {
+    Assignment a;
+    if (pending.empty()) return a;
+    std::size_t pick = 0;
+    const std::int64_t head = plan.cost[static_cast<std::size_t>(pending[0])];
+    auto& held = beds_of_worker[static_cast<std::size_t>(worker)];
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      const int row = pending[i];
+      if (2 * plan.cost[static_cast<std::size_t>(row)] < head) break;
+      if (held.count(plan.bed_of_row[static_cast<std::size_t>(row)])) {
+        pick = i;
+        break;
+      }
+    }
+    a.row = pending[pick];
+    pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(pick));
+    const int bed = plan.bed_of_row[static_cast<std::size_t>(a.row)];
+    held.insert(bed);
+    if (!bed_claimed[static_cast<std::size_t>(bed)]) {
+      bed_claimed[static_cast<std::size_t>(bed)] = 1;
+      a.write_bed = 1;
+    }
+    return a;
+  }
+};
+
+void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out) {
+  Dispatcher d(plan, size);
+  int active = size - 1;
+  while (active > 0) {
+    Report rep;
+    MPI_Request req;
+    MPI_Status st;
+    MPI_Irecv(&rep, 4, MPI_INT64_T, MPI_ANY_SOURCE, kTagReport, comm, &req);
+    wait_sleeping(&req, &st, [&] { progress.tick(); });
+    const int worker = st.MPI_SOURCE;
+    const auto kind = static_cast<ReportKind>(rep.kind);
+    if (kind != ReportKind::Ready) {
+      const bool failed = kind == ReportKind::Failed;
+      progress.finished(failed, plan.cost[static_cast<std::size_t>(rep.row)], rep.trapped);
+      (failed ? out.failed : out.done)++;
+      ++out.ran;
+    }
+    Assignment a = g_stop_requested.load() ? Assignment{} : d.next(worker);
+    if (a.row == kStop) --active; else progress.started();
+    MPI_Send(&a, 2, MPI_INT64_T, worker, kTagAssign, comm);
+    progress.tick();
+  }
+  out.pending = static_cast<int>(d.pending.size());
+}
+
+void worker_loop(MPI_Comm comm, TaskRunner& runner) {
+  Report rep;  // Ready
+  for (;;) {
+    MPI_Send(&rep, 4, MPI_INT64_T, 0, kTagReport, comm);
+    Assignment a;
+    MPI_Request req;
+    MPI_Irecv(&a, 2, MPI_INT64_T, 0, kTagAssign, comm, &req);
+    wait_sleeping(&req, MPI_STATUS_IGNORE);
+    if (a.row == kStop) return;
+    rep = runner.run(static_cast<int>(a.row), a.write_bed != 0);
+  }
+}
+
+void serial_loop(TaskRunner& runner, Plan& plan, Progress& progress, Outcome& out) {
+  Dispatcher d(plan, 1);
+  while (!d.pending.empty() && !g_stop_requested.load()) {
+    const Assignment a = d.next(0);
+    progress.started();
+    const Report rep = runner.run(static_cast<int>(a.row), a.write_bed != 0);
+    const bool failed = static_cast<ReportKind>(rep.kind) == ReportKind::Failed;
+    progress.finished(failed, plan.cost[static_cast<std::size_t>(a.row)], rep.trapped);
+    (failed ? out.failed : out.done)++;
+    ++out.ran;
+    progress.tick();
+  }
+  out.pending = static_cast<int>(d.pending.size());
+}
+
+}  // namespace
+
+void install_stop_handlers() {
+  std::signal(SIGUSR1, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+
+Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Options& opt,
+                     MPI_Comm comm) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const std::string& path = opt.store_path;
+  int exists = 0;
+  on_root_agreed(comm, [&] {
+    if (table.tasks.empty()) throw InputError("the sweep has no tasks");
+    if (size > 1 && size - 1 > static_cast<int>(table.tasks.size()))
+      throw InputError(std::to_string(size) + " ranks for " + std::to_string(table.tasks.size()) +
+                       " tasks: use at most " + std::to_string(table.tasks.size() + 1) +
+                       " ranks (one master + one worker per task)");
+    exists = std::filesystem::exists(path) ? 1 : 0;
+    if (!exists && opt.must_exist) throw InputError("--resume " + path + ": no such store");
+    if (exists) {
+      check_existing_store(path, spec, table, opt);
+    } else {
+      const auto parent = std::filesystem::absolute(path).parent_path();
+      if (!std::filesystem::is_directory(parent))
+        throw InputError("--store " + path + ": directory " + parent.string() + " does not exist");
+    }
+  });
+  MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
+
+  std::unique_ptr<store::StoreWriter> w;
+  if (!exists) {
+    // Created under a temporary name and renamed once complete, so the store at `path` always
+    // has its whole layout: a kill during creation leaves only the temporary file.
+    const std::string tmp = path + ".creating";
+    {
+      store::StoreWriter c = store::StoreWriter::create(tmp, layout_of(spec, table, opt.manifest_text), comm);
+      c.close();
+    }
+    on_root_agreed(comm, [&] { std::filesystem::rename(tmp, path); });
+    MPI_Barrier(comm);
+  }
+  w = std::make_unique<store::StoreWriter>(store::StoreWriter::open(path, comm));
+
+  Plan plan;
+  Outcome out;
+  std::unique_ptr<Progress> progress;
+  if (rank == 0) {
+    plan = make_plan(*w, table, opt);
+    out.total = plan.total;
+    out.done = plan.done;
+    out.failed = plan.failed;
+    progress = std::make_unique<Progress>(plan.total, plan.total_cost, plan.done + plan.failed,
+                                          plan.done_cost, opt.progress_interval_s, opt.progress_tty);
+    if (!opt.quiet)
+      std::fprintf(stderr, "rodperc sweep: %s: %d tasks, %d done, %d failed, %zu to run on %d %s\n",
+                   path.c_str(), plan.total, plan.done, plan.failed, plan.rows.size(),
+                   size > 1 ? size - 1 : 1, size > 1 ? "workers" : "rank");
+  }
+  TaskRunner runner(*w, table, rank);
+  if (size == 1) {
+    serial_loop(runner, plan, *progress, out);
+  } else if (rank == 0) {
+    master_loop(comm, size, plan, *progress, out);
+  } else {
+    worker_loop(comm, runner);
+  }
+  barrier_sleeping(comm);  // workers done early wait here without spinning
+  w->close();
+  if (rank == 0 && !opt.quiet) progress->final_line();
+  std::int64_t o[5] = {out.total, out.done, out.failed, out.pending, out.ran};
+  MPI_Bcast(o, 5, MPI_INT64_T, 0, comm);
+  return {static_cast<int>(o[0]), static_cast<int>(o[1]), static_cast<int>(o[2]), static_cast<int>(o[3]),
+          static_cast<int>(o[4])};
+}
+
+}  // namespace rodperc::campaign

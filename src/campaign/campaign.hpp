@@ -1,0 +1,53 @@
+#pragma once
+// A campaign: every task of a task table run on MPI into one store (framework.md).
+//
+// Rank 0 is the master: it checks or creates the store, hands out tasks on demand (largest
+// estimated cost first, preferring tasks whose bed the worker already holds), never spins
+// while it waits, and reports progress. Ranks 1.. are workers: each builds the beds it needs
+// (deterministic, so every replica is identical), runs the task, and writes the result into
+// the store itself (independent parallel-HDF5 writes into space allocated at creation). With
+// one rank, that rank does everything in order.
+//
+// Resume is the same call on an existing store: finished tasks (verified by checksum) are
+// kept, everything else runs. Nothing finished is lost, recomputed or duplicated.
+#include <mpi.h>
+
+#include <atomic>
+#include <string>
+
+#include "sweep/sweep_spec.hpp"
+#include "sweep/task_table.hpp"
+
+namespace rodperc::campaign {
+
+struct Options {
+  std::string store_path;
+  bool must_exist = false;          // --resume: refuse to create
+  bool retry_failed = false;        // also rerun tasks recorded as failed
+  bool allow_code_version_change = false;
+  double progress_interval_s = 60;  // non-terminal progress lines
+  bool progress_tty = false;
+  bool quiet = false;
+  std::string manifest_text;        // stored as /meta/manifest when the store is created
+};
+
+struct Outcome {
+  int total = 0;        // tasks in the store selected for this run
+  int done = 0;         // done after the run (including earlier runs)
+  int failed = 0;
+  int pending = 0;      // still unfinished (interrupted)
+  int ran = 0;          // tasks computed by this run
+};
+
+// Set by SIGUSR1/SIGTERM handlers: the master stops handing out tasks, lets running ones
+// finish, and the run returns with pending > 0.
+extern std::atomic<bool> g_stop_requested;
+void install_stop_handlers();
+
+// Collective over `comm`. `rows_selected`: only these task ids run (empty: all of `table`).
+// Bad input (a store of another sweep or version, a foreign file, more ranks than tasks + 1)
+// throws InputError on every rank before anything is written.
+Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Options& opt,
+                     MPI_Comm comm);
+
+}  // namespace rodperc::campaign

@@ -1,0 +1,100 @@
+// rodperc plan: validate and expand a sweep, print what it costs; writes nothing (or, with
+// --manifest, only the manifest).
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "bed/bed_protocol.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "dem/percolation_run.hpp"
+#include "sweep/manifest.hpp"
+#include "sweep/sweep_spec.hpp"
+#include "sweep/task_table.hpp"
+
+namespace rodperc::cli {
+
+namespace {
+
+// ns per rod-step measured on the spot: the sweep's own most expensive task, with a few rods
+// for about a second in a small bed of its protocol (rods fall in and percolate as in the
+// campaign). The estimate is an upper bound: trapped rods are frozen and cost nothing.
+double measure_ns_per_rod_step(const TaskTable& table, double seconds) {
+  const Task& t = table.tasks[static_cast<std::size_t>(table.dispatch_order().front())];
+  BedProtocol p = t.bed.protocol;
+  p.n_bed = std::min(p.n_bed, 400);
+  const Bed bed = build_bed(p, t.input.material);
+  TaskInput in = t.input;
+  in.run.n_rods = 4;
+  in.run.t_end_T = 4.0;
+  in.run.confirm_window_T = 1e9;  // keep every rod integrated: measure the step, not freezing
+  std::int64_t steps = 0;
+  double wall = 0;
+  for (int rep = 0; wall < seconds && rep < 1000; ++rep) {
+    in.seed = t.input.seed + static_cast<std::uint64_t>(rep);
+    const auto t0 = std::chrono::steady_clock::now();
+    const TaskResult r = run_task(bed, in);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    steps += r.rod_steps;
+  }
+  return steps ? wall / static_cast<double>(steps) * 1e9 : 0.0;
+}
+
+}  // namespace
+
+int cmd_plan(const std::vector<std::string>& argv) {
+  Args a("plan", "rodperc plan SWEEP [--json] [--manifest FILE] [--rate NS]",
+         "Validates a sweep file, expands it into its task table and prints the task count, the\n"
+         "beds to build and the cost: rod-steps (an upper bound: trapped rods are frozen) and\n"
+         "core-hours at a rate measured here in about a second. Runs nothing, writes nothing;\n"
+         "--manifest FILE writes the expanded task manifest (docs/sweep_format.md) instead.");
+  a.positional("SWEEP", "sweep file (JSON)")
+      .flag("--json", "print one JSON object instead of text")
+      .option("--manifest", "FILE", "write the task manifest to FILE")
+      .option("--rate", "NS", "use this cost per rod-step [ns] instead of measuring one");
+  if (!a.parse(argv)) return 0;
+  const SweepSpec spec = SweepSpec::from_file(a.str("SWEEP"));
+  const TaskTable table = expand(spec);
+  if (table.tasks.empty()) throw InputError("plan: " + a.str("SWEEP") + " expands to no task");
+  if (a.has("--manifest")) {
+    write_manifest(a.str("--manifest"), spec, table);
+    std::printf("wrote %s: %zu tasks\n", a.str("--manifest").c_str(), table.tasks.size());
+    return 0;
+  }
+  const bool measured = !a.has("--rate");
+  const double ns = measured ? measure_ns_per_rod_step(table, 1.0) : a.number("--rate");
+  if (!(ns > 0)) a.fail("--rate must be > 0 ns");
+  const double rod_steps = static_cast<double>(table.total_est_rod_steps());
+  const double core_hours = rod_steps * ns * 1e-9 / 3600.0;
+  std::map<double, int> per_R;
+  for (const Task& t : table.tasks) ++per_R[t.input.size_ratio];
+  const auto beds = table.beds();
+  if (a.has("--json")) {
+    nlohmann::json j;
+    j["sweep"] = a.str("SWEEP");
+    j["tasks"] = table.tasks.size();
+    j["skipped"] = table.skipped;
+    j["beds"] = nlohmann::json::array();
+    for (const BedKey& b : beds) j["beds"].push_back({{"id", b.id}, {"seed", b.protocol.seed}, {"n_bed", b.protocol.n_bed}});
+    j["rod_steps"] = rod_steps;
+    j["ns_per_rod_step"] = ns;
+    j["rate_measured"] = measured;
+    j["core_hours"] = core_hours;
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("sweep %s: %zu tasks", a.str("SWEEP").c_str(), table.tasks.size());
+  if (!table.skipped.empty()) std::printf(" (%zu invalid combinations skipped)", table.skipped.size());
+  std::printf("\n  per R:");
+  for (const auto& [R, n] : per_R) std::printf(" R=%g: %d", R, n);
+  std::printf("\n  beds to build: %zu\n", beds.size());
+  for (const BedKey& b : beds)
+    std::printf("    %s  seed %llu, %d spheres\n", b.id.c_str(), static_cast<unsigned long long>(b.protocol.seed), b.protocol.n_bed);
+  std::printf("  cost: %.3g rod-steps (upper bound), %.1f ns per rod-step (%s)\n", rod_steps, ns,
+              measured ? "measured now" : "given");
+  std::printf("  estimate: %.3g core-hours, %.3g hours on 64 workers\n", core_hours, core_hours / 64.0);
+  return 0;
+}
+
+}  // namespace rodperc::cli

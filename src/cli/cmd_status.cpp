@@ -1,0 +1,96 @@
+// rodperc status: per (R, L*) done / pending / failed / corrupt of a store, also while a sweep
+// writes it; --pending-manifest writes the unfinished tasks as a manifest for resubmission.
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "store/store.hpp"
+#include "sweep/manifest.hpp"
+#include "sweep/sweep_spec.hpp"
+#include "sweep/task_table.hpp"
+
+namespace rodperc::cli {
+
+int cmd_status(const std::vector<std::string>& argv) {
+  Args a("status", "rodperc status STORE [--json] [--pending-manifest FILE]",
+         "Verifies every task of a store (checksums of what was written) and prints per (R, L*)\n"
+         "how many are done, pending, failed and corrupt. Safe while a sweep is writing the store.");
+  a.positional("STORE", "campaign or single-task store (HDF5)")
+      .flag("--json", "print one JSON object")
+      .option("--pending-manifest", "FILE", "write the tasks that are not done as a manifest");
+  if (!a.parse(argv)) return 0;
+  const std::string path = a.str("STORE");
+  store::StoreReader r(path);
+  const auto& info = r.info();
+  const std::vector<store::TaskStatus> st = r.verify_all();
+  const std::vector<std::int32_t> attempts = r.attempts();
+  struct Count {
+    int done = 0, pending = 0, failed = 0, corrupt = 0;
+  };
+  std::map<std::pair<double, double>, Count> groups;
+  Count all;
+  for (std::size_t i = 0; i < info.tasks.size(); ++i) {
+    const auto& t = info.tasks[i];
+    Count& c = groups[{t.input.size_ratio, round12(t.geometry.Lstar)}];
+    for (Count* k : {&c, &all}) {
+      switch (st[i].state) {
+        case store::TaskState::Done: ++k->done; break;
+        case store::TaskState::Pending: ++k->pending; break;
+        case store::TaskState::Failed: ++k->failed; break;
+        case store::TaskState::Corrupt: ++k->corrupt; break;
+      }
+    }
+  }
+  if (a.has("--pending-manifest")) {
+    const std::string sweep = r.meta("sweep");
+    if (sweep.empty()) throw InputError("status: " + path + " records no sweep (a single-task store?)");
+    const SweepSpec spec = SweepSpec::parse(sweep, path + ":/meta/sweep");
+    const TaskTable full = expand(spec);
+    TaskTable pending;
+    for (std::size_t i = 0; i < info.tasks.size(); ++i) {
+      if (st[i].state == store::TaskState::Done) continue;
+      const Task* t = full.find(info.tasks[i].id);
+      if (!t) throw RuntimeFailure("status: task " + info.tasks[i].id + " of " + path + " is not in its sweep");
+      pending.tasks.push_back(*t);
+    }
+    write_manifest(a.str("--pending-manifest"), spec, pending);
+    std::fprintf(stderr, "wrote %s: %zu tasks not done\n", a.str("--pending-manifest").c_str(), pending.tasks.size());
+  }
+  if (a.has("--json")) {
+    nlohmann::json j;
+    j["store"] = path;
+    j["kind"] = info.kind;
+    j["code_version"] = info.code_version;
+    j["total"] = info.tasks.size();
+    j["done"] = all.done;
+    j["pending"] = all.pending;
+    j["failed"] = all.failed;
+    j["corrupt"] = all.corrupt;
+    j["groups"] = nlohmann::json::array();
+    for (const auto& [k, c] : groups)
+      j["groups"].push_back({{"R", k.first}, {"Lstar", k.second}, {"done", c.done}, {"pending", c.pending},
+                             {"failed", c.failed}, {"corrupt", c.corrupt}});
+    j["tasks"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < info.tasks.size(); ++i) {
+      const auto& t = info.tasks[i];
+      j["tasks"].push_back({{"row", i}, {"id", t.id}, {"R", t.input.size_ratio}, {"Lstar", round12(t.geometry.Lstar)},
+                            {"n", t.input.n}, {"seed", t.input.seed}, {"state", store::to_string(st[i].state)},
+                            {"attempts", attempts.empty() ? 0 : attempts[i]}, {"detail", st[i].detail}});
+    }
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s: %zu tasks: %d done, %d pending, %d failed, %d corrupt\n", path.c_str(), info.tasks.size(),
+              all.done, all.pending, all.failed, all.corrupt);
+  std::printf("%8s %8s %6s %8s %7s %8s\n", "R", "L*", "done", "pending", "failed", "corrupt");
+  for (const auto& [k, c] : groups)
+    std::printf("%8g %8g %6d %8d %7d %8d\n", k.first, k.second, c.done, c.pending, c.failed, c.corrupt);
+  for (std::size_t i = 0; i < info.tasks.size(); ++i)
+    if (st[i].state == store::TaskState::Failed || st[i].state == store::TaskState::Corrupt)
+      std::printf("  %s %s: %s\n", info.tasks[i].id.c_str(), store::to_string(st[i].state), st[i].detail.c_str());
+  return 0;
+}
+
+}  // namespace rodperc::cli

@@ -1,0 +1,160 @@
+// rodperc sweep: a whole campaign on MPI into one store; the same command resumes.
+#include <mpi.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "campaign/campaign.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/mpi_session.hpp"
+#include "store/store.hpp"
+#include "sweep/manifest.hpp"
+#include "sweep/sweep_spec.hpp"
+#include "sweep/task_table.hpp"
+
+namespace rodperc::cli {
+
+namespace {
+
+constexpr int kExitInterrupted = 3;
+constexpr int kExitSomeFailed = 4;
+
+void bcast_text(std::string& s) {
+  long long n = static_cast<long long>(s.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  s.resize(static_cast<std::size_t>(n));
+  if (n) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+}
+
+int run(const std::vector<std::string>& argv, int rank) {
+  Args a("sweep",
+         "mpirun -n P rodperc sweep SWEEP --store FILE [options]\n"
+         "       mpirun -n P rodperc sweep --resume FILE [options]\n"
+         "       mpirun -n P rodperc sweep --manifest MANIFEST --store FILE [options]",
+         "Runs every task of a sweep (or of a manifest) into one parallel HDF5 store. Rank 0 is\n"
+         "the master (it hands out tasks, largest first, and prints progress to stderr); the\n"
+         "other ranks build the beds they need, run tasks and write their results themselves.\n"
+         "With one rank, that rank does everything. On an existing store the same command\n"
+         "resumes: verified finished tasks are kept, everything else runs. SIGUSR1 or SIGTERM:\n"
+         "no new task starts, running ones finish, the store stays consistent.");
+  a.positional("SWEEP", "sweep file (JSON); not with --resume or --manifest", false)
+      .option("--store", "FILE", "campaign store (HDF5): created, or resumed when it exists")
+      .option("--resume", "FILE", "resume this store with the sweep it records")
+      .option("--manifest", "FILE", "run exactly the tasks of this manifest (rodperc plan --manifest)")
+      .flag("--retry-failed", "also rerun tasks recorded as failed")
+      .flag("--allow-version-change", "resume a store written by another rodperc version")
+      .option("--progress-interval", "S", "seconds between progress lines when stderr is not a terminal", "60")
+      .flag("--quiet", "no progress output")
+      .epilog("exit codes: 0 every task done, 2 bad input (nothing changed), 1 runtime failure,\n"
+              "3 stopped early (resume to finish), 4 finished but some tasks failed (rodperc status)");
+  if (!a.parse(argv)) return 0;
+  const int given = (a.has("SWEEP") ? 1 : 0) + (a.has("--resume") ? 1 : 0) + (a.has("--manifest") ? 1 : 0);
+  if (given != 1) a.fail("give exactly one of SWEEP, --resume FILE or --manifest FILE");
+  if (a.has("--resume") && a.has("--store")) a.fail("--resume FILE names the store: drop --store");
+  if (!a.has("--resume") && !a.has("--store")) a.fail("--store FILE is required");
+
+  campaign::Options opt;
+  opt.store_path = a.has("--resume") ? a.str("--resume") : a.str("--store");
+  opt.must_exist = a.has("--resume");
+  opt.retry_failed = a.has("--retry-failed");
+  opt.allow_code_version_change = a.has("--allow-version-change");
+  opt.progress_interval_s = a.number("--progress-interval", 60);
+  opt.progress_tty = isatty(fileno(stderr)) != 0;
+  opt.quiet = a.has("--quiet");
+
+  // The sweep (and manifest) text: from the files, or from the store on --resume. Rank 0
+  // reads, everyone parses the same text.
+  std::string sweep_text, manifest_text, source;
+  int err = 0;
+  std::string msg;
+  if (rank == 0) {
+    try {
+      if (a.has("--resume")) {
+        store::StoreReader r(opt.store_path);
+        sweep_text = r.meta("sweep");
+        manifest_text = r.meta("manifest");
+        if (sweep_text.empty()) throw InputError("--resume " + opt.store_path + ": the store records no sweep (a single-task store?)");
+        source = opt.store_path + ":/meta/sweep";
+      } else if (a.has("--manifest")) {
+        std::FILE* f = std::fopen(a.str("--manifest").c_str(), "rb");
+        if (!f) throw InputError("--manifest " + a.str("--manifest") + ": cannot be read");
+        char buf[65536];
+        for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) manifest_text.append(buf, n);
+        std::fclose(f);
+        source = a.str("--manifest");
+        (void)parse_manifest(manifest_text, source);  // validates every entry
+      } else {
+        (void)SweepSpec::from_file(a.str("SWEEP"));  // validates with JSON paths
+        std::FILE* f = std::fopen(a.str("SWEEP").c_str(), "rb");
+        char buf[65536];
+        for (std::size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;) sweep_text.append(buf, n);
+        if (f) std::fclose(f);
+        source = a.str("SWEEP");
+      }
+    } catch (const InputError& e) {
+      err = 2;
+      msg = e.what();
+    } catch (const std::exception& e) {
+      err = 1;
+      msg = e.what();
+    }
+  }
+  MPI_Bcast(&err, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (err) {
+    bcast_text(msg);
+    if (err == 2) throw InputError("sweep: " + msg);
+    throw RuntimeFailure("sweep: " + msg);
+  }
+  bcast_text(sweep_text);
+  bcast_text(manifest_text);
+  bcast_text(source);
+
+  SweepSpec spec;
+  TaskTable table;
+  if (!manifest_text.empty()) {
+    Manifest m = parse_manifest(manifest_text, source);
+    spec = m.sweep;
+    table = m.table;
+    opt.manifest_text = manifest_text;
+  } else {
+    spec = SweepSpec::parse(sweep_text, source);
+    table = expand(spec);
+  }
+  campaign::install_stop_handlers();
+  const campaign::Outcome o = campaign::run_campaign(spec, table, opt, MPI_COMM_WORLD);
+  if (o.pending > 0) {
+    if (rank == 0)
+      std::fprintf(stderr, "rodperc sweep: stopped with %d tasks unfinished: resume with rodperc sweep --resume %s\n",
+                   o.pending, opt.store_path.c_str());
+    return kExitInterrupted;
+  }
+  if (o.failed > 0) {
+    if (rank == 0)
+      std::fprintf(stderr, "rodperc sweep: finished; %d tasks failed (rodperc status %s; rerun with --retry-failed)\n",
+                   o.failed, opt.store_path.c_str());
+    return kExitSomeFailed;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int cmd_sweep(const std::vector<std::string>& argv) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  try {
+    return run(argv, rank);
+  } catch (const InputError&) {
+    if (rank != 0) return 2;  // every rank agreed on the error: rank 0 prints it once
+    throw;
+  } catch (const std::exception& e) {
+    // A failure on one rank leaves the others waiting in a collective: take them all down.
+    std::fprintf(stderr, "rodperc: rank %d: %s\n", rank, e.what());
+    std::fflush(stderr);
+    MpiSession::abort_all(1);
+    return 1;
+  }
+}
+
+}  // namespace rodperc::cli
