@@ -1,0 +1,126 @@
+// rodperc bed: build a bed with the paper's protocol, import one, or export one.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "bed/bed_protocol.hpp"
+#include "bed/bed_stats.hpp"
+#include "bed/bed_text_io.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "store/atomic_file.hpp"
+#include "store/store.hpp"
+
+namespace rodperc::cli {
+
+Bed load_bed_file(const std::string& path, const std::string& bed_id) {
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw RuntimeFailure("cannot read bed '" + path + "': " + std::strerror(errno));
+    if (std::filesystem::is_directory(path)) throw RuntimeFailure("cannot read bed '" + path + "': it is a directory");
+  }
+  if (store::is_hdf5_file(path)) return store::read_bed_h5(path, bed_id);
+  if (!bed_id.empty()) throw InputError("--bed-id applies to HDF5 files; '" + path + "' is a text bed");
+  return read_bed_text(path);
+}
+
+namespace {
+
+Bed read_any_bed(const std::string& path, const std::string& bed_id) { return load_bed_file(path, bed_id); }
+
+void report(const Bed& bed, const std::string& out) {
+  std::printf("rodperc bed: wrote %s: bed %s, %zu spheres, box %.6g x %.6g x %.6g d_L, phi %.6f\n",
+              out.c_str(), bed.id.c_str(), bed.size(), bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L,
+              bed.packing_fraction());
+}
+
+}  // namespace
+
+int cmd_bed(const std::vector<std::string>& argv) {
+  Args a("bed",
+         "rodperc bed (--seed S [--n-bed N] | --import FILE | --export FILE [--format text|h5]) --out FILE",
+         "Builds the bed of a seed with the paper's protocol (physics.md section 5: random start\n"
+         "at phi 0.1, affine compression to 0.65, decompression to 0.60, relaxation, freeze),\n"
+         "imports a bed made elsewhere, or exports one. Bed files are HDF5 (docs/store_layout.md,\n"
+         "\"Beds\"), with the bed's statistics (phi, g(r), nearest-neighbour gaps, largest overlap).\n"
+         "Text beds: '#' comment lines, a line 'box Lx Ly Lz', then one sphere per line 'x y z [d]'\n"
+         "(units of d_L; whitespace or commas; d defaults to 1).");
+  a.option("--seed", "S", "build the bed of this seed")
+      .option("--n-bed", "N", "spheres of the built bed", "3000")
+      .option("--phi-final", "PHI", "final packing fraction of the built bed", "0.60")
+      .flag("--boundary-only", "scale the box only, not the positions (default: affine)")
+      .option("--import", "FILE", "a text bed or an HDF5 bed/store to convert into a bed file")
+      .option("--export", "FILE", "a bed file or store whose bed to write out")
+      .option("--bed-id", "ID", "which bed of a store holding several (for --import/--export)")
+      .option("--format", "text|h5", "format written by --export", "text")
+      .option("--out", "FILE", "the file to write (--export --format text: - for stdout)")
+      .flag("--quiet", "no final line");
+  if (!a.parse(argv)) return 0;
+  const int modes = (a.has("--seed") ? 1 : 0) + (a.has("--import") ? 1 : 0) + (a.has("--export") ? 1 : 0);
+  if (modes != 1) a.fail("give exactly one of --seed, --import and --export");
+  if (!a.has("--seed")) {
+    for (const char* o : {"--n-bed", "--phi-final", "--boundary-only"})
+      if (a.has(o)) a.fail(std::string(o) + " applies to --seed only");
+  }
+  if (!a.has("--export") && a.has("--format")) a.fail("--format applies to --export only");
+  const std::string out = a.str("--out");
+  const bool quiet = a.has("--quiet");
+  const Material mat;
+
+  if (a.has("--seed")) {
+    BedProtocol p;
+    p.seed = a.u64("--seed", 1);
+    p.n_bed = static_cast<int>(a.integer("--n-bed", 3000, 1, 100000000));
+    p.phi_final = a.number("--phi-final", p.phi_final);
+    p.affine = !a.has("--boundary-only");
+    try {
+      validate_bed_protocol(p);
+    } catch (const InputError& e) {
+      throw InputError("bed: " + std::string(e.what()));
+    }
+    store::TempPath probe(out);  // refuse an unwritable --out before the build
+    const Bed bed = build_bed(p, mat);
+    store::write_bed_h5(bed, out, &mat);
+    if (!quiet) report(bed, out);
+    return 0;
+  }
+  if (a.has("--import")) {
+    store::TempPath probe(out);
+    const Bed bed = read_any_bed(a.str("--import"), a.str("--bed-id", ""));
+    store::write_bed_h5(bed, out);
+    if (!quiet) report(bed, out);
+    return 0;
+  }
+  const std::string fmt = a.str("--format", "text");
+  if (fmt != "text" && fmt != "h5") a.fail("--format must be text or h5, got '" + fmt + "'");
+  if (out == "-") {
+    if (fmt != "text") a.fail("--out - (stdout) is for --format text only");
+    const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
+    // write_bed_text writes files only: go through a temporary file.
+    const std::string t = (std::filesystem::temp_directory_path() / "rodperc-bed-export.txt").string();
+    store::TempPath tmp(t);
+    write_bed_text(bed, tmp.path());
+    std::ifstream in(tmp.path());
+    std::cout << in.rdbuf();
+    std::cout.flush();
+    return 0;
+  }
+  store::TempPath tmp(out);
+  const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
+  if (fmt == "text") {
+    write_bed_text(bed, tmp.path());
+    tmp.commit();
+  } else {
+    store::write_bed_h5(bed, out);
+  }
+  if (!quiet) report(bed, out);
+  return 0;
+}
+
+}  // namespace rodperc::cli

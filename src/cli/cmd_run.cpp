@@ -1,0 +1,175 @@
+// rodperc run: one task into a single-task store (the 1-task case of the campaign layout).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "bed/bed_protocol.hpp"
+#include "bed/bed_stats.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "dem/percolation_run.hpp"
+#include "store/atomic_file.hpp"
+#include "store/store.hpp"
+#include "sweep/sweep_spec.hpp"
+#include "sweep/task_table.hpp"
+
+namespace rodperc::cli {
+
+namespace {
+
+Args run_args() {
+  Args a("run",
+         "rodperc run --R R (--Lstar L | --A A) [--n N|auto] [--seed S] [--rods N] [--t-end T] "
+         "[--bed FILE | --n-bed N] --out FILE [options]",
+         "Runs one task: N rods of size ratio R and length L* (or aspect ratio A) made of n\n"
+         "spheres fall through a frozen bed, and every observable lands in a single-task store\n"
+         "(the campaign layout with one task; docs/store_layout.md). Times are in units of\n"
+         "T = sqrt(d_L/g), lengths in d_L, velocities in V = sqrt(g d_L). Without --bed the bed\n"
+         "of the seed is built with the paper's protocol and stored in the file. The store is\n"
+         "written to a temporary file renamed onto --out at the end: nothing is left at --out on\n"
+         "failure.");
+  a.option("--R", "R", "size ratio d_L / d_S (> 1)")
+      .option("--Lstar", "L", "scaled length l / d_L (give --Lstar or --A)")
+      .option("--A", "A", "aspect ratio l / d_S, 1 <= A <= n (a sphere: --A 1 --n 1)")
+      .option("--n", "N|auto", "constituent spheres, 1..64, or auto (1 for A = 1, 5 below A = 5, else 11)", "auto")
+      .option("--seed", "S", "seed of the rods' initial conditions and of the default bed", "1")
+      .option("--rods", "N", "rods in the task", "1000")
+      .option("--t-end", "T", "end of the run [T]", "200")
+      .option("--sample-dt", "T", "trajectory sample interval [T]", "0.05")
+      .flag("--clip-attractive", "clip the spring-dashpot force at zero (default: unclipped)")
+      .option("--bed", "FILE", "bed to use: a bed or store .h5 file, or a text bed (box line, x y z [d])")
+      .option("--bed-id", "ID", "which bed of a --bed file holding several (a campaign store)")
+      .option("--n-bed", "N", "spheres of the bed built when --bed is not given", "3000")
+      .option("--dt-fraction", "F", "time step as a fraction of the contact time t_c", "0.02")
+      .option("--trap-window", "T", "window of the mean |v_z| trap criterion [T]", "1.2")
+      .option("--trap-threshold", "V", "|v_z| trap threshold [V]", "2.2e-4")
+      .option("--confirm-window", "T", "whole-motion confirmation before freezing a rod [T]", "5")
+      .option("--contact-samples", "N", "contact points sampled per rod", "8")
+      .option("--k-n", "DYN_CM", "normal spring constant [dyn/cm]", "1e5")
+      .option("--gamma-n", "G_S", "normal dashpot [g/s]", "0.47")
+      .option("--out", "FILE", "the store to write (HDF5)")
+      .flag("--quiet", "no progress or final line");
+  return a;
+}
+
+bool stderr_is_tty() { return isatty(fileno(stderr)) != 0; }
+
+}  // namespace
+
+int cmd_run(const std::vector<std::string>& argv) {
+  Args a = run_args();
+  if (!a.parse(argv)) return 0;
+
+  // 1. Inputs (usage errors, exit 2) before any work.
+  TaskInput in;
+  in.material.k_n_dyn_cm = a.number("--k-n", in.material.k_n_dyn_cm);
+  in.material.gamma_n_g_s = a.number("--gamma-n", in.material.gamma_n_g_s);
+  in.size_ratio = a.number("--R");
+  a.require_one_of("--Lstar", "--A");
+  if (a.has("--Lstar")) {
+    const double Ls = a.number("--Lstar");
+    if (!(Ls > 0)) a.fail("--Lstar = " + a.str("--Lstar") + " is invalid: L* must be > 0 (and >= 1/R)");
+    in.A = round12(Ls * in.size_ratio);
+  } else {
+    in.A = a.number("--A");
+  }
+  const std::string nstr = a.str("--n", "auto");
+  in.n = nstr == "auto" ? kAutoN : static_cast<int>(a.integer("--n", 1, kMaxConstituents));
+  in.seed = a.u64("--seed", 1);
+  in.run.n_rods = static_cast<int>(a.integer("--rods", 1000, 1, 100000000));
+  in.run.t_end_T = a.number("--t-end", in.run.t_end_T);
+  in.run.sample_dt_T = a.number("--sample-dt", in.run.sample_dt_T);
+  in.run.clip_attractive = a.has("--clip-attractive");
+  in.run.dt_fraction = a.number("--dt-fraction", in.run.dt_fraction);
+  in.run.trap_window_T = a.number("--trap-window", in.run.trap_window_T);
+  in.run.trap_threshold_V = a.number("--trap-threshold", in.run.trap_threshold_V);
+  in.run.confirm_window_T = a.number("--confirm-window", in.run.confirm_window_T);
+  in.run.contact_sample_per_rod = static_cast<int>(a.integer("--contact-samples", 8, 0, 1000));
+  a.forbid_together("--bed", "--n-bed");
+  if (a.has("--bed-id") && !a.has("--bed")) a.fail("--bed-id needs --bed");
+  BedProtocol protocol;
+  protocol.seed = in.seed;
+  protocol.n_bed = static_cast<int>(a.integer("--n-bed", 3000, 1, 100000000));
+  const std::string out = a.str("--out");
+  const bool quiet = a.has("--quiet");
+
+  Task task;
+  try {
+    task_geometry(in);  // run parameters and geometry: InputError naming the value
+    task = make_task(in, protocol);
+    if (!a.has("--bed")) validate_bed_protocol(task.bed.protocol);
+  } catch (const InputError& e) {
+    throw InputError("run: " + std::string(e.what()));
+  }
+
+  store::TempPath tmp(out);  // InputError when --out cannot be written
+
+  // 2. The bed (unreadable file: runtime failure, exit 1).
+  Bed bed;
+  if (a.has("--bed")) {
+    bed = load_bed_file(a.str("--bed"), a.str("--bed-id", ""));
+  } else {
+    if (!quiet && stderr_is_tty())
+      std::fprintf(stderr, "rodperc run: building the bed of seed %llu (%d spheres)...\n",
+                   static_cast<unsigned long long>(in.seed), protocol.n_bed);
+    bed = build_bed(task.bed.protocol, in.material);
+  }
+  std::string id = task.id;
+  if (a.has("--bed")) {
+    // The id names the inputs and the bed actually used.
+    id = hex16(fnv1a64(task_canonical_json(task.input, task.bed.protocol).dump() + "|bed:" + bed.id));
+  }
+  const BedStats stats = compute_bed_stats(bed);
+
+  // 3. The store: layout, bed, task.
+  store::StoreLayoutSpec spec;
+  spec.kind = "task";
+  spec.material = in.material;
+  spec.beds.push_back(store::bed_slot(bed));
+  store::TaskSlot slot;
+  slot.id = id;
+  slot.input = task.input;
+  slot.bed_index = 0;
+  spec.tasks.push_back(slot);
+  store::StoreWriter w = store::StoreWriter::create(tmp.path(), spec);
+  w.write_bed(0, bed, stats);
+  w.begin_task(0);
+
+  const bool progress = !quiet && stderr_is_tty();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  const int n_rods = in.run.n_rods;
+  TaskResult res = run_task(bed, task.input, 0, -1, [&](int done) {
+    if (!progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done < n_rods && now - last < std::chrono::milliseconds(500)) return;
+    last = now;
+    const double el = std::chrono::duration<double>(now - t0).count();
+    std::fprintf(stderr, "\rrodperc run: %d/%d rods, %.1f s, eta %.0f s   ", done, n_rods, el,
+                 el / done * (n_rods - done));
+    if (done == n_rods) std::fputc('\n', stderr);
+  });
+  w.write_task(0, res, 0);
+  const store::TaskStatus st = w.verify_task(0);
+  w.close();
+  if (st.state != store::TaskState::Done && st.state != store::TaskState::Failed)
+    throw RuntimeFailure("run: the store's task verifies as " + std::string(store::to_string(st.state)) +
+                         (st.detail.empty() ? "" : ": " + st.detail));
+  tmp.commit();
+  if (res.status != "done") {
+    // Recorded in the store (status failed, its reason); exit 1 so that scripts notice.
+    std::fprintf(stderr, "rodperc: run: task %s failed (recorded in %s): %s\n", id.c_str(), out.c_str(),
+                 res.failure_reason.c_str());
+    return 1;
+  }
+  if (!quiet)
+    std::printf("rodperc run: wrote %s: task %s, %d rods, %d trapped, %.2f s\n", out.c_str(), id.c_str(),
+                static_cast<int>(res.rods.size()), res.trapped_count(), res.wall_s);
+  return 0;
+}
+
+}  // namespace rodperc::cli
