@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "bed/bed_protocol.hpp"
+#include "core/error.hpp"
 #include "campaign/campaign.hpp"
 #include "dem/percolation_run.hpp"
 #include "store/store.hpp"
