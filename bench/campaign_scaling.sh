@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Campaign throughput: the same sweep of many equal tasks with mpirun -n 2 (master + 1 worker)
+# and -n 3 (master + 2 workers) on this machine; prints tasks per hour and their ratio, measured
+# in one run (alternating, 2 repeats each, medians). The master sleeps while it waits, so with
+# 2 cores the ratio should approach 2 (target: >= 1.8).
+#   bench/campaign_scaling.sh [BIN]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${1:-build/rodperc}
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
+d=$(mktemp -d)
+trap 'rm -rf "$d"' EXIT
+# 12 tasks of nearly equal cost on one small bed: R = 7, L* 0.30..0.41 (passing rods, never
+# frozen, so each task costs the same number of rod-steps).
+/usr/bin/python3 - "$d/equal.json" <<'PY'
+import json, sys
+tasks = [{"R": 7, "Lstar": round(0.30 + 0.01 * i, 2), "n": 5, "seed": 1} for i in range(12)]
+json.dump({"name": "equal-tasks", "bed": {"n_bed": 400}, "run": {"n_rods": 40, "t_end_T": 20},
+           "tasks": tasks}, open(sys.argv[1], "w"))
+PY
+"$BIN" bed --seed 1 --n-bed 400 --out "$d/warm.h5" >/dev/null  # page cache, CPU frequency
+run() {  # ranks -> seconds
+  rm -f "$d/s.h5"
+  local t0=$EPOCHREALTIME
+  mpirun --oversubscribe -n "$1" "$BIN" sweep "$d/equal.json" --store "$d/s.h5" --quiet
+  /usr/bin/python3 -c "print($EPOCHREALTIME - $t0)"
+}
+declare -a t2 t3
+for rep in 1 2; do
+  t2+=("$(run 2)")
+  t3+=("$(run 3)")
+done
+/usr/bin/python3 - "${t2[@]}" "${t3[@]}" <<'PY'
+import sys, statistics
+v = [float(x) for x in sys.argv[1:]]
+t2, t3 = statistics.median(v[:2]), statistics.median(v[2:])
+print("mpirun -n 2: %.2f s for 12 tasks (%.0f tasks/h), runs %s" % (t2, 12 / t2 * 3600, v[:2]))
+print("mpirun -n 3: %.2f s for 12 tasks (%.0f tasks/h), runs %s" % (t3, 12 / t3 * 3600, v[2:]))
+print("throughput ratio -n 3 / -n 2: %.2f" % (t2 / t3))
+PY
