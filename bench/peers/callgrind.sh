@@ -50,7 +50,7 @@ for c in n5 n11; do
   valgrind --tool=callgrind --toggle-collect='*run_task*' --callgrind-out-file="$d/callgrind.out" \
     "$DRV" run --state "$d/state.bin" --steps "$STEPS" --sample "$S" --rods "$RODS" > "$d/run.out" 2> "$d/valgrind.log"
   ir=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$d/valgrind.log" | tail -1)
-  rs=$(awk '{print $4}' "$d/run.out")
+  rs=$(sed -n 's/.* rod_steps \([0-9]*\).*/\1/p' "$d/run.out")
   [ -n "$ir" ] && [ -n "$rs" ] || { cat "$d/valgrind.log" >&2; exit 1; }
   RESULT[$c]=$(awk -v a="$ir" -v b="$rs" 'BEGIN {printf "%.1f", a / b}')
   echo "R = 7, L* = ${LSTAR[$c]}, n = ${NCON[$c]}: $ir instructions in run_task for $rs rod-steps: ${RESULT[$c]} per rod-step"
