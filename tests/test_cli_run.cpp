@@ -29,6 +29,12 @@ fs::path dir() {
     fs::create_directories(p);
     return p;
   }();
+  static const struct Cleanup {
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(d, ec);
+    }
+  } cleanup;
   return d;
 }
 

@@ -36,6 +36,12 @@ fs::path scratch(const std::string& name) {
     fs::create_directories(d);
     return d;
   }();
+  static const struct Cleanup {
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup;
   return dir / name;
 }
 
