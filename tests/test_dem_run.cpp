@@ -143,3 +143,22 @@ TEST(PercolationRun, InvalidInputsAreRefusedBeforeWork) {
   in = task(10, 5);
   EXPECT_THROW(run_task(small_bed(), in, 5, 20), InputError);
 }
+
+TEST(PercolationRun, ARodStartedInsideAContactIsNotARunaway) {
+  // A sphere pressed 0.002 d_L into a bed sphere, at rest: the spring pushes it out with far
+  // more kinetic energy than 0.1 M g d_L. The energy check counts the elastic energy it
+  // started with, so this is a normal task.
+  const Bed& bed = small_bed();
+  TaskInput in = task(1, 2);
+  in.A = 1;
+  in.n = 1;
+  const double reach = 0.5 * (1.0 + 1.0 / 7.0);
+  const TaskResult r = run_task(bed, in, 0, -1, {}, [&](std::int64_t) {
+    RodState s;
+    s.r[0] = bed.x[0];
+    s.r[1] = bed.y[0];
+    s.r[2] = bed.z[0] + reach - 0.002;
+    return s;
+  });
+  EXPECT_EQ(r.status, "done") << r.failure_reason;
+}

@@ -121,7 +121,6 @@ int run(const std::vector<std::string>& argv, int rank) {
     spec = SweepSpec::parse(sweep_text, source);
     table = expand(spec);
   }
-  campaign::install_stop_handlers();
   const campaign::Outcome o = campaign::run_campaign(spec, table, opt, MPI_COMM_WORLD);
   if (o.pending > 0) {
     if (rank == 0)
@@ -139,6 +138,10 @@ int run(const std::vector<std::string>& argv, int rank) {
 }
 
 }  // namespace
+
+// Installed before MPI starts, so that a stop signal that arrives during start-up (Slurm's
+// --signal can come early) is a clean stop, not a kill.
+void sweep_signal_handlers() { campaign::install_stop_handlers(); }
 
 int cmd_sweep(const std::vector<std::string>& argv) {
   int rank = 0;

@@ -8,7 +8,8 @@ const std::vector<Command>& commands() {
       {"run", "run one task (R, L* or A, n, seed) into a single-task store", cmd_run, false},
       {"summary", "print a store's tasks (trapped, Z, v_p, ...) as a table or JSON", cmd_summary, false},
       {"plan", "validate a sweep file, count its tasks and beds, estimate its cost", cmd_plan, false},
-      {"sweep", "run or resume a campaign on MPI into one store (mpirun -n P rodperc sweep ...)", cmd_sweep, true},
+      {"sweep", "run or resume a campaign on MPI into one store (mpirun -n P rodperc sweep ...)", cmd_sweep, true,
+       sweep_signal_handlers},
       {"status", "done / pending / failed per (R, L*) of a store, also while a sweep runs", cmd_status, false},
   };
   return table;

@@ -16,6 +16,7 @@ struct Command {
   const char* summary;  // one line for `rodperc --help`
   int (*run)(const std::vector<std::string>& args);
   bool needs_mpi;  // main() initialises MPI (MPI_Init_thread) before running it
+  void (*before_mpi)() = nullptr;  // run first (signal handlers that must precede MPI start-up)
 };
 
 const std::vector<Command>& commands();
@@ -30,6 +31,7 @@ int cmd_run(const std::vector<std::string>& args);
 int cmd_summary(const std::vector<std::string>& args);
 int cmd_plan(const std::vector<std::string>& args);
 int cmd_sweep(const std::vector<std::string>& args);
+void sweep_signal_handlers();  // SIGUSR1/SIGTERM: stop after the running tasks
 int cmd_status(const std::vector<std::string>& args);
 
 }  // namespace rodperc::cli

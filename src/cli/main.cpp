@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 2, argv + argc);
   std::unique_ptr<cli::MpiSession> mpi;
   try {
+    if (cmd->before_mpi) cmd->before_mpi();
     if (cmd->needs_mpi) mpi = std::make_unique<cli::MpiSession>(&argc, &argv);
     return cmd->run(args);
   } catch (const InputError& e) {

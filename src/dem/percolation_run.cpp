@@ -83,6 +83,16 @@ void record_trap_contacts(const RodIntegrator& integ, RodResult& rr) {
 
 }  // namespace
 
+TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom) {
+  TaskSampling s;
+  const double dt = geom.dt_T;
+  s.n_steps = static_cast<std::int64_t>(std::ceil(run.t_end_T / dt - 1e-9));
+  s.sample_steps = std::max<std::int64_t>(1, std::llround(run.sample_dt_T / dt));
+  s.n_samples = static_cast<int>(s.n_steps / s.sample_steps) + 1;
+  s.interval_T = static_cast<double>(s.sample_steps) * dt;
+  return s;
+}
+
 RodGeometry task_geometry(const TaskInput& in) {
   check_run_params(in.run);
   return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction);
@@ -118,9 +128,10 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
   const DynamicsParams dyn = make_dynamics(g, in.material, rp.clip_attractive, rp.skin_d_L,
                                            rp.max_overlap_fraction);
   const double dt = g.dt_T;
-  const std::int64_t n_steps = static_cast<std::int64_t>(std::ceil(rp.t_end_T / dt - 1e-9));
-  const std::int64_t sample_steps = std::max<std::int64_t>(1, std::llround(rp.sample_dt_T / dt));
-  const int n_samples = static_cast<int>(n_steps / sample_steps) + 1;
+  const TaskSampling sampling = task_sampling(rp, g);
+  const std::int64_t n_steps = sampling.n_steps;
+  const std::int64_t sample_steps = sampling.sample_steps;
+  const int n_samples = sampling.n_samples;
   const int n_rods = rod_end - rod_begin;
   res.n_samples = n_samples;
   res.rods.resize(n_rods);
@@ -194,7 +205,8 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     };
 
     sample(0);
-    const double energy0 = integ.kinetic_energy() + g.M_m_L * integ.state().r[2];
+    // Elastic energy included: a rod started (or sampled) inside a contact is not a runaway.
+    const double energy0 = integ.kinetic_energy() + g.M_m_L * integ.state().r[2] + integ.elastic_energy();
     std::int64_t step = 0;
     std::int64_t to_sample = sample_steps;  // countdown: no integer division in the step loop
     bool failed = false;
@@ -220,7 +232,7 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
       td.feed_vz(step, s.r[2], std::fabs(s.v[2]));
       if (--to_sample == 0) {
         to_sample = sample_steps;
-        const double energy = integ.kinetic_energy() + g.M_m_L * s.r[2];
+        const double energy = integ.kinetic_energy() + g.M_m_L * s.r[2] + integ.elastic_energy();
         if (!finite_state(s) || energy > energy0 + kEnergyGrowthLimit * g.M_m_L) {
           failed = true;
           std::ostringstream os;

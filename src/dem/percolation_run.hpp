@@ -19,6 +19,15 @@ namespace rodperc {
 RodState initial_rod_state(const PeriodicBox& box, const RodGeometry& geom, std::uint64_t seed,
                            std::int64_t rod);
 
+// Time sampling of a task: the store sizes its trajectories with exactly these numbers.
+struct TaskSampling {
+  std::int64_t n_steps = 0;       // ceil(t_end / dt)
+  std::int64_t sample_steps = 1;  // steps between samples: max(1, round(sample_dt / dt))
+  int n_samples = 0;              // samples per rod, t = 0 included
+  double interval_T = 0;          // sample_steps * dt
+};
+TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom);
+
 // Validates the inputs (InputError) and returns the resolved geometry.
 RodGeometry task_geometry(const TaskInput& in);
 

@@ -7,76 +7,31 @@
 
 namespace rodperc {
 
-TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom) {
-  // Mirrors run_task (dem/percolation_run.cpp): the store preallocates with these numbers and
-  // checks every result against them.
-  TaskSampling s;
-  const double dt = geom.dt_T;
-  s.n_steps = static_cast<std::int64_t>(std::ceil(run.t_end_T / dt - 1e-9));
-  s.sample_steps = std::max<std::int64_t>(1, std::llround(run.sample_dt_T / dt));
-  s.n_samples = static_cast<int>(s.n_steps / s.sample_steps) + 1;
-  s.interval_T = static_cast<double>(s.sample_steps) * dt;
-  return s;
-}
+namespace {
 
-PercolationVelocity percolation_velocity(const TaskResult& res, const PercolationVelocityParams& p) {
-  PercolationVelocity out;
-  const int ns = res.n_samples;
-  const int n_rods = static_cast<int>(res.rods.size());
-  if (ns <= 0 || n_rods == 0) {
-    out.reason = "no trajectories";
-    return out;
-  }
-  if (res.traj_z_d_L.size() < static_cast<std::size_t>(n_rods) * static_cast<std::size_t>(ns)) {
-    out.reason = "trajectories shorter than rods x samples";
-    return out;
-  }
-  const double dts = task_sampling(res.input.run, res.geometry).interval_T;
-  if (!(dts > 0)) {
-    out.reason = "no sample interval";
-    return out;
-  }
-  // Bins of tau on the sample grid: tau in [0, (ns - 1) dts].
-  std::vector<double> sum_tau(ns, 0.0), sum_z(ns, 0.0);
-  std::vector<int> count(ns, 0);
-  int rods_used = 0;
-  for (int i = 0; i < n_rods; ++i) {
-    const RodResult& r = res.rods[i];
-    if (r.entry_time_T < 0) continue;  // never entered the bed
-    bool used = false;
-    const float* z = &res.traj_z_d_L[static_cast<std::size_t>(i) * ns];
-    for (int j = 0; j < ns; ++j) {
-      const double t = static_cast<double>(j) * dts;
-      if (r.trapped && t >= r.trap_time_T) break;  // trapped from then on
-      const double tau = t - r.entry_time_T;
-      if (tau < p.skip_after_entry_T) continue;
-      const double zj = z[j];
-      if (!std::isfinite(zj) || !(zj < -p.min_depth_d_L)) continue;
-      const int k = static_cast<int>(std::floor(tau / dts + 0.5));
-      if (k < 0 || k >= ns) continue;
-      sum_tau[k] += tau;
-      sum_z[k] += zj;
-      ++count[k];
-      used = true;
-    }
-    rods_used += used ? 1 : 0;
-  }
-  out.rods = rods_used;
-  if (rods_used == 0) {
-    out.reason = "no percolating rods (none entered and fell below the entry transient)";
-    return out;
-  }
+struct Line {
+  bool ok = false;
+  std::string reason;
+  double slope = 0, intercept = 0, slope_err = 0;
+  int points = 0;
+  double x_first = 0, x_last = 0;
+};
+
+// OLS line through the bins holding at least min_count rods.
+Line fit_bins(const std::vector<double>& sum_tau, const std::vector<double>& sum_z, const std::vector<int>& count,
+              int min_count, int min_points) {
+  Line out;
   std::vector<double> xs, ys;
-  for (int k = 0; k < ns; ++k) {
-    if (count[k] >= std::max(1, p.min_rods_per_point)) {
+  for (std::size_t k = 0; k < count.size(); ++k) {
+    if (count[k] >= std::max(1, min_count)) {
       xs.push_back(sum_tau[k] / count[k]);
       ys.push_back(sum_z[k] / count[k]);
     }
   }
   out.points = static_cast<int>(xs.size());
-  if (out.points < std::max(3, p.min_points)) {
-    out.reason = "too few points of z_bar(t) to fit (" + std::to_string(out.points) + " < " +
-                 std::to_string(std::max(3, p.min_points)) + ")";
+  const int need = std::max(3, min_points);
+  if (out.points < need) {
+    out.reason = "too few points of z_bar(t) to fit (" + std::to_string(out.points) + " < " + std::to_string(need) + ")";
     return out;
   }
   const Eigen::Index m = out.points;
@@ -85,11 +40,9 @@ PercolationVelocity percolation_velocity(const TaskResult& res, const Percolatio
   const double x0 = xs.front();  // centre tau for conditioning
   for (Eigen::Index i = 0; i < m; ++i) {
     X(i, 0) = 1.0;
-    X(i, 1) = xs[i] - x0;
-    y(i) = ys[i];
+    X(i, 1) = xs[static_cast<std::size_t>(i)] - x0;
+    y(i) = ys[static_cast<std::size_t>(i)];
   }
-  const Eigen::Vector2d beta = X.colPivHouseholderQr().solve(y);
-  const Eigen::VectorXd resid = y - X * beta;
   double xm = 0;
   for (double x : xs) xm += x - x0;
   xm /= static_cast<double>(m);
@@ -99,13 +52,159 @@ PercolationVelocity percolation_velocity(const TaskResult& res, const Percolatio
     out.reason = "all fit points at the same time";
     return out;
   }
+  const Eigen::Vector2d beta = X.colPivHouseholderQr().solve(y);
+  const Eigen::VectorXd resid = y - X * beta;
   const double s2 = resid.squaredNorm() / static_cast<double>(m - 2);
   out.ok = true;
-  out.vp_V = -beta(1);
-  out.vp_err_V = std::sqrt(s2 / sxx);
-  out.intercept_d_L = beta(0) - beta(1) * x0;
-  out.tau_first_T = xs.front();
-  out.tau_last_T = xs.back();
+  out.slope = beta(1);
+  out.slope_err = std::sqrt(s2 / sxx);
+  out.intercept = beta(0) - beta(1) * x0;
+  out.x_first = xs.front();
+  out.x_last = xs.back();
+  return out;
+}
+
+}  // namespace
+
+PercolationVelocity percolation_velocity(const TaskResult& res, const PercolationVelocityParams& p) {
+  return percolation_velocity(std::vector<const TaskResult*>{&res}, p, nullptr);
+}
+
+PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& tasks_in,
+                                         const PercolationVelocityParams& p, ZbarCurve* curve) {
+  PercolationVelocity out;
+  std::vector<const TaskResult*> tasks;
+  for (const TaskResult* t : tasks_in)
+    if (t) tasks.push_back(t);
+  out.tasks = static_cast<int>(tasks.size());
+  if (curve) *curve = ZbarCurve{};
+  double dts = 0;
+  int nbins = 0;
+  bool any_traj = false;
+  for (const TaskResult* t : tasks) {
+    const int ns = t->n_samples;
+    const std::size_t n_rods = t->rods.size();
+    if (ns <= 0 || n_rods == 0) continue;
+    if (t->traj_z_d_L.size() < n_rods * static_cast<std::size_t>(ns)) {
+      out.reason = "trajectories shorter than rods x samples";
+      return out;
+    }
+    const double iv = task_sampling(t->input.run, t->geometry).interval_T;
+    if (!(iv > 0)) {
+      out.reason = "no sample interval";
+      return out;
+    }
+    if (!any_traj) dts = iv;
+    any_traj = true;
+    nbins = std::max(nbins, static_cast<int>(std::ceil(static_cast<double>(ns) * iv / dts)) + 1);
+  }
+  if (!any_traj) {
+    out.reason = "no trajectories";
+    return out;
+  }
+  // Count the rods that will contribute, to size the jackknife.
+  const int G0 = std::max(1, p.jackknife_groups);
+  std::vector<std::vector<double>> g_tau(G0, std::vector<double>(nbins, 0.0)), g_z = g_tau;
+  std::vector<std::vector<int>> g_cnt(G0, std::vector<int>(nbins, 0));
+  std::vector<double> c_sum(nbins, 0.0), c_sum2(nbins, 0.0), c_tau(nbins, 0.0);
+  std::vector<int> c_cnt(nbins, 0);
+  int rods_used = 0;
+  for (const TaskResult* t : tasks) {
+    const int ns = t->n_samples;
+    if (ns <= 0) continue;
+    const double iv = task_sampling(t->input.run, t->geometry).interval_T;
+    for (std::size_t i = 0; i < t->rods.size(); ++i) {
+      const RodResult& r = t->rods[i];
+      if (r.entry_time_T < 0) continue;  // never entered the bed
+      const int g = rods_used % G0;
+      bool used = false;
+      const float* z = &t->traj_z_d_L[i * static_cast<std::size_t>(ns)];
+      for (int j = 0; j < ns; ++j) {
+        const double tt = static_cast<double>(j) * iv;
+        if (r.trapped && tt >= r.trap_time_T) break;  // trapped from then on
+        const double tau = tt - r.entry_time_T;
+        if (tau < -0.5 * dts) continue;
+        const double zj = z[j];
+        if (!std::isfinite(zj)) continue;
+        const int k = static_cast<int>(std::floor(tau / dts + 0.5));
+        if (k < 0 || k >= nbins) continue;
+        c_sum[k] += zj;
+        c_sum2[k] += zj * zj;
+        c_tau[k] += tau;
+        ++c_cnt[k];
+        if (tau < p.skip_after_entry_T || !(zj < -p.min_depth_d_L)) continue;
+        g_tau[g][k] += tau;
+        g_z[g][k] += zj;
+        ++g_cnt[g][k];
+        used = true;
+      }
+      rods_used += used ? 1 : 0;
+    }
+  }
+  if (curve) {
+    for (int k = 0; k < nbins; ++k) {
+      if (c_cnt[k] < std::max(1, p.min_rods_per_point)) continue;
+      const double n = c_cnt[k], mu = c_sum[k] / n;
+      curve->tau_T.push_back(c_tau[k] / n);
+      curve->z_mean_d_L.push_back(mu);
+      curve->z_sd_d_L.push_back(n > 1 ? std::sqrt(std::fmax(0.0, (c_sum2[k] - n * mu * mu) / (n - 1))) : 0.0);
+      curve->rods.push_back(c_cnt[k]);
+    }
+  }
+  out.rods = rods_used;
+  if (rods_used == 0) {
+    out.reason = "no percolating rods (none entered and fell below the entry transient)";
+    return out;
+  }
+  const int G = std::min(G0, rods_used);
+  std::vector<double> s_tau(nbins, 0.0), s_z(nbins, 0.0);
+  std::vector<int> s_cnt(nbins, 0);
+  for (int g = 0; g < G; ++g)
+    for (int k = 0; k < nbins; ++k) {
+      s_tau[k] += g_tau[g][k];
+      s_z[k] += g_z[g][k];
+      s_cnt[k] += g_cnt[g][k];
+    }
+  const Line all = fit_bins(s_tau, s_z, s_cnt, p.min_rods_per_point, p.min_points);
+  out.points = all.points;
+  if (!all.ok) {
+    out.reason = all.reason;
+    return out;
+  }
+  out.ok = true;
+  out.vp_V = -all.slope;
+  out.vp_err_ols_V = all.slope_err;
+  out.intercept_d_L = all.intercept;
+  out.tau_first_T = all.x_first;
+  out.tau_last_T = all.x_last;
+  // Delete-one-group jackknife.
+  std::vector<double> loo;
+  if (G >= 2) {
+    std::vector<double> l_tau(nbins), l_z(nbins);
+    std::vector<int> l_cnt(nbins);
+    for (int g = 0; g < G; ++g) {
+      for (int k = 0; k < nbins; ++k) {
+        l_tau[k] = s_tau[k] - g_tau[g][k];
+        l_z[k] = s_z[k] - g_z[g][k];
+        l_cnt[k] = s_cnt[k] - g_cnt[g][k];
+      }
+      const Line f = fit_bins(l_tau, l_z, l_cnt, p.min_rods_per_point, p.min_points);
+      if (f.ok) loo.push_back(-f.slope);
+    }
+  }
+  out.jackknife_groups = static_cast<int>(loo.size());
+  if (loo.size() >= 2) {
+    double mean = 0;
+    for (double v : loo) mean += v;
+    mean /= static_cast<double>(loo.size());
+    double ss = 0;
+    for (double v : loo) ss += (v - mean) * (v - mean);
+    const double nl = static_cast<double>(loo.size());
+    out.vp_err_V = std::sqrt((nl - 1) / nl * ss);
+  } else {
+    out.vp_err_V = out.vp_err_ols_V;
+    out.vp_err_is_ols = true;
+  }
   return out;
 }
 

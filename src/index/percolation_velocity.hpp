@@ -1,51 +1,70 @@
 #pragma once
-// Percolation velocity v_p of one task from its trajectories (physics.md section 8).
+// Percolation velocity v_p from trajectories (physics.md section 8), of one task or pooled
+// over several (the seeds of one (R, L*), or of one (R, L*, n)).
 //
 // z_bar(tau) is the mean centre height of the rods still percolating at time tau after their
 // own entry (tau = t - entry_time): a rod counts from its entry (its centre crossed z = 0) until
 // its trap time (or the end of the run if never trapped), and only once it is past the entry
 // transient: tau >= skip_after_entry_T and its centre below z = -min_depth_d_L. Samples are
-// grouped on the sample grid of tau (bin k holds tau in [(k - 1/2) dt_s, (k + 1/2) dt_s)),
-// z_bar and tau_bar are the means of each bin holding at least min_rods_per_point rods, and
-// v_p = -slope of the ordinary least-squares line through (tau_bar, z_bar), in units of
-// V = sqrt(g d_L). Its standard error is the OLS one (residual variance / S_xx); neighbouring
-// points of z_bar share rods, so it underestimates the true scatter between seeds.
+// grouped on the sample grid of tau (bin k holds tau in [(k - 1/2) dt_s, (k + 1/2) dt_s), dt_s
+// the sample interval of the first task), z_bar and tau_bar are the means of each bin holding
+// at least min_rods_per_point rods, and v_p = -slope of the ordinary least-squares line through
+// (tau_bar, z_bar), in units of V = sqrt(g d_L). Pooling puts every rod of every task into the
+// same bins.
+//
+// Errors: neighbouring points of z_bar share rods, so the OLS standard error of the slope
+// (vp_err_ols_V) underestimates the scatter. The stated error vp_err_V is a delete-one-group
+// jackknife over the rods (rods dealt round-robin into jackknife_groups groups; each group is
+// left out in turn and the line refitted), which accounts for that correlation; it falls back
+// to the OLS error when fewer than 2 groups give a fit (then vp_err_is_ols is true).
 // Physics-only: no HDF5, no MPI.
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include "dem/percolation_run.hpp"
 #include "dem/task.hpp"
 
 namespace rodperc {
 
-// Time sampling of a task, as run_task does it (the store sizes its trajectories with it).
-struct TaskSampling {
-  std::int64_t n_steps = 0;       // ceil(t_end / dt)
-  std::int64_t sample_steps = 1;  // steps between samples: max(1, round(sample_dt / dt))
-  int n_samples = 0;              // samples per rod, t = 0 included
-  double interval_T = 0;          // sample_steps * dt
-};
-TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom);
+// TaskSampling / task_sampling: dem/percolation_run.hpp (run_task's own sampling).
 
 struct PercolationVelocityParams {
   double skip_after_entry_T = 2.0;  // entry transient left out of the fit
   double min_depth_d_L = 1.0;       // centre below z = -this
   int min_rods_per_point = 3;       // z_bar(tau) points averaging fewer rods are left out
   int min_points = 5;               // fewer fit points: no fit
+  int jackknife_groups = 20;        // groups of rods for the error (at most one per rod)
 };
 
 struct PercolationVelocity {
   bool ok = false;
   std::string reason;    // why there is no fit (ok == false)
   double vp_V = 0;       // -slope [V]
-  double vp_err_V = 0;   // standard error of the slope [V]
+  double vp_err_V = 0;   // stated standard error of v_p [V]: jackknife (see above)
+  double vp_err_ols_V = 0;  // OLS standard error of the slope [V] (too small; for reference)
+  bool vp_err_is_ols = false;
+  int jackknife_groups = 0;  // groups that gave a leave-one-out fit
   double intercept_d_L = 0;
   int points = 0;        // (tau_bar, z_bar) points in the fit
   int rods = 0;          // rods contributing at least one sample
+  int tasks = 0;         // tasks pooled
   double tau_first_T = 0, tau_last_T = 0;  // fitted range of tau
+};
+
+// z_bar(tau) for plotting: every sample from tau = 0 (the entry) until the trap time, on the
+// same bins, without the transient and depth cuts of the fit; bins with fewer than
+// min_rods_per_point rods are left out. sd is the standard deviation over the rods of the bin.
+struct ZbarCurve {
+  std::vector<double> tau_T, z_mean_d_L, z_sd_d_L;
+  std::vector<int> rods;
 };
 
 PercolationVelocity percolation_velocity(const TaskResult& res,
                                          const PercolationVelocityParams& p = {});
+// Pooled over tasks (null pointers are skipped). `curve`, when given, receives z_bar(tau).
+PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& tasks,
+                                         const PercolationVelocityParams& p = {},
+                                         ZbarCurve* curve = nullptr);
 
 }  // namespace rodperc
