@@ -172,34 +172,35 @@ bool RodIntegrator::full_step() {
   const double dt = p_.dt_T;
   const double hm = 0.5 * dt * inv_M_, hi = 0.5 * dt * inv_I_;
   RodState& s = s_;
-  for (int c = 0; c < 3; ++c) {
-    s.v[c] += hm * F_[c];
-    s.w[c] += hi * T_[c];
+  // Without contacts at the last evaluation F_ = T_ = 0: the kicks would add zeros and omega,
+  // with it the cached rotation coefficients, is unchanged.
+  if (contacts_ > 0) {
+    for (int c = 0; c < 3; ++c) {
+      s.v[c] += hm * F_[c];
+      s.w[c] += hi * T_[c];
+    }
+    rot_w2_ = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
+    if (rot_w2_ > 0.0) rotation_coefficients(rot_w2_, rot_c_, rot_s_);
   }
   s.v[2] -= half_g_dt_;
   for (int c = 0; c < 3; ++c) s.r[c] += dt * s.v[c];
-  const double w2 = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
-  if (w2 > 0.0) {
-    rotation_coefficients(w2, rot_c_, rot_s_);
-    rotate_axis();
-  }
+  if (rot_w2_ > 0.0) rotate_axis();
   rebuild_if_needed();
   compute_forces();
-  for (int c = 0; c < 3; ++c) {
-    s.v[c] += hm * F_[c];
-    s.w[c] += hi * T_[c];
-  }
-  s.v[2] -= half_g_dt_;
   if (contacts_ > 0) {
+    for (int c = 0; c < 3; ++c) {
+      s.v[c] += hm * F_[c];
+      s.w[c] += hi * T_[c];
+    }
     // Keep omega perpendicular to u (removes the round-off spin a torque kick leaves). In free
     // flight omega is untouched and the rotation about omega keeps it perpendicular.
     const double wu = s.w[0] * s.u[0] + s.w[1] * s.u[1] + s.w[2] * s.u[2];
     for (int c = 0; c < 3; ++c) s.w[c] -= wu * s.u[c];
+    // The rotation coefficients of this omega serve the steps that follow.
+    rot_w2_ = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
+    if (rot_w2_ > 0.0) rotation_coefficients(rot_w2_, rot_c_, rot_s_);
   }
-  // The rotation coefficients of this omega serve the free-flight steps that may follow.
-  const double w2_end = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
-  rot_w2_ = w2_end;
-  if (w2_end > 0.0) rotation_coefficients(w2_end, rot_c_, rot_s_);
+  s.v[2] -= half_g_dt_;
   return max_alpha_ <= p_.max_overlap_d_L;
 }
 
