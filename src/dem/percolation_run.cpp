@@ -212,6 +212,19 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     bool failed = false;
     std::string why;
     for (step = 1; step <= n_steps; ++step) {
+      // Fast path: a stretch of provable free flight in which nothing is recorded but the trap
+      // window's |v_z| sum (no sample, no bin end, no entry, not stopped). Bitwise the same as
+      // stepping one at a time: the same free steps, the same additions in the same order.
+      if (rr.entry_time_T >= 0 && td.state() == TrapDetector::State::Moving) {
+        const std::int64_t k = std::min({integ.free_flight_steps_left(), to_sample - 1,
+                                         td.steps_to_bin_end() - 1, n_steps - step});
+        if (k > 0) {
+          integ.free_run(k, td.bin_sum());
+          td.advance_within_bin(k);
+          to_sample -= k;
+          step += k;
+        }
+      }
       if (!integ.step()) {
         failed = true;
         std::ostringstream os;

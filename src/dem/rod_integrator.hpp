@@ -53,6 +53,15 @@ class RodIntegrator {
     return full_step();
   }
 
+  // k free-flight steps in a row (k <= free_flight_steps_left()), adding each step's |v_z| to
+  // `abs_vz_sum` in order (the trap detector's running bin sum).
+  void free_run(std::int64_t k, double& abs_vz_sum) {
+    for (std::int64_t i = 0; i < k; ++i) {
+      free_step();
+      abs_vz_sum += std::fabs(s_.v[2]);
+    }
+  }
+
   const RodState& state() const { return s_; }
   const CandidateList& candidates() const { return cand_; }
   // Total force incl. gravity [m_L g] and torque about the centre [m_L g d_L].

@@ -37,6 +37,12 @@ class TrapDetector {
     }
   }
 
+  // For callers that accumulate a stretch of steps themselves (never across a bin end):
+  // steps left in the current bin, the running sum to add |v_z| to, and the step count.
+  std::int64_t steps_to_bin_end() const { return bin_steps_ - bin_fill_; }
+  double& bin_sum() { return bin_sum_; }
+  void advance_within_bin(std::int64_t k) { bin_fill_ += static_cast<int>(k); }
+
   State state() const { return state_; }
   bool stopped_or_confirmed() const { return state_ != State::Moving; }
   // The window starts at the beginning of its first step.
