@@ -81,29 +81,33 @@ class CrashConsistency(unittest.TestCase):
         rng = random.Random(20261213)
         store = os.path.join(self.dir, "killed.h5")
         done = 0
-        kills_after_creation = 0
-        attempts_budget = 0
-        while kills_after_creation < 6 and attempts_budget < 20:
-            attempts_budget += 1
+        kills = 0
+        tries = 0
+        while kills < 6 and tries < 40:
+            tries += 1
             p = start(store)
             if not wait_for_file(store, p):
                 kill_group(p)
-                break  # the sweep finished before the store appeared: nothing to kill
-            # A random moment of the run (the store exists: the kill hits creation's end,
+                continue
+            # A random moment of the run (the store exists: the kill hits the end of creation,
             # bed building, tasks in flight or the final close).
-            time.sleep(rng.uniform(0.0, max(0.5, 0.8 * self.duration)))
+            time.sleep(rng.uniform(0.0, 0.4 * self.duration))
             finished = p.poll() is not None
             kill_group(p)
             st = self.check_consistent(store, done)
             print("kill %d: done %d pending %d corrupt %d attempts %s" % (
-                attempts_budget, st["done"], st["pending"], st["corrupt"],
+                tries, st["done"], st["pending"], st["corrupt"],
                 [t["attempts"] for t in st["tasks"]]), file=sys.stderr)
             done = st["done"]
             if not finished:
-                kills_after_creation += 1
+                kills += 1
             if done == st["total"]:
-                break
-        self.assertGreaterEqual(kills_after_creation, 5, "too few kills landed mid-run")
+                # Finished between kills: it must equal the uninterrupted run; start a new
+                # store so that the remaining kills also land mid-run.
+                self.finish_and_compare(store)
+                os.remove(store)
+                done = 0
+        self.assertGreaterEqual(kills, 5, "too few kills landed mid-run")
         st = self.finish_and_compare(store)
         # No duplicates: every task appears once, done; attempts count the interrupted tries.
         ids = [t["id"] for t in st["tasks"]]
