@@ -10,15 +10,17 @@ BIN=${1:-build/rodperc}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
 d=$(mktemp -d)
 trap 'rm -rf "$d"' EXIT
-# 12 tasks of nearly equal cost on one small bed: R = 7, L* 0.30..0.41 (passing rods, never
-# frozen, so each task costs the same number of rod-steps).
+# 16 tasks of nearly equal cost (about a second each) on one small bed: R = 7, L* 0.30..0.45
+# (passing rods, never frozen, so each task costs about the same number of rod-steps). The
+# fixed costs (mpirun start, store creation, each worker building its bed replica) are paid
+# once per run and count against the ratio.
 /usr/bin/python3 - "$d/equal.json" <<'PY'
 import json, sys
-tasks = [{"R": 7, "Lstar": round(0.30 + 0.01 * i, 2), "n": 5, "seed": 1} for i in range(12)]
-json.dump({"name": "equal-tasks", "bed": {"n_bed": 400}, "run": {"n_rods": 40, "t_end_T": 20},
+tasks = [{"R": 7, "Lstar": round(0.30 + 0.01 * i, 2), "n": 5, "seed": 1} for i in range(16)]
+json.dump({"name": "equal-tasks", "bed": {"n_bed": 300}, "run": {"n_rods": 100, "t_end_T": 40},
            "tasks": tasks}, open(sys.argv[1], "w"))
 PY
-"$BIN" bed --seed 1 --n-bed 400 --out "$d/warm.h5" >/dev/null  # page cache, CPU frequency
+"$BIN" bed --seed 1 --n-bed 300 --out "$d/warm.h5" >/dev/null  # page cache, CPU frequency
 run() {  # ranks -> seconds
   rm -f "$d/s.h5"
   local t0=$EPOCHREALTIME
@@ -34,7 +36,7 @@ done
 import sys, statistics
 v = [float(x) for x in sys.argv[1:]]
 t2, t3 = statistics.median(v[:2]), statistics.median(v[2:])
-print("mpirun -n 2: %.2f s for 12 tasks (%.0f tasks/h), runs %s" % (t2, 12 / t2 * 3600, v[:2]))
-print("mpirun -n 3: %.2f s for 12 tasks (%.0f tasks/h), runs %s" % (t3, 12 / t3 * 3600, v[2:]))
+print("mpirun -n 2: %.2f s for 16 tasks (%.0f tasks/h), runs %s" % (t2, 16 / t2 * 3600, v[:2]))
+print("mpirun -n 3: %.2f s for 16 tasks (%.0f tasks/h), runs %s" % (t3, 16 / t3 * 3600, v[2:]))
 print("throughput ratio -n 3 / -n 2: %.2f" % (t2 / t3))
 PY
