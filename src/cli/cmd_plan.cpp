@@ -18,8 +18,9 @@ namespace rodperc::cli {
 namespace {
 
 // ns per rod-step measured on the spot: the sweep's own most expensive task, with a few rods
-// for about a second in a small bed of its protocol (rods fall in and percolate as in the
-// campaign). The estimate is an upper bound: trapped rods are frozen and cost nothing.
+// for about a second in a small bed of its protocol. The rods run 20 T, so that most of the
+// measured steps are percolation through the bed (the free fall above it is cheaper) and
+// resting rods are frozen as in the campaign.
 double measure_ns_per_rod_step(const TaskTable& table, double seconds) {
   const Task& t = table.tasks[static_cast<std::size_t>(table.dispatch_order().front())];
   BedProtocol p = t.bed.protocol;
@@ -27,8 +28,7 @@ double measure_ns_per_rod_step(const TaskTable& table, double seconds) {
   const Bed bed = build_bed(p, t.input.material);
   TaskInput in = t.input;
   in.run.n_rods = 4;
-  in.run.t_end_T = 4.0;
-  in.run.confirm_window_T = 1e9;  // keep every rod integrated: measure the step, not freezing
+  in.run.t_end_T = 20.0;
   std::int64_t steps = 0;
   double wall = 0;
   for (int rep = 0; wall < seconds && rep < 1000; ++rep) {
