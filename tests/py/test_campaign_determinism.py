@@ -39,5 +39,45 @@ class Determinism(unittest.TestCase):
         self.assertTrue(ranks <= {1, 2}, ranks)
 
 
+class MasterIdles(unittest.TestCase):
+    def test_master_does_not_spin_while_workers_compute(self):
+        import json, signal, subprocess, time
+        d = cu.tmpdir()
+        spec = os.path.join(d, "long.json")
+        tasks = [{"R": 7, "Lstar": round(0.30 + 0.01 * i, 2), "n": 5, "seed": 1} for i in range(4)]
+        with open(spec, "w") as f:
+            json.dump({"name": "long", "bed": {"n_bed": 300}, "run": {"n_rods": 100, "t_end_T": 60},
+                       "tasks": tasks}, f)
+        p = subprocess.Popen(cu.mpirun_cmd(3, "sweep", spec, "--store", os.path.join(d, "s.h5"), "--quiet"),
+                             env=cu.ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                             start_new_session=True)
+        try:
+            def ranks():
+                out = subprocess.run(["pgrep", "-s", str(os.getpgid(p.pid)), "-x", "rodperc"],
+                                     capture_output=True, text=True).stdout.split()
+                return sorted(int(x) for x in out)
+            def cpu_s(pid):
+                with open("/proc/%d/stat" % pid) as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+                return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+            t0 = time.time()
+            while len(ranks()) < 3 and time.time() - t0 < 60:
+                time.sleep(0.1)
+            time.sleep(3.0)  # past start-up: beds are built, tasks run
+            pids = ranks()
+            self.assertEqual(len(pids), 3)
+            master = pids[0]  # mpirun starts rank 0 first
+            before = [cpu_s(x) for x in pids]
+            time.sleep(3.0)
+            after = [cpu_s(x) for x in pids]
+            used = [a - b for a, b in zip(after, before)]
+            # Workers compute; the master sleeps between polls (Open MPI's blocking calls spin).
+            self.assertLess(used[0], 0.3, "master used %.2f s of CPU in 3 s: %s" % (used[0], used))
+            self.assertGreater(max(used[1:]), 1.0, used)
+        finally:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
