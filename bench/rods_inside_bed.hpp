@@ -1,0 +1,38 @@
+#pragma once
+// Rods started inside the bed for the benchmarks (the percolating phase without the fall):
+// uniform x, y, depth 2..Lz-1 d_L, isotropic axis, at rest, rejecting any overlap with the bed
+// (minimum image). Deterministic in the rod index.
+#include <cstdint>
+
+#include "bed/bed.hpp"
+#include "core/random.hpp"
+#include "dem/rod_state.hpp"
+#include "geometry/rod_geometry.hpp"
+
+namespace rodperc::bench {
+
+inline RodState inside_bed(const Bed& bed, const RodGeometry& g, std::int64_t rod) {
+  RandomStream rs(12345, StreamKind::Rod, static_cast<std::uint64_t>(rod));
+  for (;;) {
+    RodState s;
+    s.r[0] = rs.uniform() * bed.box.Lx_d_L;
+    s.r[1] = rs.uniform() * bed.box.Ly_d_L;
+    s.r[2] = -2.0 - rs.uniform() * (bed.box.Lz_d_L - 3.0);
+    rs.unit_vector(s.u[0], s.u[1], s.u[2]);
+    bool clear = true;
+    for (std::size_t j = 0; j < bed.size() && clear; ++j) {
+      for (double off : g.offsets_d_L) {
+        double d[3] = {s.r[0] + off * s.u[0] - bed.x[j], s.r[1] + off * s.u[1] - bed.y[j],
+                       s.r[2] + off * s.u[2] - bed.z[j]};
+        d[0] = PeriodicBox::min_image(d[0], bed.box.Lx_d_L);
+        d[1] = PeriodicBox::min_image(d[1], bed.box.Ly_d_L);
+        d[2] = PeriodicBox::min_image(d[2], bed.box.Lz_d_L);
+        const double reach = 0.5 * (g.d_S_d_L + bed.d[j]);
+        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach) clear = false;
+      }
+    }
+    if (clear) return s;
+  }
+}
+
+}  // namespace rodperc::bench
