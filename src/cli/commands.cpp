@@ -11,6 +11,8 @@ const std::vector<Command>& commands() {
       {"sweep", "run or resume a campaign on MPI into one store (mpirun -n P rodperc sweep ...)", cmd_sweep, true,
        sweep_signal_handlers},
       {"status", "done / pending / failed per (R, L*) of a store, also while a sweep runs", cmd_status, false},
+      {"index", "compute lambda, L*_c, v_p, s_d, <Z>, K_rot/K_tra, ... into the store's /index (after a sweep)", cmd_index, false},
+      {"export", "write one task's bed and rods as VTK (ParaView time series)", cmd_export, false},
   };
   return table;
 }

@@ -33,5 +33,7 @@ int cmd_plan(const std::vector<std::string>& args);
 int cmd_sweep(const std::vector<std::string>& args);
 void sweep_signal_handlers();  // SIGUSR1/SIGTERM: stop after the running tasks
 int cmd_status(const std::vector<std::string>& args);
+int cmd_index(const std::vector<std::string>& args);
+int cmd_export(const std::vector<std::string>& args);
 
 }  // namespace rodperc::cli

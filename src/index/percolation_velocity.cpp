@@ -102,13 +102,13 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
     out.reason = "no trajectories";
     return out;
   }
-  // Count the rods that will contribute, to size the jackknife.
+  // Bins of tau per jackknife group: every sample from the rod's entry until its trap.
   const int G0 = std::max(1, p.jackknife_groups);
   std::vector<std::vector<double>> g_tau(G0, std::vector<double>(nbins, 0.0)), g_z = g_tau;
   std::vector<std::vector<int>> g_cnt(G0, std::vector<int>(nbins, 0));
-  std::vector<double> c_sum(nbins, 0.0), c_sum2(nbins, 0.0), c_tau(nbins, 0.0);
-  std::vector<int> c_cnt(nbins, 0);
-  int rods_used = 0;
+  std::vector<double> c_sum2(nbins, 0.0);
+  std::vector<int> rod_last_bin;  // per entered rod: its last bin (for the count of rods in the fit)
+  int entered = 0;
   for (const TaskResult* t : tasks) {
     const int ns = t->n_samples;
     if (ns <= 0) continue;
@@ -116,47 +116,33 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
     for (std::size_t i = 0; i < t->rods.size(); ++i) {
       const RodResult& r = t->rods[i];
       if (r.entry_time_T < 0) continue;  // never entered the bed
-      const int g = rods_used % G0;
-      bool used = false;
+      const int g = entered % G0;
+      int last = -1;
       const float* z = &t->traj_z_d_L[i * static_cast<std::size_t>(ns)];
       for (int j = 0; j < ns; ++j) {
         const double tt = static_cast<double>(j) * iv;
         if (r.trapped && tt >= r.trap_time_T) break;  // trapped from then on
         const double tau = tt - r.entry_time_T;
-        if (tau < -0.5 * dts) continue;
+        if (tau < 0) continue;
         const double zj = z[j];
         if (!std::isfinite(zj)) continue;
         const int k = static_cast<int>(std::floor(tau / dts + 0.5));
         if (k < 0 || k >= nbins) continue;
-        c_sum[k] += zj;
-        c_sum2[k] += zj * zj;
-        c_tau[k] += tau;
-        ++c_cnt[k];
-        if (tau < p.skip_after_entry_T || !(zj < -p.min_depth_d_L)) continue;
         g_tau[g][k] += tau;
         g_z[g][k] += zj;
         ++g_cnt[g][k];
-        used = true;
+        c_sum2[k] += zj * zj;
+        last = k;
       }
-      rods_used += used ? 1 : 0;
+      rod_last_bin.push_back(last);
+      ++entered;
     }
   }
-  if (curve) {
-    for (int k = 0; k < nbins; ++k) {
-      if (c_cnt[k] < std::max(1, p.min_rods_per_point)) continue;
-      const double n = c_cnt[k], mu = c_sum[k] / n;
-      curve->tau_T.push_back(c_tau[k] / n);
-      curve->z_mean_d_L.push_back(mu);
-      curve->z_sd_d_L.push_back(n > 1 ? std::sqrt(std::fmax(0.0, (c_sum2[k] - n * mu * mu) / (n - 1))) : 0.0);
-      curve->rods.push_back(c_cnt[k]);
-    }
-  }
-  out.rods = rods_used;
-  if (rods_used == 0) {
-    out.reason = "no percolating rods (none entered and fell below the entry transient)";
+  if (entered == 0) {
+    out.reason = "no percolating rods (none entered the bed)";
     return out;
   }
-  const int G = std::min(G0, rods_used);
+  const int G = std::min(G0, entered);
   std::vector<double> s_tau(nbins, 0.0), s_z(nbins, 0.0);
   std::vector<int> s_cnt(nbins, 0);
   for (int g = 0; g < G; ++g)
@@ -165,7 +151,41 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
       s_z[k] += g_z[g][k];
       s_cnt[k] += g_cnt[g][k];
     }
-  const Line all = fit_bins(s_tau, s_z, s_cnt, p.min_rods_per_point, p.min_points);
+  if (curve) {
+    for (int k = 0; k < nbins; ++k) {
+      if (s_cnt[k] < std::max(1, p.min_rods_per_point)) continue;
+      const double n = s_cnt[k], mu = s_z[k] / n;
+      curve->tau_T.push_back(s_tau[k] / n);
+      curve->z_mean_d_L.push_back(mu);
+      curve->z_sd_d_L.push_back(n > 1 ? std::sqrt(std::fmax(0.0, (c_sum2[k] - n * mu * mu) / (n - 1))) : 0.0);
+      curve->rods.push_back(s_cnt[k]);
+    }
+  }
+  // The fit starts at the first bin past the entry transient: tau >= skip_after_entry_T and the
+  // mean of all the rods of the bin below z = -min_depth. The cut is on the bin, never on single
+  // samples (a per-sample depth cut would keep only the faster rods at early tau and bias v_p low).
+  int k_start = -1;
+  for (int k = 0; k < nbins && k_start < 0; ++k)
+    if (s_cnt[k] >= std::max(1, p.min_rods_per_point) && s_tau[k] / s_cnt[k] >= p.skip_after_entry_T &&
+        s_z[k] / s_cnt[k] < -p.min_depth_d_L)
+      k_start = k;
+  int rods_used = 0;
+  for (int last : rod_last_bin) rods_used += k_start >= 0 && last >= k_start;
+  out.rods = rods_used;
+  if (k_start < 0 || rods_used == 0) {
+    out.reason = "no percolating rods past the entry transient (mean centre below z = -" + std::to_string(p.min_depth_d_L).substr(0, 4) +
+                 " d_L at least " + std::to_string(p.skip_after_entry_T).substr(0, 4) + " T after entry)";
+    return out;
+  }
+  auto cut = [&](std::vector<double> v) {
+    for (int k = 0; k < k_start; ++k) v[k] = 0;
+    return v;
+  };
+  auto cut_i = [&](std::vector<int> v) {
+    for (int k = 0; k < k_start; ++k) v[k] = 0;
+    return v;
+  };
+  const Line all = fit_bins(cut(s_tau), cut(s_z), cut_i(s_cnt), p.min_rods_per_point, p.min_points);
   out.points = all.points;
   if (!all.ok) {
     out.reason = all.reason;
@@ -188,7 +208,7 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
         l_z[k] = s_z[k] - g_z[g][k];
         l_cnt[k] = s_cnt[k] - g_cnt[g][k];
       }
-      const Line f = fit_bins(l_tau, l_z, l_cnt, p.min_rods_per_point, p.min_points);
+      const Line f = fit_bins(cut(l_tau), cut(l_z), cut_i(l_cnt), p.min_rods_per_point, p.min_points);
       if (f.ok) loo.push_back(-f.slope);
     }
   }

@@ -4,12 +4,14 @@
 //
 // z_bar(tau) is the mean centre height of the rods still percolating at time tau after their
 // own entry (tau = t - entry_time): a rod counts from its entry (its centre crossed z = 0) until
-// its trap time (or the end of the run if never trapped), and only once it is past the entry
-// transient: tau >= skip_after_entry_T and its centre below z = -min_depth_d_L. Samples are
-// grouped on the sample grid of tau (bin k holds tau in [(k - 1/2) dt_s, (k + 1/2) dt_s), dt_s
-// the sample interval of the first task), z_bar and tau_bar are the means of each bin holding
-// at least min_rods_per_point rods, and v_p = -slope of the ordinary least-squares line through
-// (tau_bar, z_bar), in units of V = sqrt(g d_L). Pooling puts every rod of every task into the
+// its trap time (or the end of the run if never trapped). Samples are grouped on the sample grid
+// of tau (bin k holds tau in [(k - 1/2) dt_s, (k + 1/2) dt_s), dt_s the sample interval of the
+// first task); z_bar and tau_bar are the means of each bin holding at least min_rods_per_point
+// rods. The fit starts past the entry transient, at the first bin with tau_bar >=
+// skip_after_entry_T and z_bar < -min_depth_d_L (a cut on the bin's mean over all its rods, not
+// on single samples: a per-sample depth cut would keep only the faster rods at early tau and
+// bias v_p low), and v_p = -slope of the ordinary least-squares line through (tau_bar, z_bar)
+// from there on, in units of V = sqrt(g d_L). Pooling puts every rod of every task into the
 // same bins.
 //
 // Errors: neighbouring points of z_bar share rods, so the OLS standard error of the slope
@@ -52,9 +54,9 @@ struct PercolationVelocity {
   double tau_first_T = 0, tau_last_T = 0;  // fitted range of tau
 };
 
-// z_bar(tau) for plotting: every sample from tau = 0 (the entry) until the trap time, on the
-// same bins, without the transient and depth cuts of the fit; bins with fewer than
-// min_rods_per_point rods are left out. sd is the standard deviation over the rods of the bin.
+// z_bar(tau) for plotting: the same bins from tau = 0 (the entry) on, the transient included;
+// bins with fewer than min_rods_per_point rods are left out. sd is the standard deviation over
+// the rods of the bin.
 struct ZbarCurve {
   std::vector<double> tau_T, z_mean_d_L, z_sd_d_L;
   std::vector<int> rods;

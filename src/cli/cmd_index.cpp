@@ -1,0 +1,186 @@
+// rodperc index: the derived results of physics.md section 8 into the store's /index group
+// (docs/index.md), optionally as CSV. Serial, after the sweep; re-runnable.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "index/store_index.hpp"
+#include "store/index_io.hpp"
+#include "store/store.hpp"
+#include "sweep/sweep_spec.hpp"
+
+namespace rodperc::cli {
+
+namespace {
+
+std::string f(double x, const char* fmt = "%.3f") {
+  if (!std::isfinite(x)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, fmt, x);
+  return b;
+}
+
+std::string pm(double x, double e, const char* fmt = "%.3f") {
+  if (!std::isfinite(x)) return "-";
+  if (!std::isfinite(e)) return f(x, fmt);
+  return f(x, fmt) + "+-" + f(e, fmt);
+}
+
+void print_tables(const index::StoreIndex& idx) {
+  const index::Table* g = idx.find("groups");
+  const index::Table* c = idx.find("critical");
+  auto col = [](const index::Table* t, const char* n) { return t->find(n); };
+  std::printf("per (R, L*), pooled over seeds and n (lengths d_L, velocities V = sqrt(g d_L)):\n");
+  std::printf("%6s %6s %6s %5s %5s %6s %7s %15s %15s %15s %14s %15s %6s %6s\n", "R", "L*", "A", "tasks", "rods",
+              "trap", "f_trap", "lambda", "v_p", "v_p/sqrt(R-Rp)", "s_d", "Krot/Ktra", "<Z>", "Z_trap");
+  for (std::size_t i = 0; i < g->rows; ++i) {
+    auto F = [&](const char* n) { return col(g, n)->f[i]; };
+    auto I = [&](const char* n) { return col(g, n)->i[i]; };
+    std::printf("%6.3g %6.3g %6.3g %5lld %5lld %6lld %7s %15s %15s %15s %14s %15s %6s %6s\n", F("R"), F("Lstar"),
+                F("A"), static_cast<long long>(I("tasks")), static_cast<long long>(I("rods")),
+                static_cast<long long>(I("trapped")), f(F("trapped_fraction")).c_str(),
+                pm(F("lambda_d_L"), F("lambda_err_d_L"), "%.2f").c_str(), pm(F("vp_V"), F("vp_err_V"), "%.4f").c_str(),
+                pm(F("vp_collapsed"), F("vp_collapsed_err"), "%.4f").c_str(),
+                pm(F("s_d_d_L"), F("s_d_err_d_L"), "%.2f").c_str(),
+                pm(F("Krot_over_Ktra"), F("Krot_over_Ktra_err"), "%.3f").c_str(), f(F("Z_mean_in_contact"), "%.2f").c_str(),
+                f(F("Z_trap_mean"), "%.2f").c_str());
+  }
+  std::printf("\nper R: lambda/d_L = c / (L* - L*_c) over the trapping (R, L*):\n");
+  std::printf("%6s %6s %15s %15s %9s %9s %9s\n", "R", "points", "L*_c", "c", "chi2/dof", "pass_max", "trap_min");
+  for (std::size_t i = 0; i < c->rows; ++i) {
+    auto F = [&](const char* n) { return col(c, n)->f[i]; };
+    std::printf("%6.3g %6lld %15s %15s %9s %9s %9s\n", F("R"), static_cast<long long>(col(c, "points")->i[i]),
+                pm(F("Lstar_c"), F("Lstar_c_err")).c_str(), pm(F("c"), F("c_err")).c_str(), f(F("chi2_dof"), "%.2f").c_str(),
+                f(F("Lstar_pass_max"), "%.3g").c_str(), f(F("Lstar_trap_min"), "%.3g").c_str());
+  }
+}
+
+}  // namespace
+
+int cmd_index(const std::vector<std::string>& argv) {
+  Args a("index", "rodperc index FILE [--csv DIR] [--partial] [--R-p R] [--quiet]",
+         "Computes the derived results of a store (physics.md section 8; definitions and layout in\n"
+         "docs/index.md) and writes them into its /index group, replacing a previous index:\n"
+         "per task, per (R, L*, n) and per (R, L*) pooled over seeds: trapped fraction, penetration\n"
+         "length lambda (GLS fit of N_trap/N = 1 - exp(z/lambda)) with its error, passing flag,\n"
+         "percolation velocity v_p (V = sqrt(g d_L)) with a jackknife error, v_p/sqrt(R - R_p),\n"
+         "<Z> and K_rot/K_tra of percolating rods, Z and distinct bed spheres of trapped rods,\n"
+         "orientation and contact distributions, stopping distance s_d; per R: L*_c and c of\n"
+         "lambda/d_L = c/(L* - L*_c). A quantity that cannot be computed is NaN with its reason\n"
+         "(listed at the end). Only /index is written, serially; run it after the sweep.");
+  a.positional("FILE", "store written by rodperc sweep or rodperc run")
+      .option("--csv", "DIR", "also write every table as CSV into DIR (created)")
+      .flag("--partial",
+            "index the finished tasks of a store that has pending or corrupt ones (only when no sweep is "
+            "writing it: a running sweep and the index write must not overlap)")
+      .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
+      .flag("--quiet", "print only the summary line");
+  if (!a.parse(argv)) return 0;
+  const std::string path = a.str("FILE");
+  index::IndexParams prm;
+  prm.R_p = a.number("--R-p", 4.5);
+  std::vector<index::IndexTask> tasks;
+  int pending = 0, corrupt = 0, failed = 0;
+  index::StoreIndex idx;
+  store::IndexAttributes attrs;
+  {
+    store::StoreReader rd(path);  // closed at the end of this block, before the index is written
+    const store::StoreInfo& info = rd.info();
+    const std::vector<store::TaskStatus> st = rd.verify_all();
+    for (std::size_t row = 0; row < info.tasks.size(); ++row) {
+      const store::TaskLayout& t = info.tasks[row];
+      index::IndexTask it;
+      it.row = static_cast<int>(row);
+      it.id = t.id;
+      it.state = store::to_string(st[row].state);
+      it.detail = st[row].detail;
+      it.R = t.input.size_ratio;
+      it.Lstar = round12(t.geometry.Lstar);
+      it.n = t.input.n;
+      pending += st[row].state == store::TaskState::Pending;
+      corrupt += st[row].state == store::TaskState::Corrupt;
+      failed += st[row].state == store::TaskState::Failed;
+      tasks.push_back(it);
+    }
+    if ((pending || corrupt) && !a.has("--partial"))
+      throw InputError("index: " + path + " has " + std::to_string(pending + corrupt) + " unfinished tasks (" +
+                       std::to_string(pending) + " pending, " + std::to_string(corrupt) +
+                       " corrupt): a sweep may still be writing it. Index it after the sweep has ended (rodperc status " +
+                       path + "), or pass --partial to index the finished tasks when no sweep is running");
+    idx = index::build_index(
+        tasks,
+        [&](const index::IndexTask& t) {
+          TaskResult r = rd.read_task(t.row);
+          // The index reads the z trajectories only.
+          std::vector<float>().swap(r.traj_theta_deg);
+          std::vector<float>().swap(r.traj_vz_V);
+          return r;
+        },
+        prm);
+    if (idx.tasks_used == 0)
+      throw InputError("index: " + path + " has no finished task to index (" + std::to_string(failed) + " failed, " +
+                       std::to_string(pending) + " pending, " + std::to_string(corrupt) + " corrupt)");
+    attrs.text["store_code_version"] = info.code_version;
+    attrs.text["store_kind"] = info.kind;
+  }
+  attrs.numbers["vp_skip_after_entry_T"] = prm.vp.skip_after_entry_T;
+  attrs.numbers["vp_min_depth_d_L"] = prm.vp.min_depth_d_L;
+  attrs.numbers["vp_min_rods_per_point"] = prm.vp.min_rods_per_point;
+  attrs.numbers["vp_jackknife_groups"] = prm.vp.jackknife_groups;
+  attrs.numbers["R_t"] = prm.R_t;
+  attrs.numbers["trap_min_trapped"] = prm.trap.min_trapped;
+  attrs.numbers["trap_min_at_risk"] = prm.trap.min_at_risk;
+  attrs.numbers["critical_min_points"] = prm.critical.min_points;
+  attrs.numbers["stop_fit_window_T"] = prm.stop.fit_window_T;
+  attrs.numbers["stop_fit_min_fraction"] = prm.stop.fit_min_fraction;
+  attrs.numbers["stop_skip_after_entry_T"] = prm.stop.skip_after_entry_T;
+  attrs.numbers["stop_before_T"] = prm.stop.before_T;
+  attrs.numbers["stop_after_T"] = prm.stop.after_T;
+  store::write_index(path, idx, attrs);
+
+  if (a.has("--csv")) {
+    const std::filesystem::path dir = a.str("--csv");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw RuntimeFailure("index: cannot create " + dir.string() + ": " + ec.message());
+    auto open = [&](const std::string& name) {
+      std::ofstream os(dir / name);
+      if (!os) throw RuntimeFailure("index: cannot write " + (dir / name).string());
+      return os;
+    };
+    for (const index::Table& t : idx.tables) {
+      {
+        std::ofstream os = open(t.name + ".csv");
+        index::write_csv(t, os);
+      }
+      for (const std::string& fam : index::families(t)) {
+        std::ofstream os = open(t.name + "_" + fam + ".csv");
+        index::write_csv_family(t, fam, os);
+      }
+    }
+  }
+  if (!a.has("--quiet")) {
+    print_tables(idx);
+    std::size_t main_misses = 0;
+    for (const auto& u : idx.unfitted) main_misses += u.table == "groups" || u.table == "critical";
+    std::printf("\nnot computed (NaN; the reason is in the table's <quantity>_reason column and in /index/unfitted):\n");
+    for (const auto& u : idx.unfitted)
+      if (u.table == "groups" || u.table == "critical")
+        std::printf("  %s %s: %s: %s\n", u.table.c_str(), u.key.c_str(), u.quantity.c_str(), u.reason.c_str());
+    if (idx.unfitted.size() > main_misses)
+      std::printf("  and %zu in the groups_n and tasks tables (/index/unfitted)\n", idx.unfitted.size() - main_misses);
+  }
+  std::printf("index: %s: %d tasks indexed, %d left out (%d failed, %d pending, %d corrupt), %zu groups, %zu quantities "
+              "not computed%s\n",
+              path.c_str(), idx.tasks_used, idx.tasks_excluded, failed, pending, corrupt, idx.find("groups")->rows,
+              idx.unfitted.size(), a.has("--csv") ? (", CSV in " + a.str("--csv")).c_str() : "");
+  return 0;
+}
+
+}  // namespace rodperc::cli

@@ -1,0 +1,83 @@
+#pragma once
+// The index of a store (physics.md section 8; the layout and every definition: docs/index.md).
+//
+//   std::vector<index::IndexTask> tasks = ...;           // every row: its result when finished
+//   index::StoreIndex idx = index::build_index(tasks);   // the tables
+//   store::write_index(path, idx);                       // into the store's /index group
+//
+// Tables (one row each):
+//   tasks      per finished task;
+//   groups_n   per (R, L*, n), pooled over seeds;
+//   groups     per (R, L*), pooled over seeds and n (the paper's pooling: the quantities are
+//              n-independent by its claim, which groups_n lets one check);
+//   critical   per R: L*_c and c from lambda/d_L = c/(L* - L*_c) over the trapping groups;
+//   excluded   tasks left out (pending, failed, corrupt) with the reason;
+//   unfitted   every quantity that could not be computed, with the reason.
+// A quantity that cannot be computed is NaN with a reason string in its `<name>_reason`
+// column and a line in StoreIndex::unfitted; no number is ever made up.
+// Physics result types only: no HDF5, no MPI.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/task.hpp"
+#include "index/percolation_velocity.hpp"
+#include "index/stopping.hpp"
+#include "index/table.hpp"
+#include "index/trapping.hpp"
+
+namespace rodperc::index {
+
+constexpr int kIndexVersion = 1;
+
+struct IndexParams {
+  double R_p = 4.5;          // collapse v_p / sqrt(R - R_p)
+  // Pore-throat threshold sqrt(3)/(2 - sqrt(3)): at R <= R_t spheres trap too, every length
+  // traps and no critical length bounds a passing regime, so L*_c is fitted only above it.
+  double R_t = 1.7320508075688772 / (2 - 1.7320508075688772);
+  TrapLengthParams trap;
+  CriticalLengthParams critical;
+  PercolationVelocityParams vp;
+  StoppingParams stop;
+  int max_curve_points = 400;  // z_bar(tau) is decimated to at most this many points
+  int trapfrac_points = 101;   // N_trap(D)/N on this many depths from 0 to the deepest trap
+};
+
+// One row of the store's task table, as the index sees it.
+struct IndexTask {
+  int row = 0;
+  std::string id;
+  std::string state = "done";   // "done", "failed", "pending", "corrupt": only "done" is indexed
+  std::string detail;           // failure / corruption reason
+  double R = 0, Lstar = 0;      // grouping keys (L* rounded as in /tasks/Lstar)
+  int n = 0;
+};
+
+// Reads one done task's result (the index needs the rods, /perc and the z trajectories).
+using TaskLoader = std::function<TaskResult(const IndexTask&)>;
+
+struct Unfitted {
+  std::string table, key, quantity, reason;
+};
+
+struct StoreIndex {
+  std::vector<Table> tables;       // tasks, groups_n, groups, critical, excluded, unfitted
+  std::vector<Unfitted> unfitted;  // groups_n, groups and critical first, then tasks
+  IndexParams params;
+  int tasks_used = 0, tasks_excluded = 0;
+  const Table* find(const std::string& name) const;
+};
+
+// Loads the tasks of one (R, L*) at a time (memory: one group's trajectories).
+StoreIndex build_index(const std::vector<IndexTask>& tasks, const TaskLoader& load, const IndexParams& p = {});
+// In-memory results (tests): task i is row i, every one done.
+StoreIndex build_index(const std::vector<TaskResult>& results, const IndexParams& p = {});
+
+// P(theta)/sin(theta) of a histogram of a polar angle over [lo, hi] degrees in equal bins: the
+// fraction of counts in bin k over (cos theta_k - cos theta_{k+1}); 1 for an isotropic axis
+// folded to [0, 90], 1/2 for isotropic points on a sphere over [0, 180] (the paper's
+// normalisation, integral of P over [0, pi] = 1). NaN when the histogram is empty.
+std::vector<double> density_over_sin(const std::vector<std::int64_t>& hist, double lo_deg, double hi_deg);
+
+}  // namespace rodperc::index

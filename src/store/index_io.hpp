@@ -1,0 +1,41 @@
+#pragma once
+// The /index group of a store (docs/index.md): serial HDF5 access, after a campaign.
+//
+// write_index() opens a closed store read-write with the POSIX driver and touches nothing but
+// /index: it writes the new tables into /index.tmp (removing a leftover of an interrupted
+// run first), then removes the old /index and renames /index.tmp to /index. An interruption
+// before the rename leaves the previous index in place; the task data are never written. While
+// it writes, it holds an exclusive flock on the file, so two `rodperc index` runs cannot
+// interleave. It cannot see a sweep that has the store open (sweeps take no lock and, with
+// file locking off, HDF5 cannot tell either): rodperc index refuses stores with unfinished
+// tasks unless told otherwise (cmd_index.cpp). HDF5 does not reuse the space of a removed
+// group, so every rewrite leaves the size of the previous index unused in the file
+// (`h5repack` reclaims it).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "index/store_index.hpp"
+#include "index/table.hpp"
+
+namespace rodperc::store {
+
+struct IndexAttributes {
+  std::map<std::string, std::string> text;   // string attributes of /index
+  std::map<std::string, double> numbers;     // f64 attributes of /index
+};
+
+// Replaces /index of the store at `path`. InputError when the file is not a rodperc store;
+// RuntimeFailure (H5Error) when it cannot be written or another process holds the lock.
+void write_index(const std::string& path, const index::StoreIndex& idx, const IndexAttributes& attrs = {});
+
+// True when the store has a complete /index.
+bool has_index(const std::string& path);
+
+// The tables of /index (InputError when there is none), in the order they were written.
+std::vector<index::Table> read_index(const std::string& path);
+// A string or number attribute of /index ("" / NaN when absent).
+std::string index_attr_string(const std::string& path, const std::string& name);
+double index_attr_number(const std::string& path, const std::string& name);
+
+}  // namespace rodperc::store

@@ -1,0 +1,541 @@
+// The index (src/index, src/store/index_io): fits on synthetic data whose answers are known,
+// within the errors they state; refusals that say why; the /index group of a store.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "core/error.hpp"
+#include "dem/percolation_run.hpp"
+#include "index/percolation_velocity.hpp"
+#include "index/stopping.hpp"
+#include "index/store_index.hpp"
+#include "index/trapping.hpp"
+#include "store/index_io.hpp"
+#include "store/store.hpp"
+
+using namespace rodperc;
+using namespace rodperc::index;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("rodperc_test_index_" + std::to_string(getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  static const struct Cleanup {
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup;
+  return dir / name;
+}
+
+// Trap depths from an exponential of mean lambda; each rod reaches, by the end of the run, an
+// independent depth C in [censor, censor + 5]: it is trapped when its trap depth is above C, and
+// free at C otherwise (non-informative censoring, as a run of fixed length does).
+void draw_depths(std::mt19937_64& rng, double lambda, int N, double censor, std::vector<double>& trap,
+                 std::vector<double>& free) {
+  std::exponential_distribution<double> ex(1.0 / lambda);
+  std::uniform_real_distribution<double> u(0, 1);
+  trap.clear();
+  free.clear();
+  for (int i = 0; i < N; ++i) {
+    const double d = ex(rng), C = censor + 5 * u(rng);
+    if (d <= C) trap.push_back(d);
+    else free.push_back(C);
+  }
+}
+
+struct Synth {
+  double v = 0.2;          // mean percolation speed [V]
+  double v_spread = 0.03;  // rod-to-rod spread
+  double lambda = INFINITY;  // trap depths ~ Exp(lambda); infinite: nobody traps
+  double t_d = 4, k = 1;   // deceleration before the trap (stopping_model)
+  double noise = 0.01;     // per-sample noise on z [d_L]
+};
+
+// A task whose rods enter at t ~ 0.3 T, fall at their own speed, and (when their drawn depth
+// is reached before t_end) decelerate as stopping_model says and stop there.
+TaskResult synthetic_task(double R, double Lstar, std::uint64_t seed, int rods, double t_end, const Synth& s,
+                          std::mt19937_64& rng) {
+  TaskResult r;
+  r.input.size_ratio = R;
+  r.input.A = Lstar * R;
+  r.input.n = auto_constituents(r.input.A);
+  r.input.seed = seed;
+  r.input.run.n_rods = rods;
+  r.input.run.t_end_T = t_end;
+  r.input.run.sample_dt_T = 0.1;
+  r.geometry = task_geometry(r.input);
+  r.input.n = r.geometry.n;
+  const TaskSampling smp = task_sampling(r.input.run, r.geometry);
+  const int ns = smp.n_samples;
+  r.n_samples = ns;
+  r.rods.resize(rods);
+  r.traj_z_d_L.assign(static_cast<std::size_t>(rods) * ns, 0.f);
+  r.traj_theta_deg = r.traj_vz_V = r.traj_z_d_L;
+  std::normal_distribution<double> nv(s.v, s.v_spread), nz(0, s.noise);
+  std::uniform_real_distribution<double> ue(0.2, 0.4);
+  std::exponential_distribution<double> ex(std::isfinite(s.lambda) ? 1.0 / s.lambda : 1.0);
+  for (int i = 0; i < rods; ++i) {
+    RodResult& rr = r.rods[i];
+    for (double& a : rr.contact_polar_trap_deg) a = NAN;
+    const double te = ue(rng), v = std::fmax(0.05, nv(rng));
+    rr.entry_time_T = te;
+    const double D = std::isfinite(s.lambda) ? ex(rng) : INFINITY;
+    const double sd = v * s.t_d / (s.k + 1);
+    const double before = D >= sd ? s.t_d + (D - sd) / v : s.t_d * std::pow(D / sd, 1.0 / (s.k + 1));
+    const double t_trap = te + before;
+    const bool trapped = std::isfinite(D) && t_trap + 2.0 < t_end;
+    for (int j = 0; j < ns; ++j) {
+      const double t = j * smp.interval_T;
+      double z;
+      if (t < te) z = 0.2;
+      else if (!std::isfinite(D)) z = -v * (t - te);
+      else if (t < t_trap) z = -D + stopping_model(t - t_trap, v, s.t_d, s.k);
+      else z = -D;
+      if (t >= te) z += nz(rng);
+      r.traj_z_d_L[static_cast<std::size_t>(i) * ns + j] = static_cast<float>(z);
+    }
+    if (trapped) {
+      rr.trapped = 1;
+      rr.trap_time_T = t_trap;
+      rr.trap_depth_d_L = D;
+      rr.Z_trap = 5;
+      rr.distinct_trap = 4;
+      rr.theta_trap_deg = 45;
+    }
+    rr.final_z_d_L = r.traj_z_d_L[static_cast<std::size_t>(i) * ns + ns - 1];
+  }
+  r.t_reached_T = t_end;
+  return r;
+}
+
+}  // namespace
+
+// ---- penetration length ----
+
+TEST(IndexTrapLength, RecoversLambdaWithinItsStatedError) {
+  std::mt19937_64 rng(12345);
+  int within2 = 0, within3 = 0, total = 0;
+  for (double lambda : {1.5, 4.0, 8.0}) {
+    for (int rep = 0; rep < 30; ++rep) {
+      std::vector<double> trap, free;
+      draw_depths(rng, lambda, 600, 15.0, trap, free);
+      const TrapLengthFit f = fit_trap_length(trap, free);
+      ASSERT_TRUE(f.ok) << f.reason;
+      ASSERT_GT(f.lambda_err_d_L, 0);
+      const double pull = (f.lambda_d_L - lambda) / f.lambda_err_d_L;
+      within2 += std::fabs(pull) < 2;
+      within3 += std::fabs(pull) < 3;
+      ++total;
+      // The least-squares fit and the maximum-likelihood check agree within the error.
+      EXPECT_LT(std::fabs(f.lambda_d_L - f.lambda_ml_d_L), 2 * f.lambda_err_d_L);
+      // The fitted range ends at a trap depth, inside the drawn range.
+      EXPECT_LE(f.depth_max_d_L, 20.0);
+      EXPECT_GT(f.depth_max_d_L, 3 * lambda > 15 ? 5.0 : 2 * lambda);
+      // The error is of the size counting statistics allow (lambda / sqrt(N_trap)).
+      EXPECT_LT(f.lambda_err_d_L, 2.0 * lambda / std::sqrt(static_cast<double>(f.trapped_in_range)));
+    }
+  }
+  // Gaussian: 95.4% within 2 sigma, 99.7% within 3.
+  EXPECT_GE(within3, total - 1) << within3 << " of " << total;
+  EXPECT_GE(within2, static_cast<int>(0.85 * total)) << within2 << " of " << total;
+}
+
+TEST(IndexTrapLength, SaysWhyItCannotFit) {
+  TrapLengthFit f = fit_trap_length({1.0, 2.0, 0.5}, std::vector<double>(100, 20.0));
+  EXPECT_FALSE(f.ok);
+  EXPECT_TRUE(std::isnan(f.lambda_d_L));
+  EXPECT_NE(f.reason.find("too few trapped rods"), std::string::npos) << f.reason;
+  f = fit_trap_length({}, std::vector<double>(10, 20.0));
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("no rod trapped"), std::string::npos) << f.reason;
+  f = fit_trap_length({}, {});
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("no rods"), std::string::npos) << f.reason;
+  // Too few rods still at risk below the surface: no range to fit.
+  f = fit_trap_length(std::vector<double>(6, 0.0), std::vector<double>(3, -0.2));
+  EXPECT_FALSE(f.ok);
+  EXPECT_TRUE(std::isnan(f.lambda_d_L));
+}
+
+TEST(IndexTrapLength, RodsStuckNearTheSurfaceAreCensoredNotCounted) {
+  // Rods rocking in a cage near the top never meet the trap criterion: free at the end, at
+  // shallow depths. Each is censored at its own depth, so the deep part of the curve stays.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.3, 2.0);
+  int in3 = 0;
+  for (int rep = 0; rep < 20; ++rep) {
+    std::vector<double> trap, free;
+    draw_depths(rng, 3.0, 500, 25.0, trap, free);
+    for (int i = 0; i < 30; ++i) free.push_back(u(rng));
+    const TrapLengthFit f = fit_trap_length(trap, free);
+    ASSERT_TRUE(f.ok) << f.reason;
+    EXPECT_GT(f.depth_max_d_L, 8.0);
+    EXPECT_EQ(f.censored, 30);
+    in3 += std::fabs(f.lambda_d_L - 3.0) < 3 * f.lambda_err_d_L;
+  }
+  EXPECT_GE(in3, 19);
+}
+
+TEST(IndexTrapLength, KaplanMeierIsTheTrappedFractionWithoutCensoring) {
+  const std::vector<double> trap = {0.5, 1.0, 1.0, 2.0, 4.0};
+  const std::vector<double> grid = {0.0, 0.7, 1.0, 3.0, 10.0};
+  // Three rods never trap but went deeper than every trap: no censoring inside the range.
+  const std::vector<double> F = trapped_fraction_km(trap, {20, 20, 20}, grid);
+  const std::vector<double> want = {0, 1.0 / 8, 3.0 / 8, 4.0 / 8, 5.0 / 8};
+  for (std::size_t i = 0; i < grid.size(); ++i) EXPECT_NEAR(F[i], want[i], 1e-12) << grid[i];
+  // A rod censored at 0.7 leaves the risk set: the later steps are larger than 1/8.
+  const std::vector<double> G = trapped_fraction_km(trap, {0.7, 20, 20}, grid);
+  EXPECT_NEAR(G[1], 1.0 / 8, 1e-12);
+  EXPECT_NEAR(G[2], 1 - (7.0 / 8) * (4.0 / 6), 1e-12);
+}
+
+// ---- critical length ----
+
+TEST(IndexCriticalLength, RecoversLstarCAndC) {
+  const std::vector<double> L = {0.54, 0.57, 0.6, 0.65, 0.71, 0.86, 1.0};
+  const double c = 1.1, Lc = 0.52;
+  std::vector<double> lam, err;
+  for (double x : L) {
+    lam.push_back(c / (x - Lc));
+    err.push_back(0.05 * c / (x - Lc));
+  }
+  CriticalLengthFit f = fit_critical_length(L, lam, err);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_NEAR(f.Lstar_c, Lc, 1e-6);
+  EXPECT_NEAR(f.c, c, 1e-6);
+  EXPECT_GT(f.Lstar_c_err, 0);
+  EXPECT_GT(f.c_err, 0);
+  // Noisy points with their errors: recovered within the stated errors.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0, 1);
+  int in3 = 0, in2 = 0, n = 0;
+  for (int rep = 0; rep < 40; ++rep) {
+    std::vector<double> y;
+    for (std::size_t i = 0; i < L.size(); ++i) y.push_back(lam[i] + err[i] * g(rng));
+    f = fit_critical_length(L, y, err);
+    ASSERT_TRUE(f.ok) << f.reason;
+    const double p1 = (f.Lstar_c - Lc) / f.Lstar_c_err, p2 = (f.c - c) / f.c_err;
+    in3 += std::fabs(p1) < 3 && std::fabs(p2) < 3;
+    in2 += std::fabs(p1) < 2;
+    ++n;
+    EXPECT_LT(f.Lstar_c, 0.54);
+  }
+  EXPECT_GE(in3, n - 1);
+  EXPECT_GE(in2, static_cast<int>(0.8 * n));
+}
+
+TEST(IndexCriticalLength, SaysWhyItCannotFit) {
+  CriticalLengthFit f = fit_critical_length({0.6, 0.8}, {5.0, 2.0}, {0.5, 0.2});
+  EXPECT_FALSE(f.ok);
+  EXPECT_TRUE(std::isnan(f.Lstar_c));
+  EXPECT_NE(f.reason.find("too few trapping points"), std::string::npos) << f.reason;
+  f = fit_critical_length({0.6, 0.8, 1.0}, {1.0, 2.0, 3.0}, {0.1, 0.1, 0.1});
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("does not decrease"), std::string::npos) << f.reason;
+  // Points without a lambda (NaN) are not counted.
+  f = fit_critical_length({0.6, 0.8, 1.0}, {5.0, NAN, 2.0}, {0.5, 0.2, 0.2});
+  EXPECT_FALSE(f.ok);
+  EXPECT_EQ(f.points, 2);
+}
+
+// ---- percolation velocity ----
+
+TEST(IndexPercolationVelocity, PooledSlopeRecoveredWithinTheJackknifeError) {
+  std::mt19937_64 rng(99);
+  Synth s;
+  s.v = 0.2;
+  s.v_spread = 0.04;
+  s.noise = 0.05;
+  int in2 = 0, in3 = 0, n = 0;
+  for (int rep = 0; rep < 20; ++rep) {
+    const TaskResult a = synthetic_task(7, 0.43, 1, 60, 30, s, rng);
+    const TaskResult b = synthetic_task(7, 0.43, 2, 60, 30, s, rng);
+    const PercolationVelocity f = percolation_velocity({&a, &b});
+    ASSERT_TRUE(f.ok) << f.reason;
+    EXPECT_EQ(f.tasks, 2);
+    EXPECT_EQ(f.rods, 120);
+    EXPECT_FALSE(f.vp_err_is_ols);
+    // The OLS error ignores that the points share rods: far smaller than the real scatter.
+    EXPECT_GT(f.vp_err_V, 2 * f.vp_err_ols_V);
+    const double pull = (f.vp_V - s.v) / f.vp_err_V;
+    in2 += std::fabs(pull) < 2;
+    in3 += std::fabs(pull) < 3;
+    ++n;
+  }
+  EXPECT_GE(in3, n - 1);
+  EXPECT_GE(in2, static_cast<int>(0.8 * n));
+}
+
+TEST(IndexPercolationVelocity, ZbarCurveStartsAtEntry) {
+  std::mt19937_64 rng(3);
+  Synth s;
+  s.v_spread = 0;
+  s.noise = 0;
+  const TaskResult a = synthetic_task(7, 0.43, 1, 20, 10, s, rng);
+  ZbarCurve c;
+  const PercolationVelocity f = percolation_velocity({&a}, {}, &c);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_NEAR(f.vp_V, 0.2, 1e-4);
+  ASSERT_FALSE(c.tau_T.empty());
+  EXPECT_LT(c.tau_T.front(), 0.06);
+  for (std::size_t i = 0; i < c.tau_T.size(); ++i) {
+    EXPECT_NEAR(c.z_mean_d_L[i], -0.2 * c.tau_T[i], 1e-4);
+    EXPECT_LE(c.rods[i], 20);
+    if (c.tau_T[i] > 0.2 && c.tau_T[i] < 9.5) EXPECT_EQ(c.rods[i], 20);
+  }
+}
+
+TEST(IndexPercolationVelocity, TooFewPointsRefused) {
+  std::mt19937_64 rng(4);
+  Synth s;
+  s.v_spread = 0;
+  s.noise = 0;
+  // The rods pass z = -1 (the end of the entry transient) at tau = 5 T; the run ends soon after.
+  const TaskResult a = synthetic_task(7, 0.43, 1, 10, 5.5, s, rng);
+  const PercolationVelocity f = percolation_velocity({&a});
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("too few points"), std::string::npos) << f.reason;
+  const TaskResult b = synthetic_task(7, 0.43, 1, 10, 3.0, s, rng);  // ends inside the transient
+  const PercolationVelocity g = percolation_velocity({&b});
+  EXPECT_FALSE(g.ok);
+  EXPECT_NE(g.reason.find("past the entry transient"), std::string::npos) << g.reason;
+  const PercolationVelocity none = percolation_velocity(std::vector<const TaskResult*>{});
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.reason.find("no trajectories"), std::string::npos) << none.reason;
+}
+
+// ---- stopping distance ----
+
+TEST(IndexStopping, RecoversTheStoppingDistance) {
+  std::mt19937_64 rng(21);
+  Synth s;
+  s.v = 0.2;
+  s.v_spread = 0.0;
+  s.lambda = 6;
+  s.t_d = 5;
+  s.k = 1;
+  s.noise = 0.01;
+  const double sd_true = s.v * s.t_d / (s.k + 1);  // 0.5 d_L
+  const TaskResult a = synthetic_task(7, 0.71, 1, 200, 80, s, rng);
+  const TaskResult b = synthetic_task(7, 0.71, 2, 200, 80, s, rng);
+  StoppingCurve c;
+  const StoppingFit f = stopping_distance({&a, &b}, {}, &c);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_NEAR(f.s_d_d_L, sd_true, 0.05);
+  EXPECT_GT(f.s_d_err_d_L, 0);
+  EXPECT_LT(std::fabs(f.s_d_d_L - sd_true), 3 * f.s_d_err_d_L + 0.01);
+  EXPECT_NEAR(f.v_approach_V, 0.2, 0.01);
+  EXPECT_NEAR(f.dt_depart_T, -5, 0.5);
+  ASSERT_FALSE(c.dt_T.empty());
+  // The aligned mean passes through (0, 0).
+  for (std::size_t i = 0; i < c.dt_T.size(); ++i)
+    if (std::fabs(c.dt_T[i]) < 1e-9) EXPECT_NEAR(c.dz_mean_d_L[i], 0, 0.01);
+}
+
+TEST(IndexStopping, SaysWhyItCannotFit) {
+  std::mt19937_64 rng(22);
+  Synth s;
+  s.lambda = 3;
+  const TaskResult a = synthetic_task(7, 0.71, 1, 3, 40, s, rng);
+  StoppingFit f = stopping_distance({&a});
+  EXPECT_FALSE(f.ok);
+  EXPECT_TRUE(std::isnan(f.s_d_d_L));
+  EXPECT_NE(f.reason.find("too few trapped rods"), std::string::npos) << f.reason;
+  // Rods that never trap give nothing to align.
+  Synth p;
+  const TaskResult b = synthetic_task(7, 0.43, 1, 30, 20, p, rng);
+  f = stopping_distance({&b});
+  EXPECT_FALSE(f.ok);
+}
+
+// ---- the whole index on synthetic tasks ----
+
+namespace {
+struct Campaign {
+  std::vector<TaskResult> results;
+};
+// R = 7: lambda(L*) = 1.1/(L* - 0.52) at trapping lengths, a passing L* = 0.43; two seeds each.
+const Campaign& campaign() {
+  static const Campaign c = [] {
+    Campaign k;
+    std::mt19937_64 rng(2024);
+    for (double L : {0.43, 0.6, 0.65, 0.71, 0.86, 1.0}) {
+      for (std::uint64_t seed : {1, 2}) {
+        Synth s;
+        s.lambda = L < 0.5 ? INFINITY : 1.1 / (L - 0.52);
+        k.results.push_back(synthetic_task(7, L, seed, 400, 160, s, rng));
+      }
+    }
+    return k;
+  }();
+  return c;
+}
+}  // namespace
+
+TEST(IndexBuild, PoolsSeedsAndRecoversTheCriticalLength) {
+  const StoreIndex idx = build_index(campaign().results);
+  const Table* g = idx.find("groups");
+  const Table* gn = idx.find("groups_n");
+  const Table* t = idx.find("tasks");
+  const Table* cr = idx.find("critical");
+  ASSERT_TRUE(g && gn && t && cr && idx.find("excluded") && idx.find("unfitted"));
+  EXPECT_EQ(t->rows, 12u);
+  EXPECT_EQ(g->rows, 6u);
+  EXPECT_EQ(gn->rows, 6u);  // one n per L* here
+  EXPECT_EQ(idx.tasks_used, 12);
+  for (std::size_t i = 0; i < g->rows; ++i) {
+    EXPECT_EQ(g->find("tasks")->i[i], 2);
+    EXPECT_EQ(g->find("rods")->i[i], 800);
+    const double L = g->find("Lstar")->f[i];
+    if (L < 0.5) {
+      EXPECT_EQ(g->find("passing")->i[i], 1);
+      EXPECT_TRUE(std::isnan(g->find("lambda_d_L")->f[i]));
+      EXPECT_EQ(g->find("lambda_reason")->s[i], "no rod trapped");
+    } else {
+      EXPECT_EQ(g->find("passing")->i[i], 0);
+      const double lam = 1.1 / (L - 0.52), fit = g->find("lambda_d_L")->f[i], err = g->find("lambda_err_d_L")->f[i];
+      EXPECT_LT(std::fabs(fit - lam), 3.5 * err) << "L* = " << L << ": " << fit << " +- " << err << " vs " << lam;
+      EXPECT_NEAR(g->find("Z_trap_mean")->f[i], 5.0, 1e-12);
+      EXPECT_EQ(g->find("Z_trap_hist")->i[i * (kMaxZ + 1) + 5], g->find("trapped")->i[i]);
+    }
+    EXPECT_NEAR(g->find("vp_V")->f[i], 0.2, 4 * g->find("vp_err_V")->f[i] + 0.003);
+    EXPECT_NEAR(g->find("vp_collapsed")->f[i], g->find("vp_V")->f[i] / std::sqrt(7 - 4.5), 1e-12);
+  }
+  ASSERT_EQ(cr->rows, 1u);
+  const double Lc = cr->find("Lstar_c")->f[0], Lce = cr->find("Lstar_c_err")->f[0];
+  const double c = cr->find("c")->f[0], ce = cr->find("c_err")->f[0];
+  EXPECT_EQ(cr->find("points")->i[0], 5);
+  EXPECT_LT(std::fabs(Lc - 0.52), 3 * Lce) << Lc << " +- " << Lce;
+  EXPECT_LT(std::fabs(c - 1.1), 3 * ce) << c << " +- " << ce;
+  EXPECT_NEAR(cr->find("Lstar_pass_max")->f[0], 0.43, 1e-12);
+  EXPECT_NEAR(cr->find("Lstar_trap_min")->f[0], 0.6, 1e-12);
+  // Every NaN of the groups table is listed with its reason.
+  bool listed = false;
+  for (const Unfitted& u : idx.unfitted)
+    listed = listed || (u.table == "groups" && u.quantity == "lambda" && u.reason == "no rod trapped");
+  EXPECT_TRUE(listed);
+}
+
+// ---- /index in a store ----
+
+namespace {
+std::string synthetic_store(const std::string& name, int pending) {
+  const std::string path = scratch(name).string();
+  store::StoreLayoutSpec spec;
+  spec.kind = "campaign";
+  store::BedSlot b;
+  b.id = "synthetic-bed";
+  b.n_spheres = 1;
+  spec.beds.push_back(b);
+  const auto& res = campaign().results;
+  for (std::size_t i = 0; i < 4; ++i) {
+    store::TaskSlot s;
+    s.id = "t" + std::to_string(i);
+    s.input = res[i + 2].input;
+    spec.tasks.push_back(s);
+  }
+  store::StoreWriter w = store::StoreWriter::create(path, spec);
+  for (int i = 0; i < 4 - pending; ++i) w.write_task(i, res[static_cast<std::size_t>(i) + 2]);
+  w.close();
+  return path;
+}
+}  // namespace
+
+TEST(IndexStore, WritesReplacesAndReadsTheIndexGroupOnly) {
+  const std::string path = synthetic_store("index.h5", 0);
+  std::vector<TaskResult> four(campaign().results.begin() + 2, campaign().results.begin() + 6);
+  StoreIndex idx = build_index(four);
+  store::write_index(path, idx);
+  ASSERT_TRUE(store::has_index(path));
+  std::vector<Table> back = store::read_index(path);
+  ASSERT_EQ(back.size(), idx.tables.size());
+  for (std::size_t k = 0; k < back.size(); ++k) {
+    const Table& a = idx.tables[k];
+    const Table& b = back[k];
+    EXPECT_EQ(a.name, b.name);
+    ASSERT_EQ(a.rows, b.rows) << a.name;
+    ASSERT_EQ(a.columns.size(), b.columns.size()) << a.name;
+    for (std::size_t c = 0; c < a.columns.size(); ++c) {
+      const Column& x = a.columns[c];
+      const Column& y = b.columns[c];
+      EXPECT_EQ(x.name, y.name);
+      EXPECT_EQ(x.width, y.width) << x.name;
+      EXPECT_EQ(x.units, y.units) << x.name;
+      EXPECT_EQ(x.family, y.family) << x.name;
+      EXPECT_EQ(x.i, y.i) << x.name;
+      EXPECT_EQ(x.s, y.s) << x.name;
+      ASSERT_EQ(x.f.size(), y.f.size()) << x.name;
+      for (std::size_t q = 0; q < x.f.size(); ++q)
+        if (!(std::isnan(x.f[q]) && std::isnan(y.f[q]))) EXPECT_EQ(x.f[q], y.f[q]) << x.name;
+    }
+  }
+  EXPECT_DOUBLE_EQ(store::index_attr_number(path, "R_p"), 4.5);
+  // Re-running replaces the group.
+  IndexParams p;
+  p.R_p = 4.0;
+  store::write_index(path, build_index(four, p));
+  EXPECT_DOUBLE_EQ(store::index_attr_number(path, "R_p"), 4.0);
+  EXPECT_EQ(store::read_index(path).size(), idx.tables.size());
+  // The task data are untouched: every task still verifies.
+  store::StoreReader rd(path);
+  for (const store::TaskStatus& st : rd.verify_all()) EXPECT_EQ(st.state, store::TaskState::Done) << st.detail;
+}
+
+TEST(IndexStore, RefusesWhatIsNotAStore) {
+  const std::string path = scratch("not_a_store.h5").string();
+  {
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs("hello", f);
+    std::fclose(f);
+  }
+  EXPECT_THROW(store::write_index(path, build_index(std::vector<TaskResult>{})), InputError);
+  EXPECT_THROW(store::read_index(synthetic_store("no_index.h5", 0)), InputError);
+}
+
+#ifdef RODPERC_BIN
+namespace {
+int run_cli(const std::string& args, std::string* out = nullptr) {
+  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string s;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) s.append(buf, n);
+  const int st = pclose(p);
+  if (out) *out = s;
+  return WEXITSTATUS(st);
+}
+}  // namespace
+
+TEST(IndexCli, RefusesUnfinishedStoresUnlessPartialAndWritesCsv) {
+  const std::string path = synthetic_store("partial.h5", 1);
+  std::string out;
+  EXPECT_EQ(run_cli("index " + path, &out), 2) << out;
+  EXPECT_NE(out.find("unfinished"), std::string::npos) << out;
+  EXPECT_FALSE(store::has_index(path));
+  const std::string csv = scratch("csv").string();
+  EXPECT_EQ(run_cli("index " + path + " --partial --csv " + csv, &out), 0) << out;
+  EXPECT_TRUE(store::has_index(path));
+  for (const char* f : {"tasks.csv", "groups.csv", "groups_n.csv", "critical.csv", "excluded.csv", "unfitted.csv",
+                        "groups_zbar.csv", "groups_stop.csv", "groups_trapfrac.csv"})
+    EXPECT_TRUE(fs::exists(fs::path(csv) / f)) << f;
+  const std::vector<Table> back = store::read_index(path);
+  for (const Table& t : back)
+    if (t.name == "excluded") {
+      ASSERT_EQ(t.rows, 1u);
+      EXPECT_EQ(t.find("state")->s[0], "pending");
+    }
+}
+#endif
