@@ -16,10 +16,7 @@ build/rodperc plan "$SWEEP"
 ranks=$(( $(nproc) + 1 ))
 mpirun --oversubscribe -n "$ranks" build/rodperc sweep "$SWEEP" --store "$OUT/campaign.h5" --progress-interval 30
 build/rodperc status "$OUT/campaign.h5"
-if build/rodperc --help | grep -q '^  index'; then
-  build/rodperc index "$OUT/campaign.h5" --csv "$OUT/index"
-fi
-if [ -f analysis/figures.py ]; then
-  /usr/bin/python3 analysis/figures.py "$OUT/campaign.h5" --out "$OUT/figures"
-  echo "figures in $OUT/figures"
-fi
+# The derived results into the store's /index (and as CSV), then every figure the store supports.
+build/rodperc index "$OUT/campaign.h5" --csv "$OUT/index"
+/usr/bin/python3 analysis/figures.py "$OUT/campaign.h5" --out "$OUT/figures" --rodperc build/rodperc
+echo "demo: index tables in $OUT/index, figures in $OUT/figures (list: $OUT/figures/figures.txt), ${SECONDS} s in all"
