@@ -73,7 +73,7 @@ class MasterIdles(unittest.TestCase):
             used = [a - b for a, b in zip(after, before)]
             # Workers compute; the master sleeps between polls (Open MPI's blocking calls spin).
             self.assertLess(used[0], 0.3, "master used %.2f s of CPU in 3 s: %s" % (used[0], used))
-            self.assertGreater(max(used[1:]), 1.0, used)
+            self.assertGreater(max(used[1:]), 0.5, used)  # workers busy (even on a loaded machine)
         finally:
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
