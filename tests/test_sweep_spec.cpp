@@ -43,7 +43,7 @@ struct Shipped {
 TEST(SweepSpec, ShippedSweepsParseAndExpand) {
   const Shipped expected[] = {
       {"tiny.json", 6, 2, 0, 2e8},
-      {"demo.json", 32, 2, 0, 1.2e10},
+      {"demo.json", 51, 2, 0, 3e10},  // ~10 minutes on 2 cores (rods trap early and freeze)
       {"phase_diagram.json", 470, 5, 10, 3e12},
       {"r7_lengths.json", 55, 5, 0, 3e11},
       {"n_independence.json", 24, 3, 2, 1.5e11},
