@@ -271,7 +271,7 @@ def fig_rods(c):
             x = (k - (n - 1) / 2) * (dS - delta)
             ax.add_patch(plt.Circle((x, y), dS / 2, fc=(0.2, 0.4, 0.85, 0.55), ec="navy", lw=0.5))
         ax.text(0.75, y, r"$R=%s$, $A=%s$, $L_*=%s$, $n=%d$, $\delta/d_\mathrm{S}=%s$" % (
-            fmt(R), fmt(A), fmt(A / R), n, fmt(delta / dS, 2)), va="center", fontsize=7)
+            fmt(R), fmt(A), fmt(A / R), n, fmt(delta / dS, 2)), va="center", fontsize=8)
     ax.add_patch(plt.Circle((-1.1, 0), 0.5, fc="0.85", ec="0.4"))
     ax.text(-1.1, -0.75, r"$d_\mathrm{L}$", ha="center", fontsize=7)
     ax.set_xlim(-1.7, 3.2)
@@ -547,9 +547,10 @@ def fig_vp_n(c):
         n = GN["n"][v]
         axs[0][0].errorbar(n, GN["vp_V"][v], yerr=GN["vp_err_V"][v], fmt="o-", ms=4, color=col, capsize=2,
                            label=r"$R = %s$, $L_* = %s$" % (fmt(k[0]), fmt(k[1])))
-        if has_lam:
-            axs[0][1].errorbar(n, GN["lambda_d_L"][v], yerr=GN["lambda_err_d_L"][v], fmt="s-", ms=4, color=col,
-                               capsize=2)
+        lam_ok = np.isfinite(GN["lambda_d_L"][v])
+        if has_lam and lam_ok.any():
+            axs[0][1].errorbar(n[lam_ok], GN["lambda_d_L"][v][lam_ok], yerr=GN["lambda_err_d_L"][v][lam_ok], fmt="s-",
+                               ms=4, color=col, capsize=2)
         for i in v:
             rows += [int(x) for x in str(GN["task_rows"][i]).split(";") if x]
     axs[0][0].set_xlabel(r"$n$")
@@ -798,7 +799,9 @@ def main(argv=None):
     ap.add_argument("--R", type=float, help="size ratio of the single-R figures (default: 7 when present)")
     ap.add_argument("--rodperc", help="rodperc binary for fig01b (default: $RODPERC_BIN, build/rodperc, PATH)")
     ap.add_argument("--only", help="comma-separated figure ids to draw")
+    ap.add_argument("--dpi", type=float, default=150, help="resolution of the PNG files [default: 150]")
     a = ap.parse_args(argv)
+    plt.rcParams["savefig.dpi"] = a.dpi
     try:
         store = rodperc_h5.Store(a.store)
     except (OSError, ValueError) as e:

@@ -68,7 +68,7 @@ def export_t0(store, task, rodperc, outdir):
         raise RuntimeError("rodperc export failed: " + (r.stderr.strip() or r.stdout.strip()))
 
 
-def render(bed, rods, out, title="", caption="", azim=-58.0, elev=18.0, dpi=150):
+def render(bed, rods, out, title="", caption="", azim=-58.0, elev=22.0, dpi=None):
     """bed, rods: read_vtp results (bed spheres; rods at t = 0). Writes `out` (PNG or PDF)."""
     a, e = np.radians(azim), np.radians(elev)
     fwd = np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])  # towards the viewer

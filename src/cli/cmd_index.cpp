@@ -36,7 +36,7 @@ void print_tables(const index::StoreIndex& idx) {
   const index::Table* g = idx.find("groups");
   const index::Table* c = idx.find("critical");
   auto col = [](const index::Table* t, const char* n) { return t->find(n); };
-  std::printf("per (R, L*), pooled over seeds and n (lengths d_L, velocities V = sqrt(g d_L)):\n");
+  std::printf("per (R, L*), pooled over seeds, at the paper's n when present (lengths d_L, velocities V = sqrt(g d_L)):\n");
   std::printf("%6s %6s %6s %5s %5s %6s %7s %15s %15s %15s %14s %15s %6s %6s\n", "R", "L*", "A", "tasks", "rods",
               "trap", "f_trap", "lambda", "v_p", "v_p/sqrt(R-Rp)", "s_d", "Krot/Ktra", "<Z>", "Z_trap");
   for (std::size_t i = 0; i < g->rows; ++i) {

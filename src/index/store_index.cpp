@@ -138,8 +138,7 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
     t.add("zbar_d_L", K::F64, "d_L", "z_bar: mean height of the rods still percolating", w2, "zbar");
     t.add("zbar_sd_d_L", K::F64, "d_L", "standard deviation over those rods", w2, "zbar");
     t.add("zbar_rods", K::F64, "1", "rods in the bin", w2, "zbar");
-    const double dts = 0.05;
-    const auto w3 = static_cast<std::size_t>(std::lround((p.stop.before_T + p.stop.after_T) / dts * 1.2)) + 2;
+    const auto w3 = w2;  // decimated like z_bar when longer
     t.add("stop_dt_T", K::F64, "T", "dt = t - t_trap of the aligned trajectories", w3, "stop");
     t.add("stop_dz_d_L", K::F64, "d_L", "mean dz = z - z_trap over the trapped rods", w3, "stop");
     t.add("stop_sd_d_L", K::F64, "d_L", "standard deviation of dz (the 1 sigma band)", w3, "stop");
@@ -579,7 +578,11 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
   });
   Table tasks = group_table("tasks", "per finished task", true, false, p);
   Table gn = group_table("groups_n", "per (R, L*, n), pooled over seeds", false, true, p);
-  Table gr = group_table("groups", "per (R, L*), pooled over seeds and n", false, true, p);
+  Table gr = group_table("groups", "per (R, L*), pooled over seeds, at the paper's n when present", false, true, p);
+  gr.add("n_series", K::I64, "1", "values of n with tasks at this (R, L*) (rows of groups_n)");
+  gr.add("vp_n_chi2_dof", K::F64, "1",
+         "n-independence of v_p: chi2/dof of the groups_n values about their weighted mean (NaN: one n)");
+  gr.add("lambda_n_chi2_dof", K::F64, "1", "the same for lambda");
   std::vector<Unfitted> task_unfitted, gn_unfitted;  // per-task misses are expected (few rods): listed last
   for (auto& s : supers) {
     std::stable_sort(s.begin(), s.end(), [](const IndexTask* a, const IndexTask* b) {
@@ -601,8 +604,42 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     for (const Item& it : items) ptrs.push_back(&it);
     idx.tasks_used += static_cast<int>(items.size());
     append_groups(tasks, make_groups(ptrs, true, true), true, false, true, p, task_unfitted);
+    const std::size_t gn0 = gn.rows;
     append_groups(gn, make_groups(ptrs, true, false), false, true, true, p, gn_unfitted);
-    append_groups(gr, make_groups(ptrs, false, false), false, true, false, p, idx.unfitted);
+    // groups: the tasks at the paper's n (its rule, n = "auto") when the (R, L*) has them, else
+    // every n; an n series of the same (R, L*) is kept out of it and checked below.
+    const int n_auto = auto_constituents(items.front().result->geometry.A);
+    std::vector<const Item*> main;
+    for (const Item* it : ptrs)
+      if (it->result->geometry.n == n_auto) main.push_back(it);
+    if (main.empty()) main = ptrs;
+    const std::size_t gr0 = gr.rows;
+    append_groups(gr, make_groups(main, false, false), false, true, false, p, idx.unfitted);
+    // n-independence: chi2/dof of the per-n values about their weighted mean.
+    auto consistency = [&](const char* val, const char* err) {
+      const Column* v = gn.find(val);
+      const Column* e = gn.find(err);
+      double sw = 0, swx = 0;
+      int k = 0;
+      for (std::size_t r = gn0; r < gn.rows; ++r) {
+        if (!std::isfinite(v->f[r]) || !(e->f[r] > 0)) continue;
+        const double w = 1 / (e->f[r] * e->f[r]);
+        sw += w;
+        swx += w * v->f[r];
+        ++k;
+      }
+      if (k < 2) return kNaN;
+      const double mu = swx / sw;
+      double chi2 = 0;
+      for (std::size_t r = gn0; r < gn.rows; ++r) {
+        if (!std::isfinite(v->f[r]) || !(e->f[r] > 0)) continue;
+        chi2 += (v->f[r] - mu) * (v->f[r] - mu) / (e->f[r] * e->f[r]);
+      }
+      return chi2 / (k - 1);
+    };
+    gr.set_int("n_series", gr0, static_cast<std::int64_t>(gn.rows - gn0));
+    gr.set("vp_n_chi2_dof", gr0, consistency("vp_V", "vp_err_V"));
+    gr.set("lambda_n_chi2_dof", gr0, consistency("lambda_d_L", "lambda_err_d_L"));
   }
   idx.tasks_excluded = static_cast<int>(ex.rows);
   Table crit = critical_table(gr, p, idx.unfitted);

@@ -8,8 +8,9 @@
 // Tables (one row each):
 //   tasks      per finished task;
 //   groups_n   per (R, L*, n), pooled over seeds;
-//   groups     per (R, L*), pooled over seeds and n (the paper's pooling: the quantities are
-//              n-independent by its claim, which groups_n lets one check);
+//   groups     per (R, L*), pooled over seeds, at the paper's n (auto_constituents) when the
+//              (R, L*) has tasks at it, else over every n; an n series stays in groups_n, and
+//              n_series, vp_n_chi2_dof, lambda_n_chi2_dof check the paper's n-independence;
 //   critical   per R: L*_c and c from lambda/d_L = c/(L* - L*_c) over the trapping groups;
 //   excluded   tasks left out (pending, failed, corrupt) with the reason;
 //   unfitted   every quantity that could not be computed, with the reason.
@@ -40,7 +41,7 @@ struct IndexParams {
   CriticalLengthParams critical;
   PercolationVelocityParams vp;
   StoppingParams stop;
-  int max_curve_points = 400;  // z_bar(tau) is decimated to at most this many points
+  int max_curve_points = 400;  // z_bar(tau) and the aligned stopping curve: at most this many points
   int trapfrac_points = 101;   // N_trap(D)/N on this many depths from 0 to the deepest trap
 };
 
