@@ -44,9 +44,10 @@ class MasterIdles(unittest.TestCase):
         import json, signal, subprocess, time
         d = cu.tmpdir()
         spec = os.path.join(d, "long.json")
-        tasks = [{"R": 7, "Lstar": round(0.30 + 0.01 * i, 2), "n": 5, "seed": 1} for i in range(4)]
+        # Long enough (tens of seconds) that the job is still computing when measured.
+        tasks = [{"R": 7, "Lstar": round(0.30 + 0.01 * i, 2), "n": 5, "seed": 1} for i in range(8)]
         with open(spec, "w") as f:
-            json.dump({"name": "long", "bed": {"n_bed": 300}, "run": {"n_rods": 100, "t_end_T": 60},
+            json.dump({"name": "long", "bed": {"n_bed": 300}, "run": {"n_rods": 100, "t_end_T": 150},
                        "tasks": tasks}, f)
         p = subprocess.Popen(cu.mpirun_cmd(3, "sweep", spec, "--store", os.path.join(d, "s.h5"), "--quiet"),
                              env=cu.ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -69,6 +70,7 @@ class MasterIdles(unittest.TestCase):
             master = pids[0]  # mpirun starts rank 0 first
             before = [cpu_s(x) for x in pids]
             time.sleep(3.0)
+            self.assertIsNone(p.poll(), "the sweep ended before the measurement")
             after = [cpu_s(x) for x in pids]
             used = [a - b for a, b in zip(after, before)]
             # Workers compute; the master sleeps between polls (Open MPI's blocking calls spin).
