@@ -18,6 +18,7 @@
 #include "index/trapping.hpp"
 #include "store/index_io.hpp"
 #include "store/store.hpp"
+#include "scratch_dir.hpp"
 
 using namespace rodperc;
 using namespace rodperc::index;
@@ -25,20 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("rodperc_test_index_" + std::to_string(getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  static const struct Cleanup {
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-    }
-  } cleanup;
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return rodperc::testing::scratch_in("index", name); }
 
 // Trap depths from an exponential of mean lambda; each rod reaches, by the end of the run, an
 // independent depth C in [censor, censor + 5]: it is trapped when its trap depth is above C, and

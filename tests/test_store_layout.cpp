@@ -23,6 +23,7 @@
 #include "store/atomic_file.hpp"
 #include "store/hash64.hpp"
 #include "store/store.hpp"
+#include "scratch_dir.hpp"
 
 using namespace rodperc;
 using namespace rodperc::store;
@@ -30,20 +31,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("rodperc_test_store_" + std::to_string(getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  static const struct Cleanup {
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-    }
-  } cleanup;
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return rodperc::testing::scratch_in("store", name); }
 
 const Bed& small_bed() {
   static const Bed bed = make_bed_for_seed(1, 300, Material{});
