@@ -49,7 +49,8 @@ struct Synth {
   double v_spread = 0.03;  // rod-to-rod spread
   double lambda = INFINITY;  // trap depths ~ Exp(lambda); infinite: nobody traps
   double t_d = 4, k = 1;   // deceleration before the trap (stopping_model)
-  double noise = 0.01;     // per-sample noise on z [d_L]
+  double noise = 0.01;     // per-sample noise on z [d_L] while the rod moves (at rest it is still)
+  double detection_lag_T = 0;  // trap time - arrest time
 };
 
 // A task whose rods enter at t ~ 0.3 T, fall at their own speed, and (when their drawn depth
@@ -92,12 +93,15 @@ TaskResult synthetic_task(double R, double Lstar, std::uint64_t seed, int rods, 
       else if (!std::isfinite(D)) z = -v * (t - te);
       else if (t < t_trap) z = -D + stopping_model(t - t_trap, v, s.t_d, s.k);
       else z = -D;
-      if (t >= te) z += nz(rng);
+      if (t >= te && !(trapped && t >= t_trap)) z += nz(rng);
       r.traj_z_d_L[static_cast<std::size_t>(i) * ns + j] = static_cast<float>(z);
     }
     if (trapped) {
       rr.trapped = 1;
-      rr.trap_time_T = t_trap;
+      rr.arrested = 1;
+      rr.arrest_time_T = t_trap;
+      rr.arrest_depth_d_L = D;
+      rr.trap_time_T = t_trap + s.detection_lag_T;  // the detector fires after the rod has stopped
       rr.trap_depth_d_L = D;
       rr.Z_trap = 5;
       rr.distinct_trap = 4;
@@ -341,7 +345,7 @@ TEST(IndexStopping, SaysWhyItCannotFit) {
   StoppingFit f = stopping_distance({&a});
   EXPECT_FALSE(f.ok);
   EXPECT_TRUE(std::isnan(f.s_d_d_L));
-  EXPECT_NE(f.reason.find("too few trapped rods"), std::string::npos) << f.reason;
+  EXPECT_NE(f.reason.find("too few arrested rods"), std::string::npos) << f.reason;
   // Rods that never trap give nothing to align.
   Synth p;
   const TaskResult b = synthetic_task(7, 0.43, 1, 30, 20, p, rng);

@@ -713,13 +713,15 @@ TEST(PercolationVelocity, RecoversAConstantFallSpeed) {
   EXPECT_GT(g.vp_err_V, 0);
 }
 
-TEST(PercolationVelocity, TrappedRodsLeaveTheAverageAtTheirTrapTime) {
+TEST(PercolationVelocity, ArrestedRodsLeaveTheAverageAtTheirArrest) {
   TaskResult r = synthetic(0.25, 10, 20);
   // Half the rods stop at t = 6 and stay: without the cut the slope would flatten.
   const TaskSampling s = task_sampling(r.input.run, r.geometry);
   for (int i = 0; i < 5; ++i) {
     r.rods[i].trapped = 1;
-    r.rods[i].trap_time_T = 6.0;
+    r.rods[i].arrested = 1;
+    r.rods[i].arrest_time_T = 6.0;
+    r.rods[i].trap_time_T = 16.0;  // the detector fires 10 T later: the arrest is what counts
     for (int j = 0; j < s.n_samples; ++j)
       if (j * s.interval_T >= 6.0) r.traj_z_d_L[static_cast<std::size_t>(i) * s.n_samples + j] = -1.4f;
   }

@@ -184,7 +184,7 @@ int cmd_export(const std::vector<std::string>& argv) {
   const std::size_t nr = res.rods.size();
   std::vector<RodState> init(nr);
   for (std::size_t i = 0; i < nr; ++i)
-    init[i] = initial_rod_state(bed.box, geom, lay.input.seed, static_cast<std::int64_t>(i));
+    init[i] = initial_rod_state(bed.box, geom, lay.input.seed, static_cast<std::int64_t>(i), lay.input.run.drop_gap_d_L);
   const int nc = geom.n;
   std::vector<std::pair<double, std::string>> frames;
   for (int j = 0; j < ns; j += every) {

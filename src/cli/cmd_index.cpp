@@ -37,14 +37,15 @@ void print_tables(const index::StoreIndex& idx) {
   const index::Table* c = idx.find("critical");
   auto col = [](const index::Table* t, const char* n) { return t->find(n); };
   std::printf("per (R, L*), pooled over seeds, at the paper's n when present (lengths d_L, velocities V = sqrt(g d_L)):\n");
-  std::printf("%6s %6s %6s %5s %5s %6s %7s %15s %15s %15s %14s %15s %6s %6s\n", "R", "L*", "A", "tasks", "rods",
-              "trap", "f_trap", "lambda", "v_p", "v_p/sqrt(R-Rp)", "s_d", "Krot/Ktra", "<Z>", "Z_trap");
+  std::printf("%6s %6s %6s %5s %5s %6s %5s %7s %-9s %15s %15s %15s %14s %15s %6s %6s\n", "R", "L*", "A", "tasks", "rods",
+              "arrest", "caged", "f_arr", "regime", "lambda", "v_p", "v_p/sqrt(R-Rp)", "s_d", "Krot/Ktra", "<Z>", "Z_trap");
   for (std::size_t i = 0; i < g->rows; ++i) {
     auto F = [&](const char* n) { return col(g, n)->f[i]; };
     auto I = [&](const char* n) { return col(g, n)->i[i]; };
-    std::printf("%6.3g %6.3g %6.3g %5lld %5lld %6lld %7s %15s %15s %15s %14s %15s %6s %6s\n", F("R"), F("Lstar"),
-                F("A"), static_cast<long long>(I("tasks")), static_cast<long long>(I("rods")),
-                static_cast<long long>(I("trapped")), f(F("trapped_fraction")).c_str(),
+    std::printf("%6.3g %6.3g %6.3g %5lld %5lld %6lld %5lld %7s %-9s %15s %15s %15s %14s %15s %6s %6s\n", F("R"),
+                F("Lstar"), F("A"), static_cast<long long>(I("tasks")), static_cast<long long>(I("rods")),
+                static_cast<long long>(I("arrested")), static_cast<long long>(I("caged")),
+                f(F("arrested_fraction")).c_str(), col(g, "regime")->s[i].c_str(),
                 pm(F("lambda_d_L"), F("lambda_err_d_L"), "%.2f").c_str(), pm(F("vp_V"), F("vp_err_V"), "%.4f").c_str(),
                 pm(F("vp_collapsed"), F("vp_collapsed_err"), "%.4f").c_str(),
                 pm(F("s_d_d_L"), F("s_d_err_d_L"), "%.2f").c_str(),
@@ -80,11 +81,25 @@ int cmd_index(const std::vector<std::string>& argv) {
             "index the finished tasks of a store that has pending or corrupt ones (only when no sweep is "
             "writing it: a running sweep and the index write must not overlap)")
       .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
+      .option("--vp-min-rod-fraction", "F", "z_bar(tau) bins holding fewer than F x entered rods are not fitted", "0.1")
+      .option("--regime-multiple", "M", "passing/trapping: lambda's 95% interval against M x the depth percolated", "10")
+      .option("--stop-eps", "D", "stopping: alignment at the sample from which z stays within D of its last value [d_L]", "0.02")
+      .option("--stop-speed-fraction", "F", "stopping: s_d where the aligned mean speed falls below F x the approach speed", "0.85")
       .flag("--quiet", "print only the summary line");
   if (!a.parse(argv)) return 0;
   const std::string path = a.str("FILE");
   index::IndexParams prm;
   prm.R_p = a.number("--R-p", 4.5);
+  prm.vp.min_rod_fraction = a.number("--vp-min-rod-fraction", prm.vp.min_rod_fraction);
+  prm.regime.depth_multiple = a.number("--regime-multiple", prm.regime.depth_multiple);
+  prm.stop_speed.stop_eps_d_L = a.number("--stop-eps", prm.stop_speed.stop_eps_d_L);
+  prm.stop_speed.speed_fraction = a.number("--stop-speed-fraction", prm.stop_speed.speed_fraction);
+  if (!(prm.vp.min_rod_fraction >= 0 && prm.vp.min_rod_fraction < 1))
+    a.fail("--vp-min-rod-fraction = " + a.str("--vp-min-rod-fraction") + " is invalid: need 0 <= F < 1");
+  if (!(prm.regime.depth_multiple > 0)) a.fail("--regime-multiple = " + a.str("--regime-multiple") + " is invalid: need M > 0");
+  if (!(prm.stop_speed.stop_eps_d_L > 0)) a.fail("--stop-eps = " + a.str("--stop-eps") + " is invalid: need D > 0");
+  if (!(prm.stop_speed.speed_fraction > 0 && prm.stop_speed.speed_fraction < 1))
+    a.fail("--stop-speed-fraction = " + a.str("--stop-speed-fraction") + " is invalid: need 0 < F < 1");
   std::vector<index::IndexTask> tasks;
   int pending = 0, corrupt = 0, failed = 0;
   index::StoreIndex idx;
@@ -142,6 +157,16 @@ int cmd_index(const std::vector<std::string>& argv) {
   attrs.numbers["stop_skip_after_entry_T"] = prm.stop.skip_after_entry_T;
   attrs.numbers["stop_before_T"] = prm.stop.before_T;
   attrs.numbers["stop_after_T"] = prm.stop.after_T;
+  attrs.numbers["vp_min_rod_fraction"] = prm.vp.min_rod_fraction;
+  attrs.numbers["regime_depth_multiple"] = prm.regime.depth_multiple;
+  attrs.numbers["regime_confidence"] = prm.regime.confidence;
+  attrs.numbers["stop_speed_eps_d_L"] = prm.stop_speed.stop_eps_d_L;
+  attrs.numbers["stop_speed_fraction"] = prm.stop_speed.speed_fraction;
+  attrs.numbers["stop_speed_approach_lo_d_L"] = prm.stop_speed.approach_lo_d_L;
+  attrs.numbers["stop_speed_approach_hi_d_L"] = prm.stop_speed.approach_hi_d_L;
+  attrs.numbers["stop_speed_smooth_T"] = prm.stop_speed.smooth_T;
+  attrs.numbers["stop_speed_before_T"] = prm.stop_speed.before_T;
+  attrs.numbers["stop_speed_min_fraction"] = prm.stop_speed.min_fraction;
   store::write_index(path, idx, attrs);
 
   if (a.has("--csv")) {

@@ -49,6 +49,13 @@ Args run_args() {
       .option("--trap-threshold", "V", "|v_z| trap threshold [V]", "2.2e-4")
       .option("--confirm-window", "T", "whole-motion confirmation before freezing a rod [T]", "5")
       .option("--contact-samples", "N", "contact points sampled per rod", "8")
+      .option("--drop-gap", "D", "initial centre height z = D + l/2 [d_L]", "1")
+      .option("--eps-arrest", "D", "arrest: the centre stays within D of its final position [d_L]", "0.05")
+      .option("--rest-time", "T", "caged: not trapped but at rest this long at the end of the run [T]", "10")
+      .option("--arrest-resolution", "T", "interval of the positions the arrest time is computed from [T], <= 0.01", "0.01")
+      .option("--unpause-descent", "D", "unpaused: descent after a rest of --rest-time [d_L]", "0.5")
+      .option("--mass", "cylinder|spheres", "rod mass: uniform cylinder, or n m_S (MercuryDPM's clump tool)", "cylinder")
+      .option("--inertia", "cylinder|spheres", "rod inertia I_perp: uniform cylinder, or sum of the spheres", "cylinder")
       .option("--k-n", "DYN_CM", "normal spring constant [dyn/cm]", "1e5")
       .option("--gamma-n", "G_S", "normal dashpot [g/s]", "0.47")
       .option("--out", "FILE", "the store to write (HDF5)")
@@ -89,6 +96,18 @@ int cmd_run(const std::vector<std::string>& argv) {
   in.run.trap_threshold_V = a.number("--trap-threshold", in.run.trap_threshold_V);
   in.run.confirm_window_T = a.number("--confirm-window", in.run.confirm_window_T);
   in.run.contact_sample_per_rod = static_cast<int>(a.integer("--contact-samples", 8, 0, 1000));
+  in.run.drop_gap_d_L = a.number("--drop-gap", in.run.drop_gap_d_L);
+  in.run.eps_arrest_d_L = a.number("--eps-arrest", in.run.eps_arrest_d_L);
+  in.run.rest_time_T = a.number("--rest-time", in.run.rest_time_T);
+  in.run.arrest_resolution_T = a.number("--arrest-resolution", in.run.arrest_resolution_T);
+  in.run.unpause_descent_d_L = a.number("--unpause-descent", in.run.unpause_descent_d_L);
+  auto model = [&](const char* opt) {
+    const std::string v = a.str(opt, "cylinder");
+    if (v != "cylinder" && v != "spheres") a.fail(std::string(opt) + " = " + v + " is invalid: use cylinder or spheres");
+    return v == "spheres";
+  };
+  in.run.mass_sum_of_spheres = model("--mass");
+  in.run.inertia_sum_of_spheres = model("--inertia");
   a.forbid_together("--bed", "--n-bed");
   if (a.has("--bed-id") && !a.has("--bed")) a.fail("--bed-id needs --bed");
   BedProtocol protocol;

@@ -52,6 +52,9 @@ nlohmann::json task_summary_json(const store::TaskLayout& t, const store::TaskSt
   j["rod_steps"] = r->rod_steps;
   j["t_reached"] = r->t_reached_T;
   j["trapped"] = r->trapped_count();
+  j["arrested"] = r->arrested_count();
+  j["caged"] = r->caged_count();
+  j["unpaused"] = r->unpaused_count();
   j["trapped_fraction"] = r->rods.empty() ? json(nullptr) : json(double(r->trapped_count()) / double(r->rods.size()));
   std::map<int, int> Z, distinct;
   int false_stops = 0, entered = 0;
@@ -129,8 +132,8 @@ int cmd_summary(const std::vector<std::string>& argv) {
   std::printf("%s: %zu tasks (%d done, %d failed, %d pending, %d corrupt), code %s\n", a.str("FILE").c_str(),
               info.tasks.size(), counts["done"], counts["failed"], counts["pending"], counts["corrupt"],
               info.code_version.c_str());
-  std::printf("%-16s %6s %6s %6s %3s %6s %6s %8s %9s %-16s %8s %s\n", "id", "R", "L*", "A", "n", "seed", "rods",
-              "trapped", "depth", "vp +- err [V]", "wall_s", "status");
+  std::printf("%-16s %6s %6s %6s %3s %6s %6s %8s %6s %9s %-16s %8s %s\n", "id", "R", "L*", "A", "n", "seed", "rods",
+              "trapped", "caged", "depth", "vp +- err [V]", "wall_s", "status");
   for (const auto& j : tasks) {
     auto f = [&](const char* k, const char* fmt) {
       char b[64];
@@ -141,10 +144,11 @@ int cmd_summary(const std::vector<std::string>& argv) {
     std::string vp = "-";
     if (j.contains("vp") && !j["vp"].is_null())
       vp = f("vp", "%.4f") + " +- " + f("vp_err", "%.4f");
-    std::printf("%-16s %6s %6s %6s %3d %6llu %6d %8s %9s %-16s %8s %s\n", j["id"].get<std::string>().c_str(),
+    std::printf("%-16s %6s %6s %6s %3d %6llu %6d %8s %6s %9s %-16s %8s %s\n", j["id"].get<std::string>().c_str(),
                 f("R", "%.3g").c_str(), f("Lstar", "%.3g").c_str(), f("A", "%.3g").c_str(), j["n"].get<int>(),
                 static_cast<unsigned long long>(j["seed"].get<std::uint64_t>()), j["rods"].get<int>(),
                 j.contains("trapped") ? std::to_string(j["trapped"].get<int>()).c_str() : "-",
+                j.contains("caged") ? std::to_string(j["caged"].get<int>()).c_str() : "-",
                 f("trap_depth_mean", "%.2f").c_str(), vp.c_str(), f("wall_s", "%.1f").c_str(),
                 j["status"].get<std::string>().c_str());
   }

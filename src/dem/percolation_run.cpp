@@ -10,6 +10,8 @@
 #include "core/random.hpp"
 #include "dem/bed_image_grid.hpp"
 #include "dem/rod_integrator.hpp"
+#include "dem/arrest_tracker.hpp"
+#include "dem/percolating_sampler.hpp"
 #include "dem/trap_detector.hpp"
 
 namespace rodperc {
@@ -41,6 +43,12 @@ void check_run_params(const RunParams& p) {
   if (p.contact_sample_per_rod < 0 || p.contact_sample_per_rod > 1000)
     bad("contact_sample_per_rod", p.contact_sample_per_rod, "need 0..1000");
   if (!(p.max_overlap_fraction > 0)) bad("max_overlap_fraction", p.max_overlap_fraction, "need > 0");
+  if (!(p.drop_gap_d_L >= 0) || p.drop_gap_d_L > 1000) bad("drop_gap", p.drop_gap_d_L, "need 0 <= drop_gap <= 1000 d_L");
+  if (!(p.eps_arrest_d_L > 0) || p.eps_arrest_d_L > 10) bad("eps_arrest", p.eps_arrest_d_L, "need 0 < eps_arrest <= 10 d_L");
+  if (!(p.rest_time_T > 0)) bad("rest_time", p.rest_time_T, "need rest_time > 0 (units of T)");
+  if (!(p.arrest_resolution_T > 0) || p.arrest_resolution_T > 0.01)
+    bad("arrest_resolution", p.arrest_resolution_T, "need 0 < arrest_resolution <= 0.01 T");
+  if (!(p.unpause_descent_d_L > 0)) bad("unpause_descent", p.unpause_descent_d_L, "need > 0 d_L");
 }
 
 // theta in [0, 90] after folding u and -u; psi in [-180, 180] of the folded axis.
@@ -50,35 +58,35 @@ void axis_angles(const double u[3], double& theta_deg, double& psi_deg) {
   psi_deg = std::atan2(sgn * u[1], sgn * u[0]) * kRadToDeg;
 }
 
-int bin_of(double x, double lo, double hi, int bins) {
-  int b = static_cast<int>((x - lo) / (hi - lo) * bins);
-  return b < 0 ? 0 : (b >= bins ? bins - 1 : b);
-}
-
 bool finite_state(const RodState& s) {
   double acc = 0;
   for (int c = 0; c < 3; ++c) acc += s.r[c] + s.u[c] + s.v[c] + s.w[c];
   return std::isfinite(acc);
 }
 
-// Contacts at rest (trap): Z, distinct spheres, polar angles on the bed spheres.
-void record_trap_contacts(const RodIntegrator& integ, RodResult& rr) {
-  int Z = 0;
-  std::int32_t distinct = 0;
+struct ContactCount {
+  std::int32_t Z = 0;         // constituent-bed-sphere pairs in contact
+  std::int32_t distinct = 0;  // distinct bed spheres (images counted once each)
+};
+
+// Contacts of the rod as it is; polar angles on the bed spheres into polar_deg (first
+// kTrapContactSlots contacts) when given.
+ContactCount count_contacts(const RodIntegrator& integ, double* polar_deg) {
+  ContactCount out;
   int last_cand[kMaxConstituents * 8];
   int n_last = 0;
   integ.for_each_contact([&](const Contact& c) {
-    if (Z < kTrapContactSlots) rr.contact_polar_trap_deg[Z] = std::acos(std::fmax(-1.0, std::fmin(1.0, c.n[2]))) * kRadToDeg;
-    ++Z;
+    if (polar_deg && out.Z < kTrapContactSlots)
+      polar_deg[out.Z] = std::acos(std::fmax(-1.0, std::fmin(1.0, c.n[2]))) * kRadToDeg;
+    ++out.Z;
     bool seen = false;
     for (int i = 0; i < n_last; ++i) seen = seen || last_cand[i] == c.candidate;
     if (!seen && n_last < kMaxConstituents * 8) {
       last_cand[n_last++] = c.candidate;
-      ++distinct;
+      ++out.distinct;
     }
   });
-  rr.Z_trap = Z;
-  rr.distinct_trap = distinct;
+  return out;
 }
 
 }  // namespace
@@ -95,16 +103,20 @@ TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom) {
 
 RodGeometry task_geometry(const TaskInput& in) {
   check_run_params(in.run);
-  return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction);
+  return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction, in.run.mass_model());
+}
+
+std::int64_t arrest_tick_steps(const RunParams& run, const RodGeometry& geom) {
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(run.arrest_resolution_T / geom.dt_T)));
 }
 
 RodState initial_rod_state(const PeriodicBox& box, const RodGeometry& geom, std::uint64_t seed,
-                           std::int64_t rod) {
+                           std::int64_t rod, double drop_gap_d_L) {
   RandomStream rs(seed, StreamKind::Rod, static_cast<std::uint64_t>(rod));
   RodState s;
   s.r[0] = rs.uniform() * box.Lx_d_L;
   s.r[1] = rs.uniform() * box.Ly_d_L;
-  s.r[2] = 1.0 + 0.5 * geom.l_d_L;
+  s.r[2] = drop_gap_d_L + 0.5 * geom.l_d_L;
   rs.unit_vector(s.u[0], s.u[1], s.u[2]);
   return s;
 }
@@ -131,6 +143,7 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
   const TaskSampling sampling = task_sampling(rp, g);
   const std::int64_t n_steps = sampling.n_steps;
   const std::int64_t sample_steps = sampling.sample_steps;
+  const std::int64_t tick_steps = arrest_tick_steps(rp, g);
   const int n_samples = sampling.n_samples;
   const int n_rods = rod_end - rod_begin;
   res.n_samples = n_samples;
@@ -142,17 +155,17 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
   const double thr = rp.trap_threshold_V;
 
   RodIntegrator integ(grid, g, dyn);
+  ArrestTracker arrest(rp.eps_arrest_d_L, rp.rest_time_T, rp.unpause_descent_d_L);
+  PercolatingSampler perc(g.I_perp_m_L_d_L2, rp.contact_sample_per_rod);
   std::int64_t max_steps = 0;
   for (int ir = 0; ir < n_rods; ++ir) {
     const std::int64_t rod = rod_begin + ir;
     RodResult& rr = res.rods[ir];
     for (double& a : rr.contact_polar_trap_deg) a = kNaN;
-    integ.reset(initial ? initial(rod) : initial_rod_state(bed.box, g, in.seed, rod));
+    integ.reset(initial ? initial(rod) : initial_rod_state(bed.box, g, in.seed, rod, rp.drop_gap_d_L));
     TrapDetector td(dt, rp.trap_window_T, rp.confirm_window_T, thr);
-    RandomStream sample_rng(in.seed, StreamKind::ContactSample, static_cast<std::uint64_t>(rod));
-    std::int64_t contact_seen = 0;
-    std::vector<float> reservoir;  // this rod's bounded sample of contact points
-    reservoir.reserve(3 * static_cast<std::size_t>(rp.contact_sample_per_rod));
+    arrest.begin_rod();
+    perc.begin_rod();
     float* tz = &res.traj_z_d_L[static_cast<std::size_t>(ir) * n_samples];
     float* tth = &res.traj_theta_deg[static_cast<std::size_t>(ir) * n_samples];
     float* tvz = &res.traj_vz_V[static_cast<std::size_t>(ir) * n_samples];
@@ -163,65 +176,38 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
       tz[j] = static_cast<float>(s.r[2]);
       tth[j] = static_cast<float>(th);
       tvz[j] = static_cast<float>(s.v[2]);
-      const bool moving = td.state() == TrapDetector::State::Moving;
+      const double t_s = static_cast<double>(j * sample_steps) * dt;
       if (rr.entry_time_T >= 0 && rr.inst_trap_time_T < 0 && s.r[2] < 0 && std::fabs(s.v[2]) < thr) {
-        rr.inst_trap_time_T = static_cast<double>(j * sample_steps) * dt;
+        rr.inst_trap_time_T = t_s;
         rr.inst_trap_depth_d_L = -s.r[2];
       }
-      if (!(moving && s.r[2] < -rp.percolating_depth_d_L && std::fabs(s.v[2]) > rp.percolating_vz_V)) return;
-      PercolatingStats& ps = res.perc;
-      ++ps.samples;
-      const int tb = bin_of(th, 0, 90, kThetaBins);
-      ++ps.theta_hist[tb];
-      ps.vz_sum_by_theta_V[tb] += s.v[2];
-      const double vx = s.v[0], vy = s.v[1], vz = s.v[2];
-      const double v2 = vx * vx + vy * vy + vz * vz;
-      ps.v_sum[0] += vx; ps.v_sum[1] += vy; ps.v_sum[2] += vz;
-      ps.vv_sum[0] += vx * vx; ps.vv_sum[1] += vy * vy; ps.vv_sum[2] += vz * vz;
-      ps.vv_sum[3] += vx * vy; ps.vv_sum[4] += vx * vz; ps.vv_sum[5] += vy * vz;
-      ps.v2v_sum[0] += v2 * vx; ps.v2v_sum[1] += v2 * vy; ps.v2v_sum[2] += v2 * vz;
-      ps.v4_sum += v2 * v2;
-      const double w2 = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
-      const double erot = 0.5 * g.I_perp_m_L_d_L2 * w2;
-      ps.omega2_sum += w2;
-      ps.Erot2_sum += erot * erot;
-      int Z = 0;
-      integ.for_each_contact([&](const Contact& c) {
-        ++Z;
-        const double polar = std::acos(std::fmax(-1.0, std::fmin(1.0, c.n[2]))) * kRadToDeg;
-        ++ps.contact_angle_hist[bin_of(polar, 0, 180, kContactAngleBins)];
-        // Reservoir sampling (Algorithm R), per rod so that the sample is rank-independent.
-        const std::int64_t k = rp.contact_sample_per_rod;
-        std::int64_t slot = contact_seen < k ? contact_seen
-                                             : static_cast<std::int64_t>(sample_rng.uniform() * static_cast<double>(contact_seen + 1));
-        ++contact_seen;
-        if (slot < k) {
-          if (static_cast<std::size_t>(3 * slot) >= reservoir.size()) reservoir.resize(3 * (slot + 1));
-          for (int a = 0; a < 3; ++a) reservoir[3 * slot + a] = static_cast<float>(c.n[a]);
-        }
-      });
-      ps.Z_sum += Z;
-      ps.samples_in_contact += Z > 0;
+      const bool moving = td.state() == TrapDetector::State::Moving;
+      if (moving && s.r[2] < -rp.percolating_depth_d_L && std::fabs(s.v[2]) > rp.percolating_vz_V)
+        perc.add(t_s, s, th, integ);
     };
 
     sample(0);
+    arrest.record(0.0, integ.state().r);
     // Elastic energy included: a rod started (or sampled) inside a contact is not a runaway.
     const double energy0 = integ.kinetic_energy() + g.M_m_L * integ.state().r[2] + integ.elastic_energy();
     std::int64_t step = 0;
-    std::int64_t to_sample = sample_steps;  // countdown: no integer division in the step loop
+    std::int64_t to_sample = sample_steps;  // countdowns: no integer division in the step loop
+    std::int64_t to_tick = tick_steps;
     bool failed = false;
     std::string why;
     for (step = 1; step <= n_steps; ++step) {
       // Fast path: a stretch of provable free flight in which nothing is recorded but the trap
-      // window's |v_z| sum (no sample, no bin end, no entry, not stopped). Bitwise the same as
-      // stepping one at a time: the same free steps, the same additions in the same order.
+      // window's |v_z| sum (no sample, no arrest tick, no bin end, no entry, not stopped).
+      // Bitwise the same as stepping one at a time: the same free steps, the same additions
+      // in the same order.
       if (rr.entry_time_T >= 0 && td.state() == TrapDetector::State::Moving) {
-        const std::int64_t k = std::min({integ.free_flight_steps_left(), to_sample - 1,
+        const std::int64_t k = std::min({integ.free_flight_steps_left(), to_sample - 1, to_tick - 1,
                                          td.steps_to_bin_end() - 1, n_steps - step});
         if (k > 0) {
           integ.free_run(k, td.bin_sum());
           td.advance_within_bin(k);
           to_sample -= k;
+          to_tick -= k;
           step += k;
         }
       }
@@ -243,6 +229,10 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
         td.feed_motion(speed, spin);
       }
       td.feed_vz(step, s.r[2], std::fabs(s.v[2]));
+      if (--to_tick == 0) {
+        to_tick = tick_steps;
+        arrest.record(static_cast<double>(step) * dt, s.r);
+      }
       if (--to_sample == 0) {
         to_sample = sample_steps;
         const double energy = integ.kinetic_energy() + g.M_m_L * s.r[2] + integ.elastic_energy();
@@ -271,13 +261,17 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     max_steps = std::max(max_steps, last);
     res.rod_steps += last;
     const RodState& s = integ.state();
+    const double t_last = static_cast<double>(last) * dt;
+    if (arrest.last_time_T() < t_last) arrest.record(t_last, s.r);
     if (td.stopped_or_confirmed()) {
       rr.trapped = 1;
       rr.frozen = td.state() == TrapDetector::State::Confirmed ? 1 : 0;
       rr.trap_time_T = td.stop_time_T();
       rr.trap_depth_d_L = td.stop_depth_d_L();
       axis_angles(s.u, rr.theta_trap_deg, rr.psi_trap_deg);
-      record_trap_contacts(integ, rr);
+      const ContactCount cc = count_contacts(integ, rr.contact_polar_trap_deg);
+      rr.Z_trap = cc.Z;
+      rr.distinct_trap = cc.distinct;
       // A frozen rod stays where it is: its remaining samples repeat the frozen state.
       for (int j = static_cast<int>(last / sample_steps) + 1; j < n_samples; ++j) {
         tz[j] = static_cast<float>(s.r[2]);
@@ -287,7 +281,21 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     }
     rr.false_stops = td.false_stops();
     rr.final_z_d_L = s.r[2];
-    res.contact_points.insert(res.contact_points.end(), reservoir.begin(), reservoir.end());
+    {
+      double psi_end;
+      axis_angles(s.u, rr.theta_end_deg, psi_end);
+      const ContactCount cc = count_contacts(integ, nullptr);
+      rr.Z_end = cc.Z;
+      rr.distinct_end = cc.distinct;
+    }
+    // Arrest: a frozen rod rests for ever, so its rest lasts at least as long as the run's.
+    const ArrestResult ar = arrest.finish();
+    rr.arrest_time_T = ar.t_arrest_T;
+    rr.arrest_depth_d_L = -ar.z_arrest_d_L;
+    rr.unpaused = ar.unpaused ? 1 : 0;
+    rr.caged = !rr.trapped && ar.rest_T >= rp.rest_time_T * (1 - 1e-12) ? 1 : 0;
+    rr.arrested = rr.trapped || rr.caged ? 1 : 0;
+    perc.commit_before(ar.t_arrest_T, in.seed, rod, res.perc, res.contact_points);
     if (progress) progress(ir + 1);
   }
   res.steps = max_steps;

@@ -14,10 +14,10 @@
 
 namespace rodperc {
 
-// physics.md section 6: centre at z = d_L + l/2, uniform x, y over the box, isotropic axis,
+// docs/physics.md section 6: centre at z = drop_gap + l/2 (drop_gap = 1 d_L), uniform x, y over the box, isotropic axis,
 // at rest. Draws from the stream (seed, rod) only.
 RodState initial_rod_state(const PeriodicBox& box, const RodGeometry& geom, std::uint64_t seed,
-                           std::int64_t rod);
+                           std::int64_t rod, double drop_gap_d_L = 1.0);
 
 // Time sampling of a task: the store sizes its trajectories with exactly these numbers.
 struct TaskSampling {
@@ -27,6 +27,9 @@ struct TaskSampling {
   double interval_T = 0;          // sample_steps * dt
 };
 TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom);
+
+// Steps between two arrest ticks: the largest count not longer than arrest_resolution.
+std::int64_t arrest_tick_steps(const RunParams& run, const RodGeometry& geom);
 
 // Validates the inputs (InputError) and returns the resolved geometry.
 RodGeometry task_geometry(const TaskInput& in);

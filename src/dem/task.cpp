@@ -30,6 +30,24 @@ int TaskResult::trapped_count() const {
   return c;
 }
 
+int TaskResult::arrested_count() const {
+  int c = 0;
+  for (const auto& r : rods) c += r.arrested ? 1 : 0;
+  return c;
+}
+
+int TaskResult::caged_count() const {
+  int c = 0;
+  for (const auto& r : rods) c += r.caged ? 1 : 0;
+  return c;
+}
+
+int TaskResult::unpaused_count() const {
+  int c = 0;
+  for (const auto& r : rods) c += r.unpaused ? 1 : 0;
+  return c;
+}
+
 double TaskResult::trap_depth_mean_d_L() const {
   double s = 0.0;
   int c = 0;

@@ -25,6 +25,17 @@ struct RunParams {
   double skin_d_L = 0.08;               // candidate-list skin
   int contact_sample_per_rod = 8;       // bounded random sample of contact points, per rod
   double max_overlap_fraction = 0.5;    // overlap / d_S beyond which the task fails (runaway)
+  double drop_gap_d_L = 1.0;            // initial centre height z = drop_gap + l/2
+  // Arrest (docs/physics.md section 8): the centre stays within eps_arrest of its final
+  // position from t_arrest on; positions are checked every arrest_resolution (not the stored
+  // sample interval). Caged: not trapped but at rest for rest_time at the end of the run.
+  double eps_arrest_d_L = 0.05;
+  double rest_time_T = 10.0;
+  double arrest_resolution_T = 0.01;
+  double unpause_descent_d_L = 0.5;     // descent after a rest of rest_time that counts as unpaused
+  bool mass_sum_of_spheres = false;     // MassModel: default uniform cylinder
+  bool inertia_sum_of_spheres = false;
+  MassModel mass_model() const { return {mass_sum_of_spheres, inertia_sum_of_spheres}; }
 };
 
 struct TaskInput {
@@ -57,6 +68,15 @@ struct RodResult {
   std::int32_t false_stops = 0;   // window criterion met, then moved on
   double final_z_d_L = 0;
   std::uint8_t frozen = 0;        // confirmed and no longer integrated
+  // Arrest (docs/physics.md section 8). -1 / 0 for rods that never entered the bed.
+  double arrest_time_T = -1;      // from then on within eps_arrest of the final position
+  double arrest_depth_d_L = 0;    // -z at arrest_time
+  std::uint8_t arrested = 0;      // trapped or caged
+  std::uint8_t caged = 0;         // not trapped, at rest >= rest_time at the end of the run
+  std::uint8_t unpaused = 0;      // rested >= rest_time, then descended > unpause_descent
+  std::int32_t Z_end = 0;         // contacts at the end of integration (run end or freeze)
+  std::int32_t distinct_end = 0;  // distinct bed spheres touched then
+  double theta_end_deg = 0;       // axis polar angle then, folded to [0, 90]
 };
 
 struct PercolatingStats {
@@ -103,6 +123,9 @@ struct TaskResult {
 
   // Derived.
   int trapped_count() const;
+  int arrested_count() const;
+  int caged_count() const;
+  int unpaused_count() const;
   double trap_depth_mean_d_L() const;  // NaN if none trapped
   // K_rot / K_tra from the moments (NaN if no samples).
   double Krot_over_Ktra() const;

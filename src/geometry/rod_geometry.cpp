@@ -25,17 +25,17 @@ int auto_constituents(double A) {
 }
 
 RodGeometry RodGeometry::from_Lstar(double R, double Lstar, int n, const Material& mat,
-                                    double dt_fraction) {
+                                    double dt_fraction, MassModel mass) {
   if (!std::isfinite(Lstar) || !(Lstar > 0.0)) {
     std::ostringstream os;
     os << "L* = " << Lstar << " is invalid: L* must be finite and > 0 (L* >= 1/R)";
     throw InputError(os.str());
   }
-  return from_A(R, Lstar * R, n, mat, dt_fraction);
+  return from_A(R, Lstar * R, n, mat, dt_fraction, mass);
 }
 
 RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
-                                double dt_fraction) {
+                                double dt_fraction, MassModel mass) {
   if (!std::isfinite(R) || !(R > 1.0)) {
     std::ostringstream os;
     os << "size ratio R = " << R << " is invalid: R must be finite and > 1";
@@ -93,9 +93,19 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
     g.M_g = m_S;
     g.I_perp_g_cm2 = 0.1 * m_S * d_S_cm * d_S_cm;  // solid sphere; irrelevant (no torque)
   } else {
-    g.M_g = std::numbers::pi * d_S_cm * d_S_cm * l_cm * mat.rho_g_cm3 / 4.0;
-    g.I_perp_g_cm2 = g.M_g * (l_cm * l_cm / 12.0 + d_S_cm * d_S_cm / 16.0);
+    const double M_cyl = std::numbers::pi * d_S_cm * d_S_cm * l_cm * mat.rho_g_cm3 / 4.0;
+    g.M_g = mass.mass_sum_of_spheres ? n * m_S : M_cyl;
+    if (mass.inertia_sum_of_spheres) {
+      // Point masses on the axis plus each constituent's own 2/5 m (d/2)^2.
+      double s2 = 0;
+      for (double s : g.offsets_d_L) s2 += s * s;
+      g.I_perp_g_cm2 = m_S * (s2 * mat.d_L_cm * mat.d_L_cm + n * d_S_cm * d_S_cm / 10.0);
+    } else {
+      // The cylinder's own inertia whatever the mass model: the two choices stay independent.
+      g.I_perp_g_cm2 = M_cyl * (l_cm * l_cm / 12.0 + d_S_cm * d_S_cm / 16.0);
+    }
   }
+  g.mass_model = mass;
   const double m_L = mat.m_L_g();
   g.M_m_L = g.M_g / m_L;
   g.I_perp_m_L_d_L2 = g.I_perp_g_cm2 / (m_L * mat.d_L_cm * mat.d_L_cm);

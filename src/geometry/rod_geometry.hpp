@@ -9,6 +9,16 @@ namespace rodperc {
 
 constexpr int kMaxConstituents = 64;
 
+// Where the rod's mass and inertia come from (docs/physics.md section 2). The default is the
+// paper's stated uniform cylinder; "sum of spheres" is what MercuryDPM's clump tool (MClump,
+// pebbles mode) computes for a glued-sphere rod: M = n m_S (overlaps counted twice) and
+// I_perp = m_S (sum_k s_k^2 + n d_S^2 / 10). Mass and inertia can be chosen separately so that
+// their effects on v_p can be told apart.
+struct MassModel {
+  bool mass_sum_of_spheres = false;
+  bool inertia_sum_of_spheres = false;
+};
+
 struct RodGeometry {
   double size_ratio;  // R = d_L / d_S (> 1)
   double A;           // aspect ratio l / d_S
@@ -21,7 +31,8 @@ struct RodGeometry {
   double half_axis_d_L;  // distance from centre to the outermost constituent centre
   std::vector<double> offsets_d_L;  // s_k along u from the centre of mass
 
-  double M_g;            // uniform cylinder (n >= 2) or sphere (n = 1)
+  MassModel mass_model;
+  double M_g;            // uniform cylinder (n >= 2, default) or sphere (n = 1)
   double I_perp_g_cm2;   // about an axis through the centre, perpendicular to u
   double M_m_L;          // M in units of m_L
   double I_perp_m_L_d_L2;  // I_perp in m_L d_L^2
@@ -34,9 +45,9 @@ struct RodGeometry {
 
   // Throws InputError naming the value and the valid range.
   static RodGeometry from_A(double R, double A, int n, const Material& mat,
-                            double dt_fraction = 1.0 / 50.0);
+                            double dt_fraction = 1.0 / 50.0, MassModel mass = {});
   static RodGeometry from_Lstar(double R, double Lstar, int n, const Material& mat,
-                                double dt_fraction = 1.0 / 50.0);
+                                double dt_fraction = 1.0 / 50.0, MassModel mass = {});
 };
 
 // The paper's rule (physics.md section 2): 1 for A = 1, 5 for 1 < A < 5, 11 for A >= 5.

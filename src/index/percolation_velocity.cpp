@@ -66,6 +66,11 @@ Line fit_bins(const std::vector<double>& sum_tau, const std::vector<double>& sum
 
 }  // namespace
 
+int min_rods_in_bin(const PercolationVelocityParams& p, int entered) {
+  return std::max({1, p.min_rods_per_point,
+                   static_cast<int>(std::ceil(p.min_rod_fraction * static_cast<double>(entered) - 1e-9))});
+}
+
 PercolationVelocity percolation_velocity(const TaskResult& res, const PercolationVelocityParams& p) {
   return percolation_velocity(std::vector<const TaskResult*>{&res}, p, nullptr);
 }
@@ -108,6 +113,7 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
   std::vector<std::vector<int>> g_cnt(G0, std::vector<int>(nbins, 0));
   std::vector<double> c_sum2(nbins, 0.0);
   std::vector<int> rod_last_bin;  // per entered rod: its last bin (for the count of rods in the fit)
+  std::vector<int> g_entered(G0, 0);
   int entered = 0;
   for (const TaskResult* t : tasks) {
     const int ns = t->n_samples;
@@ -121,7 +127,7 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
       const float* z = &t->traj_z_d_L[i * static_cast<std::size_t>(ns)];
       for (int j = 0; j < ns; ++j) {
         const double tt = static_cast<double>(j) * iv;
-        if (r.trapped && tt >= r.trap_time_T) break;  // trapped from then on
+        if (r.arrested && tt >= r.arrest_time_T) break;  // at rest from then on
         const double tau = tt - r.entry_time_T;
         if (tau < 0) continue;
         const double zj = z[j];
@@ -135,6 +141,7 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
         last = k;
       }
       rod_last_bin.push_back(last);
+      ++g_entered[g];
       ++entered;
     }
   }
@@ -161,12 +168,16 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
       curve->rods.push_back(s_cnt[k]);
     }
   }
+  // Bins of few rods are left out of both the start search and the fit: a flat tail of a few
+  // slow rods would otherwise carry most of the lever arm.
+  const int min_count = min_rods_in_bin(p, entered);
+  out.min_rods_in_bin = min_count;
   // The fit starts at the first bin past the entry transient: tau >= skip_after_entry_T and the
   // mean of all the rods of the bin below z = -min_depth. The cut is on the bin, never on single
   // samples (a per-sample depth cut would keep only the faster rods at early tau and bias v_p low).
   int k_start = -1;
   for (int k = 0; k < nbins && k_start < 0; ++k)
-    if (s_cnt[k] >= std::max(1, p.min_rods_per_point) && s_tau[k] / s_cnt[k] >= p.skip_after_entry_T &&
+    if (s_cnt[k] >= min_count && s_tau[k] / s_cnt[k] >= p.skip_after_entry_T &&
         s_z[k] / s_cnt[k] < -p.min_depth_d_L)
       k_start = k;
   int rods_used = 0;
@@ -185,7 +196,7 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
     for (int k = 0; k < k_start; ++k) v[k] = 0;
     return v;
   };
-  const Line all = fit_bins(cut(s_tau), cut(s_z), cut_i(s_cnt), p.min_rods_per_point, p.min_points);
+  const Line all = fit_bins(cut(s_tau), cut(s_z), cut_i(s_cnt), min_count, p.min_points);
   out.points = all.points;
   if (!all.ok) {
     out.reason = all.reason;
@@ -208,7 +219,7 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
         l_z[k] = s_z[k] - g_z[g][k];
         l_cnt[k] = s_cnt[k] - g_cnt[g][k];
       }
-      const Line f = fit_bins(cut(l_tau), cut(l_z), cut_i(l_cnt), p.min_rods_per_point, p.min_points);
+      const Line f = fit_bins(cut(l_tau), cut(l_z), cut_i(l_cnt), min_rods_in_bin(p, entered - g_entered[g]), p.min_points);
       if (f.ok) loo.push_back(-f.slope);
     }
   }

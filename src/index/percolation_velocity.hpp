@@ -4,10 +4,13 @@
 //
 // z_bar(tau) is the mean centre height of the rods still percolating at time tau after their
 // own entry (tau = t - entry_time): a rod counts from its entry (its centre crossed z = 0) until
-// its trap time (or the end of the run if never trapped). Samples are grouped on the sample grid
-// of tau (bin k holds tau in [(k - 1/2) dt_s, (k + 1/2) dt_s), dt_s the sample interval of the
-// first task); z_bar and tau_bar are the means of each bin holding at least min_rods_per_point
-// rods. The fit starts past the entry transient, at the first bin with tau_bar >=
+// its arrest (rods/arrest_time_T, if it is arrested: trapped or caged; else to the end of the
+// run). Not the trap time: a trapped rod rocks in place for 10-20 T before the detector fires,
+// and counting it there flattens z_bar more the smoother the rod, which made v_p depend on n.
+// Samples are grouped on the sample grid of tau (bin k holds tau in [(k - 1/2) dt_s,
+// (k + 1/2) dt_s), dt_s the sample interval of the first task); z_bar and tau_bar are the means
+// of each bin. Only bins holding at least max(min_rods_per_point, min_rod_fraction x entered
+// rods) enter the start search and the fit. The fit starts past the entry transient, at the first bin with tau_bar >=
 // skip_after_entry_T and z_bar < -min_depth_d_L (a cut on the bin's mean over all its rods, not
 // on single samples: a per-sample depth cut would keep only the faster rods at early tau and
 // bias v_p low), and v_p = -slope of the ordinary least-squares line through (tau_bar, z_bar)
@@ -34,7 +37,8 @@ namespace rodperc {
 struct PercolationVelocityParams {
   double skip_after_entry_T = 2.0;  // entry transient left out of the fit
   double min_depth_d_L = 1.0;       // centre below z = -this
-  int min_rods_per_point = 3;       // z_bar(tau) points averaging fewer rods are left out
+  int min_rods_per_point = 3;       // z_bar(tau) points averaging fewer rods are left out ...
+  double min_rod_fraction = 0.10;   // ... and so are those holding less than this share of the entered rods
   int min_points = 5;               // fewer fit points: no fit
   int jackknife_groups = 20;        // groups of rods for the error (at most one per rod)
 };
@@ -51,6 +55,7 @@ struct PercolationVelocity {
   int points = 0;        // (tau_bar, z_bar) points in the fit
   int rods = 0;          // rods contributing at least one sample
   int tasks = 0;         // tasks pooled
+  int min_rods_in_bin = 0;  // the bin threshold used: max(min_rods_per_point, min_rod_fraction x entered)
   double tau_first_T = 0, tau_last_T = 0;  // fitted range of tau
 };
 
@@ -61,6 +66,9 @@ struct ZbarCurve {
   std::vector<double> tau_T, z_mean_d_L, z_sd_d_L;
   std::vector<int> rods;
 };
+
+// The smallest bin that enters the fit when `entered` rods entered the bed.
+int min_rods_in_bin(const PercolationVelocityParams& p, int entered);
 
 PercolationVelocity percolation_velocity(const TaskResult& res,
                                          const PercolationVelocityParams& p = {});

@@ -178,8 +178,8 @@ StoppingFit stopping_distance(const std::vector<const TaskResult*>& tasks, const
     const double iv = task_sampling(t->input.run, t->geometry).interval_T;
     for (std::size_t i = 0; i < t->rods.size(); ++i) {
       const RodResult& r = t->rods[i];
-      if (!r.trapped || r.trap_time_T < 0 || !std::isfinite(r.trap_depth_d_L)) continue;
-      const long jt = std::lround(r.trap_time_T / iv);
+      if (!r.arrested || r.arrest_time_T < 0 || !std::isfinite(r.arrest_depth_d_L)) continue;
+      const long jt = std::lround(r.arrest_time_T / iv);
       const float* z = &t->traj_z_d_L[i * static_cast<std::size_t>(ns)];
       const int gi = rods % G0;
       Sums& S = grp[gi];
@@ -190,7 +190,7 @@ StoppingFit stopping_distance(const std::vector<const TaskResult*>& tasks, const
         if (dt < 0 && (r.entry_time_T < 0 || tt < r.entry_time_T + p.skip_after_entry_T)) continue;
         const int b = static_cast<int>(std::lround(dt / dts)) + k0;
         if (b < 0 || b >= K || !std::isfinite(z[j])) continue;
-        const double dz = z[j] + r.trap_depth_d_L;
+        const double dz = z[j] + r.arrest_depth_d_L;
         S.s[b] += dz;
         S.s2[b] += dz * dz;
         ++S.n[b];
@@ -219,7 +219,7 @@ StoppingFit stopping_distance(const std::vector<const TaskResult*>& tasks, const
     }
   }
   if (rods < std::max(1, p.min_rods)) {
-    out.reason = "too few trapped rods to align (" + std::to_string(rods) + " < " + std::to_string(p.min_rods) + ")";
+    out.reason = "too few arrested rods to align (" + std::to_string(rods) + " < " + std::to_string(p.min_rods) + ")";
     return out;
   }
   const Eval e = evaluate(all, k0, dts, rods, p);

@@ -1,10 +1,12 @@
 #pragma once
 // Stopping distance s_d (physics.md section 8; docs/index.md has the definition in full).
 //
-// Every trapped rod's trajectory is aligned at its trap point: dt = t - t_trap (on the sample
-// grid: sample j of a rod trapped at t_trap has dt = (j - round(t_trap / dt_s)) dt_s) and
-// dz = z + trap_depth (trap_depth = -z at the trap time), so that every rod passes through
-// (dt, dz) = (0, 0). Samples before the rod's entry plus skip_after_entry_T are left out (the
+// The index's second, labelled estimate ("model"); the primary one is stopping_speed.hpp.
+// Every arrested rod's trajectory is aligned at its arrest: dt = t - t_arrest (on the sample
+// grid: sample j of a rod arrested at t_a has dt = (j - round(t_a / dt_s)) dt_s) and
+// dz = z + arrest_depth (rods/arrest_time_T and arrest_depth_d_L), so that every rod passes
+// through (dt, dz) = (0, 0). (Aligned at the detector's trap time instead, the 10-20 T a
+// trapped rod rocks in place before detection would fill the fit window with rest.) Samples before the rod's entry plus skip_after_entry_T are left out (the
 // free fall above the bed and the entry are not the approach). m(dt) is the mean of dz over the
 // rods at dt, sd(dt) their standard deviation, n(dt) their number.
 //
@@ -55,7 +57,7 @@ struct StoppingFit {
   double fit_from_T = 0;                // first fitted dt
   double rms_d_L = 0;                   // RMS residual of the fit
   int points = 0;
-  int rods = 0;                         // trapped rods aligned
+  int rods = 0;                         // arrested rods aligned
   int jackknife_groups = 0;
 };
 

@@ -63,13 +63,22 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
   t.add("t_end_T", K::F64, "T", "shortest run of the pooled tasks");
   t.add("rods", K::I64, "1", "rods (N)");
   t.add("entered", K::I64, "1", "rods whose centre crossed z = 0");
-  t.add("trapped", K::I64, "1", "trapped rods (N_trap at the end of the run)");
-  t.add("trapped_fraction", K::F64, "1", "N_trap / N at the end of the run");
+  t.add("trapped", K::I64, "1", "rods trapped by the detector at the end of the run");
+  t.add("trapped_fraction", K::F64, "1", "detector-trapped rods / N at the end of the run");
   t.add("trapped_fraction_err", K::F64, "1", "binomial standard error sqrt(f (1 - f) / N)");
-  t.add("passing", K::I64, "1", "1: no rod trapped in the run (continuous percolation)");
+  t.add("arrested", K::I64, "1", "arrested rods: trapped or caged (N_trap of the trapping analysis)");
+  t.add("caged", K::I64, "1", "caged rods: at rest for rest_time at the end without meeting the trap criterion");
+  t.add("unpaused", K::I64, "1", "rods that rested for rest_time and then descended further");
+  t.add("arrested_fraction", K::F64, "1", "arrested rods / N at the end of the run");
+  t.add("arrested_fraction_err", K::F64, "1", "binomial standard error");
+  t.add("passing", K::I64, "1", "regime: 1 passing, 0 trapping, -1 undecided (rule: docs/index.md)");
+  t.add("regime", K::Str, "", "passing, trapping or undecided");
+  t.add("lambda_lo_d_L", K::F64, "d_L", "lower end of the exact 95% interval of lambda (exposure rule)");
+  t.add("lambda_hi_d_L", K::F64, "d_L", "upper end (inf: no rod arrested)");
+  t.add("depth_percolated_d_L", K::F64, "d_L", "D_perc: mean final depth of the rods not arrested");
   t.add("false_stops", K::I64, "1", "stops followed by motion, summed over rods");
-  t.add("trap_depth_mean_d_L", K::F64, "d_L", "mean trap depth of the trapped rods");
-  t.add("trap_depth_max_d_L", K::F64, "d_L", "deepest trap");
+  t.add("trap_depth_mean_d_L", K::F64, "d_L", "mean arrest depth of the arrested rods");
+  t.add("trap_depth_max_d_L", K::F64, "d_L", "deepest arrest");
   t.add("lambda_d_L", K::F64, "d_L", "penetration length: least-squares fit of N_trap/N = 1 - exp(z/lambda), free rods censored (docs/index.md)");
   t.add("lambda_err_d_L", K::F64, "d_L", "standard error of lambda (covariance of the fit, scaled by chi2/dof when > 1)");
   t.add("lambda_chi2_dof", K::F64, "1", "chi2 / dof of the lambda fit");
@@ -101,22 +110,27 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
   t.add("Krot_reason", K::Str, "", "why Krot_over_Ktra is NaN");
   t.add("v_rms_V", K::F64, "V", "RMS of |v - <v>| over percolating samples");
   t.add("omega_rms_T", K::F64, "1/T", "RMS of |omega| over percolating samples");
-  t.add("s_d_d_L", K::F64, "d_L", "stopping distance (docs/index.md)");
-  t.add("s_d_err_d_L", K::F64, "d_L", "its jackknife error over groups of trapped rods");
-  t.add("s_d_dt_depart_T", K::F64, "T", "-t_d: time before the trap at which the mean leaves the linear approach");
-  t.add("s_d_v_approach_V", K::F64, "V", "speed v of the linear approach (model fit)");
-  t.add("s_d_exponent", K::F64, "1", "k: speed falls as (|dt|/t_d)^k during the deceleration");
-  t.add("s_d_fit_from_T", K::F64, "T", "earliest fitted dt");
-  t.add("s_d_rms_d_L", K::F64, "d_L", "RMS residual of the model fit");
-  t.add("s_d_rods", K::I64, "1", "trapped rods aligned");
+  t.add("s_d_d_L", K::F64, "d_L", "stopping distance: height above the arrest point where the aligned mean speed falls below speed_fraction of the approach speed (docs/index.md)");
+  t.add("s_d_err_d_L", K::F64, "d_L", "its jackknife error over groups of arrested rods");
+  t.add("s_d_v_approach_V", K::F64, "V", "approach speed: slope of the aligned mean 2-5 d_L above the arrest point");
+  t.add("s_d_dt_onset_T", K::F64, "T", "dt = t - t_arrest of the point that defines s_d");
+  t.add("s_d_rods", K::I64, "1", "arrested rods aligned");
   t.add("s_d_reason", K::Str, "", "why s_d is NaN");
-  t.add("Z_trap_mean", K::F64, "1", "mean contact number Z of the trapped rods");
-  t.add("distinct_trap_mean", K::F64, "1", "mean number of distinct bed spheres touched by trapped rods");
-  t.add("Z_trap_hist", K::I64, "1", "trapped rods with Z = 0 .. 16 contacts (16: 16 or more)", kMaxZ + 1);
-  t.add("distinct_trap_hist", K::I64, "1", "trapped rods touching 0 .. 16 distinct bed spheres", kMaxZ + 1);
-  t.add("theta_trap_hist", K::I64, "1", "trapped rods' axis polar angle, 5-degree bins over [0, 90]", kThetaBins);
-  t.add("P_theta_trap", K::F64, "1", "P_r(theta)/sin(theta) of trapped rods (1: isotropic)", kThetaBins);
-  t.add("contact_trap_hist", K::I64, "1", "contact polar angle on the bed sphere of trapped rods, 5-degree bins over [0, 180]",
+  t.add("s_d_model_d_L", K::F64, "d_L", "second estimate: departure of the aligned mean from a linear approach (model fit, docs/index.md)");
+  t.add("s_d_model_err_d_L", K::F64, "d_L", "its jackknife error over groups of arrested rods");
+  t.add("s_d_model_dt_depart_T", K::F64, "T", "-t_d: time before the arrest at which the mean leaves the linear approach");
+  t.add("s_d_model_v_approach_V", K::F64, "V", "speed v of the linear approach (model fit)");
+  t.add("s_d_model_exponent", K::F64, "1", "k: speed falls as (|dt|/t_d)^k during the deceleration");
+  t.add("s_d_model_fit_from_T", K::F64, "T", "earliest fitted dt");
+  t.add("s_d_model_rms_d_L", K::F64, "d_L", "RMS residual of the model fit");
+  t.add("s_d_model_reason", K::Str, "", "why s_d_model is NaN");
+  t.add("Z_trap_mean", K::F64, "1", "mean contact number Z of the arrested rods (trap, or run end if caged)");
+  t.add("distinct_trap_mean", K::F64, "1", "mean number of distinct bed spheres touched by arrested rods");
+  t.add("Z_trap_hist", K::I64, "1", "arrested rods with Z = 0 .. 16 contacts (16: 16 or more)", kMaxZ + 1);
+  t.add("distinct_trap_hist", K::I64, "1", "arrested rods touching 0 .. 16 distinct bed spheres", kMaxZ + 1);
+  t.add("theta_trap_hist", K::I64, "1", "arrested rods' axis polar angle, 5-degree bins over [0, 90]", kThetaBins);
+  t.add("P_theta_trap", K::F64, "1", "P_r(theta)/sin(theta) of arrested rods (1: isotropic)", kThetaBins);
+  t.add("contact_trap_hist", K::I64, "1", "contact polar angle on the bed sphere of detector-trapped rods, 5-degree bins over [0, 180]",
         kContactAngleBins);
   t.add("P_c_trap", K::F64, "1", "P_c(theta)/sin(theta) of trapped rods' contacts (1/2: isotropic)", kContactAngleBins);
   t.add("theta_perc_hist", K::I64, "1", "percolating samples' axis polar angle, 5-degree bins over [0, 90]", kThetaBins);
@@ -139,8 +153,8 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
     t.add("zbar_sd_d_L", K::F64, "d_L", "standard deviation over those rods", w2, "zbar");
     t.add("zbar_rods", K::F64, "1", "rods in the bin", w2, "zbar");
     const auto w3 = w2;  // decimated like z_bar when longer
-    t.add("stop_dt_T", K::F64, "T", "dt = t - t_trap of the aligned trajectories", w3, "stop");
-    t.add("stop_dz_d_L", K::F64, "d_L", "mean dz = z - z_trap over the trapped rods", w3, "stop");
+    t.add("stop_dt_T", K::F64, "T", "dt = t - t_arrest of the aligned trajectories", w3, "stop");
+    t.add("stop_dz_d_L", K::F64, "d_L", "mean dz = z - z_arrest over the arrested rods", w3, "stop");
     t.add("stop_sd_d_L", K::F64, "d_L", "standard deviation of dz (the 1 sigma band)", w3, "stop");
     t.add("stop_rods", K::F64, "1", "rods in the bin", w3, "stop");
   }
@@ -193,8 +207,8 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
   t.set_str("task_rows", row, join_ints(rows));
   t.set("t_end_T", row, t_end);
 
-  // ---- trapping ----
-  std::int64_t N = 0, entered = 0, false_stops = 0;
+  // ---- trapping: arrested rods (trapped or caged) at their arrest depth ----
+  std::int64_t N = 0, entered = 0, false_stops = 0, ndet = 0, ncaged = 0, nunpaused = 0;
   std::vector<double> trap_d, free_d;
   std::vector<std::int64_t> zh(kMaxZ + 1, 0), dh(kMaxZ + 1, 0), th(kThetaBins, 0), ch(kContactAngleBins, 0);
   double zsum = 0, dsum = 0;
@@ -203,16 +217,25 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
       ++N;
       entered += rr.entry_time_T >= 0;
       false_stops += rr.false_stops;
-      if (rr.trapped) {
-        trap_d.push_back(rr.trap_depth_d_L);
-        ++zh[std::clamp(rr.Z_trap, 0, kMaxZ)];
-        ++dh[std::clamp(rr.distinct_trap, 0, kMaxZ)];
-        zsum += rr.Z_trap;
-        dsum += rr.distinct_trap;
-        ++th[std::clamp(static_cast<int>(rr.theta_trap_deg / 5.0), 0, kThetaBins - 1)];
-        for (int k = 0; k < std::min(rr.Z_trap, kTrapContactSlots); ++k) {
-          const double a = rr.contact_polar_trap_deg[k];
-          if (std::isfinite(a)) ++ch[std::clamp(static_cast<int>(a / 5.0), 0, kContactAngleBins - 1)];
+      ndet += rr.trapped;
+      ncaged += rr.caged;
+      nunpaused += rr.unpaused;
+      if (rr.arrested) {
+        trap_d.push_back(rr.arrest_depth_d_L);
+        // At rest: the trap's contacts for detector-trapped rods, the run end's for caged ones.
+        const int Z = rr.trapped ? rr.Z_trap : rr.Z_end;
+        const int D = rr.trapped ? rr.distinct_trap : rr.distinct_end;
+        const double theta = rr.trapped ? rr.theta_trap_deg : rr.theta_end_deg;
+        ++zh[std::clamp(Z, 0, kMaxZ)];
+        ++dh[std::clamp(D, 0, kMaxZ)];
+        zsum += Z;
+        dsum += D;
+        ++th[std::clamp(static_cast<int>(theta / 5.0), 0, kThetaBins - 1)];
+        if (rr.trapped) {
+          for (int k = 0; k < std::min(rr.Z_trap, kTrapContactSlots); ++k) {
+            const double a = rr.contact_polar_trap_deg[k];
+            if (std::isfinite(a)) ++ch[std::clamp(static_cast<int>(a / 5.0), 0, kContactAngleBins - 1)];
+          }
         }
       } else {
         free_d.push_back(-rr.final_z_d_L);
@@ -223,13 +246,24 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
   const double Nd = static_cast<double>(N);
   t.set_int("rods", row, N);
   t.set_int("entered", row, entered);
-  t.set_int("trapped", row, ntrap);
+  t.set_int("trapped", row, ndet);
+  t.set_int("arrested", row, ntrap);
+  t.set_int("caged", row, ncaged);
+  t.set_int("unpaused", row, nunpaused);
   t.set_int("false_stops", row, false_stops);
-  t.set_int("passing", row, ntrap == 0 ? 1 : 0);
+  const RegimeCall rc = classify_regime(trap_d, free_d, p.regime);
+  t.set_int("passing", row, rc.regime == Regime::Passing ? 1 : rc.regime == Regime::Trapping ? 0 : -1);
+  t.set_str("regime", row, to_string(rc.regime));
+  t.set("lambda_lo_d_L", row, rc.lambda_lo_d_L);
+  t.set("lambda_hi_d_L", row, rc.lambda_hi_d_L);
+  t.set("depth_percolated_d_L", row, rc.depth_percolated_d_L);
   if (N > 0) {
-    const double f = static_cast<double>(ntrap) / Nd;
+    const double f = static_cast<double>(ndet) / Nd;
     t.set("trapped_fraction", row, f);
     t.set("trapped_fraction_err", row, std::sqrt(f * (1 - f) / Nd));
+    const double fa = static_cast<double>(ntrap) / Nd;
+    t.set("arrested_fraction", row, fa);
+    t.set("arrested_fraction_err", row, std::sqrt(fa * (1 - fa) / Nd));
   }
   if (ntrap > 0) {
     double s = 0, mx = -INFINITY;
@@ -346,19 +380,26 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
   t.set_int_array("contact_perc_hist", row, pch);
   t.set_array("P_c_perc", row, density_over_sin(pch, 0, 180));
 
-  // ---- stopping ----
+  // ---- stopping: speed of the aligned mean (primary) and the model fit (second) ----
+  const StoppingSpeedFit ss = stopping_distance_speed(res, p.stop_speed);
+  t.set("s_d_d_L", row, ss.ok ? ss.s_d_d_L : kNaN);
+  t.set("s_d_err_d_L", row, ss.ok ? ss.s_d_err_d_L : kNaN);
+  t.set("s_d_v_approach_V", row, ss.v_approach_V);
+  t.set("s_d_dt_onset_T", row, ss.dt_onset_T);
+  t.set_int("s_d_rods", row, ss.rods);
+  t.set_str("s_d_reason", row, ss.ok ? "" : ss.reason);
+  if (!ss.ok) miss("s_d", ss.reason);
   StoppingCurve sc;
   const StoppingFit sf = stopping_distance(res, p.stop, curves ? &sc : nullptr);
-  t.set("s_d_d_L", row, sf.ok ? sf.s_d_d_L : kNaN);
-  t.set("s_d_err_d_L", row, sf.ok ? sf.s_d_err_d_L : kNaN);
-  t.set("s_d_dt_depart_T", row, sf.dt_depart_T);
-  t.set("s_d_v_approach_V", row, sf.v_approach_V);
-  t.set("s_d_fit_from_T", row, sf.fit_from_T);
-  t.set("s_d_exponent", row, sf.exponent);
-  t.set("s_d_rms_d_L", row, sf.rms_d_L);
-  t.set_int("s_d_rods", row, sf.rods);
-  t.set_str("s_d_reason", row, sf.ok ? "" : sf.reason);
-  if (!sf.ok) miss("s_d", sf.reason);
+  t.set("s_d_model_d_L", row, sf.ok ? sf.s_d_d_L : kNaN);
+  t.set("s_d_model_err_d_L", row, sf.ok ? sf.s_d_err_d_L : kNaN);
+  t.set("s_d_model_dt_depart_T", row, sf.dt_depart_T);
+  t.set("s_d_model_v_approach_V", row, sf.v_approach_V);
+  t.set("s_d_model_fit_from_T", row, sf.fit_from_T);
+  t.set("s_d_model_exponent", row, sf.exponent);
+  t.set("s_d_model_rms_d_L", row, sf.rms_d_L);
+  t.set_str("s_d_model_reason", row, sf.ok ? "" : sf.reason);
+  if (!sf.ok) miss("s_d_model", sf.reason);
 
   if (curves) {
     const Column* c1 = t.find("trapfrac");
@@ -455,8 +496,8 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
   t.add("c_err", K::F64, "1", "its standard error");
   t.add("correlation", K::F64, "1", "correlation of c and L*_c");
   t.add("chi2_dof", K::F64, "1", "chi2 / dof (NaN: dof = 0)");
-  t.add("Lstar_pass_max", K::F64, "1", "longest passing L* (no rod trapped) at this R");
-  t.add("Lstar_trap_min", K::F64, "1", "shortest L* with a trapped rod at this R");
+  t.add("Lstar_pass_max", K::F64, "1", "longest L* classified passing at this R");
+  t.add("Lstar_trap_min", K::F64, "1", "shortest L* classified trapping at this R");
   t.add("reason", K::Str, "", "why L*_c is NaN");
   const Column* R = groups.find("R");
   const Column* L = groups.find("Lstar");
@@ -478,9 +519,10 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
     for (std::size_t i = 0; i < groups.rows; ++i) {
       if (!same(R->f[i], Rs[k])) continue;
       ++n;
-      if (pass->i[i]) pass_max = std::isnan(pass_max) ? L->f[i] : std::fmax(pass_max, L->f[i]);
-      else trap_min = std::isnan(trap_min) ? L->f[i] : std::fmin(trap_min, L->f[i]);
-      if (std::isfinite(lam->f[i])) {
+      if (pass->i[i] == 1) pass_max = std::isnan(pass_max) ? L->f[i] : std::fmax(pass_max, L->f[i]);
+      if (pass->i[i] == 0) trap_min = std::isnan(trap_min) ? L->f[i] : std::fmin(trap_min, L->f[i]);
+      // Only trapping points: a passing or undecided L* has no finite penetration length to fit.
+      if (pass->i[i] == 0 && std::isfinite(lam->f[i])) {
         x.push_back(L->f[i]);
         y.push_back(lam->f[i]);
         e.push_back(err->f[i]);

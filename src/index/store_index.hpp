@@ -25,12 +25,13 @@
 #include "dem/task.hpp"
 #include "index/percolation_velocity.hpp"
 #include "index/stopping.hpp"
+#include "index/stopping_speed.hpp"
 #include "index/table.hpp"
 #include "index/trapping.hpp"
 
 namespace rodperc::index {
 
-constexpr int kIndexVersion = 1;
+constexpr int kIndexVersion = 2;
 
 struct IndexParams {
   double R_p = 4.5;          // collapse v_p / sqrt(R - R_p)
@@ -38,9 +39,11 @@ struct IndexParams {
   // traps and no critical length bounds a passing regime, so L*_c is fitted only above it.
   double R_t = 1.7320508075688772 / (2 - 1.7320508075688772);
   TrapLengthParams trap;
+  RegimeParams regime;
   CriticalLengthParams critical;
   PercolationVelocityParams vp;
-  StoppingParams stop;
+  StoppingParams stop;             // the model fit (s_d_model)
+  StoppingSpeedParams stop_speed;  // the primary s_d
   int max_curve_points = 400;  // z_bar(tau) and the aligned stopping curve: at most this many points
   int trapfrac_points = 101;   // N_trap(D)/N on this many depths from 0 to the deepest trap
 };

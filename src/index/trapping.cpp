@@ -18,6 +18,65 @@ std::string num(double x) {
 }
 }  // namespace
 
+const char* to_string(Regime r) {
+  switch (r) {
+    case Regime::Trapping: return "trapping";
+    case Regime::Passing: return "passing";
+    default: return "undecided";
+  }
+}
+
+double chi2_quantile_even(int k, double p) {
+  // Gamma(k, 1) CDF at x: 1 - e^-x sum_{i<k} x^i / i!, summed in a stable recurrence.
+  auto cdf = [k](double x) {
+    double term = 1, sum = 1;
+    for (int i = 1; i < k; ++i) {
+      term *= x / i;
+      sum += term;
+    }
+    return 1 - std::exp(-x) * sum;
+  };
+  double lo = 0, hi = std::max(1.0, 2.0 * k);
+  while (cdf(hi) < p) hi *= 2;
+  for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (cdf(mid) < p ? lo : hi) = mid;
+  }
+  return lo + hi;  // 2 x the Gamma quantile
+}
+
+RegimeCall classify_regime(const std::vector<double>& arrest, const std::vector<double>& free,
+                           const RegimeParams& p) {
+  RegimeCall out;
+  if (arrest.empty() && free.empty()) {
+    out.reason = "no rods";
+    return out;
+  }
+  double S = 0, free_sum = 0, deepest = 0;
+  for (double x : arrest) {
+    const double d = std::isfinite(x) ? std::fmax(x, 0.0) : 0.0;
+    S += d;
+    deepest = std::fmax(deepest, d);
+  }
+  for (double x : free) {
+    const double d = std::isfinite(x) ? std::fmax(x, 0.0) : 0.0;
+    S += d;
+    free_sum += d;
+  }
+  const int k = static_cast<int>(arrest.size());
+  out.arrested = k;
+  out.exposure_d_L = S;
+  out.depth_percolated_d_L = free.empty() ? deepest : free_sum / static_cast<double>(free.size());
+  const double a = 0.5 * (1 - p.confidence);
+  out.lambda_lo_d_L = 2 * S / chi2_quantile_even(k + 1, 1 - a);
+  out.lambda_hi_d_L = k == 0 ? INFINITY : 2 * S / chi2_quantile_even(k, a);
+  const double ref = p.depth_multiple * out.depth_percolated_d_L;
+  if (out.lambda_hi_d_L < ref) out.regime = Regime::Trapping;
+  else if (out.lambda_lo_d_L > ref) out.regime = Regime::Passing;
+  else out.regime = Regime::Undecided;
+  return out;
+}
+
 double trapped_fraction_model(double depth_d_L, double lambda_d_L) {
   return 1.0 - std::exp(-std::fmax(depth_d_L, 0.0) / lambda_d_L);
 }

@@ -73,6 +73,39 @@ TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths_d_L,
 // The model, for plotting and tests.
 double trapped_fraction_model(double depth_d_L, double lambda_d_L);
 
+// Passing vs trapping (docs/index.md, "Regime"). The depths at which rods stop are exponential
+// with rate 1/lambda, so with k rods arrested over a total exposure S (the sum over all rods of
+// the depth at which each arrested or was last seen, as in lambda_ml) the exact two-sided
+// interval of the rate gives lambda_lo = 2S / chi2_{(1+c)/2}(2k+2) and
+// lambda_hi = 2S / chi2_{(1-c)/2}(2k) (infinite for k = 0). Against D_perc, the mean depth the
+// rods that did not arrest percolated to (the deepest arrest when every rod arrested): trapping
+// when lambda_hi < m D_perc (a bed m times deeper than the run explored would stop all but
+// e^-m of the rods), passing when lambda_lo > m D_perc, undecided otherwise.
+struct RegimeParams {
+  double depth_multiple = 10;  // m
+  double confidence = 0.95;    // c
+};
+
+enum class Regime { Trapping, Passing, Undecided };
+const char* to_string(Regime r);
+
+struct RegimeCall {
+  Regime regime = Regime::Undecided;
+  double lambda_lo_d_L = 0, lambda_hi_d_L = 0;  // interval of lambda (hi: +inf for k = 0)
+  double depth_percolated_d_L = 0;              // D_perc
+  double exposure_d_L = 0;                      // S
+  int arrested = 0;                             // k
+  std::string reason;                           // when nothing can be said (no rods)
+};
+
+RegimeCall classify_regime(const std::vector<double>& arrest_depths_d_L,
+                           const std::vector<double>& free_depths_d_L, const RegimeParams& p = {});
+
+// Quantile of the chi-squared distribution with an even number 2k of degrees of freedom
+// (k >= 1): chi2_p(2k) / 2 is the p quantile of Gamma(k, 1), whose CDF is the Poisson tail
+// 1 - sum_{i<k} e^-x x^i / i!. Bisection to 1e-12 relative.
+double chi2_quantile_even(int k, double p);
+
 struct CriticalLengthParams {
   int min_points = 3;  // (L*, lambda) points needed (2 parameters + 1 degree of freedom)
 };

@@ -187,6 +187,13 @@ const std::vector<Column>& table_columns() {
     c.push_back(RP_COL(double, "skin_d_L", "d_L", "candidate-list skin", input.run.skin_d_L));
     c.push_back(RP_COL(std::int32_t, "contact_sample_per_rod", "1", "bounded sample of contact points per rod", input.run.contact_sample_per_rod));
     c.push_back(RP_COL(double, "max_overlap_fraction", "1", "overlap / d_S beyond which the task fails", input.run.max_overlap_fraction));
+    c.push_back(RP_COL(double, "drop_gap_d_L", "d_L", "initial centre height z = drop_gap + l/2", input.run.drop_gap_d_L));
+    c.push_back(RP_COL(double, "eps_arrest_d_L", "d_L", "arrest: the centre stays within this of its final position", input.run.eps_arrest_d_L));
+    c.push_back(RP_COL(double, "rest_time_T", "T", "caged: at rest (within eps_arrest) this long at the end of the run", input.run.rest_time_T));
+    c.push_back(RP_COL(double, "arrest_resolution_T", "T", "interval of the centre positions the arrest time is computed from", input.run.arrest_resolution_T));
+    c.push_back(RP_COL(double, "unpause_descent_d_L", "d_L", "unpaused: descent after a rest of rest_time", input.run.unpause_descent_d_L));
+    c.push_back(RP_COL(std::uint8_t, "mass_sum_of_spheres", "1", "1: M = n m_S (MercuryDPM clump tool); 0: uniform cylinder", input.run.mass_sum_of_spheres));
+    c.push_back(RP_COL(std::uint8_t, "inertia_sum_of_spheres", "1", "1: I_perp = m_S (sum s_k^2 + n d_S^2/10); 0: uniform cylinder", input.run.inertia_sum_of_spheres));
     // Geometry and contact timing.
     c.push_back(RP_COL(double, "d_S_d_L", "d_L", "constituent diameter d_S", geometry.d_S_d_L));
     c.push_back(RP_COL(double, "l_d_L", "d_L", "rod length l (end to end)", geometry.l_d_L));
@@ -328,6 +335,27 @@ const std::vector<Field>& result_fields() {
           std::memcpy(d, &v, 4);
         },
         std::function<void(TaskResult&, const unsigned char*)>{}));
+    f.push_back(task_field<std::int32_t>(
+        "tasks/arrested", 1, "1", "rods arrested: trapped or caged (derived from /rods/arrested)",
+        [](const TaskResult& r, unsigned char* d) {
+          const std::int32_t v = r.arrested_count();
+          std::memcpy(d, &v, 4);
+        },
+        std::function<void(TaskResult&, const unsigned char*)>{}));
+    f.push_back(task_field<std::int32_t>(
+        "tasks/caged", 1, "1", "rods caged (derived from /rods/caged)",
+        [](const TaskResult& r, unsigned char* d) {
+          const std::int32_t v = r.caged_count();
+          std::memcpy(d, &v, 4);
+        },
+        std::function<void(TaskResult&, const unsigned char*)>{}));
+    f.push_back(task_field<std::int32_t>(
+        "tasks/unpaused", 1, "1", "rods unpaused (derived from /rods/unpaused)",
+        [](const TaskResult& r, unsigned char* d) {
+          const std::int32_t v = r.unpaused_count();
+          std::memcpy(d, &v, 4);
+        },
+        std::function<void(TaskResult&, const unsigned char*)>{}));
     f.push_back(RP_DERIVED("tasks/trap_depth_mean_d_L", "d_L", "mean trap depth (NaN if none trapped; derived)", r.trap_depth_mean_d_L()));
     f.push_back(task_field<double>("tasks/wall_s", 1, "s", "wall time of the task (not covered by the checksum)",
                                    [](const TaskResult& r, unsigned char* d) { std::memcpy(d, &r.wall_s, 8); },
@@ -366,6 +394,14 @@ const std::vector<Field>& result_fields() {
     f.push_back(RP_ROD(std::int32_t, "rods/false_stops", 1, "1", "window criterion met, then moved on", false_stops));
     f.push_back(RP_ROD(double, "rods/final_z_d_L", 1, "d_L", "z of the centre at the end (unwrapped)", final_z_d_L));
     f.push_back(RP_ROD(std::uint8_t, "rods/frozen", 1, "1", "1: confirmed and no longer integrated", frozen));
+    f.push_back(RP_ROD(double, "rods/arrest_time_T", 1, "T", "earliest time after which the centre stays within eps_arrest of its final position", arrest_time_T));
+    f.push_back(RP_ROD(double, "rods/arrest_depth_d_L", 1, "d_L", "-z at arrest_time", arrest_depth_d_L));
+    f.push_back(RP_ROD(std::uint8_t, "rods/arrested", 1, "1", "1: trapped or caged", arrested));
+    f.push_back(RP_ROD(std::uint8_t, "rods/caged", 1, "1", "1: not trapped, at rest for at least rest_time at the end of the run", caged));
+    f.push_back(RP_ROD(std::uint8_t, "rods/unpaused", 1, "1", "1: rested for rest_time, then descended more than unpause_descent", unpaused));
+    f.push_back(RP_ROD(std::int32_t, "rods/Z_end", 1, "1", "contacts at the end of integration (run end or freeze)", Z_end));
+    f.push_back(RP_ROD(std::int32_t, "rods/distinct_end", 1, "1", "distinct bed spheres touched at the end of integration", distinct_end));
+    f.push_back(RP_ROD(double, "rods/theta_end_deg", 1, "deg", "axis polar angle at the end of integration, folded to [0, 90]", theta_end_deg));
     // Trajectories and contact points.
     Field tz{"traj/z_d_L", Span::Traj, 0, Ty::F32, 0, "d_L", "centre height z per rod per sample (unwrapped; NaN past n_samples)", true, {}, {}, {}, {}, 0};
     Field tt{"traj/theta_deg", Span::Traj, 0, Ty::F32, 0, "deg", "axis polar angle folded to [0, 90] per rod per sample", true, {}, {}, {}, {}, 1};
@@ -1036,7 +1072,7 @@ void StoreFile::read_info() {
   }
   for (TaskLayout& t : info.tasks) {
     // Scalars as stored; the constituent offsets follow from (R, A, n).
-    const RodGeometry g = RodGeometry::from_A(t.input.size_ratio, t.input.A, t.input.n, info.material, t.input.run.dt_fraction);
+    const RodGeometry g = RodGeometry::from_A(t.input.size_ratio, t.input.A, t.input.n, info.material, t.input.run.dt_fraction, t.input.run.mass_model());
     t.geometry.size_ratio = g.size_ratio;
     t.geometry.A = g.A;
     t.geometry.n = g.n;

@@ -63,6 +63,13 @@ const std::vector<Field<RunParams>>& run_fields() {
       {"skin_d_L", &RunParams::skin_d_L, ji::closed(0, 10)},
       {"contact_sample_per_rod", &RunParams::contact_sample_per_rod, ji::closed(0, 1'000'000)},
       {"max_overlap_fraction", &RunParams::max_overlap_fraction, ji::positive()},
+      {"drop_gap_d_L", &RunParams::drop_gap_d_L, ji::closed(0, 1000)},
+      {"eps_arrest_d_L", &RunParams::eps_arrest_d_L, ji::open_closed(0, 10)},
+      {"rest_time_T", &RunParams::rest_time_T, ji::positive()},
+      {"arrest_resolution_T", &RunParams::arrest_resolution_T, ji::open_closed(0, 0.01)},
+      {"unpause_descent_d_L", &RunParams::unpause_descent_d_L, ji::positive()},
+      {"mass_sum_of_spheres", &RunParams::mass_sum_of_spheres, {}},
+      {"inertia_sum_of_spheres", &RunParams::inertia_sum_of_spheres, {}},
   };
   return f;
 }
