@@ -1,4 +1,4 @@
-// rodperc index: the derived results of physics.md section 8 into the store's /index group
+// rodperc index: the derived results of docs/physics.md section 8 into the store's /index group
 // (docs/index.md), optionally as CSV. Serial, after the sweep; re-runnable.
 #include <cmath>
 #include <cstdio>
@@ -81,6 +81,7 @@ int cmd_index(const std::vector<std::string>& argv) {
             "index the finished tasks of a store that has pending or corrupt ones (only when no sweep is "
             "writing it: a running sweep and the index write must not overlap)")
       .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
+      .option("--vp-skip-entry", "T", "v_p: the entry transient left out of the fit [T]", "2")
       .option("--vp-min-rod-fraction", "F", "z_bar(tau) bins holding fewer than F x entered rods are not fitted", "0.1")
       .option("--regime-multiple", "M", "passing/trapping: lambda's 95% interval against M x the depth percolated", "10")
       .option("--stop-eps", "D", "stopping: alignment at the sample from which z stays within D of its last value [d_L]", "0.02")
@@ -91,6 +92,8 @@ int cmd_index(const std::vector<std::string>& argv) {
   index::IndexParams prm;
   prm.R_p = a.number("--R-p", 4.5);
   prm.vp.min_rod_fraction = a.number("--vp-min-rod-fraction", prm.vp.min_rod_fraction);
+  prm.vp.skip_after_entry_T = a.number("--vp-skip-entry", prm.vp.skip_after_entry_T);
+  if (!(prm.vp.skip_after_entry_T >= 0)) a.fail("--vp-skip-entry = " + a.str("--vp-skip-entry") + " is invalid: need T >= 0");
   prm.regime.depth_multiple = a.number("--regime-multiple", prm.regime.depth_multiple);
   prm.stop_speed.stop_eps_d_L = a.number("--stop-eps", prm.stop_speed.stop_eps_d_L);
   prm.stop_speed.speed_fraction = a.number("--stop-speed-fraction", prm.stop_speed.speed_fraction);

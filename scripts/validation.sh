@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Validation at the paper's statistics (not part of CI): runs sweeps/validation.json (24 tasks
+# of 1000 rods, 100 T; about 15-30 minutes on 2 cores) and the v_p sensitivity study
+# (scripts/sensitivity.sh, about 10 minutes), indexes both, and writes docs/VALIDATION.md with
+# its figures in docs/figures/validation. Stores go to out/validation (a finished store is
+# reused: the sweep resumes, so rerunning only redraws the report).
+#   scripts/validation.sh [--skip-sensitivity]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${RODPERC_BIN:-build/rodperc}
+if [ ! -x "$BIN" ]; then
+  scripts/setup.sh
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j"$(nproc)" --target rodperc
+fi
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
+OUT=out/validation
+mkdir -p "$OUT"
+ranks=$(( $(nproc) + 1 ))
+store="$OUT/campaign.h5"
+if [ -e "$store" ]; then
+  mpirun --oversubscribe -n "$ranks" "$BIN" sweep --resume "$store" --progress-interval 60
+else
+  mpirun --oversubscribe -n "$ranks" "$BIN" sweep sweeps/validation.json --store "$store" --progress-interval 60
+fi
+"$BIN" index "$store" --csv "$OUT/index" --quiet
+[ "${1:-}" = "--skip-sensitivity" ] || scripts/sensitivity.sh
+mkdir -p docs/figures/validation
+/usr/bin/python3 analysis/figures.py "$store" --out "$OUT/figures" --rodperc "$BIN" >/dev/null
+for f in fig02_trapped_fraction fig03_phase_diagram fig04_trapped_orientation fig06_stopping fig07_zbar \
+         fig08_vp_vs_n fig09_vp_vs_A fig10_vp_vs_Lstar figS1_trapped_Z; do
+  [ -e "$OUT/figures/$f.png" ] && cp "$OUT/figures/$f.png" docs/figures/validation/
+done
+/usr/bin/python3 analysis/validation_report.py --validation "$OUT" --sensitivity out/sensitivity \
+  --figures docs/figures/validation --out docs/VALIDATION.md
+echo "validation: docs/VALIDATION.md and docs/figures/validation written (${SECONDS} s)"
