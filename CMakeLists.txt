@@ -75,8 +75,14 @@ add_library(rodperc_hdf5 INTERFACE)
 target_include_directories(rodperc_hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(rodperc_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
 target_link_libraries(rodperc_hdf5 INTERFACE ${HDF5_C_LIBRARIES} MPI::MPI_C)
+# XXH64 of the completion records: Debian's libxxhash (no CMake config file: header + library).
+find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
+add_library(rodperc_xxhash INTERFACE)
+target_include_directories(rodperc_xxhash INTERFACE ${XXHASH_INCLUDE_DIR})
+target_link_libraries(rodperc_xxhash INTERFACE ${XXHASH_LIBRARY})
 rodperc_library(rodperc_store GLOBS src/store/*.cpp
-  DEPS rodperc_physics rodperc_index rodperc_sweep rodperc_hdf5 nlohmann_json::nlohmann_json)
+  DEPS rodperc_physics rodperc_index rodperc_sweep rodperc_hdf5 rodperc_xxhash nlohmann_json::nlohmann_json)
 
 # Master/worker campaigns.
 rodperc_library(rodperc_campaign GLOBS src/campaign/*.cpp DEPS rodperc_store rodperc_sweep MPI::MPI_C)
