@@ -17,6 +17,10 @@ Figures (file names; the paper's figure in brackets):
   fig12_Krot_Ktra [12], fig13_orientation_percolating [13], fig14_Z_vs_Lstar [14],
   fig15_contact_map [15], fig16_contact_angle_percolating [16], and
   figS1_trapped_Z (the Z = 5 claim: contacts and distinct bed spheres of trapped rods).
+
+A rod's percolation ends at its arrest (docs/physics.md section 8): "trapped" in the captions
+means arrested (trapped by the detector, or caged) at its arrest depth, as in the index
+(docs/index.md); the regime (passing, trapping, undecided) is the index's `regime` column.
 """
 import argparse
 import os
@@ -28,8 +32,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.colors import LogNorm  # noqa: E402
+from matplotlib.colors import LinearSegmentedColormap, LogNorm  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rodperc_h5  # noqa: E402
@@ -101,6 +106,9 @@ class Ctx:
             raise Unsupported("the store has no /index (run: rodperc index %s)" % self.s.path)
         if len(self.G.get("R", [])) == 0:
             raise Unsupported("the index has no (R, L*) group (no finished task)")
+        if "arrested" not in self.G or "regime" not in self.G:
+            raise Unsupported("the index was written by an older rodperc (index_version %s, before arrests): "
+                              "run rodperc index %s again" % (self.idx.attrs.get("index_version", "?"), self.s.path))
 
     def series_R(self, want=None):
         """R of the single-R figures: --R, else 7 when present (the paper's), else the R with the
@@ -161,9 +169,9 @@ def group_mask(c, R=None, trapped=None, vp=False, rods_only=False):
     if R is not None:
         m &= np.isclose(G["R"], R)
     if trapped is True:
-        m &= G["trapped"] > 0
+        m &= G["arrested"] > 0
     if trapped is False:
-        m &= G["trapped"] == 0
+        m &= G["arrested"] == 0
     if vp:
         m &= np.isfinite(G["vp_V"])
     if rods_only:
@@ -285,11 +293,11 @@ def fig_rods(c):
 @figure("fig02_trapped_fraction", "N_trap/N vs depth with exponential fits; lambda vs L* with the divergence fit")
 def fig_trapfrac(c):
     c.need_index()
-    R = c.series_R(c.G["trapped"] >= 5)
+    R = c.series_R(c.G["arrested"] >= 5)
     if R is None:
-        raise Unsupported("no (R, L*) with at least 5 trapped rods")
+        raise Unsupported("no (R, L*) with at least 5 arrested rods")
     G = c.G
-    gs = [int(g) for g in np.flatnonzero(group_mask(c, R) & (G["trapped"] >= 5))]
+    gs = [int(g) for g in np.flatnonzero(group_mask(c, R) & (G["arrested"] >= 5))]
     gs = sorted(gs, key=lambda g: G["Lstar"][g])
     fig, (ax, ins) = plt.subplots(1, 2, figsize=(8.2, 3.6), gridspec_kw={"width_ratios": [1.6, 1]})
     dmax = 0
@@ -310,7 +318,8 @@ def fig_trapfrac(c):
     ax.legend(loc="lower right", title="R = %s" % fmt(R), ncol=1 if len(gs) < 6 else 2)
     ax.set_title(r"(a) points: $N^\mathrm{trap}/N$; dashed: free rods censored; solid: fits", fontsize=8)
     lam_ok = [g for g in gs if np.isfinite(G["lambda_d_L"][g])]
-    extra = "fits of 1 - exp(z/lambda) to the trapped fraction with free rods censored at their depth (docs/index.md)"
+    extra = ("fraction of trapped rods N_trap/N vs depth: rods trapped or caged, each at its arrest depth; solid: fits to "
+             "N_trap/N = 1 - exp(z/lambda), rods still free censored at their final depth (docs/index.md)")
     if lam_ok:
         L = G["Lstar"][lam_ok]
         ins.errorbar(L, G["lambda_d_L"][lam_ok], yerr=G["lambda_err_d_L"][lam_ok], fmt="o", ms=4, color="k", lw=0.8,
@@ -334,69 +343,93 @@ def fig_trapfrac(c):
         extra += "; no lambda fit: " + str(G["lambda_reason"][gs[0]])
     ins.set_xlabel(L_LSTAR)
     ins.set_ylabel(L_LAMBDA)
-    ins.set_title("(b) the paper's inset", fontsize=8)
+    ins.set_title(r"(b) penetration length $\lambda/d_\mathrm{L}$ vs $L_*$ (the paper's inset)", fontsize=8)
     c.save(fig, "fig02_trapped_fraction", c.rows_of(gs), extra)
 
 
-@figure("fig03_phase_diagram", "(L*, R) phase diagram with lambda shading, L* = 1/R, R_t and L*_c(R)")
+@figure("fig03_phase_diagram", "(L*, R) phase diagram: passing, trapping (lambda shaded) and undecided, L* = 1/R, R_t, L*_c(R)")
 def fig_phase(c):
     c.need_index()
     G = c.G
     if len(G["R"]) < 2:
         raise Unsupported("needs at least two (R, L*) groups")
-    fig, ax = plt.subplots(figsize=(4.8, 4.8))
-    passing = G["passing"] == 1
+    fig, ax = plt.subplots(figsize=(4.8, 5.0))
+    reg = np.asarray(G["passing"])  # 1 passing, 0 trapping, -1 undecided (the index's rule, docs/index.md)
+    passing, trapping, undecided = reg == 1, reg == 0, reg == -1
     lam = G["lambda_d_L"]
-    ax.plot(G["R"][passing], G["Lstar"][passing], "v", mfc="none", mec="k", ms=6, label="passing (no rod trapped)")
-    tr = ~passing & np.isfinite(lam)
+    m = float(c.idx.attrs.get("regime_depth_multiple", 10))
+    handles = []
+    if passing.any():
+        h, = ax.plot(G["R"][passing], G["Lstar"][passing], "v", mfc="none", mec="k", ms=6, ls="none")
+        handles.append((h, "passing (continuous percolation)"))
+    tr = trapping & np.isfinite(lam)
     if tr.any():
         vmin, vmax = max(np.nanmin(lam[tr]), 1e-2), np.nanmax(lam[tr])
-        sc = ax.scatter(G["R"][tr], G["Lstar"][tr], c=lam[tr], cmap="Greys", norm=LogNorm(vmin, max(vmax, vmin * 1.01)),
-                        edgecolors="k", s=45, zorder=3, label=r"trapping ($\lambda$ shaded)")
+        vmax = max(vmax, vmin * 1.01)
+        # Grayscale from light grey (short lambda) to black (long: towards the divergence), never white, so that a
+        # trapping circle is not mistaken for an open symbol.
+        greys = LinearSegmentedColormap.from_list("greys", [plt.get_cmap("Greys")(x) for x in np.linspace(0.2, 1, 64)])
+        sc = ax.scatter(G["R"][tr], G["Lstar"][tr], c=lam[tr], cmap=greys, norm=LogNorm(vmin, vmax),
+                        edgecolors="k", s=45, zorder=3)
+        handles.append((Line2D([], [], marker="o", ls="none", ms=7, mfc="0.55", mec="k"),
+                        r"trapping ($\lambda/d_\mathrm{L}$ in grayscale)"))
         cb = fig.colorbar(sc, ax=ax)
         cb.set_label(L_LAMBDA)
-        ticks = [t for t in (0.5, 1, 2, 5, 10, 20, 50, 100, 200) if vmin <= t <= vmax]
+        cb.ax.yaxis.set_minor_formatter(NullFormatter())
+        ticks = [t for t in (0.2, 0.5, 1, 2, 3, 5, 7, 10, 20, 30, 50, 70, 100, 200, 500, 1000) if vmin <= t <= vmax]
         if ticks:
             cb.set_ticks(ticks)
             cb.set_ticklabels([fmt(t) for t in ticks])
-    nofit = ~passing & ~np.isfinite(lam)
+    nofit = trapping & ~np.isfinite(lam)
     if nofit.any():
-        ax.plot(G["R"][nofit], G["Lstar"][nofit], "o", mfc="none", mec="0.4", ms=6, ls="none",
-                label=r"trapping, $\lambda$ not fitted")
+        h, = ax.plot(G["R"][nofit], G["Lstar"][nofit], "o", mfc="none", mec="0.4", ms=6, ls="none")
+        handles.append((h, r"trapping, $\lambda$ not fitted"))
+    if undecided.any():
+        h, = ax.plot(G["R"][undecided], G["Lstar"][undecided], "D", mfc="none", mec="tab:orange", mew=1.2, ms=5.5,
+                     ls="none", zorder=4)
+        handles.append((h, "undecided (too few rods or too short a run)"))
     Rmin, Rmax = G["R"].min(), G["R"].max()
     rr = np.linspace(min(Rmin, R_T) * 0.95, Rmax * 1.05, 200)
-    ax.plot(rr, 1 / rr, "k-", lw=1, label=r"spherical limit $L_* = R^{-1}$")
-    ax.axvline(R_T, color="k", ls="--", lw=0.8, label=r"$R_t = %.3f$" % R_T)
+    h, = ax.plot(rr, 1 / rr, "k-", lw=1)
+    handles.append((h, r"spherical limit $L_* = R^{-1}$"))
+    h = ax.axvline(R_T, color="k", ls="--", lw=0.8)
+    handles.append((h, r"$R_t = %.3f$" % R_T))
     if len(c.CR.get("R", [])):
         ok = np.isfinite(c.CR["Lstar_c"])
         if ok.any():
-            ax.errorbar(c.CR["R"][ok], c.CR["Lstar_c"][ok], yerr=c.CR["Lstar_c_err"][ok], fmt="r-", lw=1.2,
-                        capsize=2, label=r"$L_*^c(R)$ (fit)")
+            h = ax.errorbar(c.CR["R"][ok], c.CR["Lstar_c"][ok], yerr=c.CR["Lstar_c_err"][ok], fmt="r-", lw=1.2,
+                            capsize=2)
+            handles.append((h, r"critical trapping length $L_*^c(R)$ (fit)"))
     ax.set_xlabel(L_R)
     ax.set_ylabel(L_LSTAR)
     ax.set_ylim(0, max(1.05, G["Lstar"].max() * 1.05))
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=6.5)
+    ax.legend([h for h, _ in handles], [l for _, l in handles], loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2,
+              fontsize=6.5)
     n_crit = int(np.sum(np.isfinite(c.CR.get("Lstar_c", np.array([])))))
     c.save(fig, "fig03_phase_diagram", c.rows_of(range(len(G["R"]))),
-           "L*_c fitted at %d R" % n_crit)
+           "%d passing, %d trapping, %d undecided (R, L*): passing when the exact 95%% interval of lambda lies above "
+           "%s x the depth percolated, trapping when below, else undecided (docs/index.md); L*_c fitted at %d R over "
+           "the trapping points" % (passing.sum(), trapping.sum(), undecided.sum(), fmt(m), n_crit))
 
 
-def _trap_density(c, key, lo, hi, fid, xlabel, ylabel, what):
+def _trap_density(c, key, lo, hi, fid, xlabel, ylabel, what, count, note):
+    """`count`: the column counting the rods of the distribution (`arrested` for the orientation,
+    `trapped` for the contacts: the store keeps contact angles only at the detector's trap)."""
     c.need_index()
     G, TT = c.G, c.TT
-    R = c.series_R(G["trapped"] >= 20)
+    R = c.series_R(G[count] >= 20)
     if R is None:
-        raise Unsupported("no (R, L*) with at least 20 trapped rods")
-    gs = sorted([int(g) for g in np.flatnonzero(group_mask(c, R) & (G["trapped"] >= 20))], key=lambda g: G["Lstar"][g])
+        raise Unsupported("no (R, L*) with at least 20 %s rods" % count)
+    gs = sorted([int(g) for g in np.flatnonzero(group_mask(c, R) & (G[count] >= 20))], key=lambda g: G["Lstar"][g])
     gs = pick(gs, 5)
     fig, ax = plt.subplots(figsize=(4.4, 3.3))
     P = G[key]
     nb = P.shape[1]
     th = lo + (np.arange(nb) + 0.5) * (hi - lo) / nb
     for col, g in zip(colours(len(gs)), gs):
-        ax.plot(th, P[g], "-o", ms=2.5, lw=1, color=col, label=r"$L_*=%s$ (%d rods)" % (fmt(G["Lstar"][g]), G["trapped"][g]))
+        ax.plot(th, P[g], "-o", ms=2.5, lw=1, color=col, label=r"$L_*=%s$ (%d rods)" % (fmt(G["Lstar"][g]), G[count][g]))
         # Seed-to-seed standard deviation from the per-task table, every third bin.
-        m = np.isclose(TT["R"], R) & np.isclose(TT["Lstar"], G["Lstar"][g]) & (TT["trapped"] >= 10)
+        m = np.isclose(TT["R"], R) & np.isclose(TT["Lstar"], G["Lstar"][g]) & (TT[count] >= 10)
         if m.sum() >= 2:
             sd = np.nanstd(TT[key][m], axis=0, ddof=1)
             sel = np.arange(1, nb, 3)
@@ -406,18 +439,22 @@ def _trap_density(c, key, lo, hi, fid, xlabel, ylabel, what):
     ax.set_xlim(lo, hi)
     ax.set_ylim(0, None)
     ax.legend(title="R = %s, %s" % (fmt(R), what))
-    c.save(fig, fid, c.rows_of(gs), "error bars: standard deviation over seeds (tasks with >= 10 trapped rods)")
+    c.save(fig, fid, c.rows_of(gs), note + "; error bars: standard deviation over seeds (tasks with >= 10 %s rods)" % count)
 
 
 @figure("fig04_trapped_orientation", "P_r(theta)/sin(theta) of trapped rods")
 def fig_trap_orient(c):
-    _trap_density(c, "P_theta_trap", 0, 90, "fig04_trapped_orientation", L_THETA, L_PR, "trapped rods")
+    _trap_density(c, "P_theta_trap", 0, 90, "fig04_trapped_orientation", L_THETA, L_PR, "trapped rods", "arrested",
+                  "scaled polar density of trapped rod orientation: rods trapped (at the trap) or caged (at the end of "
+                  "the run)")
 
 
 @figure("fig05_trapped_contacts", "P_c(theta)/sin(theta) of trapped rods' contacts")
 def fig_trap_contacts(c):
     _trap_density(c, "P_c_trap", 0, 180, "fig05_trapped_contacts", r"contact polar angle $\theta$ (deg)", L_PC,
-                  "trapped rods")
+                  "trapped rods", "trapped",
+                  "scaled polar density of contact location between trapped rods and bed spheres: rods trapped by the "
+                  "detector, contacts at the trap (caged rods' contact angles are not stored)")
 
 
 def stopping_model(dt, v, td, k):
@@ -426,80 +463,111 @@ def stopping_model(dt, v, td, k):
     return np.where(a >= td, s + v * (a - td), s * (a / td) ** (k + 1))
 
 
-@figure("fig06_stopping", "stopping: trajectories, aligned mean with 1 sigma band, s_d")
+@figure("fig06_stopping", "stopping: trajectories, aligned at the arrest with 1 sigma band, s_d (speed) and s_d_model (fit)")
 def fig_stopping(c):
     c.need_index()
     G = c.G
     cand = np.flatnonzero(G["s_d_rods"] >= 5)
     if len(cand) == 0:
-        raise Unsupported("no (R, L*) with at least 5 trapped rods to align")
-    ok = [int(g) for g in cand if np.isfinite(G["s_d_d_L"][g])]
+        raise Unsupported("no (R, L*) with at least 5 arrested rods to align")
+    ok = [int(g) for g in cand if np.isfinite(G["s_d_d_L"][g]) or np.isfinite(G["s_d_model_d_L"][g])]
     pool = ok if ok else [int(g) for g in cand]
     Rw = c.R_choice or 7
     g = min(pool, key=lambda q: (abs(G["R"][q] - Rw), abs(G["Lstar"][q] - 0.71)))
     R, L = G["R"][g], G["Lstar"][g]
     rows = c.rows_of([g])
-    fig, axs = plt.subplots(1, 3, figsize=(9.6, 3.3))
-    # (a) selected trapped rods of the first task.
+    fig, axs = plt.subplots(1, 3, figsize=(9.6, 3.4))
+    # (a) selected arrested rods of the first task, each up to 10 T past its arrest (dot: the arrest).
     r0 = rows[0]
-    tr = np.flatnonzero(c.s.rods(r0, "trapped") == 1)
+    arr = np.flatnonzero(c.s.rods(r0, "arrested") == 1)
     t = c.s.times(r0)
-    sel = pick(tr, 8)
+    sel = pick(arr, 8)
     Z = c.s.traj(r0, "z_d_L", sel)
-    ttrap = c.s.rods(r0, "trap_time_T")
-    tmax = min(t[-1], np.max(ttrap[sel]) + 10) if len(sel) else t[-1]
+    ta0, da0 = c.s.rods(r0, "arrest_time_T"), c.s.rods(r0, "arrest_depth_d_L")
+    tmax = min(t[-1], np.max(ta0[sel]) + 10) if len(sel) else t[-1]
     for k, i in enumerate(sel):
         m = t <= tmax
-        axs[0].plot(t[m], Z[k][m], lw=0.9)
+        ln, = axs[0].plot(t[m], Z[k][m], lw=0.9)
+        axs[0].plot(ta0[i], -da0[i], "o", ms=3, color=ln.get_color())
     axs[0].set_xlabel(L_T)
     axs[0].set_ylabel(L_Z)
-    axs[0].set_title("(a) selected trapped rods", fontsize=8)
-    # (b) aligned trajectories.
+    axs[0].set_title("(a) selected trapped rods (dot: arrest)", fontsize=8)
+    # (b) trajectories aligned at each rod's arrest time and depth (the stop_* curve's alignment).
     dtc, mu, sd = G["stop_dt_T"][g], G["stop_dz_d_L"][g], G["stop_sd_d_L"][g]
-    okc = np.isfinite(dtc)
+    okc = np.isfinite(dtc) & np.isfinite(mu)
     dtc, mu, sd = dtc[okc], mu[okc], sd[okc]
+    if len(dtc) == 0:
+        plt.close(fig)
+        raise Unsupported("no aligned mean trajectory (stop_* curve empty) at R = %s, L* = %s" % (fmt(R), fmt(L)))
     skip = float(c.idx.attrs.get("stop_skip_after_entry_T", 2.0))
     shown = 0
     for r in rows:
-        trr = np.flatnonzero(c.s.rods(r, "trapped") == 1)
-        if shown >= 60 or len(trr) == 0:
+        arr_r = np.flatnonzero(c.s.rods(r, "arrested") == 1)
+        if shown >= 60 or len(arr_r) == 0:
             continue
-        use = pick(trr, 60 - shown)
+        use = pick(arr_r, 60 - shown)
         Zr = c.s.traj(r, "z_d_L", use)
         tt = c.s.times(r)
         te = c.s.rods(r, "entry_time_T")
-        tp = c.s.rods(r, "trap_time_T")
-        dp = c.s.rods(r, "trap_depth_d_L")
+        ta = c.s.rods(r, "arrest_time_T")
+        da = c.s.rods(r, "arrest_depth_d_L")
         for k, i in enumerate(use):
-            m = (tt >= te[i] + skip) & (tt - tp[i] >= dtc.min()) & (tt - tp[i] <= dtc.max())
-            axs[1].plot(tt[m] - tp[i], Zr[k][m] + dp[i], color="0.6", lw=0.4, alpha=0.6)
+            m = (tt >= te[i] + skip) & (tt - ta[i] >= dtc.min()) & (tt - ta[i] <= dtc.max())
+            axs[1].plot(tt[m] - ta[i], Zr[k][m] + da[i], color="0.6", lw=0.4, alpha=0.6)
         shown += len(use)
     for ax in axs[1:]:
         ax.fill_between(dtc, mu - sd, mu + sd, color="red", alpha=0.2, lw=0)
         ax.plot(dtc, mu, "r-", lw=1.4)
         ax.set_xlabel(L_DT)
         ax.set_ylabel(L_DZ)
-    extra = "R = %s, L* = %s; %d trapped rods aligned" % (fmt(R), fmt(L), G["s_d_rods"][g])
-    sdv = G["s_d_d_L"][g]
-    if np.isfinite(sdv):
-        v, td, k = G["s_d_v_approach_V"][g], -G["s_d_dt_depart_T"][g], G["s_d_exponent"][g]
-        xx = np.linspace(dtc.min(), 0, 400)
+    extra = "R = %s, L* = %s; %d trapped or caged rods aligned at their arrest" % (fmt(R), fmt(L), G["s_d_rods"][g])
+    sdv, sde = G["s_d_d_L"][g], G["s_d_err_d_L"][g]
+    smv, sme = G["s_d_model_d_L"][g], G["s_d_model_err_d_L"][g]
+    frac = float(c.idx.attrs.get("stop_speed_fraction", 0.85))
+    handles = []
+    if np.isfinite(smv):
+        v, td, k = G["s_d_model_v_approach_V"][g], -G["s_d_model_dt_depart_T"][g], G["s_d_model_exponent"][g]
+        xx = np.linspace(max(dtc.min(), -float(c.idx.attrs.get("stop_before_T", 30))), 0, 400)
         for ax in axs[1:]:
             ax.plot(xx, stopping_model(xx, v, td, k), "k--", lw=0.8)
-        axs[2].axhline(sdv, color="k", ls=":", lw=1)
-        axs[2].text(-td * 1.4, sdv * 1.08, r"$s_d = %.2f \pm %.2f\,d_\mathrm{L}$" % (sdv, G["s_d_err_d_L"][g]), fontsize=7)
-        x0, y1 = -2.0 * td, 3.0 * sdv
-        axs[2].set_xlim(x0, 0.3 * td)
-        axs[2].set_ylim(-0.05 * y1, y1)
-        axs[1].add_patch(plt.Rectangle((x0, -0.05 * y1), -x0 + 0.3 * td, 1.05 * y1, fill=False, ls="--", lw=0.8))
-        extra += "; dashed: fitted approach-and-deceleration model (docs/index.md)"
+        axs[2].axhline(smv, color="0.35", ls="--", lw=0.9)
+        handles.append((Line2D([], [], color="0.35", ls="--", lw=0.9),
+                        r"model fit: $s_d^\mathrm{model} = %.2f \pm %.2f\,d_\mathrm{L}$" % (smv, sme)))
+        extra += "; dashed: fitted approach-and-deceleration model (second estimate)"
     else:
-        axs[2].set_xlim(-5, 1)
-        axs[2].set_ylim(-0.05, 1.5)
+        extra += "; model fit not computed: " + str(G["s_d_model_reason"][g])
+    if np.isfinite(sdv):
+        axs[2].axhline(sdv, color="k", ls=":", lw=1.2)
+        if np.isfinite(G["s_d_dt_onset_T"][g]):
+            axs[2].plot(G["s_d_dt_onset_T"][g], sdv, "ko", ms=3.5)
+        handles.insert(0, (Line2D([], [], color="k", ls=":", lw=1.2, marker="o", ms=3.5),
+                           r"speed $< %s\,v_\mathrm{app}$: $s_d = %.2f \pm %.2f\,d_\mathrm{L}$" % (fmt(frac, 2), sdv, sde)))
+        extra += ("; dotted: stopping distance s_d, where the aligned mean speed falls below %s of the approach speed "
+                  "(v_app = %.3f)" % (fmt(frac, 2), G["s_d_v_approach_V"][g]))
+    else:
         extra += "; s_d not computed: " + str(G["s_d_reason"][g])
+    # (c) the last part of the approach: from where the mean is twice the larger estimate above the arrest point
+    # (and at least the onset of the speed-based s_d) to the arrest.
+    ests = [x for x in (sdv, smv) if np.isfinite(x) and x > 0]
+    x0 = -5.0
+    if ests:
+        above = np.flatnonzero((mu > 2.0 * max(ests)) & (dtc < 0))
+        x0 = float(dtc[above[-1]]) if len(above) else float(dtc.min())
+        if np.isfinite(sdv) and np.isfinite(G["s_d_dt_onset_T"][g]):
+            x0 = min(x0, 1.3 * float(G["s_d_dt_onset_T"][g]))
+        x0 = max(x0, float(dtc.min()))
+    x0 = min(x0, -1.0)
+    x1 = 0.15 * -x0
+    win = (dtc >= x0) & (dtc <= x1)
+    y1 = max(1.1 * float(np.nanmax(mu[win])) if win.any() else 1.5, 1.3 * max(ests) if ests else 0.0)
+    axs[2].set_xlim(x0, x1)
+    axs[2].set_ylim(-0.05 * y1, y1)
+    axs[1].add_patch(plt.Rectangle((x0, -0.05 * y1), x1 - x0, 1.05 * y1, fill=False, ls="--", lw=0.8))
+    if handles:
+        axs[2].legend([h for h, _ in handles], [l for _, l in handles], loc="upper left", fontsize=6.5)
     axs[1].set_xlim(dtc.min(), dtc.max())
-    axs[1].set_title(r"(b) aligned at the trap point; mean $\pm 1\sigma$", fontsize=8)
-    axs[2].set_title("(c) deceleration before the trap", fontsize=8)
+    axs[1].set_title(r"(b) relative to stopping depth; mean $\pm 1\sigma$", fontsize=8)
+    axs[2].set_title("(c) deceleration of the mean trajectory", fontsize=8)
     c.save(fig, "fig06_stopping", rows, extra)
 
 
@@ -524,7 +592,11 @@ def fig_zbar(c):
     ax.set_xlabel(L_T + r" (since entry)")
     ax.set_ylabel(L_ZBAR)
     ax.legend(title="R = %s" % fmt(R), fontsize=6)
-    c.save(fig, "fig07_zbar", c.rows_of(gs), "dotted: fitted lines (slope -v_p); error bars: standard deviation over rods")
+    frac = float(c.idx.attrs.get("vp_min_rod_fraction", 0.1))
+    c.save(fig, "fig07_zbar", c.rows_of(gs),
+           "average rod displacement z_bar of the rods still percolating (each from its entry until its arrest) vs time "
+           "since entry; dotted: fitted lines, slope -v_p, over the bins holding >= max(3, %s%% of the entered rods); "
+           "error bars: standard deviation over rods" % fmt(100 * frac))
 
 
 @figure("fig08_vp_vs_n", "v_p vs the number of constituent spheres n")
@@ -575,7 +647,7 @@ def _vp_vs(c, xkey, xlabel, fid):
         gs = sorted(np.flatnonzero(m & np.isclose(G["R"], R)), key=lambda g: G[xkey][g])
         x = G[xkey][gs]
         v, e = G["vp_V"][gs], G["vp_err_V"][gs]
-        passing = G["passing"][gs] == 1
+        passing = G["passing"][gs] == 1  # the index's regime; trapping and undecided are filled
         axs[0].plot(x, v, "-", color=col, lw=0.8)
         axs[0].errorbar(x[passing], v[passing], yerr=e[passing], fmt="o", mfc="none", mec=col, ecolor=col, ms=5,
                         capsize=2, label=r"$R = %s$" % fmt(R))
@@ -589,7 +661,7 @@ def _vp_vs(c, xkey, xlabel, fid):
     axs[0].set_ylim(0, None)
     handles, labels = axs[0].get_legend_handles_labels()
     handles += [Line2D([], [], marker="o", ls="none", mfc="none", mec="k"), Line2D([], [], marker="o", ls="none", color="k")]
-    labels += ["never trapped", "trapping (v_p until trapped)"]
+    labels += ["passing (never trapped)", "trapping or undecided (rods until their arrest)"]
     axs[0].legend(handles, labels, fontsize=6)
     axs[0].set_title("(a)", fontsize=8)
     axs[1].set_xlabel(xlabel)
@@ -597,7 +669,9 @@ def _vp_vs(c, xkey, xlabel, fid):
     axs[1].set_ylim(0, None)
     axs[1].legend(fontsize=6)
     axs[1].set_title(r"(b) $R_p = %s$" % fmt(c.R_p), fontsize=8)
-    c.save(fig, fid, c.rows_of(np.flatnonzero(m)), "(b) leaves out R <= R_p")
+    c.save(fig, fid, c.rows_of(np.flatnonzero(m)),
+           "(a) open symbols: passing, where rods are never trapped; filled symbols: v_p measured up to the point "
+           "where rods are trapped (arrested), trapping or undecided; (b) open symbols for all cases, R <= R_p left out")
 
 
 @figure("fig09_vp_vs_A", "v_p vs A per R, raw and collapsed by sqrt(R - R_p)")
@@ -772,9 +846,9 @@ def fig_contact_angle(c):
 def fig_trapped_Z(c):
     c.need_index()
     G = c.G
-    gs = sorted(np.flatnonzero(G["trapped"] > 0), key=lambda g: (G["R"][g], G["Lstar"][g]))
+    gs = sorted(np.flatnonzero(G["arrested"] > 0), key=lambda g: (G["R"][g], G["Lstar"][g]))
     if not gs:
-        raise Unsupported("no rod trapped")
+        raise Unsupported("no rod trapped or caged")
     gs = pick(gs, 10)
     fig, axs = plt.subplots(1, 2, figsize=(8.2, 3.2))
     w = 0.8 / len(gs)
@@ -783,13 +857,14 @@ def fig_trapped_Z(c):
             h = G[key][g].astype(float)
             ax.bar(np.arange(len(h)) - 0.4 + (j + 0.5) * w, h / max(h.sum(), 1), width=w, color=col,
                    label=r"$R=%s$, $L_*=%s$" % (fmt(G["R"][g]), fmt(G["Lstar"][g])))
-    axs[0].set_xlabel(r"contacts at trap $Z$")
+    axs[0].set_xlabel(r"contacts at rest $Z$")
     axs[1].set_xlabel("distinct bed spheres touched")
     for ax in axs:
-        ax.set_ylabel("fraction of trapped rods")
+        ax.set_ylabel("fraction of trapped rods (trapped or caged)")
         ax.set_xlim(-0.6, 8.6)
     axs[0].legend(fontsize=5.5)
-    c.save(fig, "figS1_trapped_Z", c.rows_of(gs), "the paper: Z = 5 for every trapped rod, mostly 4 distinct spheres")
+    c.save(fig, "figS1_trapped_Z", c.rows_of(gs), "arrested rods: detector-trapped at the trap, caged at the end of "
+           "the run; the paper: Z = 5 for every trapped rod, mostly 4 distinct spheres")
 
 
 def main(argv=None):

@@ -15,7 +15,7 @@ set -uo pipefail
 SWEEP=${SWEEP:-sweeps/phase_diagram.json}
 STORE=${STORE:-campaign.h5}
 RODPERC=${RODPERC:-$(command -v rodperc || echo build/rodperc)}
-# Field notes (framework.md): a second open of a file the job holds is refused by HDF5's file
+# Field notes: a second open of a file the job holds is refused by HDF5's file
 # locking; collective MPI-IO can hang under OMPIO, ROMIO does not.
 export HDF5_USE_FILE_LOCKING=FALSE
 export OMPI_MCA_io=${OMPI_MCA_io:-romio321}

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Validation against the paper (physics.md section 9), not part of CI: a few minutes on 2 cores.
+# Validation against the paper (docs/physics.md section 11), not part of CI: a few minutes on 2 cores.
 # Runs R = 7 with L* = 0.43 (n = 5) and L* = 1 (n = 11), and spheres at R = 6 and R = 7, each on
 # its own bed seed of the paper's protocol (3000 spheres), and prints what it measured beside
 # the paper's values.

@@ -1,4 +1,4 @@
-// The bed protocol of physics.md section 5: the paper's default bed, determinism, structure
+// The bed protocol of docs/physics.md section 5: the paper's default bed, determinism, structure
 // after the final relaxation, options, and refusal of invalid protocols.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Exact checks of physics.md section 10 on the contact law and the integrator.
+// Exact checks of docs/physics.md section 10 on the contact law and the integrator.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -33,8 +33,8 @@ Range restitution(double R, bool clip) {
 
 TEST(ContactLaw, HeadOnRestitutionUnclippedMatchesTheAnalyticValue) {
   // e = exp(-gamma t_c / 2m) with m = m_S (fixed bed sphere): 0.666, 0.505, 0.294. Velocity
-  // Verlet at dt = t_c/50 gives about 0.674, 0.512, 0.296 (physics.md 10); measured here at the
-  // most favourable onset phase 0.665, 0.513, 0.296 (the R = 5 figure of the spec is 0.009 high).
+  // Verlet at dt = t_c/50 gives about 0.674, 0.512, 0.296 (the figures the checks were first specified with); measured here at the
+  // most favourable onset phase 0.665, 0.513, 0.296 (the R = 5 figure is 0.009 high; docs/physics.md sections 9 and 10).
   const double R[] = {5, 7, 10};
   const double spec_vv[] = {0.674, 0.512, 0.296};
   const double exact[] = {0.666, 0.505, 0.294};

@@ -1,4 +1,4 @@
-// Rod geometry (physics.md section 2) and contact timing (section 1).
+// Rod geometry (docs/physics.md section 2) and contact timing (section 1).
 #include <gtest/gtest.h>
 
 #include <cmath>

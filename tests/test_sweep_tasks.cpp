@@ -186,7 +186,7 @@ TEST(SweepTasks, CostIsRodsTimesSteps) {
         RodGeometry::from_A(task.input.size_ratio, task.input.A, task.input.n, Material{});
     EXPECT_EQ(task.est_rod_steps, 100 * static_cast<std::int64_t>(std::ceil(10 / g.dt_T)));
   }
-  // physics.md: about 20,100 steps per T at R = 7, 32,700 at R = 10.
+  // docs/physics.md sections 1 and 10: about 20,100 steps per T at R = 7, 32,700 at R = 10.
   EXPECT_NEAR(static_cast<double>(t.tasks[0].est_rod_steps), 100 * 10 * 20100.0, 100 * 10 * 100.0);
   EXPECT_NEAR(static_cast<double>(t.tasks[1].est_rod_steps), 100 * 10 * 32700.0, 100 * 10 * 100.0);
   EXPECT_EQ(t.total_est_rod_steps(), t.tasks[0].est_rod_steps + t.tasks[1].est_rod_steps);

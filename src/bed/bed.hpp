@@ -1,5 +1,5 @@
 #pragma once
-// A frozen bed of spheres (physics.md section 5), lengths in d_L. Positions are wrapped into
+// A frozen bed of spheres (docs/physics.md section 5), lengths in d_L. Positions are wrapped into
 // the box: x in [0, Lx), y in [0, Ly), z in [-Lz, 0). Diameters default to 1 (monodisperse);
 // a polydisperse bed is the same struct with other d values.
 #include <cstdint>

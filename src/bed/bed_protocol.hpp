@@ -1,5 +1,5 @@
 #pragma once
-// The paper's bed protocol (physics.md section 5): random start, affine compression to
+// The paper's bed protocol (docs/physics.md section 5): random start, affine compression to
 // phi_max, relaxation, slow decompression to phi_final, relaxation with background drag,
 // freeze. Deterministic: the same protocol, seed and material give a bit-identical bed.
 #include <cstdint>

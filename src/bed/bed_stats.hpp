@@ -1,5 +1,5 @@
 #pragma once
-// Structure of a bed (physics.md section 5): packing fraction, g(r), nearest-neighbour gaps,
+// Structure of a bed (docs/physics.md section 5): packing fraction, g(r), nearest-neighbour gaps,
 // largest overlap. Periodic minimum image; works for polydisperse beds (gaps use the two
 // diameters). Lengths in d_L.
 #include <vector>

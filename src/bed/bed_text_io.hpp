@@ -1,5 +1,5 @@
 #pragma once
-// Text import/export of beds (physics.md section 5), so that packings made elsewhere (another
+// Text import/export of beds (docs/physics.md section 5), so that packings made elsewhere (another
 // DEM code, X-ray tomography) can be used. Format, lengths in d_L:
 //
 //   # comment (anything after '#' is ignored; blank lines too)

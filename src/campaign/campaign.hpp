@@ -1,5 +1,5 @@
 #pragma once
-// A campaign: every task of a task table run on MPI into one store (framework.md).
+// A campaign: every task of a task table run on MPI into one store (ARCHITECTURE.md, "The store and the campaign").
 //
 // Rank 0 is the master: it checks or creates the store, hands out tasks on demand (largest
 // estimated cost first, preferring tasks whose bed the worker already holds), never spins

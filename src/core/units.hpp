@@ -23,7 +23,7 @@ struct Material {
   double gamma_n_reduced() const { return gamma_n_g_s * T_s() / m_L_g(); }
 };
 
-// Linear spring-dashpot contact of two masses, physics.md section 1.
+// Linear spring-dashpot contact of two masses, docs/physics.md section 1.
 struct ContactTiming {
   double m_eff_g;
   double t_c_s;  // contact duration

@@ -2,7 +2,7 @@
 // The static neighbour structure of a frozen bed: a coarse cell grid over the periodic box,
 // built once per bed. It answers one question: which images of bed spheres come within a given
 // distance of a segment (the rod axis)? Images are periodic in x and y, and in z only for the
-// box and its images below the top face (physics.md section 6: no bed above z = 0).
+// box and its images below the top face (docs/physics.md section 6: no bed above z = 0).
 #include <cstdint>
 #include <vector>
 

@@ -5,7 +5,7 @@
 
 namespace rodperc {
 
-// Linear spring-dashpot, physics.md section 3: f = k_n alpha + gamma_n alpha_dot along n.
+// Linear spring-dashpot, docs/physics.md section 3: f = k_n alpha + gamma_n alpha_dot along n.
 // Unclipped by default: the slightly attractive tail at the end of a contact is what makes
 // e = exp(-gamma_n t_c / (2 m_eff)) exact for a head-on collision.
 struct LinearSpringDashpot {

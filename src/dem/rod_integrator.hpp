@@ -1,5 +1,5 @@
 #pragma once
-// One rod against a frozen bed: contact forces and the symplectic step (physics.md 3, 4).
+// One rod against a frozen bed: contact forces and the symplectic step (docs/physics.md sections 3, 4).
 // The hot loop works on plain arrays (the rod's CandidateList) and allocates nothing: the
 // candidate vectors keep their capacity between rebuilds.
 #include <array>

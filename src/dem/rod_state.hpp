@@ -1,7 +1,7 @@
 #pragma once
 // State of one rigid linear rod in reduced units (d_L, T, V = d_L/T). The axis u is a unit
 // vector; omega is kept perpendicular to u (no spin about the axis: every force passes
-// through the axis, physics.md section 4).
+// through the axis, docs/physics.md section 4).
 namespace rodperc {
 
 struct RodState {

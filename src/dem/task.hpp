@@ -1,5 +1,5 @@
 #pragma once
-// The inputs and the result of one percolation task (physics.md sections 6 and 7).
+// The inputs and the result of one percolation task (docs/physics.md sections 6 and 7).
 // Plain structs: the store decides how they land on disk. Units in the names: _d_L, _T, _V
 // (V = sqrt(g d_L)), _deg.
 #include <cstdint>
@@ -90,7 +90,7 @@ struct PercolatingStats {
   // rods are in free flight most of the time, so Z_sum / samples is ~0.05.
   std::int64_t samples_in_contact = 0;
   // Raw moments of v (units V) and of the rotational energy (units m_L g d_L), so that
-  // K_rot/K_tra about the mean velocity follows exactly (physics.md section 7).
+  // K_rot/K_tra about the mean velocity follows exactly (docs/physics.md section 8).
   double v_sum[3] = {};
   double vv_sum[6] = {};  // xx, yy, zz, xy, xz, yz
   double v2v_sum[3] = {};  // |v|^2 v

@@ -1,5 +1,5 @@
 #pragma once
-// Trap detection of physics.md section 6, fed once per time step with the rod's velocities.
+// Trap detection of docs/physics.md section 6, fed once per time step with the rod's velocities.
 //
 // Stop: the mean |v_z| over a window of trap_window (1.2 T) is below the threshold. The mean is
 // kept exactly as a ring of bin sums (bin = window / kBinsPerWindow), evaluated at bin ends;

@@ -1,6 +1,6 @@
 #pragma once
 // Periodic box of the bed, in units of d_L. Convention: x in [0, Lx), y in [0, Ly),
-// z in [-Lz, 0): z = 0 is the top face (physics.md section 6).
+// z in [-Lz, 0): z = 0 is the top face (docs/physics.md section 6).
 #include <cmath>
 
 namespace rodperc {

@@ -1,5 +1,5 @@
 #pragma once
-// Glued-sphere rod of physics.md section 2. Lengths carry their unit in the name:
+// Glued-sphere rod of docs/physics.md section 2. Lengths carry their unit in the name:
 // _d_L (bed diameters) or _cm; masses _g or _m_L (bed-sphere masses).
 #include <vector>
 
@@ -50,7 +50,7 @@ struct RodGeometry {
                                 double dt_fraction = 1.0 / 50.0, MassModel mass = {});
 };
 
-// The paper's rule (physics.md section 2): 1 for A = 1, 5 for 1 < A < 5, 11 for A >= 5.
+// The paper's rule (docs/physics.md section 2): 1 for A = 1, 5 for 1 < A < 5, 11 for A >= 5.
 int auto_constituents(double A);
 
 // n = 0 means "auto" in the from_* factories.

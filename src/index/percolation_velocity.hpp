@@ -1,5 +1,5 @@
 #pragma once
-// Percolation velocity v_p from trajectories (physics.md section 8), of one task or pooled
+// Percolation velocity v_p from trajectories (docs/physics.md section 8), of one task or pooled
 // over several (the seeds of one (R, L*), or of one (R, L*, n)).
 //
 // z_bar(tau) is the mean centre height of the rods still percolating at time tau after their

@@ -1,5 +1,5 @@
 #pragma once
-// Stopping distance s_d (physics.md section 8; docs/index.md has the definition in full).
+// Stopping distance s_d (docs/physics.md section 8; docs/index.md has the definition in full).
 //
 // The index's second, labelled estimate ("model"); the primary one is stopping_speed.hpp.
 // Every arrested rod's trajectory is aligned at its arrest: dt = t - t_arrest (on the sample

@@ -1,5 +1,5 @@
 #pragma once
-// Trapping fits of physics.md section 8 (docs/index.md gives the definitions in full).
+// Trapping fits of docs/physics.md section 8 (docs/index.md gives the definitions in full).
 //
 // Penetration length lambda: with depth D = -z >= 0, the paper's trapped fraction above depth D
 // is F_N(D) = N_trap(D) / N (N: every rod of the ensemble) and its model is

@@ -28,7 +28,7 @@ namespace {
 
 // One table per parameter struct: reading, writing and the list of known keys come from the
 // same lines, so a field added to the struct needs one line here and nothing else.
-// (The struct defaults are the spec's defaults; the bounds are what the physics allows.)
+// (The struct defaults are those of docs/physics.md section 1; the bounds are what the physics allows.)
 template <class S>
 struct Field {
   const char* name;
