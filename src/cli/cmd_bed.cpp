@@ -45,7 +45,7 @@ void report(const Bed& bed, const std::string& out) {
 int cmd_bed(const std::vector<std::string>& argv) {
   Args a("bed",
          "rodperc bed (--seed S [--n-bed N] | --import FILE | --export FILE [--format text|h5]) --out FILE",
-         "Builds the bed of a seed with the paper's protocol (physics.md section 5: random start\n"
+         "Builds the bed of a seed with the paper's protocol (docs/physics.md section 5: random start\n"
          "at phi 0.1, affine compression to 0.65, decompression to 0.60, relaxation, freeze),\n"
          "imports a bed made elsewhere, or exports one. Bed files are HDF5 (docs/store_layout.md,\n"
          "\"Beds\"), with the bed's statistics (phi, g(r), nearest-neighbour gaps, largest overlap).\n"

@@ -65,16 +65,19 @@ void print_tables(const index::StoreIndex& idx) {
 }  // namespace
 
 int cmd_index(const std::vector<std::string>& argv) {
-  Args a("index", "rodperc index FILE [--csv DIR] [--partial] [--R-p R] [--quiet]",
-         "Computes the derived results of a store (physics.md section 8; definitions and layout in\n"
+  Args a("index", "rodperc index FILE [--csv DIR] [--partial] [--R-p R] [--vp-* ...] [--regime-multiple M] [--stop-* ...] [--quiet]",
+         "Computes the derived results of a store (docs/physics.md section 8; definitions and layout in\n"
          "docs/index.md) and writes them into its /index group, replacing a previous index:\n"
-         "per task, per (R, L*, n) and per (R, L*) pooled over seeds: trapped fraction, penetration\n"
-         "length lambda (GLS fit of N_trap/N = 1 - exp(z/lambda)) with its error, passing flag,\n"
-         "percolation velocity v_p (V = sqrt(g d_L)) with a jackknife error, v_p/sqrt(R - R_p),\n"
-         "<Z> and K_rot/K_tra of percolating rods, Z and distinct bed spheres of trapped rods,\n"
-         "orientation and contact distributions, stopping distance s_d; per R: L*_c and c of\n"
-         "lambda/d_L = c/(L* - L*_c). A quantity that cannot be computed is NaN with its reason\n"
-         "(listed at the end). Only /index is written, serially; run it after the sweep.");
+         "per task, per (R, L*, n) and per (R, L*) pooled over seeds: trapped, arrested (trapped or\n"
+         "caged) and unpaused counts, penetration length lambda (GLS fit of N_trap/N = 1 - exp(z/lambda)\n"
+         "with arrested rods at their arrest depth) with its error, the regime (passing, trapping or\n"
+         "undecided: lambda's exact 95% interval against M times the depth percolated), percolation\n"
+         "velocity v_p (V = sqrt(g d_L); each rod until its arrest) with a jackknife error,\n"
+         "v_p/sqrt(R - R_p), <Z> and K_rot/K_tra of percolating rods, Z and distinct bed spheres of\n"
+         "arrested rods, orientation and contact distributions, the stopping distance s_d (speed of the\n"
+         "mean trajectory aligned at the arrest; a model fit as s_d_model); per R: L*_c and c of\n"
+         "lambda/d_L = c/(L* - L*_c) over the trapping L*. A quantity that cannot be computed is NaN\n"
+         "with its reason (listed at the end). Only /index is written, serially; run it after the sweep.");
   a.positional("FILE", "store written by rodperc sweep or rodperc run")
       .option("--csv", "DIR", "also write every table as CSV into DIR (created)")
       .flag("--partial",
@@ -170,6 +173,15 @@ int cmd_index(const std::vector<std::string>& argv) {
   attrs.numbers["stop_speed_smooth_T"] = prm.stop_speed.smooth_T;
   attrs.numbers["stop_speed_before_T"] = prm.stop_speed.before_T;
   attrs.numbers["stop_speed_min_fraction"] = prm.stop_speed.min_fraction;
+  attrs.numbers["stop_speed_skip_after_entry_T"] = prm.stop_speed.skip_after_entry_T;
+  attrs.numbers["stop_speed_min_rods"] = prm.stop_speed.min_rods;
+  attrs.numbers["stop_speed_min_approach_points"] = prm.stop_speed.min_approach_points;
+  attrs.numbers["stop_speed_jackknife_groups"] = prm.stop_speed.jackknife_groups;
+  attrs.numbers["stop_min_rods"] = prm.stop.min_rods;
+  attrs.numbers["stop_min_fit_points"] = prm.stop.min_fit_points;
+  attrs.numbers["stop_jackknife_groups"] = prm.stop.jackknife_groups;
+  attrs.numbers["trap_min_points"] = prm.trap.min_points;
+  attrs.numbers["trap_max_points"] = prm.trap.max_points;
   store::write_index(path, idx, attrs);
 
   if (a.has("--csv")) {

@@ -68,7 +68,8 @@ struct RodResult {
   std::int32_t false_stops = 0;   // window criterion met, then moved on
   double final_z_d_L = 0;
   std::uint8_t frozen = 0;        // confirmed and no longer integrated
-  // Arrest (docs/physics.md section 8). -1 / 0 for rods that never entered the bed.
+  // Arrest (docs/physics.md section 8), defined for every rod (a rod resting on top of the bed
+  // too: its arrest depth is negative).
   double arrest_time_T = -1;      // from then on within eps_arrest of the final position
   double arrest_depth_d_L = 0;    // -z at arrest_time
   std::uint8_t arrested = 0;      // trapped or caged

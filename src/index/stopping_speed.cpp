@@ -12,9 +12,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Bins {
-  std::vector<double> s;
+  std::vector<double> s, s2;
   std::vector<int> n;
-  explicit Bins(std::size_t k = 0) : s(k, 0.0), n(k, 0) {}
+  explicit Bins(std::size_t k = 0) : s(k, 0.0), s2(k, 0.0), n(k, 0) {}
 };
 
 struct Eval {
@@ -22,7 +22,7 @@ struct Eval {
   std::string reason;
   double s_d = kNaN, v_app = kNaN, dt_onset = kNaN;
   int approach_points = 0;
-  std::vector<double> dt, m, v;  // the points used
+  std::vector<double> dt, m, sd, v;  // the points used
   std::vector<int> rods;
 };
 
@@ -51,7 +51,9 @@ Eval evaluate(const Bins& B, int k0, double dts, int rods, const StoppingSpeedPa
   for (int b = 0; b <= k0; ++b) {
     if (B.n[b] < need) continue;
     e.dt.push_back((b - k0) * dts);
-    e.m.push_back(B.s[b] / B.n[b]);
+    const double n = B.n[b], mu = B.s[b] / n;
+    e.m.push_back(mu);
+    e.sd.push_back(n > 1 ? std::sqrt(std::fmax(0.0, (B.s2[b] - n * mu * mu) / (n - 1))) : 0.0);
     e.rods.push_back(B.n[b]);
   }
   const int np = static_cast<int>(e.dt.size());
@@ -150,6 +152,7 @@ StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& t
         const int b = static_cast<int>(std::lround((j - ja) * iv / dts)) + k0;
         if (b < 0 || b > k0) continue;
         grp[gi].s[b] += z[j] - za;
+        grp[gi].s2[b] += (z[j] - za) * (z[j] - za);
         ++grp[gi].n[b];
         used = true;
       }
@@ -164,12 +167,14 @@ StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& t
   for (const Bins& B : grp)
     for (int b = 0; b <= k0; ++b) {
       all.s[b] += B.s[b];
+      all.s2[b] += B.s2[b];
       all.n[b] += B.n[b];
     }
   const Eval e = evaluate(all, k0, dts, rods, p);
   if (curve) {
     curve->dt_T = e.dt;
     curve->dz_mean_d_L = e.m;
+    curve->dz_sd_d_L = e.sd;
     curve->speed_V = e.v;
     curve->rods = e.rods;
   }
@@ -191,6 +196,7 @@ StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& t
     Bins l(k0 + 1);
     for (int b = 0; b <= k0; ++b) {
       l.s[b] = all.s[b] - grp[g].s[b];
+      l.s2[b] = all.s2[b] - grp[g].s2[b];
       l.n[b] = all.n[b] - grp[g].n[b];
     }
     const Eval f = evaluate(l, k0, dts, rods - group_rods[g], p);

@@ -42,7 +42,7 @@ struct StoppingSpeedParams {
 };
 
 struct StoppingSpeedCurve {
-  std::vector<double> dt_T, dz_mean_d_L, speed_V;
+  std::vector<double> dt_T, dz_mean_d_L, dz_sd_d_L, speed_V;
   std::vector<int> rods;
 };
 

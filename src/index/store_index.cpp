@@ -83,11 +83,11 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
   t.add("lambda_err_d_L", K::F64, "d_L", "standard error of lambda (covariance of the fit, scaled by chi2/dof when > 1)");
   t.add("lambda_chi2_dof", K::F64, "1", "chi2 / dof of the lambda fit");
   t.add("lambda_points", K::I64, "1", "depth points of the cumulative fraction fitted");
-  t.add("lambda_trapped_in_range", K::I64, "1", "trapped rods in the fitted depth range");
-  t.add("lambda_censored", K::I64, "1", "free rods censored inside the fitted range (at their final depth)");
-  t.add("lambda_depth_max_d_L", K::F64, "d_L", "end of the fitted range (deepest trap with min_at_risk rods at risk)");
-  t.add("lambda_ml_d_L", K::F64, "d_L", "maximum-likelihood lambda (exponential, free rods censored), a check");
-  t.add("lambda_ml_err_d_L", K::F64, "d_L", "its standard error lambda_ml / sqrt(N_trap)");
+  t.add("lambda_trapped_in_range", K::I64, "1", "arrested rods in the fitted depth range");
+  t.add("lambda_censored", K::I64, "1", "rods not arrested, censored inside the fitted range (at their final depth)");
+  t.add("lambda_depth_max_d_L", K::F64, "d_L", "end of the fitted range (deepest arrest with min_at_risk rods at risk)");
+  t.add("lambda_ml_d_L", K::F64, "d_L", "maximum-likelihood lambda (exponential, rods not arrested censored), a check");
+  t.add("lambda_ml_err_d_L", K::F64, "d_L", "its standard error lambda_ml / sqrt(N_arrested)");
   t.add("lambda_reason", K::Str, "", "why lambda is NaN");
   t.add("vp_V", K::F64, "V", "percolation velocity v_p~ = -slope of z_bar(tau), pooled over the tasks");
   t.add("vp_err_V", K::F64, "V", "standard error of v_p (jackknife over groups of rods)");
@@ -143,8 +143,8 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
   if (curves) {
     const auto w1 = static_cast<std::size_t>(std::max(2, p.trapfrac_points));
     t.add("trapfrac_depth_d_L", K::F64, "d_L", "depth D (= -z) of the trapped-fraction curve", w1, "trapfrac");
-    t.add("trapfrac", K::F64, "1", "N_trap(D) / N: rods trapped above depth D over all rods", w1, "trapfrac");
-    t.add("trapfrac_km", K::F64, "1", "Kaplan-Meier trapped fraction (free rods censored at their depth)", w1,
+    t.add("trapfrac", K::F64, "1", "N_trap(D) / N: rods arrested above depth D over all rods", w1, "trapfrac");
+    t.add("trapfrac_km", K::F64, "1", "Kaplan-Meier arrested fraction (rods not arrested censored at their depth)", w1,
           "trapfrac");
     t.add("trapfrac_fit", K::F64, "1", "1 - exp(-D/lambda) at the fitted lambda (NaN: no fit)", w1, "trapfrac");
     const auto w2 = static_cast<std::size_t>(std::max(2, p.max_curve_points));
@@ -153,10 +153,11 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
     t.add("zbar_sd_d_L", K::F64, "d_L", "standard deviation over those rods", w2, "zbar");
     t.add("zbar_rods", K::F64, "1", "rods in the bin", w2, "zbar");
     const auto w3 = w2;  // decimated like z_bar when longer
-    t.add("stop_dt_T", K::F64, "T", "dt = t - t_arrest of the aligned trajectories", w3, "stop");
+    t.add("stop_dt_T", K::F64, "T", "dt = t - t_arrest of the aligned trajectories (arrest sample at stop_speed_eps_d_L, as s_d)", w3, "stop");
     t.add("stop_dz_d_L", K::F64, "d_L", "mean dz = z - z_arrest over the arrested rods", w3, "stop");
     t.add("stop_sd_d_L", K::F64, "d_L", "standard deviation of dz (the 1 sigma band)", w3, "stop");
     t.add("stop_rods", K::F64, "1", "rods in the bin", w3, "stop");
+    t.add("stop_speed_V", K::F64, "V", "speed of the aligned mean, -d(dz)/d(dt) smoothed over smooth_T (NaN: too few points)", w3, "stop");
   }
 }
 
@@ -381,7 +382,8 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
   t.set_array("P_c_perc", row, density_over_sin(pch, 0, 180));
 
   // ---- stopping: speed of the aligned mean (primary) and the model fit (second) ----
-  const StoppingSpeedFit ss = stopping_distance_speed(res, p.stop_speed);
+  StoppingSpeedCurve sc;
+  const StoppingSpeedFit ss = stopping_distance_speed(res, p.stop_speed, curves ? &sc : nullptr);
   t.set("s_d_d_L", row, ss.ok ? ss.s_d_d_L : kNaN);
   t.set("s_d_err_d_L", row, ss.ok ? ss.s_d_err_d_L : kNaN);
   t.set("s_d_v_approach_V", row, ss.v_approach_V);
@@ -389,8 +391,7 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
   t.set_int("s_d_rods", row, ss.rods);
   t.set_str("s_d_reason", row, ss.ok ? "" : ss.reason);
   if (!ss.ok) miss("s_d", ss.reason);
-  StoppingCurve sc;
-  const StoppingFit sf = stopping_distance(res, p.stop, curves ? &sc : nullptr);
+  const StoppingFit sf = stopping_distance(res, p.stop);
   t.set("s_d_model_d_L", row, sf.ok ? sf.s_d_d_L : kNaN);
   t.set("s_d_model_err_d_L", row, sf.ok ? sf.s_d_err_d_L : kNaN);
   t.set("s_d_model_dt_depart_T", row, sf.dt_depart_T);
@@ -431,6 +432,7 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
     t.set_array("stop_dz_d_L", row, decimate(sc.dz_mean_d_L, ev3));
     t.set_array("stop_sd_d_L", row, decimate(sc.dz_sd_d_L, ev3));
     t.set_array("stop_rods", row, decimate(as_double(sc.rods), ev3));
+    t.set_array("stop_speed_V", row, decimate(sc.speed_V, ev3));
   }
 }
 
