@@ -70,6 +70,14 @@ def bed_stats(store_path):
                 "code_version": rodperc_h5._text(f.attrs.get("code_version", b""))}
 
 
+def mean_vz(f):
+    """-<v_z> over each task's percolating samples (/perc): the paper's other route to v_p,
+    v_z(theta) integrated over P_r(theta)."""
+    vs, ns = f["perc/v_sum_V"][()], f["perc/samples"][()]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return -vs[:, 2] / ns
+
+
 def git_head():
     try:
         return subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True, text=True,
@@ -83,6 +91,13 @@ def validation_section(vdir, figdir_rel):
     G, Gn, C = (read_csv(os.path.join(ix, n + ".csv")) for n in ("groups", "groups_n", "critical"))
     store = os.path.join(vdir, "campaign.h5")
     bed = bed_stats(store)
+    with h5py.File(store, "r") as f:
+        vsum, nsamp = f["perc/v_sum_V"][()][:, 2], f["perc/samples"][()]
+
+    def vz_perc(r):
+        rows = [int(x) for x in str(r.get("task_rows", "")).split(";") if x.strip()]
+        n = sum(nsamp[i] for i in rows)
+        return -sum(vsum[i] for i in rows) / n if n else math.nan
     out = []
     rows = []  # (quantity, rodperc, paper, verdict)
 
@@ -160,6 +175,8 @@ def validation_section(vdir, figdir_rel):
         spread = (v.max() - v.min()) / mean
         row("R = 7, L* = %g: v_p~ at n = %s" % (L, ", ".join(str(x[0]) for x in vals)),
             "; ".join(pm(x[1], x[2]) for x in vals), "%.2f, independent of n" % paper)
+        row("R = 7, L* = %g: mean -v_z~ of percolating samples at the same n" % L,
+            "; ".join("%.3f" % vz_perc(find(Gn, 7, Lstar=L, n=x[0])) for x in vals), "%.2f" % paper)
         row("R = 7, L* = %g: n-independence (chi2/dof of a constant; spread)" % L,
             "%.2f (dof %d); %.1f%%" % (chi2 / max(1, len(vals) - 1), len(vals) - 1, 100 * spread), "n-independent",
             spread < 0.10 and chi2 / max(1, len(vals) - 1) < 4)
@@ -189,14 +206,14 @@ def validation_section(vdir, figdir_rel):
     out.append("")
     out.append("Every (R, L*) of the validation campaign (pooled; lengths d_L, speeds V; s_d from the aligned speed):")
     out.append("")
-    out.append("| R | L* | n | rods | arrested | caged | unpaused | regime | lambda | lambda 95% | v_p~ | v_p~/sqrt(R-4.5) | s_d | <Z> | K_rot/K_tra |")
-    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    out.append("| R | L* | n | rods | arrested | caged | unpaused | regime | lambda | lambda 95% | v_p~ | -v_z~ perc | v_p~/sqrt(R-4.5) | s_d | <Z> | K_rot/K_tra |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in sorted(Gn, key=lambda r: (num(r, "R"), num(r, "Lstar"), num(r, "n"))):
         lo, hi = num(r, "lambda_lo_d_L"), num(r, "lambda_hi_d_L")
-        out.append("| %g | %.3g | %d | %d | %d | %d | %d | %s | %s | %.3g-%s | %s | %s | %s | %.2f | %.3f |" % (
+        out.append("| %g | %.3g | %d | %d | %d | %d | %d | %s | %s | %.3g-%s | %s | %.3f | %s | %s | %.2f | %.3f |" % (
             num(r, "R"), num(r, "Lstar"), num(r, "n"), num(r, "rods"), num(r, "arrested"), num(r, "caged"), num(r, "unpaused"),
             r["regime"], pm(num(r, "lambda_d_L"), num(r, "lambda_err_d_L"), 2), lo, "inf" if math.isinf(hi) else "%.3g" % hi,
-            pm(num(r, "vp_V"), num(r, "vp_err_V")), pm(num(r, "vp_collapsed"), num(r, "vp_collapsed_err")),
+            pm(num(r, "vp_V"), num(r, "vp_err_V")), vz_perc(r), pm(num(r, "vp_collapsed"), num(r, "vp_collapsed_err")),
             pm(num(r, "s_d_d_L"), num(r, "s_d_err_d_L"), 2), num(r, "Z_mean_in_contact"), num(r, "Krot_over_Ktra")))
     figs = sorted(f for f in os.listdir(figdir_rel) if f.endswith(".png")) if os.path.isdir(figdir_rel) else []
     return out, bed, figs
@@ -228,7 +245,10 @@ def sensitivity_section(sdir):
         with h5py.File(store, "r") as f:
             T = f["tasks"]
             inputs = [{k: float(T[k][i]) for k in DEFAULTS} for i in range(len(T["R"]))]
-        return read_csv(tab), inputs, bed_stats(store)
+            vz = mean_vz(f)
+        for r in (rows := read_csv(tab)):
+            r["vz_perc"] = vz[int(num(r, "row"))]
+        return rows, inputs, bed_stats(store)
 
     rows = []
     tab, inputs, bed = tasks_of("default_bed")
@@ -243,8 +263,8 @@ def sensitivity_section(sdir):
                     if r is None or not sel(r):
                         continue
                     if all(abs(inp[k] - v) < 1e-9 for k, v in full.items()):
-                        rows.append((label, kind, pm(num(r, "vp_V"), num(r, "vp_err_V")), "%s (%.3f)" % (
-                            r["regime"], num(r, "arrested_fraction")), "default bed"))
+                        rows.append((label, kind, pm(num(r, "vp_V"), num(r, "vp_err_V")), "%.3f" % r["vz_perc"],
+                                     "%s (%.3f)" % (r["regime"], num(r, "arrested_fraction")), "default bed"))
         for d, label in (("default_bed_skip5", "fit from 5 T after entry (default 2 T)"),
                          ("default_bed_frac30", "fit bins of at least 30% of the entered rods (default 10%)")):
             p = os.path.join(sdir, d, "tasks.csv")
@@ -253,7 +273,7 @@ def sensitivity_section(sdir):
             for r in read_csv(p):
                 if int(num(r, "row")) in (0, 7):
                     kind = "rods L* = 0.43, n = 5" if int(num(r, "n")) == 5 else "spheres R = 7"
-                    rows.append((label, kind, pm(num(r, "vp_V"), num(r, "vp_err_V")), r["regime"], "default bed"))
+                    rows.append((label, kind, pm(num(r, "vp_V"), num(r, "vp_err_V")), "(same samples)", r["regime"], "default bed"))
     beds = [("default_bed", "default protocol", bed)] if bed else []
     for name, label in (("bed_no_relax", "no relaxation stages"), ("bed_boundary_only", "boundary-only scaling"),
                         ("bed_strong_drag", "background drag gamma_b = gamma_n")):
@@ -263,12 +283,12 @@ def sensitivity_section(sdir):
         beds.append((name, label, bst))
         for r in tab:
             kind = ("rods L* = 0.43, n = 5" if int(num(r, "n")) == 5 else "spheres R = %g" % num(r, "R"))
-            rows.append(("bed: " + label, kind, pm(num(r, "vp_V"), num(r, "vp_err_V")),
+            rows.append(("bed: " + label, kind, pm(num(r, "vp_V"), num(r, "vp_err_V")), "%.3f" % r["vz_perc"],
                          "%s (%.3f)" % (r["regime"], num(r, "arrested_fraction")), name))
     if tab is not None or rows:
-        out.append("| variant | particles | v_p~ | regime (arrested fraction) | bed |")
-        out.append("|---|---|---|---|---|")
-        out.extend("| %s | %s | %s | %s | %s |" % r for r in rows)
+        out.append("| variant | particles | v_p~ (slope of z_bar) | mean -v_z~ of percolating samples | regime (arrested fraction) | bed |")
+        out.append("|---|---|---|---|---|---|")
+        out.extend("| %s | %s | %s | %s | %s | %s |" % r for r in rows)
         out.append("")
         out.append("Beds of the study (seed 1, 3000 spheres):")
         out.append("")

@@ -9,7 +9,7 @@
 #include "index/percolation_velocity.hpp"
 #include "index/stopping.hpp"
 #include "index/stopping_speed.hpp"
-#include "index/store_index.hpp"
+#include "index/campaign_index.hpp"
 #include "index/trapping.hpp"
 
 using namespace rodperc;

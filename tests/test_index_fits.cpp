@@ -14,7 +14,7 @@
 #include "dem/percolation_run.hpp"
 #include "index/percolation_velocity.hpp"
 #include "index/stopping.hpp"
-#include "index/store_index.hpp"
+#include "index/campaign_index.hpp"
 #include "index/trapping.hpp"
 #include "store/index_io.hpp"
 #include "store/store.hpp"

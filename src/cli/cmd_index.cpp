@@ -10,7 +10,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
-#include "index/store_index.hpp"
+#include "index/campaign_index.hpp"
 #include "store/index_io.hpp"
 #include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"

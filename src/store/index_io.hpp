@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "index/store_index.hpp"
+#include "index/campaign_index.hpp"
 #include "index/table.hpp"
 
 namespace rodperc::store {

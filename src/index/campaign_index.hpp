@@ -1,5 +1,5 @@
 #pragma once
-// The index of a store (docs/physics.md section 8; the layout and every definition: docs/index.md).
+// The index of a campaign (docs/physics.md section 8; the layout and every definition: docs/index.md).
 //
 //   std::vector<index::IndexTask> tasks = ...;           // every row: its result when finished
 //   index::StoreIndex idx = index::build_index(tasks);   // the tables

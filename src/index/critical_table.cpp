@@ -1,0 +1,88 @@
+#include <algorithm>
+#include <limits>
+
+#include "index/group_rows.hpp"
+
+namespace rodperc::index::detail {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using K = Column::Kind;
+}  // namespace
+
+Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfitted>& unfitted) {
+  Table t;
+  t.name = "critical";
+  t.description = "per R: critical trapping length L*_c and prefactor c from lambda/d_L = c/(L* - L*_c)";
+  t.key_columns = {"R"};
+  t.add("R", K::F64, "1", "size ratio");
+  t.add("groups", K::I64, "1", "(R, L*) groups at this R");
+  t.add("points", K::I64, "1", "trapping groups with a lambda, fitted");
+  t.add("Lstar_c", K::F64, "1", "critical trapping length L*_c");
+  t.add("Lstar_c_err", K::F64, "1", "its standard error");
+  t.add("c", K::F64, "1", "prefactor c");
+  t.add("c_err", K::F64, "1", "its standard error");
+  t.add("correlation", K::F64, "1", "correlation of c and L*_c");
+  t.add("chi2_dof", K::F64, "1", "chi2 / dof (NaN: dof = 0)");
+  t.add("Lstar_pass_max", K::F64, "1", "longest L* classified passing at this R");
+  t.add("Lstar_trap_min", K::F64, "1", "shortest L* classified trapping at this R");
+  t.add("reason", K::Str, "", "why L*_c is NaN");
+  const Column* R = groups.find("R");
+  const Column* L = groups.find("Lstar");
+  const Column* lam = groups.find("lambda_d_L");
+  const Column* err = groups.find("lambda_err_d_L");
+  const Column* pass = groups.find("passing");
+  std::vector<double> Rs;
+  for (std::size_t i = 0; i < groups.rows; ++i) {
+    bool seen = false;
+    for (double r : Rs) seen = seen || same(r, R->f[i]);
+    if (!seen) Rs.push_back(R->f[i]);
+  }
+  std::sort(Rs.begin(), Rs.end());
+  t.resize(Rs.size());
+  for (std::size_t k = 0; k < Rs.size(); ++k) {
+    std::vector<double> x, y, e;
+    double pass_max = kNaN, trap_min = kNaN;
+    std::int64_t n = 0;
+    for (std::size_t i = 0; i < groups.rows; ++i) {
+      if (!same(R->f[i], Rs[k])) continue;
+      ++n;
+      if (pass->i[i] == 1) pass_max = std::isnan(pass_max) ? L->f[i] : std::fmax(pass_max, L->f[i]);
+      if (pass->i[i] == 0) trap_min = std::isnan(trap_min) ? L->f[i] : std::fmin(trap_min, L->f[i]);
+      // Only trapping points: a passing or undecided L* has no finite penetration length to fit.
+      if (pass->i[i] == 0 && std::isfinite(lam->f[i])) {
+        x.push_back(L->f[i]);
+        y.push_back(lam->f[i]);
+        e.push_back(err->f[i]);
+      }
+    }
+    CriticalLengthFit f;
+    if (Rs[k] <= p.R_t) {
+      f.points = static_cast<int>(x.size());
+      f.reason = "R = " + num(Rs[k]) + " <= R_t = " + num(p.R_t) +
+                 ": spheres trap too, so every length traps and no critical length bounds a passing regime";
+      f.Lstar_c = f.Lstar_c_err = f.c = f.c_err = kNaN;
+    } else {
+      f = fit_critical_length(x, y, e, p.critical);
+    }
+    t.set("R", k, Rs[k]);
+    t.set_int("groups", k, n);
+    t.set_int("points", k, f.points);
+    t.set("Lstar_pass_max", k, pass_max);
+    t.set("Lstar_trap_min", k, trap_min);
+    if (f.ok) {
+      t.set("Lstar_c", k, f.Lstar_c);
+      t.set("Lstar_c_err", k, f.Lstar_c_err);
+      t.set("c", k, f.c);
+      t.set("c_err", k, f.c_err);
+      t.set("correlation", k, f.correlation);
+      t.set("chi2_dof", k, f.dof > 0 ? f.chi2 / f.dof : kNaN);
+    } else {
+      t.set_str("reason", k, f.reason);
+      unfitted.push_back(Unfitted{"critical", "R=" + num(Rs[k]), "L*_c", f.reason});
+    }
+  }
+  return t;
+}
+
+}  // namespace rodperc::index::detail

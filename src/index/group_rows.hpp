@@ -1,0 +1,49 @@
+#pragma once
+// Internals of the index tables (campaign_index.cpp): the groups of tasks the tables pool, and
+// the filling of one group row, section by section. Not part of the public API.
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "index/campaign_index.hpp"
+
+namespace rodperc::index::detail {
+
+// A loaded task.
+struct Item {
+  int row = 0;
+  std::string id;
+  const TaskResult* result = nullptr;
+};
+
+struct Group {
+  double R = 0, Lstar = 0, A = 0;
+  int n = 0;  // -1: several
+  std::vector<const Item*> tasks;
+};
+
+inline std::string num(double x, int digits = 4) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", digits, x);
+  return b;
+}
+
+inline bool same(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::fmax(1.0, std::fabs(a) + std::fabs(b)); }
+
+std::string key_of(const Group& g, bool with_n);
+
+// Columns shared by the tasks, groups_n and groups tables (group_columns.cpp).
+void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& p);
+
+// One row of a group table; the quantities that could not be computed go to `unfitted`
+// (group_rows.cpp).
+void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bool curves, const IndexParams& p,
+                    const std::string& key, std::vector<Unfitted>& unfitted);
+
+// Per R: L*_c and c over the trapping groups of `groups` (critical_table.cpp).
+Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfitted>& unfitted);
+
+}  // namespace rodperc::index::detail
