@@ -162,3 +162,68 @@ TEST(PercolationRun, ARodStartedInsideAContactIsNotARunaway) {
   });
   EXPECT_EQ(r.status, "done") << r.failure_reason;
 }
+
+// Full trajectories (RunParams::trace_rods): the first trace_rods rods store x, y and the axis
+// per sample; the stored z and theta are the same state, tracing changes no other result, and
+// a block of rods traces the same rods as the whole task.
+TEST(PercolationRun, TracedRodsStoreTheirWholeStateConsistentWithZAndTheta) {
+  TaskInput in = task(10, 30);  // L* = 1 at R = 5: rods trap and are frozen
+  in.size_ratio = 5;
+  in.A = 5;
+  in.n = 5;
+  in.run.confirm_window_T = 1;  // freeze soon after the stop
+  const TaskResult plain = run_task(small_bed(), in);
+  in.run.trace_rods = 8;
+  const TaskResult r = run_task(small_bed(), in);
+  ASSERT_EQ(r.status, "done");
+  EXPECT_EQ(plain.n_trace, 0);
+  EXPECT_TRUE(plain.trace_x_d_L.empty());
+  ASSERT_EQ(r.n_trace, 8);
+  const std::size_t ns = static_cast<std::size_t>(r.n_samples);
+  for (const auto* v : {&r.trace_x_d_L, &r.trace_y_d_L, &r.trace_ux, &r.trace_uy, &r.trace_uz})
+    ASSERT_EQ(v->size(), 8 * ns);
+  // Tracing is observation only.
+  for (std::size_t i = 0; i < r.rods.size(); ++i) EXPECT_TRUE(same_rod(r.rods[i], plain.rods[i])) << i;
+  EXPECT_EQ(r.traj_z_d_L, plain.traj_z_d_L);
+  EXPECT_EQ(r.traj_theta_deg, plain.traj_theta_deg);
+  EXPECT_EQ(std::memcmp(&r.perc, &plain.perc, sizeof(PercolatingStats)), 0);
+  int frozen = 0, moved = 0;
+  for (std::size_t i = 0; i < 8; ++i) {
+    frozen += r.rods[i].frozen;
+    // t = 0: the initial state, exactly.
+    const RodState s0 = initial_rod_state(small_bed().box, r.geometry, in.seed, static_cast<std::int64_t>(i),
+                                          in.run.drop_gap_d_L);
+    EXPECT_EQ(r.trace_x_d_L[i * ns], static_cast<float>(s0.r[0]));
+    EXPECT_EQ(r.trace_y_d_L[i * ns], static_cast<float>(s0.r[1]));
+    EXPECT_EQ(r.trace_uz[i * ns], static_cast<float>(s0.u[2]));
+    double drift = 0;
+    for (std::size_t j = 0; j < ns; ++j) {
+      const std::size_t k = i * ns + j;
+      const double ux = r.trace_ux[k], uy = r.trace_uy[k], uz = r.trace_uz[k];
+      EXPECT_NEAR(ux * ux + uy * uy + uz * uz, 1.0, 1e-6) << i << " " << j;
+      // theta = acos|u_z| (both rounded to f32 from the same double state).
+      EXPECT_NEAR(std::cos(r.traj_theta_deg[k] * M_PI / 180), std::fabs(uz), 2e-6) << i << " " << j;
+      EXPECT_TRUE(std::isfinite(r.trace_x_d_L[k]) && std::isfinite(r.trace_y_d_L[k]));
+      drift = std::fmax(drift, std::hypot(r.trace_x_d_L[k] - r.trace_x_d_L[i * ns],
+                                          r.trace_y_d_L[k] - r.trace_y_d_L[i * ns]));
+    }
+    moved += drift > 1e-3;
+    if (r.rods[i].frozen) {
+      // Frozen: the remaining samples repeat the state.
+      EXPECT_EQ(r.trace_x_d_L[i * ns + ns - 1], r.trace_x_d_L[i * ns + ns - 2]);
+      EXPECT_EQ(r.trace_uz[i * ns + ns - 1], r.trace_uz[i * ns + ns - 2]);
+    }
+  }
+  EXPECT_GT(frozen, 0) << "the test needs a frozen traced rod; trapped: " << r.trapped_count();
+  EXPECT_GT(moved, 0) << "rods in contact with the bed drift sideways: x, y must change";
+  // A block [5, 10) of the same task traces rods 5..7, the same values.
+  const TaskResult b = run_task(small_bed(), in, 5, 10);
+  ASSERT_EQ(b.n_trace, 3);
+  for (std::size_t k = 0; k < 3 * ns; ++k) {
+    EXPECT_EQ(b.trace_x_d_L[k], r.trace_x_d_L[5 * ns + k]);
+    EXPECT_EQ(b.trace_uy[k], r.trace_uy[5 * ns + k]);
+  }
+  EXPECT_EQ(run_task(small_bed(), in, 8, 10).n_trace, 0);
+  in.run.trace_rods = -1;
+  EXPECT_THROW(run_task(small_bed(), in), InputError);
+}

@@ -56,13 +56,18 @@ struct Runs {
 const Runs& runs() {
   static const Runs r = [] {
     Runs x;
-    x.rod = run_task(small_bed(), input(7, 3.01, 5, 1, 8, 15));
-    x.fat = run_task(small_bed(), input(5, 5, 5, 2, 6, 30));  // L* = 1 at R = 5: traps (Z = 5)
+    TaskInput rod = input(7, 3.01, 5, 1, 8, 15);
+    rod.run.trace_rods = 5;  // rods 0..4 of 8 traced (/trace)
+    x.rod = run_task(small_bed(), rod);
+    TaskInput fat = input(5, 5, 5, 2, 6, 30);  // L* = 1 at R = 5: traps (Z = 5)
+    fat.run.trace_rods = 100;                  // more than the rods: all 6 traced
+    x.fat = run_task(small_bed(), fat);
     TaskInput s = input(7, 1, 1, 3, 4, 5);
     s.run.sample_dt_T = 0.1;  // fewer samples than the others: padded trajectory rows
     x.sphere = run_task(small_bed(), s);
     TaskInput f = input(7, 3.01, 5, 4, 3, 8);
     f.run.dt_fraction = 3.0;  // unstable: the task fails with partial results
+    f.run.trace_rods = 2;
     x.failed = run_task(small_bed(), f);
     return x;
   }();
@@ -120,6 +125,7 @@ void expect_same_input(const TaskInput& a, const TaskInput& b) {
   EXPECT_SAME(p.skin_d_L, q.skin_d_L);
   EXPECT_EQ(p.contact_sample_per_rod, q.contact_sample_per_rod);
   EXPECT_SAME(p.max_overlap_fraction, q.max_overlap_fraction);
+  EXPECT_EQ(p.trace_rods, q.trace_rods);
 }
 
 void expect_same_result(const TaskResult& a, const TaskResult& b) {
@@ -173,6 +179,12 @@ void expect_same_result(const TaskResult& a, const TaskResult& b) {
   EXPECT_EQ(0, std::memcmp(a.traj_z_d_L.data(), b.traj_z_d_L.data(), 4 * a.traj_z_d_L.size()));
   EXPECT_EQ(0, std::memcmp(a.traj_theta_deg.data(), b.traj_theta_deg.data(), 4 * a.traj_theta_deg.size()));
   EXPECT_EQ(0, std::memcmp(a.traj_vz_V.data(), b.traj_vz_V.data(), 4 * a.traj_vz_V.size()));
+  EXPECT_EQ(a.n_trace, b.n_trace);
+  for (auto m : {&TaskResult::trace_x_d_L, &TaskResult::trace_y_d_L, &TaskResult::trace_ux, &TaskResult::trace_uy,
+                 &TaskResult::trace_uz}) {
+    ASSERT_EQ((a.*m).size(), (b.*m).size());
+    EXPECT_EQ(0, std::memcmp((a.*m).data(), (b.*m).data(), 4 * (a.*m).size()));
+  }
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.rod_steps, b.rod_steps);
   EXPECT_SAME(a.t_reached_T, b.t_reached_T);
@@ -297,6 +309,15 @@ TEST(StoreLayout, RoundTripIsBitExactOnEveryField) {
   EXPECT_EQ(info.max_samples, std::max(r.rod.n_samples, r.fat.n_samples));
   EXPECT_EQ(info.tasks[1].rod_offset, 8);
   EXPECT_EQ(info.n_rods_total, 8 + 6 + 4 + 2 + 2 + 3);
+  // Traced rods: 5 of rod, all 6 of fat, 2 of failed; rows in task order.
+  EXPECT_EQ(info.tasks[0].n_trace, 5);
+  EXPECT_EQ(info.tasks[1].n_trace, 6);
+  EXPECT_EQ(info.tasks[1].trace_offset, 5);
+  EXPECT_EQ(info.tasks[2].n_trace, 0);
+  EXPECT_EQ(info.tasks[5].trace_offset, 11);
+  EXPECT_EQ(info.n_trace_total, 13);
+  EXPECT_EQ(r.rod.n_trace, 5);
+  EXPECT_EQ(r.fat.n_trace, 6);
   // States, attempts, ranks.
   const auto st = rd.verify_all();
   EXPECT_EQ(st[0].state, TaskState::Done);
@@ -372,6 +393,30 @@ TEST(StoreVerify, DetectsDataOverwrittenAfterTheRecord) {
   EXPECT_THROW(rd.read_task(1), RuntimeFailure);
   EXPECT_EQ(rd.verify_task(0).state, TaskState::Done);  // neighbours untouched
   EXPECT_EQ(rd.verify_task(2).state, TaskState::Done);
+}
+
+TEST(StoreVerify, TheChecksumCoversTheFullTrajectories) {
+  const std::string path = write_campaign("corrupt_trace.h5");
+  const TaskLayout t = StoreReader(path).info().tasks[1];
+  ASSERT_GT(t.n_trace, 3);
+  {
+    RawFile raw(path);
+    hid_t d = H5Dopen2(raw.f, "trace/ux", H5P_DEFAULT);
+    hid_t fs = H5Dget_space(d);
+    const hsize_t start[2] = {static_cast<hsize_t>(t.trace_offset) + 3, 7}, count[2] = {1, 1};
+    H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    hid_t ms = H5Screate_simple(2, count, nullptr);
+    float v = 0;
+    H5Dread(d, H5T_NATIVE_FLOAT, ms, fs, H5P_DEFAULT, &v);
+    v = std::nextafter(v, 2.f);  // one ulp
+    ASSERT_GE(H5Dwrite(d, H5T_NATIVE_FLOAT, ms, fs, H5P_DEFAULT, &v), 0);
+    H5Sclose(ms);
+    H5Sclose(fs);
+    H5Dclose(d);
+  }
+  StoreReader rd(path);
+  EXPECT_EQ(rd.verify_task(1).state, TaskState::Corrupt);
+  EXPECT_EQ(rd.verify_task(0).state, TaskState::Done);  // its traced rows are before
 }
 
 TEST(StoreVerify, DetectsATruncatedSliceAndRecoversOnRewrite) {
@@ -606,6 +651,19 @@ TEST(StoreOpen, RefusesForeignAndIncompatibleFiles) {
   const std::string bedfile = scratch("bed_only.h5").string();
   write_bed_h5(small_bed(), bedfile);
   EXPECT_THROW(StoreReader{bedfile}, InputError);
+  // Beds of format 2 files still load (the /beds layout did not change in 3); other versions not.
+  for (const std::int64_t v : {std::int64_t{2}, std::int64_t{1}, std::int64_t{kStoreFormatVersion + 1}}) {
+    {
+      RawFile raw(bedfile);
+      hid_t a = H5Aopen(raw.f, "format_version", H5P_DEFAULT);
+      H5Awrite(a, H5T_NATIVE_INT64, &v);
+      H5Aclose(a);
+    }
+    if (v == 2)
+      EXPECT_EQ(read_bed_h5(bedfile).id, small_bed().id);
+    else
+      EXPECT_THROW(read_bed_h5(bedfile), InputError) << v;
+  }
 }
 
 TEST(StoreAtomic, TempPathLeavesNothingUnlessCommitted) {

@@ -38,7 +38,7 @@ TEST(SweepTasks, Fnv1aMatchesTheReferenceVectors) {
 // "rodperc_task" in task_canonical_json when the meaning of an input changes).
 TEST(SweepTasks, IdOfTheDefaultTaskIsPinned) {
   const Task t = make_task(TaskInput{}, BedProtocol{});
-  EXPECT_EQ(t.id, "c40a9eb9c5dd9b57");  // store format 2: arrest, drop gap and mass-model parameters joined the canonical inputs
+  EXPECT_EQ(t.id, "ca757e2782b7da7d");  // store format 3: trace_rods joined the canonical inputs (2: arrest, drop gap, mass model)
   EXPECT_EQ(t.id.size(), 16u);
   const Task again = make_task(TaskInput{}, BedProtocol{}, 7);
   EXPECT_EQ(again.id, t.id);  // the id does not depend on the position
@@ -52,7 +52,7 @@ TEST(SweepTasks, ParameterTablesCoverTheStructs) {
   EXPECT_EQ(sizeof(RunParams), 152u) << "add the new RunParams field to run_fields()";
   EXPECT_EQ(sizeof(BedProtocol), 120u) << "add the new BedProtocol field to bed_fields()";
   EXPECT_EQ(material_to_json(Material{}).size(), 5u);
-  EXPECT_EQ(run_to_json(RunParams{}).size(), 20u);
+  EXPECT_EQ(run_to_json(RunParams{}).size(), 21u);
   EXPECT_EQ(bed_to_json(BedProtocol{}).size(), 14u);  // all but the seed
 }
 

@@ -15,6 +15,7 @@
 #include <atomic>
 #include <string>
 
+#include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
 
@@ -49,5 +50,9 @@ void install_stop_handlers();
 // throws InputError on every rank before anything is written.
 Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Options& opt,
                      MPI_Comm comm);
+
+// The store layout a campaign of `table` creates (tasks, beds, the sweep and manifest text).
+store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
+                                 const std::string& manifest);
 
 }  // namespace rodperc::campaign

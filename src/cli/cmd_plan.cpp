@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bed/bed_protocol.hpp"
+#include "campaign/campaign.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "dem/percolation_run.hpp"
@@ -47,7 +48,8 @@ int cmd_plan(const std::vector<std::string>& argv) {
   Args a("plan", "rodperc plan SWEEP [--json] [--manifest FILE] [--rate NS]",
          "Validates a sweep file, expands it into its task table and prints the task count, the\n"
          "beds to build and the cost: rod-steps (an upper bound: trapped rods are frozen) and\n"
-         "core-hours at a rate measured here in about a second. Runs nothing, writes nothing;\n"
+         "core-hours at a rate measured here in about a second, and the store's size (its\n"
+         "datasets, traces of trace_rods included). Runs nothing, writes nothing;\n"
          "--manifest FILE writes the expanded task manifest (docs/sweep_format.md) instead.");
   a.positional("SWEEP", "sweep file (JSON)")
       .flag("--json", "print one JSON object instead of text")
@@ -70,6 +72,10 @@ int cmd_plan(const std::vector<std::string>& argv) {
   std::map<double, int> per_R;
   for (const Task& t : table.tasks) ++per_R[t.input.size_ratio];
   const auto beds = table.beds();
+  // The store as the campaign would create it: every dataset is allocated up front.
+  const store::StoreInfo layout = store::plan_layout(campaign::layout_of(spec, table, ""));
+  const double store_bytes = static_cast<double>(store::dataset_bytes(layout));
+  const double trace_bytes = 20.0 * static_cast<double>(layout.n_trace_total) * layout.max_samples;
   if (a.has("--json")) {
     nlohmann::json j;
     j["sweep"] = a.str("SWEEP");
@@ -81,6 +87,9 @@ int cmd_plan(const std::vector<std::string>& argv) {
     j["ns_per_rod_step"] = ns;
     j["rate_measured"] = measured;
     j["core_hours"] = core_hours;
+    j["store_bytes"] = store_bytes;
+    j["trace_bytes"] = trace_bytes;
+    j["traced_rods"] = layout.n_trace_total;
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
@@ -94,6 +103,8 @@ int cmd_plan(const std::vector<std::string>& argv) {
   std::printf("  cost: %.3g rod-steps (upper bound), %.1f ns per rod-step (%s)\n", rod_steps, ns,
               measured ? "measured now" : "given");
   std::printf("  estimate: %.3g core-hours, %.3g hours on 64 workers\n", core_hours, core_hours / 64.0);
+  std::printf("  store: %.3g MB of datasets (%lld traced rods: %.3g MB of full trajectories, 20 B per sample)\n",
+              store_bytes * 1e-6, static_cast<long long>(layout.n_trace_total), trace_bytes * 1e-6);
   return 0;
 }
 

@@ -1,6 +1,7 @@
 // rodperc run: one task into a single-task store (the 1-task case of the campaign layout).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -49,6 +50,8 @@ Args run_args() {
       .option("--trap-threshold", "V", "|v_z| trap threshold [V]", "2.2e-4")
       .option("--confirm-window", "T", "whole-motion confirmation before freezing a rod [T]", "5")
       .option("--contact-samples", "N", "contact points sampled per rod", "8")
+      .option("--trace-rods", "N|all", "rods (the first N) that also store x, y and the axis per sample, "
+              "for rodperc export (20 B per rod and sample; campaigns default to 0)", "all")
       .option("--drop-gap", "D", "initial centre height z = D + l/2 [d_L]", "1")
       .option("--eps-arrest", "D", "arrest: the centre stays within D of its final position [d_L]", "0.05")
       .option("--rest-time", "T", "caged: not trapped but at rest this long at the end of the run [T]", "10")
@@ -96,6 +99,11 @@ int cmd_run(const std::vector<std::string>& argv) {
   in.run.trap_threshold_V = a.number("--trap-threshold", in.run.trap_threshold_V);
   in.run.confirm_window_T = a.number("--confirm-window", in.run.confirm_window_T);
   in.run.contact_sample_per_rod = static_cast<int>(a.integer("--contact-samples", 8, 0, 1000));
+  // Traced by default: a single task is what one watches in ParaView. "all" is stored as the
+  // rod count, so the task id is the same as with --trace-rods N for N = --rods.
+  const std::string trace = a.str("--trace-rods", "all");
+  in.run.trace_rods = trace == "all" ? in.run.n_rods
+                                     : std::min(in.run.n_rods, static_cast<int>(a.integer("--trace-rods", 0, 0, 100000000)));
   in.run.drop_gap_d_L = a.number("--drop-gap", in.run.drop_gap_d_L);
   in.run.eps_arrest_d_L = a.number("--eps-arrest", in.run.eps_arrest_d_L);
   in.run.rest_time_T = a.number("--rest-time", in.run.rest_time_T);

@@ -1,5 +1,6 @@
 #include "dem/percolation_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -49,6 +50,7 @@ void check_run_params(const RunParams& p) {
   if (!(p.arrest_resolution_T > 0) || p.arrest_resolution_T > 0.01)
     bad("arrest_resolution", p.arrest_resolution_T, "need 0 < arrest_resolution <= 0.01 T");
   if (!(p.unpause_descent_d_L > 0)) bad("unpause_descent", p.unpause_descent_d_L, "need > 0 d_L");
+  if (p.trace_rods < 0 || p.trace_rods > 100000000) bad("trace_rods", p.trace_rods, "need 0 <= trace_rods <= 1e8");
 }
 
 // theta in [0, 90] after folding u and -u; psi in [-180, 180] of the folded axis.
@@ -151,6 +153,11 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
   res.traj_z_d_L.assign(static_cast<std::size_t>(n_rods) * n_samples, 0.f);
   res.traj_theta_deg.assign(res.traj_z_d_L.size(), 0.f);
   res.traj_vz_V.assign(res.traj_z_d_L.size(), 0.f);
+  // Traced rods: index < trace_rods, i.e. the first n_trace rods of this range.
+  res.n_trace = std::clamp(std::min(rp.trace_rods, rod_end) - rod_begin, 0, n_rods);
+  const std::size_t trace_size = static_cast<std::size_t>(res.n_trace) * n_samples;
+  for (auto* v : {&res.trace_x_d_L, &res.trace_y_d_L, &res.trace_ux, &res.trace_uy, &res.trace_uz})
+    v->assign(trace_size, 0.f);
   const double half_l = 0.5 * g.l_d_L;
   const double thr = rp.trap_threshold_V;
 
@@ -169,6 +176,13 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     float* tz = &res.traj_z_d_L[static_cast<std::size_t>(ir) * n_samples];
     float* tth = &res.traj_theta_deg[static_cast<std::size_t>(ir) * n_samples];
     float* tvz = &res.traj_vz_V[static_cast<std::size_t>(ir) * n_samples];
+    // Full trajectory of a traced rod (nullptr: not traced).
+    const bool traced = ir < res.n_trace;
+    const std::size_t trace_at = traced ? static_cast<std::size_t>(ir) * n_samples : 0;
+    float* tx = traced ? &res.trace_x_d_L[trace_at] : nullptr;
+    float* ty = traced ? &res.trace_y_d_L[trace_at] : nullptr;
+    float* tu[3] = {traced ? &res.trace_ux[trace_at] : nullptr, traced ? &res.trace_uy[trace_at] : nullptr,
+                    traced ? &res.trace_uz[trace_at] : nullptr};
     auto sample = [&](int j) {
       const RodState& s = integ.state();
       double th, psi;
@@ -176,6 +190,11 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
       tz[j] = static_cast<float>(s.r[2]);
       tth[j] = static_cast<float>(th);
       tvz[j] = static_cast<float>(s.v[2]);
+      if (traced) {
+        tx[j] = static_cast<float>(s.r[0]);
+        ty[j] = static_cast<float>(s.r[1]);
+        for (int c = 0; c < 3; ++c) tu[c][j] = static_cast<float>(s.u[c]);
+      }
       const double t_s = static_cast<double>(j * sample_steps) * dt;
       if (rr.entry_time_T >= 0 && rr.inst_trap_time_T < 0 && s.r[2] < 0 && std::fabs(s.v[2]) < thr) {
         rr.inst_trap_time_T = t_s;
@@ -272,11 +291,18 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
       const ContactCount cc = count_contacts(integ, rr.contact_polar_trap_deg);
       rr.Z_trap = cc.Z;
       rr.distinct_trap = cc.distinct;
-      // A frozen rod stays where it is: its remaining samples repeat the frozen state.
-      for (int j = static_cast<int>(last / sample_steps) + 1; j < n_samples; ++j) {
+      // A frozen rod stays where it is: its remaining samples repeat the frozen state (the
+      // centre at the freeze, the axis of the last sample, as theta does).
+      const std::int64_t js = last / sample_steps;
+      for (int j = static_cast<int>(js) + 1; j < n_samples; ++j) {
         tz[j] = static_cast<float>(s.r[2]);
-        tth[j] = tth[last / sample_steps];
+        tth[j] = tth[js];
         tvz[j] = 0.f;
+        if (traced) {
+          tx[j] = static_cast<float>(s.r[0]);
+          ty[j] = static_cast<float>(s.r[1]);
+          for (int c = 0; c < 3; ++c) tu[c][j] = tu[c][js];
+        }
       }
     }
     rr.false_stops = td.false_stops();

@@ -35,6 +35,9 @@ struct RunParams {
   double unpause_descent_d_L = 0.5;     // descent after a rest of rest_time that counts as unpaused
   bool mass_sum_of_spheres = false;     // MassModel: default uniform cylinder
   bool inertia_sum_of_spheres = false;
+  // Full trajectories (unwrapped x, y and the axis u per sample) for the rods with index <
+  // trace_rods; 0 for none (the campaign default: 20 bytes per traced sample in the store).
+  int trace_rods = 0;
   MassModel mass_model() const { return {mass_sum_of_spheres, inertia_sum_of_spheres}; }
 };
 
@@ -114,6 +117,11 @@ struct TaskResult {
   // Trajectories, row-major [rod][sample]: z [d_L], theta [deg], v_z [V].
   int n_samples = 0;
   std::vector<float> traj_z_d_L, traj_theta_deg, traj_vz_V;
+  // Full trajectories of the traced rods (the first n_trace rods of the result, those with
+  // index < run.trace_rods), row-major [rod][sample], the same samples as traj_*: the centre's
+  // unwrapped x, y [d_L] and the axis u (unit vector, not folded: theta = acos|u_z|).
+  int n_trace = 0;
+  std::vector<float> trace_x_d_L, trace_y_d_L, trace_ux, trace_uy, trace_uz;
 
   std::int64_t steps = 0;         // time steps taken
   std::int64_t rod_steps = 0;     // rod-steps integrated (frozen rods excluded)

@@ -361,10 +361,13 @@ OpenBeds open_beds(const std::string& path, const std::string& bed_id) {
   const std::string fmt = h5::has_attr(o.file, "format") ? h5::attr_string(o.file, "format", path) : "";
   if (fmt != kBedFormat && fmt != "rodperc-store")
     throw InputError("'" + path + "' is neither a rodperc bed file nor a rodperc store");
+  // The /beds part is unchanged since format 2 (3 added /trace to stores): beds of version 2
+  // files still load.
+  constexpr std::int64_t kOldestBedVersion = 2;
   const std::int64_t ver = h5::attr_int(o.file, "format_version", path);
-  if (ver != kStoreFormatVersion)
-    throw InputError("'" + path + "' has format version " + std::to_string(ver) + "; this rodperc reads " +
-                     std::to_string(kStoreFormatVersion));
+  if (ver < kOldestBedVersion || ver > kStoreFormatVersion)
+    throw InputError("'" + path + "' has format version " + std::to_string(ver) + "; this rodperc reads beds of " +
+                     std::to_string(kOldestBedVersion) + " to " + std::to_string(kStoreFormatVersion));
   o.beds = h5::open_group(o.file, "beds", path);
   const auto ids = h5::read_strings(o.beds, "ids", path);
   if (!bed_id.empty()) {

@@ -194,6 +194,7 @@ const std::vector<Column>& table_columns() {
     c.push_back(RP_COL(double, "unpause_descent_d_L", "d_L", "unpaused: descent after a rest of rest_time", input.run.unpause_descent_d_L));
     c.push_back(RP_COL(std::uint8_t, "mass_sum_of_spheres", "1", "1: M = n m_S (MercuryDPM clump tool); 0: uniform cylinder", input.run.mass_sum_of_spheres));
     c.push_back(RP_COL(std::uint8_t, "inertia_sum_of_spheres", "1", "1: I_perp = m_S (sum s_k^2 + n d_S^2/10); 0: uniform cylinder", input.run.inertia_sum_of_spheres));
+    c.push_back(RP_COL(std::int32_t, "trace_rods", "1", "rods with index < this store their full trajectory in /trace/*", input.run.trace_rods));
     // Geometry and contact timing.
     c.push_back(RP_COL(double, "d_S_d_L", "d_L", "constituent diameter d_S", geometry.d_S_d_L));
     c.push_back(RP_COL(double, "l_d_L", "d_L", "rod length l (end to end)", geometry.l_d_L));
@@ -214,6 +215,8 @@ const std::vector<Column>& table_columns() {
     c.push_back(RP_COL(double, "sample_interval_T", "T", "time between trajectory samples (sample j at t = j * this)", sample_interval_T));
     c.push_back(RP_COL(std::int64_t, "contact_offset", "1", "first row of the task in /contacts/points", contact_offset));
     c.push_back(RP_COL(std::int64_t, "contact_capacity", "1", "rows of /contacts/points reserved for the task", contact_capacity));
+    c.push_back(RP_COL(std::int64_t, "trace_offset", "1", "first row of the task in /trace/* (its rod k < n_trace is row trace_offset + k)", trace_offset));
+    c.push_back(RP_COL(std::int32_t, "n_trace", "1", "traced rods of the task: min(trace_rods, n_rods)", n_trace));
     return c;
   }();
   return cols;
@@ -221,8 +224,9 @@ const std::vector<Column>& table_columns() {
 
 // ---------------------------------------------------------------------------------------
 // Result fields: what write_task writes for a row. Span: one row per task (Task), one row per
-// rod of the task (Rod), trajectory rows (Traj: n_rods x max_samples), contact rows (Contact).
-enum class Span { Task, Rod, Traj, Contact };
+// rod of the task (Rod), trajectory rows (Traj: n_rods x max_samples), contact rows (Contact),
+// full-trajectory rows of the traced rods (Trace: n_trace x max_samples).
+enum class Span { Task, Rod, Traj, Contact, Trace };
 
 struct Field {
   std::string path;
@@ -236,8 +240,24 @@ struct Field {
   std::function<void(TaskResult&, const unsigned char*)> set_task;  // Span::Task (may be empty)
   std::function<void(const RodResult&, unsigned char*)> get_rod;    // Span::Rod
   std::function<void(RodResult&, const unsigned char*)> set_rod;    // Span::Rod
-  int traj = -1;  // 0 z, 1 theta, 2 v_z
+  int traj = -1;  // Traj: 0 z, 1 theta, 2 v_z; Trace: 0 x, 1 y, 2 u_x, 3 u_y, 4 u_z
 };
+
+// The TaskResult array behind a Traj or Trace field.
+template <class R>
+auto& sample_array(R& r, const Field& f) {
+  if (f.span == Span::Trace) {
+    switch (f.traj) {
+      case 0: return r.trace_x_d_L;
+      case 1: return r.trace_y_d_L;
+      case 2: return r.trace_ux;
+      case 3: return r.trace_uy;
+      default: return r.trace_uz;
+    }
+  }
+  return f.traj == 0 ? r.traj_z_d_L : f.traj == 1 ? r.traj_theta_deg : r.traj_vz_V;
+}
+bool per_sample(const Field& f) { return f.span == Span::Traj || f.span == Span::Trace; }
 
 template <class T, class G, class S>
 Field task_field(const char* path, int width, const char* units, const char* desc, G g, S s,
@@ -411,6 +431,18 @@ const std::vector<Field>& result_fields() {
     f.push_back(tv);
     Field cp{"contacts/points", Span::Contact, 3, Ty::F32, 0, "1", "contact points of percolating samples: unit vectors from the bed sphere centre (x, y, z); NaN past contact_count", true, {}, {}, {}, {}, -1};
     f.push_back(cp);
+    // Full trajectories of the traced rods (RunParams::trace_rods): 20 bytes per rod-sample.
+    const char* tnames[5] = {"trace/x_d_L", "trace/y_d_L", "trace/ux", "trace/uy", "trace/uz"};
+    const char* tunits[5] = {"d_L", "d_L", "1", "1", "1"};
+    const char* tdesc[5] = {
+        "centre x per traced rod per sample (unwrapped: the bed repeats with period Lx; NaN past n_samples)",
+        "centre y per traced rod per sample (unwrapped: the bed repeats with period Ly; NaN past n_samples)",
+        "axis u_x per traced rod per sample (unit vector, not folded; theta = acos|u_z|)",
+        "axis u_y per traced rod per sample", "axis u_z per traced rod per sample"};
+    for (int k = 0; k < 5; ++k) {
+      Field tr{tnames[k], Span::Trace, 0, Ty::F32, 0, tunits[k], tdesc[k], true, {}, {}, {}, {}, k};
+      f.push_back(tr);
+    }
     return f;
   }();
   return fields;
@@ -467,21 +499,23 @@ class StoreFile {
       case Span::Task: return 1;
       case Span::Rod: case Span::Traj: return static_cast<hsize_t>(t.n_rods);
       case Span::Contact: return static_cast<hsize_t>(t.contact_capacity);
+      case Span::Trace: return static_cast<hsize_t>(t.n_trace);
     }
     return 0;
   }
   hsize_t width(const Field& f) const {
-    return f.span == Span::Traj ? static_cast<hsize_t>(info.max_samples) : static_cast<hsize_t>(f.width);
+    return per_sample(f) ? static_cast<hsize_t>(info.max_samples) : static_cast<hsize_t>(f.width);
   }
   hsize_t first(const Field& f, int row, const TaskLayout& t) const {
     switch (f.span) {
       case Span::Task: return static_cast<hsize_t>(row);
       case Span::Rod: case Span::Traj: return static_cast<hsize_t>(t.rod_offset);
       case Span::Contact: return static_cast<hsize_t>(t.contact_offset);
+      case Span::Trace: return static_cast<hsize_t>(t.trace_offset);
     }
     return 0;
   }
-  bool two_d(const Field& f) const { return f.span == Span::Traj || f.width > 1 || f.span == Span::Contact; }
+  bool two_d(const Field& f) const { return per_sample(f) || f.width > 1 || f.span == Span::Contact; }
 
   void slab(bool write, std::size_t fi, int row, void* buf) {
     const Field& f = result_fields()[fi];
@@ -546,10 +580,11 @@ class StoreFile {
           }
           break;
         }
-        case Span::Traj: {
-          const std::vector<float>& src = f.traj == 0 ? r.traj_z_d_L : f.traj == 1 ? r.traj_theta_deg : r.traj_vz_V;
+        case Span::Traj:
+        case Span::Trace: {
+          const std::vector<float>& src = sample_array(r, f);
           const std::size_t w = static_cast<std::size_t>(info.max_samples), ns = static_cast<std::size_t>(t.n_samples);
-          for (std::size_t i = 0; i < static_cast<std::size_t>(t.n_rods); ++i) {
+          for (std::size_t i = 0; i < static_cast<std::size_t>(rows(f, t)); ++i) {
             unsigned char* dst = b.data() + 4 * w * i;
             std::memcpy(dst, src.data() + ns * i, 4 * ns);
             pad(dst + 4 * ns, w - ns, Ty::F32);
@@ -584,6 +619,11 @@ class StoreFile {
     const std::size_t want = static_cast<std::size_t>(t.n_rods) * static_cast<std::size_t>(t.n_samples);
     if (r.traj_z_d_L.size() != want || r.traj_theta_deg.size() != want || r.traj_vz_V.size() != want)
       bad("trajectory arrays are not rods x samples (a partial rod range cannot be stored)");
+    if (r.n_trace != t.n_trace)
+      bad("the result traces " + std::to_string(r.n_trace) + " rods, the layout " + std::to_string(t.n_trace));
+    const std::size_t want_trace = static_cast<std::size_t>(t.n_trace) * static_cast<std::size_t>(t.n_samples);
+    for (const auto* v : {&r.trace_x_d_L, &r.trace_y_d_L, &r.trace_ux, &r.trace_uy, &r.trace_uz})
+      if (v->size() != want_trace) bad("full-trajectory arrays are not traced rods x samples");
     if (r.contact_points.size() % 3 != 0 ||
         r.contact_points.size() / 3 > static_cast<std::size_t>(t.contact_capacity))
       bad("contact points exceed the capacity of the row");
@@ -600,12 +640,13 @@ class StoreFile {
     const TaskLayout& t = info.tasks[row];
     for (std::size_t fi = 0; fi < fields.size(); ++fi) {
       if (!fields[fi].hashed || !use[fi]) continue;
-      if (fields[fi].span == Span::Traj) {
+      if (per_sample(fields[fi])) {
         // The samples of each rod, not the padding up to the store's max_samples: the
         // checksum is then the same in every store holding the task.
         const std::size_t w = 4 * static_cast<std::size_t>(info.max_samples), k = 4 * static_cast<std::size_t>(t.n_samples);
-        for (std::size_t i = 0; i < static_cast<std::size_t>(t.n_rods); ++i) h.add(bufs[fi].data() + w * i, k);
-        bytes += k * static_cast<std::size_t>(t.n_rods);
+        const std::size_t nrow = static_cast<std::size_t>(rows(fields[fi], t));
+        for (std::size_t i = 0; i < nrow; ++i) h.add(bufs[fi].data() + w * i, k);
+        bytes += k * nrow;
         continue;
       }
       h.add(bufs[fi].data(), bufs[fi].size());
@@ -747,16 +788,18 @@ class StoreFile {
     std::memcpy(&ncp, bufs[idx("tasks/contact_count")].data(), 8);
     r.rods.resize(static_cast<std::size_t>(rods_done));
     r.n_samples = t.n_samples;
+    r.n_trace = t.n_trace;
     const std::size_t ns = static_cast<std::size_t>(t.n_samples), w = static_cast<std::size_t>(info.max_samples);
     for (std::size_t fi = 0; fi < fields.size(); ++fi) {
       const Field& f = fields[fi];
       const std::size_t es = elem_size(f.ty, f.strw);
       if (f.span == Span::Rod) {
         for (int i = 0; i < rods_done; ++i) f.set_rod(r.rods[i], bufs[fi].data() + es * f.width * i);
-      } else if (f.span == Span::Traj) {
-        std::vector<float>& dst = f.traj == 0 ? r.traj_z_d_L : f.traj == 1 ? r.traj_theta_deg : r.traj_vz_V;
-        dst.resize(ns * static_cast<std::size_t>(t.n_rods));
-        for (std::size_t i = 0; i < static_cast<std::size_t>(t.n_rods); ++i)
+      } else if (per_sample(f)) {
+        std::vector<float>& dst = sample_array(r, f);
+        const std::size_t nrow = static_cast<std::size_t>(rows(f, t));
+        dst.resize(ns * nrow);
+        for (std::size_t i = 0; i < nrow; ++i)
           std::memcpy(dst.data() + ns * i, bufs[fi].data() + 4 * w * i, 4 * ns);
       } else if (f.span == Span::Contact) {
         r.contact_points.resize(static_cast<std::size_t>(ncp) * 3);
@@ -790,7 +833,7 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
     for (std::size_t c = 0; c < b; ++c)
       if (spec.beds[c].id == s.id) throw InputError("bed id '" + s.id + "' appears twice");
   }
-  std::int64_t rod_off = 0, cont_off = 0;
+  std::int64_t rod_off = 0, cont_off = 0, trace_off = 0;
   int max_samples = 0;
   for (std::size_t i = 0; i < spec.tasks.size(); ++i) {
     const TaskSlot& s = spec.tasks[i];
@@ -821,8 +864,11 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
     t.rod_offset = rod_off;
     t.contact_offset = cont_off;
     t.contact_capacity = static_cast<std::int64_t>(t.n_rods) * s.input.run.contact_sample_per_rod;
+    t.trace_offset = trace_off;
+    t.n_trace = std::min(t.n_rods, s.input.run.trace_rods);
     rod_off += t.n_rods;
     cont_off += t.contact_capacity;
+    trace_off += t.n_trace;
     max_samples = std::max(max_samples, t.n_samples);
     for (std::size_t c = 0; c < i; ++c)
       if (info.tasks[c].id == s.id) throw InputError(who + ": the id appears twice in the task table");
@@ -830,8 +876,32 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
   }
   info.n_rods_total = rod_off;
   info.contact_capacity_total = cont_off;
+  info.n_trace_total = trace_off;
   info.max_samples = max_samples;
   return info;
+}
+
+std::int64_t dataset_bytes(const StoreInfo& info) {
+  const auto nt = static_cast<std::int64_t>(info.tasks.size());
+  std::int64_t b = 0;
+  for (const Column& c : table_columns()) b += nt * static_cast<std::int64_t>(elem_size(c.ty, c.strw));
+  b += nt * (4 + 4 + 32);        // attempts, rank, completion
+  b += info.n_rods_total * 8;    // rods/task_row, rods/rod
+  for (const Field& f : result_fields()) {
+    std::int64_t rows = 0;
+    switch (f.span) {
+      case Span::Task: rows = nt; break;
+      case Span::Rod: case Span::Traj: rows = info.n_rods_total; break;
+      case Span::Contact: rows = info.contact_capacity_total; break;
+      case Span::Trace: rows = info.n_trace_total; break;
+    }
+    const std::int64_t w = per_sample(f) ? info.max_samples : f.width;
+    b += rows * w * static_cast<std::int64_t>(elem_size(f.ty, f.strw));
+  }
+  // Beds: positions, diameters, nearest-neighbour gap and distance per sphere; g(r) and the
+  // gap histogram per bin.
+  for (const BedSlot& s : info.beds) b += s.n_spheres * 48 + static_cast<std::int64_t>(s.stats_bins) * 24 + 256;
+  return b;
 }
 
 namespace {
@@ -885,6 +955,7 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
   h5::attr(file, "n_rods_total", info.n_rods_total, F);
   h5::attr(file, "max_samples", info.max_samples, F);
   h5::attr(file, "contact_capacity_total", info.contact_capacity_total, F);
+  h5::attr(file, "n_trace_total", info.n_trace_total, F);
   detail::write_material_attrs(file, info.material, F);
   h5::attr(file, "unit_length", "d_L (bed sphere diameter, attribute d_L_cm)", F);
   h5::attr(file, "unit_time", "T = sqrt(d_L / g) (attribute T_s)", F);
@@ -900,6 +971,7 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
   Hid g_traj = h5::create_group(file, "traj", F);
   Hid g_perc = h5::create_group(file, "perc", F);
   Hid g_cont = h5::create_group(file, "contacts", F);
+  Hid g_trace = h5::create_group(file, "trace", F);
   beds_group = h5::create_group(file, "beds", F);
   Hid g_meta = h5::create_group(file, "meta", F);
 
@@ -924,6 +996,7 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
       case Span::Task: dims = {ntasks}; break;
       case Span::Rod: case Span::Traj: dims = {static_cast<hsize_t>(info.n_rods_total)}; break;
       case Span::Contact: dims = {static_cast<hsize_t>(info.contact_capacity_total)}; break;
+      case Span::Trace: dims = {static_cast<hsize_t>(info.n_trace_total)}; break;
     }
     if (two_d(f)) dims.push_back(width(f));
     Hid d = h5::create_dataset(file, f.path, tp.file, dims, f.units, f.desc, F);
@@ -1058,6 +1131,7 @@ void StoreFile::read_info() {
   info.n_rods_total = h5::attr_int(file, "n_rods_total", F);
   info.max_samples = static_cast<int>(h5::attr_int(file, "max_samples", F));
   info.contact_capacity_total = h5::attr_int(file, "contact_capacity_total", F);
+  info.n_trace_total = h5::attr_int(file, "n_trace_total", F);
   const std::int64_t nt = h5::attr_int(file, "n_tasks", F);
   Hid g_tasks = h5::open_group(file, "tasks", F);
   info.tasks.assign(static_cast<std::size_t>(nt), TaskLayout{});

@@ -89,6 +89,8 @@ struct TaskLayout {
   double sample_interval_T = 0;  // time between samples
   std::int64_t contact_offset = 0;    // first row in /contacts/points
   std::int64_t contact_capacity = 0;  // rows reserved (n_rods * contact_sample_per_rod)
+  std::int64_t trace_offset = 0;      // first row in /trace/*
+  int n_trace = 0;                    // traced rods: min(trace_rods, n_rods), rows 0..n_trace-1
 };
 
 // What the file says about itself (root attributes and the task table).
@@ -102,6 +104,7 @@ struct StoreInfo {
   std::int64_t n_rods_total = 0;
   int max_samples = 0;
   std::int64_t contact_capacity_total = 0;
+  std::int64_t n_trace_total = 0;  // rows of /trace/*
   std::vector<TaskLayout> tasks;
   std::vector<BedSlot> beds;
   int task_row(const std::string& id) const;  // -1 if absent
@@ -118,6 +121,10 @@ struct TaskStatus {
 
 // Computed layout of a spec (validates every task: InputError naming the task).
 StoreInfo plan_layout(const StoreLayoutSpec& spec);
+
+// Bytes of the datasets of a layout (task table, results, trajectories, traces, contacts and
+// beds; HDF5 metadata and /meta aside): what `rodperc plan` reports as the store size.
+std::int64_t dataset_bytes(const StoreInfo& info);
 
 class StoreFile;  // implementation
 

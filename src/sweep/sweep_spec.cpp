@@ -70,6 +70,7 @@ const std::vector<Field<RunParams>>& run_fields() {
       {"unpause_descent_d_L", &RunParams::unpause_descent_d_L, ji::positive()},
       {"mass_sum_of_spheres", &RunParams::mass_sum_of_spheres, {}},
       {"inertia_sum_of_spheres", &RunParams::inertia_sum_of_spheres, {}},
+      {"trace_rods", &RunParams::trace_rods, ji::closed(0, 10'000'000)},
   };
   return f;
 }

@@ -30,7 +30,7 @@ SweepSpec small_sweep() {
   return SweepSpec::parse(R"({
     "name": "mpi-test",
     "bed": {"n_bed": 250},
-    "run": {"n_rods": 6, "t_end_T": 3.0},
+    "run": {"n_rods": 6, "t_end_T": 3.0, "trace_rods": 4},
     "grid": {"R": [7], "Lstar": [0.43, 1.0], "n": "auto", "seeds": [1, 2]}
   })");
 }
@@ -52,7 +52,9 @@ bool same_result(const TaskResult& a, const TaskResult& b) {
   return a.traj_z_d_L == b.traj_z_d_L && a.traj_theta_deg == b.traj_theta_deg &&
          a.traj_vz_V == b.traj_vz_V && a.contact_points == b.contact_points &&
          std::memcmp(&a.perc, &b.perc, sizeof(PercolatingStats)) == 0 && a.steps == b.steps &&
-         a.rod_steps == b.rod_steps;
+         a.rod_steps == b.rod_steps && a.n_trace == b.n_trace && a.n_trace == 4 &&
+         a.trace_x_d_L == b.trace_x_d_L && a.trace_y_d_L == b.trace_y_d_L && a.trace_ux == b.trace_ux &&
+         a.trace_uy == b.trace_uy && a.trace_uz == b.trace_uz;
 }
 
 }  // namespace
