@@ -4,7 +4,8 @@
 set -euo pipefail
 pkgs=(build-essential cmake git libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools
       libeigen3-dev nlohmann-json3-dev libgtest-dev googletest
-      python3 python3-numpy python3-scipy python3-matplotlib python3-h5py)
+      python3 python3-numpy python3-scipy python3-matplotlib python3-h5py
+      python3-pandas python3-vtk9)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,7 @@
 // rodperc export: one task's bed and rods as VTK XML PolyData (.vtp) with a ParaView time
 // series (.pvd). What is exact and what is reconstructed is printed, written to README.txt in
 // the output folder and documented in docs/index.md ("Looking at a task").
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -54,12 +55,16 @@ struct PolyFile {
   std::vector<std::int64_t> connectivity, offsets;
   bool lines = false;  // cells are polylines (else vertices)
   double time = NAN;
+  std::string comment;  // written as an XML comment after the header
+  double traced_rods = NAN;  // field data: rods drawn exactly (NaN: not written)
 };
 
 void write_array(std::ofstream& os, const std::string& name, const std::vector<double>& v, const char* type,
-                 int components = 1) {
+                 int components = 1, bool field = false) {
   os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\"";
   if (components > 1) os << " NumberOfComponents=\"" << components << "\"";
+  // VTK's reader needs the tuple count of field data (else it reads an empty array).
+  if (field) os << " NumberOfTuples=\"" << v.size() / static_cast<std::size_t>(components) << "\"";
   os << " format=\"ascii\">\n          ";
   for (std::size_t i = 0; i < v.size(); ++i) os << g6(v[i]) << ((i + 1) % 12 == 0 ? "\n          " : " ");
   os << "\n        </DataArray>\n";
@@ -76,10 +81,13 @@ void write_vtp(const std::filesystem::path& file, const PolyFile& p) {
   if (!os) throw RuntimeFailure("export: cannot write " + file.string());
   const std::size_t np = p.xyz.size() / 3, nc = p.offsets.size();
   os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-        "header_type=\"UInt64\">\n  <PolyData>\n";
+        "header_type=\"UInt64\">\n";
+  if (!p.comment.empty()) os << "<!-- " << p.comment << " -->\n";
+  os << "  <PolyData>\n";
   if (std::isfinite(p.time)) {
     os << "    <FieldData>\n";
-    write_array(os, "TimeValue", {p.time}, "Float64");
+    write_array(os, "TimeValue", {p.time}, "Float64", 1, true);
+    if (std::isfinite(p.traced_rods)) write_array(os, "traced_rods", {p.traced_rods}, "Float64", 1, true);
     os << "    </FieldData>\n";
   }
   os << "    <Piece NumberOfPoints=\"" << np << "\" NumberOfVerts=\"" << (p.lines ? 0 : nc) << "\" NumberOfLines=\""
@@ -105,36 +113,42 @@ const char* kReadme =
     "bed.vtp            the bed spheres: points at the centres, point array 'diameter' [d_L]; one vertex\n"
     "                   per sphere (ParaView: Point Gaussian or Glyph 'Sphere' scaled by diameter).\n"
     "rods_NNNNN.vtp     the rods at sample NNNNN (t = NNNNN * sample interval): every constituent sphere\n"
-    "                   is a point (point arrays 'diameter' [d_L], 'rod'); each rod is one polyline cell\n"
-    "                   through its constituents (a vertex for n = 1), cell arrays: rod, trapped (1 from\n"
-    "                   its trap time on), z [d_L], theta [deg], vz [V], psi [deg], psi_exact, xy_exact.\n"
-    "                   Field data TimeValue [T].\n"
+    "                   is a point (point arrays 'diameter' [d_L], 'rod', 'exact'); each rod is one polyline\n"
+    "                   cell through its constituents (a vertex for n = 1), cell arrays: rod, exact,\n"
+    "                   trapped (1 from its trap time on), x, y, z [d_L], theta [deg], vz [V], psi [deg],\n"
+    "                   psi_exact, xy_exact. Field data TimeValue [T], traced_rods.\n"
     "task.pvd           the bed (part 0) and the rods (part 1) at every exported time: open this one.\n"
     "rods.pvd           the rods alone.\n"
     "\n"
-    "Exact and reconstructed. The store keeps, per rod and sample, only the height z of the centre\n"
-    "(unwrapped), the polar angle theta of the axis (folded to [0, 90]; a rod and its flip are the same\n"
-    "body) and v_z, plus the azimuth psi at the trap. At t = 0 the whole state is exact (recomputed with\n"
-    "rodperc::initial_rod_state from the seed). Afterwards z and theta are exact; the centre's x and y\n"
-    "are those of t = 0 (xy_exact = 0: the lateral drift through the bed is not stored) and psi is the\n"
-    "initial azimuth until the rod traps, then the stored azimuth at trap (psi_exact = 1 from the trap\n"
-    "on). The constituent spheres follow from (x, y, z, theta, psi) and the rod geometry. z is unwrapped\n"
-    "(a rod that passed through the periodic bed is below z = -Lz) unless --wrap-z was given.\n";
+    "Exact and reconstructed. Traced rods (the first trace_rods rods of the task: rodperc run traces\n"
+    "all by default, campaigns none unless the sweep sets run.trace_rods) have their whole state stored\n"
+    "at every sample (/trace: unwrapped x, y and the axis u, besides z): they are drawn exactly, exact = 1\n"
+    "(f32 positions, ~1e-6 d_L). Other rods (exact = 0) keep the approximation: the store has per sample\n"
+    "only z (unwrapped), theta (folded to [0, 90]) and v_z, plus the azimuth psi at the trap. At t = 0\n"
+    "their whole state is exact (recomputed with rodperc::initial_rod_state from the seed); afterwards z\n"
+    "and theta are exact, x and y are those of t = 0 (xy_exact = 0) and psi is the initial azimuth until\n"
+    "the rod traps, then the stored azimuth at trap (psi_exact = 1 from the trap on); such rods may be\n"
+    "drawn passing through bed spheres. The constituent spheres follow from (x, y, z, axis) and the rod\n"
+    "geometry. x, y and z are unwrapped (a rod that drifted or passed through the periodic bed is outside\n"
+    "its box) unless --wrap-xy / --wrap-z fold the centre into the box.\n";
 
 }  // namespace
 
 int cmd_export(const std::vector<std::string>& argv) {
-  Args a("export", "rodperc export FILE [--task ID] --vtk DIR [--every K | --frames N] [--wrap-z]",
+  Args a("export", "rodperc export FILE [--task ID] --vtk DIR [--every K | --frames N] [--wrap-z] [--wrap-xy]",
          "Writes one task's bed and rods at the sampled times as VTK XML PolyData (.vtp) and a\n"
-         "ParaView collection (DIR/task.pvd, a time series). Only z, theta and v_z are stored per\n"
-         "sample: x, y and the azimuth are reconstructed (see DIR/README.txt and docs/index.md).");
+         "ParaView collection (DIR/task.pvd, a time series). Traced rods (run.trace_rods; rodperc\n"
+         "run traces all) are exact at every frame; for the others only z, theta and v_z are\n"
+         "stored per sample and x, y and the azimuth are reconstructed (cell array 'exact' = 0; see\n"
+         "DIR/README.txt and docs/index.md).");
   a.positional("FILE", "store written by rodperc run or rodperc sweep")
       .option("--task", "ID", "task id or row of the task table (not needed for a single-task store)")
       .option("--vtk", "DIR", "output folder (created)")
       .option("--every", "K", "export every K-th sample")
       .option("--frames", "N", "at most N evenly spaced samples (default 201; ignored with --every)")
       .option("--t-max", "T", "last time exported [T]")
-      .flag("--wrap-z", "fold the rods' heights into the bed's periodic box [-Lz, 0)");
+      .flag("--wrap-z", "fold the rods' heights into the bed's periodic box [-Lz, 0)")
+      .flag("--wrap-xy", "fold the rods' centres x, y into the bed's periodic box [0, Lx) x [0, Ly)");
   if (!a.parse(argv)) return 0;
   const std::string path = a.str("FILE");
   if (!a.has("--vtk")) a.fail("--vtk DIR is required");
@@ -162,6 +176,7 @@ int cmd_export(const std::vector<std::string>& argv) {
   }
   const double t_max = a.number("--t-max", INFINITY);
   const bool wrap = a.has("--wrap-z");
+  const bool wrap_xy = a.has("--wrap-xy");
 
   const std::filesystem::path dir = a.str("--vtk");
   std::error_code ec;
@@ -186,6 +201,14 @@ int cmd_export(const std::vector<std::string>& argv) {
   for (std::size_t i = 0; i < nr; ++i)
     init[i] = initial_rod_state(bed.box, geom, lay.input.seed, static_cast<std::int64_t>(i), lay.input.run.drop_gap_d_L);
   const int nc = geom.n;
+  const std::size_t n_exact = std::min(nr, static_cast<std::size_t>(res.n_trace));
+  const std::string exact_note =
+      n_exact == nr ? "all " + std::to_string(nr) + " rods exact (traced: x, y, z and axis stored per sample)"
+      : n_exact == 0
+          ? "no rod traced: rods 0.." + std::to_string(nr - 1) +
+                " approximate after t = 0 (x, y of t = 0, azimuth reconstructed; cell array exact = 0)"
+          : "rods 0.." + std::to_string(n_exact - 1) + " exact (traced); rods " + std::to_string(n_exact) + ".." +
+                std::to_string(nr - 1) + " approximate after t = 0 (not traced: x, y of t = 0, azimuth reconstructed; exact = 0)";
   std::vector<std::pair<double, std::string>> frames;
   for (int j = 0; j < ns; j += every) {
     const double t = j * iv;
@@ -193,7 +216,9 @@ int cmd_export(const std::vector<std::string>& argv) {
     PolyFile p;
     p.time = t;
     p.lines = nc > 1;
-    std::vector<double> dia, rod_pt, c_rod, c_trap, c_z, c_th, c_vz, c_psi, c_psi_exact, c_xy_exact;
+    p.comment = exact_note;
+    std::vector<double> dia, rod_pt, pt_exact, c_rod, c_exact, c_trap, c_x, c_y, c_z, c_th, c_vz, c_psi, c_psi_exact,
+        c_xy_exact;
     for (std::size_t i = 0; i < nr; ++i) {
       const RodResult& rr = res.rods[i];
       const std::size_t at = i * static_cast<std::size_t>(ns) + static_cast<std::size_t>(j);
@@ -203,7 +228,22 @@ int cmd_export(const std::vector<std::string>& argv) {
       double u[3];
       double psi;
       bool psi_exact = false;
-      if (j == 0) {
+      const bool traced = i < n_exact;
+      double x = init[i].r[0], y = init[i].r[1];
+      if (traced) {
+        // The stored state (f32): the centre and the unfolded axis.
+        const std::size_t tr = i * static_cast<std::size_t>(ns) + static_cast<std::size_t>(j);
+        x = res.trace_x_d_L[tr];
+        y = res.trace_y_d_L[tr];
+        u[0] = res.trace_ux[tr];
+        u[1] = res.trace_uy[tr];
+        u[2] = res.trace_uz[tr];
+        const double norm = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);  // 1 to f32 rounding
+        for (double& c : u) c /= norm;
+        const double sgn = u[2] < 0 ? -1.0 : 1.0;
+        psi = std::atan2(sgn * u[1], sgn * u[0]) / kDeg;
+        psi_exact = true;
+      } else if (j == 0) {
         for (int c = 0; c < 3; ++c) u[c] = init[i].u[c];
         z = init[i].r[2];
         psi = std::atan2(u[1], u[0]) / kDeg;
@@ -218,28 +258,35 @@ int cmd_export(const std::vector<std::string>& argv) {
         u[2] = std::cos(th * kDeg);
       }
       const double zc = wrap ? bed.box.wrap_z(z) : z;
+      const double xc = wrap_xy ? bed.box.wrap_x(x) : x, yc = wrap_xy ? bed.box.wrap_y(y) : y;
+      const bool exact = traced || j == 0;
       const std::int64_t first = static_cast<std::int64_t>(p.xyz.size() / 3);
       for (int k = 0; k < nc; ++k) {
         const double s = geom.offsets_d_L[static_cast<std::size_t>(k)];
-        p.xyz.insert(p.xyz.end(), {init[i].r[0] + s * u[0], init[i].r[1] + s * u[1], zc + s * u[2]});
+        p.xyz.insert(p.xyz.end(), {xc + s * u[0], yc + s * u[1], zc + s * u[2]});
         dia.push_back(geom.d_S_d_L);
         rod_pt.push_back(static_cast<double>(i));
+        pt_exact.push_back(exact ? 1 : 0);
         p.connectivity.push_back(first + k);
       }
       p.offsets.push_back(first + nc);
       c_rod.push_back(static_cast<double>(i));
+      c_exact.push_back(exact ? 1 : 0);
+      c_x.push_back(x);
+      c_y.push_back(y);
       c_trap.push_back(trapped_now ? 1 : 0);
       c_z.push_back(z);
       c_th.push_back(th);
       c_vz.push_back(vz);
       c_psi.push_back(psi);
       c_psi_exact.push_back(psi_exact ? 1 : 0);
-      c_xy_exact.push_back(j == 0 ? 1 : 0);
+      c_xy_exact.push_back(exact ? 1 : 0);
     }
-    p.point_data = {{"diameter", dia}, {"rod", rod_pt}};
-    p.cell_data = {{"rod", c_rod},   {"trapped", c_trap}, {"z", c_z},
-                   {"theta", c_th},  {"vz", c_vz},        {"psi", c_psi},
+    p.point_data = {{"diameter", dia}, {"rod", rod_pt}, {"exact", pt_exact}};
+    p.cell_data = {{"rod", c_rod},   {"exact", c_exact}, {"trapped", c_trap}, {"x", c_x}, {"y", c_y},
+                   {"z", c_z},       {"theta", c_th},    {"vz", c_vz},        {"psi", c_psi},
                    {"psi_exact", c_psi_exact}, {"xy_exact", c_xy_exact}};
+    p.traced_rods = static_cast<double>(n_exact);
     char name[32];
     std::snprintf(name, sizeof name, "rods_%05d.vtp", j);
     write_vtp(dir / name, p);
@@ -264,14 +311,15 @@ int cmd_export(const std::vector<std::string>& argv) {
        << ", L* = " << geom.Lstar << ", A = " << geom.A << ", n = " << geom.n << ", seed = " << lay.input.seed
        << ", rods = " << nr << ", bed " << bed.id << " (" << bed.size() << " spheres, box " << bed.box.Lx_d_L << " x "
        << bed.box.Ly_d_L << " x " << bed.box.Lz_d_L << " d_L)\nframes: " << frames.size() << ", every " << every
-       << " samples (" << every * iv << " T)\n";
+       << " samples (" << every * iv << " T)\n" << exact_note << "\n";
   }
   std::printf("export: %s task %s (row %d): bed of %zu spheres, %zu rods x %d constituents, %zu frames (every %d "
-              "samples, %.4g T) in %s; open %s/task.pvd in ParaView. Exact: z, theta, v_z per sample, the whole "
-              "state at t = 0 and psi from the trap on; reconstructed: x, y (from t = 0) and psi before the trap "
-              "(see %s/README.txt)\n",
+              "samples, %.4g T) in %s; open %s/task.pvd in ParaView. Exactness: %s%s (see %s/README.txt)\n",
               path.c_str(), lay.id.c_str(), row, bed.size(), nr, nc, frames.size(), every, every * iv,
-              dir.string().c_str(), dir.string().c_str(), dir.string().c_str());
+              dir.string().c_str(), dir.string().c_str(), exact_note.c_str(),
+              n_exact == nr ? "" : ". Untraced rods: exact z, theta, v_z per sample, the whole state at t = 0 and "
+                                   "psi from the trap on; reconstructed: x, y (from t = 0) and psi before the trap",
+              dir.string().c_str());
   return 0;
 }
 

@@ -33,8 +33,9 @@ class ExportTest(unittest.TestCase):
         r = cu.run([cu.BIN, "bed", "--seed", "3", "--n-bed", "150", "--out", cls.bed, "--quiet"])
         assert r.returncode == 0, r.stderr
         cls.rod = os.path.join(cls.dir, "rod.h5")
+        # Not traced: the reconstruction of untraced rods (test_export_vtk.py checks traced ones).
         r = cu.run([cu.BIN, "run", "--R", "7", "--Lstar", "0.43", "--n", "5", "--seed", "1", "--rods", "7",
-                    "--t-end", "2", "--bed", cls.bed, "--out", cls.rod, "--quiet"])
+                    "--t-end", "2", "--trace-rods", "0", "--bed", cls.bed, "--out", cls.rod, "--quiet"])
         assert r.returncode == 0, r.stderr
         cls.sphere = os.path.join(cls.dir, "sphere.h5")
         r = cu.run([cu.BIN, "run", "--R", "7", "--A", "1", "--n", "1", "--seed", "2", "--rods", "4",
