@@ -32,7 +32,7 @@ from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import rodperc_h5  # noqa: E402
+from rodperc import h5 as rodperc_h5  # noqa: E402  (the package analysis/rodperc)
 
 R_T = np.sqrt(3) / (2 - np.sqrt(3))  # 6.464: sphere trapping threshold (pore throat)
 plt.rcParams.update({"font.size": 9, "axes.labelsize": 10, "legend.fontsize": 7, "figure.dpi": 100,

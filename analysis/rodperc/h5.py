@@ -1,4 +1,4 @@
-"""Read a rodperc store (docs/store_layout.md) and its /index (docs/index.md) with h5py.
+"""Read a rodperc store (docs/store_layout.md) and its /index (docs/index.md) with h5py: numpy arrays.
 
 Only numpy and h5py; every array is returned in the store's reduced units (lengths d_L, times
 T = sqrt(d_L/g), velocities V = sqrt(g d_L), angles in degrees).

@@ -1,0 +1,235 @@
+"""A rodperc store (docs/store_layout.md) as pandas DataFrames.
+
+    import rodperc
+    s = rodperc.open_store("out/demo/campaign.h5")
+    tasks, rods = s.tasks(), s.rods()
+    traj = s.trajectories(tasks.query("R == 7 and Lstar == 0.43").task_row)
+
+Column names are the store's dataset names, so units are in the names as there (`_d_L`
+lengths in bed-sphere diameters, `_T` times in T = sqrt(d_L/g), `_V` velocities in
+V = sqrt(g d_L), `_deg` angles; no suffix: dimensionless or a count). Strings are Python str.
+Every table has `task_row` (the row of /tasks) and `task_id` where it is per task or per rod.
+
+The task state comes from the completion record as written (`done` when the record is set and
+/tasks/status is 1); the checksum itself is verified by rodperc (`rodperc status STORE`).
+"""
+import h5py
+import numpy as np
+import pandas as pd
+
+from .h5 import _text
+
+_STATES = {0: "pending", 1: "done", 2: "failed", 3: "failed"}
+
+
+def _strings(a):
+    if a.dtype.kind == "S":
+        return np.array([_text(v) for v in a.tolist()], dtype=object)
+    return a
+
+
+def _columns(group, rows, prefix=""):
+    """The datasets of `group` with `rows` rows as {name: 1-D array}; (rows, w) datasets become
+    name_0 .. name_{w-1}."""
+    out = {}
+    for name in group:
+        d = group[name]
+        if not isinstance(d, h5py.Dataset) or d.ndim == 0 or d.shape[0] != rows:
+            continue
+        a = _strings(d[()])
+        if a.ndim == 1:
+            out[prefix + name] = a
+        elif a.ndim == 2:
+            for k in range(a.shape[1]):
+                out["%s%s_%d" % (prefix, name, k)] = a[:, k]
+    return out
+
+
+class Store:
+    """A store opened read-only (h5py). Use as a context manager or call close()."""
+
+    def __init__(self, path):
+        self.path = str(path)
+        self.f = h5py.File(self.path, "r")
+        if _text(self.f.attrs.get("format", b"")) != "rodperc-store":
+            self.f.close()
+            raise ValueError("%s is not a rodperc store (format %r)" % (path, _text(self.f.attrs.get("format", b""))))
+        self.format_version = int(self.f.attrs["format_version"])
+        self.attrs = {k: _text(v) for k, v in self.f.attrs.items()}
+        self.n_tasks = int(self.f.attrs["n_tasks"])
+        self.n_rods_total = int(self.f.attrs["n_rods_total"])
+        self._tasks = None
+
+    def close(self):
+        self.f.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __repr__(self):
+        return "rodperc.Store(%r: %d tasks, %d rods)" % (self.path, self.n_tasks, self.n_rods_total)
+
+    # ---- tables ----
+    def tasks(self):
+        """One row per task (N rows): task_row, task_id, the inputs, geometry and layout of
+        /tasks, the per-task results (status, rods_done, trapped, arrested, caged, unpaused,
+        trap_depth_mean_d_L, ...), state ('pending', 'done', 'failed'), the fractions
+        trapped_fraction, arrested_fraction, caged_fraction (of rods_done; NaN if none) and
+        the /perc scalars as perc_<name>."""
+        if self._tasks is None:
+            n = self.n_tasks
+            cols = {"task_row": np.arange(n, dtype=np.int64)}
+            t = _columns(self.f["tasks"], n)
+            cols["task_id"] = t.pop("id")
+            comp = self.f["tasks/completion"][()].reshape(n, 4)
+            for k in ("completion_0", "completion_1", "completion_2", "completion_3"):
+                t.pop(k, None)
+            cols.update(t)
+            status = np.asarray(cols["status"], dtype=np.int64)
+            cols["state"] = np.array([_STATES[int(s)] if c != 0 else "pending" for s, c in zip(status, comp[:, 0])],
+                                     dtype=object)
+            done = np.asarray(cols["rods_done"], dtype=float)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                for k in ("trapped", "arrested", "caged"):
+                    cols[k + "_fraction"] = np.where(done > 0, np.asarray(cols[k], float) / done, np.nan)
+            for name, a in _columns(self.f["perc"], n).items():
+                cols["perc_" + name] = a
+            self._tasks = pd.DataFrame(cols)
+        return self._tasks.copy()
+
+    def _rows(self, tasks):
+        """Task rows from None (all), a row, an id, or a list / Series / DataFrame of them."""
+        if tasks is None:
+            return list(range(self.n_tasks))
+        if isinstance(tasks, pd.DataFrame):
+            tasks = tasks["task_row"]
+        if isinstance(tasks, (str, bytes, int, np.integer)):
+            tasks = [tasks]
+        ids = None
+        rows = []
+        for t in tasks:
+            if isinstance(t, (str, bytes)):
+                if ids is None:
+                    ids = {v: i for i, v in enumerate(self.tasks()["task_id"])}
+                t = _text(t)
+                if t not in ids:
+                    raise KeyError("no task with id %r in %s" % (t, self.path))
+                rows.append(ids[t])
+            else:
+                r = int(t)
+                if not 0 <= r < self.n_tasks:
+                    raise IndexError("task row %d is outside 0..%d of %s" % (r, self.n_tasks - 1, self.path))
+                rows.append(r)
+        return rows
+
+    def rods(self, task=None):
+        """One row per rod (n_rods_total rows for task=None; rows of failed tasks past rods_done
+        and of pending tasks are padding: has_result False): task_row, task_id, rod, has_result
+        and every /rods dataset (trapped, trap_time_T, trap_depth_d_L, arrested, arrest_time_T,
+        arrest_depth_d_L, caged, ..., contact_polar_trap_deg_0..15). `task`: a row, an id, or a
+        list of them."""
+        T = self.tasks()
+        rows = self._rows(task)
+        off = T["rod_offset"].to_numpy()
+        n = T["n_rods"].to_numpy()
+        sel = np.concatenate([np.arange(off[r], off[r] + n[r]) for r in rows]) if rows else np.zeros(0, np.int64)
+        g = self.f["rods"]
+        cols = {}
+        for name, a in _columns(g, self.n_rods_total).items():
+            cols[name] = a[sel]
+        task_row = cols.pop("task_row").astype(np.int64)
+        rod = cols.pop("rod").astype(np.int64)
+        has = (T["state"].to_numpy()[task_row] != "pending") & (rod < T["rods_done"].to_numpy()[task_row])
+        head = {"task_row": task_row, "task_id": T["task_id"].to_numpy()[task_row], "rod": rod, "has_result": has}
+        head.update(cols)
+        return pd.DataFrame(head)
+
+    def trajectories(self, tasks, rods=None):
+        """Long form, one row per (task, rod, sample) over the first n_samples samples of each
+        task: task_row, task_id, rod, sample, t_T, z_d_L, theta_deg, vz_V, traced; and x_d_L,
+        y_d_L, ux, uy, uz (the full state, /trace) when any selected rod is traced (NaN for the
+        others). `tasks`: a row, an id, or a list / Series / DataFrame of them; `rods`: rod
+        indices within each task (default all)."""
+        T = self.tasks()
+        rows = self._rows(tasks)
+        want = None if rods is None else np.atleast_1d(np.asarray(rods, dtype=np.int64))
+        g, tr = self.f["traj"], self.f["trace"] if "trace" in self.f else None
+        parts = []
+        for r in rows:
+            o, n, ns = int(T.rod_offset[r]), int(T.n_rods[r]), int(T.n_samples[r])
+            k = np.arange(n) if want is None else want
+            if len(k) and (k.min() < 0 or k.max() >= n):
+                raise IndexError("rods %s are outside 0..%d of task row %d" % (list(k), n - 1, r))
+            ntr = int(T.n_trace[r]) if "n_trace" in T else 0
+            part = {
+                "task_row": np.repeat(np.int64(r), len(k) * ns),
+                "task_id": np.repeat(np.array([T.task_id[r]], dtype=object), len(k) * ns),
+                "rod": np.repeat(k, ns),
+                "sample": np.tile(np.arange(ns, dtype=np.int64), len(k)),
+                "t_T": np.tile(np.arange(ns) * float(T.sample_interval_T[r]), len(k)),
+            }
+            for name in ("z_d_L", "theta_deg", "vz_V"):
+                part[name] = g[name][o:o + n, :ns][k].reshape(-1) if len(k) else np.zeros(0, np.float32)
+            traced = k < ntr
+            part["traced"] = np.repeat(traced, ns)
+            if tr is not None and ntr > 0:
+                to = int(T.trace_offset[r])
+                for name in ("x_d_L", "y_d_L", "ux", "uy", "uz"):
+                    a = np.full((len(k), ns), np.nan, np.float32)
+                    a[traced] = tr[name][to:to + ntr, :ns][k[traced]]
+                    part[name] = a.reshape(-1)
+            parts.append(pd.DataFrame(part))
+        cols = ["task_row", "task_id", "rod", "sample", "t_T", "z_d_L", "theta_deg", "vz_V", "traced"]
+        if not parts:
+            return pd.DataFrame({c: [] for c in cols})
+        df = pd.concat(parts, ignore_index=True)
+        if any(c in df for c in ("x_d_L",)):
+            for name in ("x_d_L", "y_d_L", "ux", "uy", "uz"):
+                df[name] = df[name].astype(np.float32)
+        return df
+
+    def has_index(self):
+        return "index" in self.f and "complete" in self.f["index"].attrs
+
+    def index_tables(self):
+        """Names of the /index tables (empty before `rodperc index STORE`)."""
+        if not self.has_index():
+            return []
+        return [n for n in _text(self.f["index"].attrs["tables"]).split(";") if n]
+
+    def index(self, name="groups"):
+        """An /index table (docs/index.md) as a DataFrame: tasks, groups_n, groups, critical,
+        excluded, unfitted. (rows, w) columns become name_0 .. name_{w-1}."""
+        if not self.has_index():
+            raise KeyError("%s has no complete /index: run `rodperc index %s`" % (self.path, self.path))
+        if name not in self.index_tables():
+            raise KeyError("no /index table %r in %s (tables: %s)" % (name, self.path, ", ".join(self.index_tables())))
+        g = self.f["index"][name]
+        cols = [c for c in _text(g.attrs["columns"]).split(";") if c]
+        out = {}
+        for c in cols:
+            a = _strings(g[c][()])
+            if a.ndim == 2:
+                for k in range(a.shape[1]):
+                    out["%s_%d" % (c, k)] = a[:, k]
+            else:
+                out[c] = a
+        return pd.DataFrame(out)
+
+    def units(self, group, name):
+        """The `units` attribute of a dataset, e.g. units('rods', 'trap_time_T') == 'T'."""
+        return _text(self.f[group][name].attrs.get("units", b""))
+
+    def bed(self, task):
+        """The bed of a task (row or id): a DataFrame x_d_L, y_d_L, z_d_L, diameter_d_L (one row
+        per sphere) with the periodic box (Lx, Ly, Lz) in .attrs['box_d_L']."""
+        r = self._rows(task)[0]
+        b = self.f["beds"][self.tasks().bed_id[r]]
+        p = b["positions_d_L"][()]
+        df = pd.DataFrame({"x_d_L": p[:, 0], "y_d_L": p[:, 1], "z_d_L": p[:, 2], "diameter_d_L": b["diameters_d_L"][()]})
+        df.attrs["box_d_L"] = tuple(float(x) for x in b["box_d_L"][()])
+        return df
+
