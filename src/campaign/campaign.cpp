@@ -59,6 +59,32 @@ void on_root_agreed(MPI_Comm comm, F&& f) {
   throw RuntimeFailure(msg);
 }
 
+}  // namespace
+
+// Public (campaign.hpp): `rodperc plan` sizes the store from the same layout.
+store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
+                                 const std::string& manifest) {
+  store::StoreLayoutSpec s;
+  s.kind = "campaign";
+  s.material = spec.material;
+  const auto beds = table.beds();
+  std::map<std::string, int> bed_index;
+  for (const BedKey& b : beds) {
+    store::BedSlot slot;
+    slot.id = b.id;
+    slot.n_spheres = b.protocol.n_bed;
+    slot.origin = "protocol";
+    slot.protocol = b.protocol;
+    bed_index[b.id] = static_cast<int>(s.beds.size());
+    s.beds.push_back(slot);
+  }
+  for (const Task& t : table.tasks) s.tasks.push_back({t.id, t.input, bed_index.at(t.bed.id)});
+  s.meta["sweep"] = spec.to_json().dump(2);
+  if (!manifest.empty()) s.meta["manifest"] = manifest;
+  return s;
+}
+
+namespace {
 
 // The store at `path` must hold this sweep (as created from it) and every task of `table`.
 void check_existing_store(const std::string& path, const SweepSpec& spec, const TaskTable& table,
@@ -361,29 +387,6 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
   MPI_Bcast(o, 5, MPI_INT64_T, 0, comm);
   return {static_cast<int>(o[0]), static_cast<int>(o[1]), static_cast<int>(o[2]), static_cast<int>(o[3]),
           static_cast<int>(o[4])};
-}
-
-// Public: `rodperc plan` sizes the store from the same layout.
-store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
-                                 const std::string& manifest) {
-  store::StoreLayoutSpec s;
-  s.kind = "campaign";
-  s.material = spec.material;
-  const auto beds = table.beds();
-  std::map<std::string, int> bed_index;
-  for (const BedKey& b : beds) {
-    store::BedSlot slot;
-    slot.id = b.id;
-    slot.n_spheres = b.protocol.n_bed;
-    slot.origin = "protocol";
-    slot.protocol = b.protocol;
-    bed_index[b.id] = static_cast<int>(s.beds.size());
-    s.beds.push_back(slot);
-  }
-  for (const Task& t : table.tasks) s.tasks.push_back({t.id, t.input, bed_index.at(t.bed.id)});
-  s.meta["sweep"] = spec.to_json().dump(2);
-  if (!manifest.empty()) s.meta["manifest"] = manifest;
-  return s;
 }
 
 }  // namespace rodperc::campaign
