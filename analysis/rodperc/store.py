@@ -51,9 +51,10 @@ class Store:
     def __init__(self, path):
         self.path = str(path)
         self.f = h5py.File(self.path, "r")
-        if _text(self.f.attrs.get("format", b"")) != "rodperc-store":
+        fmt = _text(self.f.attrs.get("format", b""))
+        if fmt != "rodperc-store":
             self.f.close()
-            raise ValueError("%s is not a rodperc store (format %r)" % (path, _text(self.f.attrs.get("format", b""))))
+            raise ValueError("%s is not a rodperc store (format %r)" % (path, fmt))
         self.format_version = int(self.f.attrs["format_version"])
         self.attrs = {k: _text(v) for k, v in self.f.attrs.items()}
         self.n_tasks = int(self.f.attrs["n_tasks"])

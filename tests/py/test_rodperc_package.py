@@ -160,6 +160,14 @@ class PackageTest(unittest.TestCase):
         self.assertEqual(len(b), 200)
         self.assertEqual(len(b.attrs["box_d_L"]), 3)
 
+    def test_refuses_a_file_that_is_not_a_store(self):
+        bed = os.path.join(self.dir, "bed.h5")
+        r = cu.run([cu.BIN, "bed", "--seed", "2", "--n-bed", "30", "--out", bed, "--quiet"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with self.assertRaises(ValueError) as e:
+            rodperc.open_store(bed)
+        self.assertIn("not a rodperc store", str(e.exception))
+
     def test_import_from_any_directory(self):
         code = ("import rodperc; s = rodperc.open_store(%r); print(len(s.tasks()), len(s.rods()))" % self.path)
         env = dict(os.environ, PYTHONPATH=os.path.abspath(ANALYSIS))
