@@ -59,6 +59,9 @@ void on_root_agreed(MPI_Comm comm, F&& f) {
   throw RuntimeFailure(msg);
 }
 
+}  // namespace
+
+// Public (campaign.hpp): `rodperc plan` sizes the store from the same layout.
 store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
                                  const std::string& manifest) {
   store::StoreLayoutSpec s;
@@ -80,6 +83,8 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
   if (!manifest.empty()) s.meta["manifest"] = manifest;
   return s;
 }
+
+namespace {
 
 // The store at `path` must hold this sweep (as created from it) and every task of `table`.
 void check_existing_store(const std::string& path, const SweepSpec& spec, const TaskTable& table,
