@@ -187,6 +187,13 @@ TEST(IndexRegime, ChiSquaredQuantilesOfEvenDegrees) {
   EXPECT_NEAR(chi2_quantile_even(2, 0.975), 11.1433, 1e-4);
   EXPECT_NEAR(chi2_quantile_even(5, 0.5), 9.3418, 1e-4);
   EXPECT_NEAR(chi2_quantile_even(20, 0.025), 24.4330, 1e-3);
+  // Large k (a thousand arrested rods): no under- or overflow, and the Wilson-Hilferty branch
+  // (k > 2000) meets the exact one. chi2_{0.975}(2000) = 2125.842, chi2_{0.025}(2000) = 1877.946 (scipy).
+  EXPECT_NEAR(chi2_quantile_even(1000, 0.975), 2125.84, 0.05);
+  EXPECT_NEAR(chi2_quantile_even(1000, 0.025), 1877.946, 0.05);
+  EXPECT_NEAR(chi2_quantile_even(2001, 0.975) / chi2_quantile_even(2000, 0.975), 4002.0 / 4000.0, 1e-3);
+  const double q = chi2_quantile_even(5000, 0.5);
+  EXPECT_NEAR(q, 9999.333, 0.5);
 }
 
 TEST(IndexRegime, OneRodInThreeHundredDoesNotMakeACaseTrapping) {

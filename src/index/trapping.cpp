@@ -27,14 +27,25 @@ const char* to_string(Regime r) {
 }
 
 double chi2_quantile_even(int k, double p) {
-  // Gamma(k, 1) CDF at x: 1 - e^-x sum_{i<k} x^i / i!, summed in a stable recurrence.
-  auto cdf = [k](double x) {
-    double term = 1, sum = 1;
-    for (int i = 1; i < k; ++i) {
-      term *= x / i;
-      sum += term;
+  if (k > 2000) {
+    // Wilson-Hilferty: chi2_p(nu) = nu (1 - 2/(9 nu) + z_p sqrt(2/(9 nu)))^3, relative error
+    // below 1e-4 at these degrees of freedom. z_p by bisection on the normal CDF.
+    double lo = -40, hi = 40;
+    for (int it = 0; it < 200; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
     }
-    return 1 - std::exp(-x) * sum;
+    const double z = 0.5 * (lo + hi), nu = 2.0 * k, a = 2.0 / (9.0 * nu);
+    return nu * std::pow(1 - a + z * std::sqrt(a), 3);
+  }
+  // Gamma(k, 1) CDF at x: 1 - sum_{i<k} e^-x x^i / i!, each term in logs (no under- or overflow
+  // for large k and x).
+  auto cdf = [k](double x) {
+    if (x <= 0) return 0.0;
+    double sum = 0;
+    const double lx = std::log(x);
+    for (int i = 0; i < k; ++i) sum += std::exp(-x + i * lx - std::lgamma(i + 1.0));
+    return 1 - sum;
   };
   double lo = 0, hi = std::max(1.0, 2.0 * k);
   while (cdf(hi) < p) hi *= 2;
