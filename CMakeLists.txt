@@ -23,6 +23,8 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
+# Pore networks (src/pores): CGAL's regular triangulation, header-only (Debian libcgal-dev).
+find_package(CGAL REQUIRED)
 
 # Code version recorded in every store: git describe when available.
 execute_process(COMMAND git describe --always --dirty --tags
@@ -49,6 +51,13 @@ add_library(rodperc_physics STATIC ${RODPERC_PHYSICS_SRC})
 target_include_directories(rodperc_physics PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rodperc_physics PUBLIC Eigen3::Eigen)
 rodperc_warnings(rodperc_physics)
+
+# Pore networks of beds (issue 13): physics + CGAL, no MPI, HDF5 or JSON. CGAL is linked
+# privately: only src/pores/periodic_tetrahedralisation_cgal.cpp includes its headers.
+file(GLOB RODPERC_PORES_SRC CONFIGURE_DEPENDS src/pores/*.cpp)
+add_library(rodperc_pores STATIC ${RODPERC_PORES_SRC})
+target_link_libraries(rodperc_pores PUBLIC rodperc_physics PRIVATE CGAL::CGAL)
+rodperc_warnings(rodperc_pores)
 
 # A library of the files of some folders; INTERFACE while a folder is still empty.
 function(rodperc_library name)
@@ -82,7 +91,7 @@ add_library(rodperc_xxhash INTERFACE)
 target_include_directories(rodperc_xxhash INTERFACE ${XXHASH_INCLUDE_DIR})
 target_link_libraries(rodperc_xxhash INTERFACE ${XXHASH_LIBRARY})
 rodperc_library(rodperc_store GLOBS src/store/*.cpp
-  DEPS rodperc_physics rodperc_index rodperc_sweep rodperc_hdf5 rodperc_xxhash nlohmann_json::nlohmann_json)
+  DEPS rodperc_physics rodperc_pores rodperc_index rodperc_sweep rodperc_hdf5 rodperc_xxhash nlohmann_json::nlohmann_json)
 
 # Master/worker campaigns.
 rodperc_library(rodperc_campaign GLOBS src/campaign/*.cpp DEPS rodperc_store rodperc_sweep MPI::MPI_C)
@@ -91,7 +100,7 @@ file(GLOB RODPERC_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
 if(RODPERC_CLI_SRC)
   add_executable(rodperc ${RODPERC_CLI_SRC})
   target_link_libraries(rodperc PRIVATE rodperc_store rodperc_sweep rodperc_index
-    rodperc_campaign nlohmann_json::nlohmann_json)
+    rodperc_campaign rodperc_pores nlohmann_json::nlohmann_json)
   rodperc_warnings(rodperc)
 endif()
 

@@ -7,9 +7,12 @@ foreach(src ${RODPERC_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   # test_physics_* and test_bed_* see only the physics library (it must not need MPI/HDF5/JSON);
-  # test_sweep_* the sweep library; the rest the whole stack.
+  # test_pores_geometry* and test_pores_network* the pore library; test_sweep_* the sweep
+  # library; the rest the whole stack.
   if(name MATCHES "^test_(physics|bed|dem)_")
     target_link_libraries(${name} PRIVATE rodperc_physics GTest::gtest GTest::gtest_main)
+  elseif(name MATCHES "^test_pores_geometry|^test_pores_network")
+    target_link_libraries(${name} PRIVATE rodperc_pores GTest::gtest GTest::gtest_main)
   elseif(name MATCHES "^test_sweep_")
     target_link_libraries(${name} PRIVATE rodperc_sweep GTest::gtest GTest::gtest_main)
   else()
@@ -17,7 +20,7 @@ foreach(src ${RODPERC_TESTS})
       rodperc_campaign GTest::gtest GTest::gtest_main)
   endif()
   target_compile_definitions(${name} PRIVATE RODPERC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  if(TARGET rodperc AND NOT name MATCHES "^test_(physics|bed|dem|sweep)_")
+  if(TARGET rodperc AND NOT name MATCHES "^test_(physics|bed|dem|sweep)_|^test_pores_geometry|^test_pores_network")
     target_compile_definitions(${name} PRIVATE RODPERC_BIN="$<TARGET_FILE:rodperc>")
     add_dependencies(${name} rodperc)
   endif()

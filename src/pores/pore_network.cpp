@@ -1,0 +1,80 @@
+#include "pores/pore_network.hpp"
+
+#include <algorithm>
+
+#include "pores/pore_geometry.hpp"
+
+namespace rodperc::pores {
+
+PoreNetwork build_pore_network(const Bed& bed) {
+  const PeriodicTetrahedralisation tet = tetrahedralise_periodic(bed);
+  PoreNetwork net;
+  net.box = bed.box;
+  net.hidden_spheres = tet.hidden_spheres;
+  net.margin_d_L = tet.margin_d_L;
+  const auto [dmin, dmax] = std::minmax_element(bed.d.begin(), bed.d.end());
+  net.polydisperse = (*dmax - *dmin) > 1e-12 * *dmax;
+
+  const double L[3] = {bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L};
+  auto ball = [&](int sphere, const Image& im, const Image& extra) {
+    const std::size_t i = static_cast<std::size_t>(sphere);
+    return Ball{bed.x[i] + (im[0] + extra[0]) * L[0], bed.y[i] + (im[1] + extra[1]) * L[1],
+                bed.z[i] + (im[2] + extra[2]) * L[2], 0.5 * bed.d[i]};
+  };
+  const std::size_t n = tet.cells.size();
+  net.pore_diameter_d_L.resize(n);
+  net.pore_centroid_z_d_L.resize(n);
+  net.pore_top_z_d_L.resize(n);
+  net.pore_bottom_z_d_L.resize(n);
+  net.throat_of.assign(n, {-1, -1, -1, -1});
+  net.is_side_a.assign(n, {0, 0, 0, 0});
+  net.facet_down.assign(n, {0, 0, 0, 0});
+  for (std::size_t c = 0; c < n; ++c) {
+    const PeriodicCell& cell = tet.cells[c];
+    Ball b[4];
+    for (int k = 0; k < 4; ++k) b[k] = ball(cell.sphere[k], cell.image[k], {0, 0, 0});
+    net.pore_diameter_d_L[c] = pore_diameter_d_L(b[0], b[1], b[2], b[3]);
+    net.pore_centroid_z_d_L[c] = 0.25 * (b[0].z + b[1].z + b[2].z + b[3].z);
+    net.pore_top_z_d_L[c] = std::max({b[0].z, b[1].z, b[2].z, b[3].z});
+    net.pore_bottom_z_d_L[c] = std::min({b[0].z, b[1].z, b[2].z, b[3].z});
+    for (int k = 0; k < 4; ++k) {
+      const Ball& p0 = b[(k + 1) % 4];
+      const Ball& p1 = b[(k + 2) % 4];
+      const Ball& p2 = b[(k + 3) % 4];
+      const double ux = p1.x - p0.x, uy = p1.y - p0.y, uz = p1.z - p0.z;
+      const double vx = p2.x - p0.x, vy = p2.y - p0.y, vz = p2.z - p0.z;
+      const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+      // Outward: away from the opposite vertex.
+      const double side = nx * (b[k].x - p0.x) + ny * (b[k].y - p0.y) + nz * (b[k].z - p0.z);
+      const double out_z = side > 0 ? -nz : nz;
+      net.facet_down[c][k] = out_z < -1e-12 * (ux * ux + uy * uy + uz * uz + vx * vx + vy * vy + vz * vz);
+    }
+  }
+  for (std::size_t c = 0; c < n; ++c) {
+    const PeriodicCell& cell = tet.cells[c];
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t o = static_cast<std::size_t>(cell.neighbour[k]);
+      const int j = cell.neighbour_facet[k];
+      // Each facet once: from the pore with the smaller (index, facet).
+      if (o < c || (o == c && j < k)) continue;
+      Ball f[3];
+      int m = 0;
+      for (int v = 0; v < 4; ++v)
+        if (v != k) f[m++] = ball(cell.sphere[v], cell.image[v], {0, 0, 0});
+      Throat t;
+      t.pore_a = static_cast<int>(c);
+      t.pore_b = static_cast<int>(o);
+      t.shift = cell.neighbour_shift[k];
+      t.diameter_d_L = throat_diameter_d_L(f[0], f[1], f[2]);
+      const int id = static_cast<int>(net.throats.size());
+      net.throats.push_back(t);
+      net.throat_of[c][k] = id;
+      net.is_side_a[c][k] = 1;
+      net.throat_of[o][j] = id;
+      net.is_side_a[o][j] = (o == c && j == k) ? 1 : 0;
+    }
+  }
+  return net;
+}
+
+}  // namespace rodperc::pores
