@@ -13,6 +13,7 @@ const std::vector<Command>& commands() {
       {"status", "done / pending / failed per (R, L*) of a store, also while a sweep runs", cmd_status, false},
       {"index", "compute lambda, L*_c, v_p, s_d, <Z>, K_rot/K_tra, ... into the store's /index (after a sweep)", cmd_index, false},
       {"export", "write one task's bed and rods as VTK (ParaView time series)", cmd_export, false},
+      {"pores", "pore network of a bed: throat/pore sizes, R_perc, predicted trap depths (--write: into the file)", cmd_pores, false},
   };
   return table;
 }

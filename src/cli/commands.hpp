@@ -35,5 +35,6 @@ void sweep_signal_handlers();  // SIGUSR1/SIGTERM: stop after the running tasks
 int cmd_status(const std::vector<std::string>& args);
 int cmd_index(const std::vector<std::string>& args);
 int cmd_export(const std::vector<std::string>& args);
+int cmd_pores(const std::vector<std::string>& args);
 
 }  // namespace rodperc::cli

@@ -1,0 +1,139 @@
+// rodperc pores on every bed format (issue 13): an imported text bed, a bed file and a
+// single-task store, with --json, --out and --write; and the refusal of overlapping beds.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "pores/pore_geometry.hpp"
+#include "scratch_dir.hpp"
+#include "store/pores_io.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace rodperc;
+
+namespace {
+
+fs::path scratch(const std::string& name) { return rodperc::testing::scratch_in("pores_cli", name); }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Out {
+  int code;
+  std::string out, err;
+};
+
+Out cli(const std::string& args) {
+  const fs::path o = scratch("stdout.txt"), e = scratch("stderr.txt");
+  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " > '" + o.string() + "' 2> '" + e.string() + "' < /dev/null";
+  const int st = std::system(cmd.c_str());
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+}
+
+// FCC of touching unit spheres (3 conventional cubes a side), squeezed along z by `squeeze`
+// (1: touching; < 1: neighbours in z overlap).
+std::string fcc_text(const std::string& name, double squeeze = 1.0) {
+  const fs::path p = scratch(name);
+  std::ofstream out(p);
+  const double a = std::sqrt(2.0), L = 3 * a;
+  out << std::setprecision(17) << "# FCC, touching spheres\nbox " << L << " " << L << " " << L * squeeze << "\n";
+  const double basis[4][3] = {{0, 0, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}, {0.5, 0.5, 0}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        for (const auto& s : basis)
+          out << (i + s[0]) * a + 0.1 << " " << (j + s[1]) * a + 0.1 << " " << -((k + s[2]) * a + 0.1) * squeeze << "\n";
+  return p.string();
+}
+
+}  // namespace
+
+TEST(PoresCli, ImportedTextBedGivesTheLatticeAnswer) {
+  const std::string bed = fcc_text("fcc.txt");
+  const Out r = cli("pores '" + bed + "' --json --trap-R 6.3,6.6 --walkers 200");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u);
+  const json& b = j[0];
+  EXPECT_EQ(b["spheres"], 108);
+  EXPECT_EQ(b["pores"], 6 * 108);
+  EXPECT_EQ(b["narrow_throats"], 0);
+  EXPECT_NEAR(b["R_perc"].get<double>(), pores::kR_t, 1e-6);
+  EXPECT_NEAR(b["throat"]["min_d_L"].get<double>(), 2 / std::sqrt(3.0) - 1, 1e-9);
+  // R = 6.3 spheres all stop near the top; R = 6.6 spheres all pass.
+  EXPECT_EQ(b["trapping"]["by_R"][0]["stopped"], 200);
+  EXPECT_EQ(b["trapping"]["by_R"][1]["stopped"], 0);
+  // Text output names the threshold.
+  const Out t = cli("pores '" + bed + "' --trap-R 6");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("R_perc = 6.464"), std::string::npos) << t.out;
+}
+
+TEST(PoresCli, OutWritesABedFileWithItsPoreGroup) {
+  const std::string bed = fcc_text("fcc_out.txt");
+  const std::string out = scratch("fcc_pores.h5").string();
+  const Out r = cli("pores '" + bed + "' --out '" + out + "' --trap-R 6");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto ids = store::bed_ids_h5(out);
+  ASSERT_EQ(ids.size(), 1u);
+  EXPECT_NEAR(store::read_pores_R_perc(out, ids[0]), pores::kR_t, 1e-6);
+  // The bed file still reads as a bed.
+  EXPECT_EQ(cli("pores '" + out + "' --trap-R 6").code, 0);
+}
+
+TEST(PoresCli, WriteAddsThePoreGroupToAStore) {
+  const std::string st = scratch("one.h5").string();
+  Out r = cli("run --R 6 --A 1 --n 1 --rods 4 --t-end 1 --n-bed 300 --out '" + st + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto ids = store::bed_ids_h5(st);
+  ASSERT_EQ(ids.size(), 1u);
+  EXPECT_TRUE(std::isnan(store::read_pores_R_perc(st, ids[0])));
+  r = cli("pores '" + st + "' --write --json --trap-R 6");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double R_perc = json::parse(r.out)[0]["R_perc"].get<double>();
+  EXPECT_GT(R_perc, 1.5);
+  EXPECT_LT(R_perc, pores::kR_t);  // a random bed has wider bottlenecks than a packed layer
+  EXPECT_DOUBLE_EQ(store::read_pores_R_perc(st, ids[0]), R_perc);
+  // The store's tasks and bed still verify and read.
+  r = cli("summary '" + st + "' --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"done\""), std::string::npos) << r.out;
+  // Rewriting replaces the group.
+  EXPECT_EQ(cli("pores '" + st + "' --write --trap-R 6").code, 0);
+}
+
+TEST(PoresCli, OverlappingBedIsRefusedWithOneLine) {
+  // Squeezing by 5% in z: neighbours overlap by about 0.03 d_L.
+  const std::string bed = fcc_text("fcc_squeezed.txt", 0.95);
+  const Out r = cli("pores '" + bed + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(bed), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--overlap-tol 0.01 d_L"), std::string::npos) << r.err;
+  // A stated larger tolerance accepts it and reports the throats the overlaps close.
+  const Out ok = cli("pores '" + bed + "' --overlap-tol 0.05 --json --trap-R 6");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const json j = json::parse(ok.out)[0];
+  EXPECT_GT(j["narrow_throats"].get<int>(), 0);
+  EXPECT_GT(j["max_overlap_d_L"].get<double>(), 0.01);
+}
+
+TEST(PoresCli, BadOptionsExitTwo) {
+  const std::string bed = fcc_text("fcc_bad.txt");
+  EXPECT_EQ(cli("pores '" + bed + "' --trap-R 0.5").code, 2);
+  EXPECT_EQ(cli("pores '" + bed + "' --trap-R 7:6:0.1").code, 2);
+  EXPECT_EQ(cli("pores '" + bed + "' --write").code, 2);  // text bed
+  EXPECT_EQ(cli("pores '" + scratch("missing.txt").string() + "'").code, 1);
+}
