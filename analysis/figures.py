@@ -16,7 +16,8 @@ Figures (file names; the paper's figure in brackets):
   fig09_vp_vs_A [9], fig10_vp_vs_Lstar [10], fig11_vp_vs_A_fixed_Lstar [11],
   fig12_Krot_Ktra [12], fig13_orientation_percolating [13], fig14_Z_vs_Lstar [14],
   fig15_contact_map [15], fig16_contact_angle_percolating [16], and
-  figS1_trapped_Z (the Z = 5 claim: contacts and distinct bed spheres of trapped rods).
+  figS1_trapped_Z (the Z = 5 claim: contacts and distinct bed spheres of trapped rods);
+  figP1_throat_sizes and figP2_trapping_predicted (the pore network, analysis/pores_figures.py).
 
 A rod's percolation ends at its arrest (docs/physics.md section 8): "trapped" in the captions
 means arrested (trapped by the detector, or caged) at its arrest depth, as in the index
@@ -865,6 +866,13 @@ def fig_trapped_Z(c):
     axs[0].legend(fontsize=5.5)
     c.save(fig, "figS1_trapped_Z", c.rows_of(gs), "arrested rods: detector-trapped at the trap, caged at the end of "
            "the run; the paper: Z = 5 for every trapped rod, mostly 4 distinct spheres")
+
+
+# Pore-network figures (issue 13), kept in their own module: figP1_throat_sizes,
+# figP2_trapping_predicted (they need `rodperc pores STORE --write`).
+import pores_figures  # noqa: E402
+
+pores_figures.register(figure, Unsupported)
 
 
 def main(argv=None):
