@@ -89,7 +89,8 @@ def register(figure, Unsupported):
                    label=r"$d_\mathrm{max} = d_\mathrm{L}/R_\mathrm{perc}$")
         ax.set_xlabel(r"diameter $/d_\mathrm{L}$")
         ax.set_ylabel("probability density")
-        ax.legend(frameon=False)
+        ax.set_ylim(0, ax.get_ylim()[1] * 1.5)  # room for the legend above the histograms
+        ax.legend(frameon=False, ncol=2, loc="upper center")
         ax = axes[1]
         # Cumulative fraction of throats that a sphere of size ratio R passes.
         Rs = np.linspace(1.5, 8, 300)
@@ -126,6 +127,8 @@ def register(figure, Unsupported):
                     color="C2", mfc="none", label="downward walk: stopped above %g $d_\\mathrm{L}$" % rows[0]["depth_cap"])
         ax.axvline(R_T, color="k", lw=0.8)
         ax.axvspan(rp.min(), rp.max(), color="C3", alpha=0.3, lw=0)
+        ax.text(rp.max(), 0.5, r" $R_\mathrm{perc}$ (bottleneck)", fontsize=7, color="C3")
+        ax.text(R_T, 0.9, r" $R_t$", fontsize=7)
         ax.set_xlabel(r"$R$")
         ax.set_ylabel("trapped fraction")
         ax.set_ylim(-0.03, 1.03)

@@ -112,6 +112,8 @@ TEST(PoresNetwork, RandomBedsTileTheBoxAndRespectTheThreeSphereBound) {
       EXPECT_GE(net.pore_diameter_d_L[static_cast<std::size_t>(th.pore_a)], th.diameter_d_L - 1e-9);
       EXPECT_GE(net.pore_diameter_d_L[static_cast<std::size_t>(th.pore_b)], th.diameter_d_L - 1e-9);
     }
+    // Delaunay: every pore's tangent sphere is clear of the spheres across its faces.
+    EXPECT_EQ(net.pores_not_empty, 0u);
     // Every pore has a downward facet.
     for (const auto& f : net.facet_down) EXPECT_TRUE(f[0] || f[1] || f[2] || f[3]);
   }
@@ -125,6 +127,9 @@ TEST(PoresNetwork, PolydisperseRandomBedTilesTheBox) {
   const PoreNetwork net = build_pore_network(bed);
   EXPECT_TRUE(net.polydisperse);
   for (const Throat& th : net.throats) EXPECT_GT(th.diameter_d_L, 0);
+  // The power construction is not the additively weighted one: a few pores' tangent spheres
+  // overlap a neighbour (the measured size of the approximation, reported by rodperc pores).
+  EXPECT_LT(net.pores_not_empty, net.pores() / 5) << net.pores_not_empty << " of " << net.pores();
 }
 
 TEST(PoresPercolation, BottleneckAgreesWithTheUnrolledNetwork) {

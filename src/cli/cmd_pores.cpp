@@ -115,6 +115,7 @@ json analyse(const Bed& bed, const std::string& input, const Options& o, store::
   j["pores"] = s.n_pores;
   j["throats"] = s.n_throats;
   j["hidden_spheres"] = net.hidden_spheres;
+  j["pores_not_empty"] = net.pores_not_empty;
   j["max_overlap_d_L"] = st.max_overlap;
   j["overlapping_pairs"] = st.overlapping_pairs;
   j["throat"] = distribution_json(s.throats);
@@ -160,6 +161,9 @@ void print_text(const json& j) {
   std::printf("  throats narrower than three touching spheres (R_t = %.3f): %zu (%.3g; largest overlap %.3g d_L)\n",
               j["R_t"].get<double>(), j["narrow_throats"].get<std::size_t>(), j["narrow_throat_fraction"].get<double>(),
               j["max_overlap_d_L"].get<double>());
+  if (j["pores_not_empty"].get<std::size_t>() > 0 || j["construction"] == "regular")
+    std::printf("  pores whose tangent sphere overlaps a neighbour (power vs additively weighted construction): %zu\n",
+                j["pores_not_empty"].get<std::size_t>());
   std::printf("  size ratios: median throat %.3f, mean pore %.3f (paper's R_p = %.1f), median pore %.3f\n",
               j["median_throat_size_ratio"].get<double>(), j["mean_pore_size_ratio"].get<double>(),
               j["R_p"].get<double>(), j["median_pore_size_ratio"].get<double>());

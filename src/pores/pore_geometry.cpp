@@ -102,7 +102,7 @@ double norm2_rel(const Ball& p, const Ball& o) {
 
 }  // namespace
 
-double pore_diameter_d_L(const Ball& a, const Ball& b, const Ball& c, const Ball& d) {
+Ball tangent_sphere(const Ball& a, const Ball& b, const Ball& c, const Ball& d) {
   const Ball s[4] = {a, b, c, d};
   double M[3][3];
   difference_matrix(s, M);
@@ -113,11 +113,16 @@ double pore_diameter_d_L(const Ball& a, const Ball& b, const Ball& c, const Ball
     rhs0[i] = norm2_rel(q, a) - (q.r * q.r - a.r * a.r);
     rhs1[i] = -2 * (q.r - a.r);
   }
-  if (!solve3(M, rhs0, alpha) || !solve3(M, rhs1, beta)) return kNaN;
+  if (!solve3(M, rhs0, alpha) || !solve3(M, rhs1, beta)) return Ball{kNaN, kNaN, kNaN, kNaN};
   const double qa = beta[0] * beta[0] + beta[1] * beta[1] + beta[2] * beta[2] - 1;
   const double qb = 2 * (alpha[0] * beta[0] + alpha[1] * beta[1] + alpha[2] * beta[2] - a.r);
   const double qc = alpha[0] * alpha[0] + alpha[1] * alpha[1] + alpha[2] * alpha[2] - a.r * a.r;
-  return 2 * smallest_tangent_root(qa, qb, qc, std::min({a.r, b.r, c.r, d.r}));
+  const double r = smallest_tangent_root(qa, qb, qc, std::min({a.r, b.r, c.r, d.r}));
+  return Ball{a.x + alpha[0] + beta[0] * r, a.y + alpha[1] + beta[1] * r, a.z + alpha[2] + beta[2] * r, r};
+}
+
+double pore_diameter_d_L(const Ball& a, const Ball& b, const Ball& c, const Ball& d) {
+  return 2 * tangent_sphere(a, b, c, d).r;
 }
 
 OrthoSphere ortho_sphere(const Ball& a, const Ball& b, const Ball& c, const Ball& d) {

@@ -28,7 +28,9 @@ inline constexpr double kR_p = 4.5;
 // (NaN when the three centres are collinear).
 double throat_diameter_d_L(const Ball& a, const Ball& b, const Ball& c);
 
-// Diameter of the sphere externally tangent to the four (NaN for a flat tetrahedron).
+// The sphere externally tangent to the four (r is NaN for a flat tetrahedron), and its
+// diameter.
+Ball tangent_sphere(const Ball& a, const Ball& b, const Ball& c, const Ball& d);
 double pore_diameter_d_L(const Ball& a, const Ball& b, const Ball& c, const Ball& d);
 
 // The orthogonal sphere of four weighted points (weights r^2): centre o and

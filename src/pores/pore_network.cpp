@@ -1,6 +1,8 @@
 #include "pores/pore_network.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "pores/pore_geometry.hpp"
 
@@ -29,11 +31,26 @@ PoreNetwork build_pore_network(const Bed& bed) {
   net.throat_of.assign(n, {-1, -1, -1, -1});
   net.is_side_a.assign(n, {0, 0, 0, 0});
   net.facet_down.assign(n, {0, 0, 0, 0});
+  std::vector<Ball> tangent(n);
+  std::vector<char> no_tangent(n, 0);
   for (std::size_t c = 0; c < n; ++c) {
     const PeriodicCell& cell = tet.cells[c];
     Ball b[4];
     for (int k = 0; k < 4; ++k) b[k] = ball(cell.sphere[k], cell.image[k], {0, 0, 0});
-    net.pore_diameter_d_L[c] = pore_diameter_d_L(b[0], b[1], b[2], b[3]);
+    tangent[c] = tangent_sphere(b[0], b[1], b[2], b[3]);
+    if (!std::isfinite(tangent[c].r)) {
+      // No sphere touches all four (possible for a power cell of unequal spheres): the largest
+      // sphere at the orthogonal centre that touches none of them stands in, and the pore
+      // counts as not empty below.
+      const OrthoSphere o = ortho_sphere(b[0], b[1], b[2], b[3]);
+      double r = std::numeric_limits<double>::infinity();
+      for (const Ball& v : b)
+        r = std::min(r, std::sqrt((o.x - v.x) * (o.x - v.x) + (o.y - v.y) * (o.y - v.y) + (o.z - v.z) * (o.z - v.z)) - v.r);
+      tangent[c] = Ball{o.x, o.y, o.z, o.ok ? r : 0.0};
+      ++net.pores_not_empty;
+      no_tangent[c] = 1;
+    }
+    net.pore_diameter_d_L[c] = 2 * tangent[c].r;
     net.pore_centroid_z_d_L[c] = 0.25 * (b[0].z + b[1].z + b[2].z + b[3].z);
     net.pore_top_z_d_L[c] = std::max({b[0].z, b[1].z, b[2].z, b[3].z});
     net.pore_bottom_z_d_L[c] = std::min({b[0].z, b[1].z, b[2].z, b[3].z});
@@ -73,6 +90,21 @@ PoreNetwork build_pore_network(const Bed& bed) {
       net.throat_of[o][j] = id;
       net.is_side_a[o][j] = (o == c && j == k) ? 1 : 0;
     }
+  }
+  // Local emptiness of every pore's tangent sphere against the sphere across each face.
+  for (std::size_t c = 0; c < n; ++c) {
+    const PeriodicCell& cell = tet.cells[c];
+    if (no_tangent[c]) continue;  // counted already
+    const Ball& t = tangent[c];
+    bool clear = true;
+    for (int k = 0; k < 4 && clear; ++k) {
+      const PeriodicCell& o = tet.cells[static_cast<std::size_t>(cell.neighbour[k])];
+      const int j = cell.neighbour_facet[k];
+      const Ball q = ball(o.sphere[j], o.image[j], cell.neighbour_shift[k]);
+      const double dx = q.x - t.x, dy = q.y - t.y, dz = q.z - t.z;
+      clear = std::sqrt(dx * dx + dy * dy + dz * dz) >= q.r + t.r - 1e-9;
+    }
+    if (!clear) ++net.pores_not_empty;
   }
   return net;
 }

@@ -23,6 +23,12 @@ struct PoreNetwork {
   bool polydisperse = false;        // weights differ: the power (regular) construction
   int hidden_spheres = 0;
   double margin_d_L = 0;
+  // Pores whose tangent sphere overlaps the sphere across one of their faces (by more than
+  // 1e-9 d_L). None in a Delaunay tetrahedralisation of equal spheres (the empty circumsphere
+  // keeps the tangent sphere clear); for a polydisperse bed it counts where the power
+  // construction differs locally from the additively weighted (Apollonius) one, whose pores
+  // are exactly the empty tangent spheres: the measured size of the approximation.
+  std::size_t pores_not_empty = 0;
   std::vector<double> pore_diameter_d_L;   // per pore (cell)
   std::vector<double> pore_centroid_z_d_L; // centroid of the cell's four stored vertices
   std::vector<double> pore_top_z_d_L, pore_bottom_z_d_L;  // highest / lowest vertex

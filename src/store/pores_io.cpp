@@ -118,6 +118,7 @@ void write_pores_group(const std::string& path, const std::string& bed_id, const
     h5::attr(g, "n_pores", static_cast<std::int64_t>(net.pores()), F);
     h5::attr(g, "n_throats", static_cast<std::int64_t>(net.throats.size()), F);
     h5::attr(g, "hidden_spheres", static_cast<std::int64_t>(net.hidden_spheres), F);
+    h5::attr(g, "pores_not_empty", static_cast<std::int64_t>(net.pores_not_empty), F);
     h5::attr(g, "image_margin_d_L", net.margin_d_L, F);
     h5::attr(g, "max_overlap_d_L", rec.max_overlap_d_L, F);
     h5::attr(g, "overlap_tolerance_d_L", rec.overlap_tolerance_d_L, F);
