@@ -111,6 +111,11 @@ TEST(PoresLattice, FccThroatsArePackedTrianglesAndOctahedra) {
   EXPECT_EQ(throats[oct], static_cast<int>(4 * bed.size()));
   const PoreSummary s = summarise(net);
   EXPECT_EQ(s.narrow_throats, 0u);
+  // As size ratios: the packed triangles are R_t = 6.464 (bin 54 of 1 + 0.1 k), the octahedra's
+  // inner faces 1 / (sqrt(2) - 1) = 2.414 (bin 14).
+  EXPECT_EQ(s.throats.ratio_hist[54], static_cast<long>(8 * bed.size()));
+  EXPECT_EQ(s.throats.ratio_hist[14], static_cast<long>(4 * bed.size()));
+  EXPECT_NEAR(s.throats.mean_size_ratio, (8 * kR_t + 4 / (std::sqrt(2.0) - 1)) / 12, 1e-6);
   EXPECT_NEAR(s.mean_pore_size_ratio, 1.0 / ((2 * (std::sqrt(6.0) / 2 - 1) + 4 * (std::sqrt(2.0) - 1)) / 6), 1e-6);
 }
 

@@ -71,6 +71,10 @@ json distribution_json(const pores::SizeDistribution& s) {
   j["hist_lo_d_L"] = s.hist_lo_d_L;
   j["hist_width_d_L"] = s.hist_width_d_L;
   j["hist"] = s.hist;
+  j["mean_size_ratio"] = num(s.mean_size_ratio);
+  j["ratio_hist_lo"] = s.ratio_hist_lo;
+  j["ratio_hist_width"] = s.ratio_hist_width;
+  j["ratio_hist"] = s.ratio_hist;
   return j;
 }
 

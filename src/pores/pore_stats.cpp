@@ -27,6 +27,7 @@ SizeDistribution size_distribution(const std::vector<double>& sizes, double lo, 
   d.hist_lo_d_L = lo;
   d.hist_width_d_L = (hi - lo) / bins;
   d.hist.assign(static_cast<std::size_t>(bins), 0);
+  d.ratio_hist.assign(100, 0);
   if (sizes.empty()) {
     d.quantiles_d_L.assign(d.quantile_levels.size(), std::nan(""));
     d.mean_d_L = d.min_d_L = d.max_d_L = std::nan("");
@@ -42,6 +43,16 @@ SizeDistribution size_distribution(const std::vector<double>& sizes, double lo, 
     ++d.hist[static_cast<std::size_t>(k)];
   }
   d.mean_d_L = sum / static_cast<double>(s.size());
+  double ratio_sum = 0;
+  const long last = static_cast<long>(d.ratio_hist.size()) - 1;
+  for (double x : s) {
+    const double ratio = 1.0 / x;
+    ratio_sum += ratio;
+    long k = (x > 0) ? static_cast<long>(std::floor((ratio - d.ratio_hist_lo) / d.ratio_hist_width)) : last;
+    k = std::clamp(k, 0L, last);
+    ++d.ratio_hist[static_cast<std::size_t>(k)];
+  }
+  d.mean_size_ratio = ratio_sum / static_cast<double>(s.size());
   d.min_d_L = s.front();
   d.max_d_L = s.back();
   for (double q : d.quantile_levels) d.quantiles_d_L.push_back(quantile_sorted(s, q));

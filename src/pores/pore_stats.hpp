@@ -17,6 +17,12 @@ struct SizeDistribution {
   // Histogram: bin k covers hist_lo + [k, k+1) hist_width; sizes outside fall in the end bins.
   double hist_lo_d_L = 0, hist_width_d_L = 0;
   std::vector<long> hist;
+  // The same sizes as size ratios d_L / size (the R of the sphere that just fits): their mean,
+  // and a histogram whose bin k covers ratio_hist_lo + [k, k+1) ratio_hist_width (1 to 11 by
+  // 0.1; closed gaps, size <= 0, and ratios beyond fall in the last bin).
+  double mean_size_ratio = 0;
+  double ratio_hist_lo = 1, ratio_hist_width = 0.1;
+  std::vector<long> ratio_hist;
 };
 
 SizeDistribution size_distribution(const std::vector<double>& sizes_d_L, double lo_d_L,

@@ -86,6 +86,10 @@ void distribution(hid_t g, const std::string& what, const pores::SizeDistributio
   h5::attr(g, what + "_hist_width_d_L", s.hist_width_d_L, F);
   dataset(g, what + "_quantiles_d_L", s.quantiles_d_L, "d_L", "sizes at the levels of quantile_levels", F);
   dataset(g, what + "_hist", s.hist, "histogram: bin k covers hist_lo + [k, k+1) hist_width (end bins hold the outliers)", F);
+  h5::attr(g, what + "_mean_size_ratio", s.mean_size_ratio, F);
+  h5::attr(g, what + "_ratio_hist_lo", s.ratio_hist_lo, F);
+  h5::attr(g, what + "_ratio_hist_width", s.ratio_hist_width, F);
+  dataset(g, what + "_ratio_hist", s.ratio_hist, "histogram of d_L / size: bin k covers ratio_hist_lo + [k, k+1) ratio_hist_width (the last bin holds larger ratios and closed gaps)", F);
 }
 
 }  // namespace
