@@ -106,11 +106,16 @@ TrapDepthPrediction predict_trap_depths(const PoreNetwork& net, double R, int wa
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick_top(0, top.size() - 1);
   double sum_depth = 0;
+  // The walk cannot revisit a pore (acyclicity, pore_network.hpp), so it takes at most one step
+  // per pore image above the cap; more means round-off broke the order: say so, do not hang.
+  const double max_steps = double(net.pores()) * (depth_cap_d_L / Lz + 3);
   for (int w = 0; w < walkers; ++w) {
     const TopPore start = top[pick_top(rng)];
     int pore = start.pore;
     long image = start.image_z;
-    for (;;) {
+    for (double steps = 0;; ++steps) {
+      if (steps > max_steps)
+        throw RuntimeFailure("pores: a downward walk revisited pores (degenerate facets?) at R = " + std::to_string(R));
       const double z = net.pore_centroid_z_d_L[static_cast<std::size_t>(pore)] + double(image) * Lz;
       if (-z >= depth_cap_d_L) break;  // passing
       int next_pore[4];
