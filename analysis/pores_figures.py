@@ -49,7 +49,12 @@ def comparison(store):
             rperc = [float(P[b]["R_perc"]) for b in have]
             rows.append(dict(
                 R=R, tasks=len(task_rows), task_rows=task_rows, rods=int(G["rods"][g]),
-                dem_frac=float(G["trapped_fraction"][g]), dem_frac_err=float(G["trapped_fraction_err"][g]),
+                # Arrested (detector-trapped or caged) is what stopped, the walk's counterpart;
+                # older indexes have only the detector's trapped fraction.
+                dem_frac=float(G["arrested_fraction"][g] if "arrested_fraction" in G else G["trapped_fraction"][g]),
+                dem_frac_err=float(G["arrested_fraction_err"][g] if "arrested_fraction_err" in G
+                                   else G["trapped_fraction_err"][g]),
+                dem_trapped=float(G["trapped_fraction"][g]),
                 dem_lambda=float(G["lambda_d_L"][g]), dem_lambda_err=float(G["lambda_err_d_L"][g]),
                 dem_lambda_ml=float(G["lambda_ml_d_L"][g]),
                 beds=len(have), R_perc_min=min(rperc) if rperc else np.nan,
@@ -122,7 +127,7 @@ def register(figure, Unsupported):
         fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.0))
         ax = axes[0]
         ax.errorbar(R, [r["dem_frac"] for r in rows], yerr=[r["dem_frac_err"] for r in rows], fmt="o", ms=3,
-                    color="C0", label="DEM: trapped by $t_\\mathrm{end}$")
+                    color="C0", label="DEM: arrested by $t_\\mathrm{end}$")
         ax.errorbar(R, [r["walk_frac"] for r in rows], yerr=[r["walk_frac_sd"] for r in rows], fmt="s-", ms=3,
                     color="C2", mfc="none", label="downward walk: stopped above %g $d_\\mathrm{L}$" % rows[0]["depth_cap"])
         ax.axvline(R_T, color="k", lw=0.8)

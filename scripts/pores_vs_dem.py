@@ -6,7 +6,7 @@
 STORE is a finished campaign of spheres (sweeps/sphere_threshold.json) after
     rodperc index STORE
     rodperc pores STORE --write --trap-R 5.5:7:0.1
-Prints, per R: the DEM's trapped fraction and lambda (pooled over seeds, /index/groups), the
+Prints, per R: the DEM's arrested fraction (trapped or caged), its trapped fraction and lambda (pooled over seeds, /index/groups), the
 range of the geometric threshold R_perc over the beds, and the downward walk's stopped fraction
 and lambda_ml (means over the beds); per bed: R_perc, mean-pore size ratio, narrow throats. With
 --out, draws figP1_throat_sizes and figP2_trapping_predicted there (analysis/figures.py).
@@ -41,11 +41,11 @@ def main(argv=None):
               file=sys.stderr)
         return 2
     sep = " | " if a.markdown else "  "
-    head = ["R", "tasks", "rods", "DEM trapped", "DEM lambda/d_L", "R_perc (beds)", "walk stopped", "walk lambda/d_L"]
+    head = ["R", "tasks", "rods", "DEM arrested", "DEM trapped", "DEM lambda/d_L", "R_perc (beds)", "walk stopped", "walk lambda/d_L"]
     lines = [head]
     for r in rows:
         lines.append(["%.2f" % r["R"], str(r["tasks"]), str(r["rods"]),
-                      "%s +- %s" % (f(r["dem_frac"]), f(r["dem_frac_err"])),
+                      "%s +- %s" % (f(r["dem_frac"]), f(r["dem_frac_err"])), f(r["dem_trapped"]),
                       "%s +- %s" % (f(r["dem_lambda"], "%.2f"), f(r["dem_lambda_err"], "%.2f")),
                       "%s-%s" % (f(r["R_perc_min"]), f(r["R_perc_max"])),
                       "%s +- %s" % (f(r["walk_frac"]), f(r["walk_frac_sd"])), f(r["walk_lambda"], "%.2f")])

@@ -47,8 +47,8 @@ class PoresVsDemTest(unittest.TestCase):
         self.assertEqual(len(row), 1, r.stdout)
         cells = [c.strip() for c in row[0].strip("|").split("|")]
         # The walk at R = 6 has a prediction (a fraction in [0, 1]), the bed an R_perc below R_t.
-        self.assertTrue(0.0 <= float(cells[6].split("+-")[0]) <= 1.0, row)
-        lo, hi = (float(x) for x in cells[5].split("-"))
+        self.assertTrue(0.0 <= float(cells[7].split("+-")[0]) <= 1.0, row)
+        lo, hi = (float(x) for x in cells[6].split("-"))
         self.assertTrue(1.5 < lo <= hi < 6.464, row)
         for fid in ("figP1_throat_sizes", "figP2_trapping_predicted"):
             for ext in ("png", "pdf"):
