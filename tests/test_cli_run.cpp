@@ -187,15 +187,16 @@ TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
   }
 }
 
-TEST(CliRun, UnreadableBedExitsOne) {
+TEST(CliRun, MissingBedExitsTwoUnreadableBedExitsOne) {
+  // A missing --bed is bad input (exit 2, issue 9); a damaged one a runtime failure (exit 1).
   const Out r = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("missing_bed.h5") + " --out " + p("nobed.h5"));
-  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_EQ(r.err.rfind("rodperc: ", 0), 0u);
   EXPECT_NE(r.err.find("missing_bed.h5"), std::string::npos) << r.err;
   expect_no_output("nobed.h5");
   const Out t = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("missing_bed.txt") + " --out " + p("nobed.h5"));
-  EXPECT_EQ(t.code, 1) << t.err;
+  EXPECT_EQ(t.code, 2) << t.err;
   expect_no_output("nobed.h5");
   // A corrupted HDF5 file (the signature, then garbage).
   {

@@ -12,10 +12,13 @@
 #include "campaign/polling.hpp"
 #include "campaign/progress.hpp"
 #include "campaign/protocol.hpp"
+#include "campaign/resources.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "dem/percolation_run.hpp"
+#include "store/space.hpp"
 #include "store/store.hpp"
+#include "store/store_lock.hpp"
 
 namespace rodperc::campaign {
 
@@ -56,8 +59,27 @@ void on_root_agreed(MPI_Comm comm, F&& f) {
   if (kind == 0) return;
   bcast_string(msg, comm);
   if (kind == 2) throw InputError(msg);
-  throw RuntimeFailure(msg);
+  throw AgreedFailure(msg);
 }
+
+// Every rank passes its own failure ("" if none); when any rank has one, every rank throws the
+// lowest failing rank's message.
+void agree_on_failure(MPI_Comm comm, const std::string& mine) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  int who = mine.empty() ? size : rank;
+  MPI_Allreduce(MPI_IN_PLACE, &who, 1, MPI_INT, MPI_MIN, comm);
+  if (who == size) return;
+  std::string msg = mine;
+  long long n = static_cast<long long>(msg.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, who, comm);
+  msg.resize(static_cast<std::size_t>(n));
+  if (n) MPI_Bcast(msg.data(), static_cast<int>(n), MPI_CHAR, who, comm);
+  throw AgreedFailure(msg);
+}
+
+}  // namespace
 
 store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
                                  const std::string& manifest) {
@@ -80,6 +102,18 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
   if (!manifest.empty()) s.meta["manifest"] = manifest;
   return s;
 }
+
+void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
+                     const std::string& store_path, int workers_here, bool store_exists) {
+  const Resources r = estimate_resources(layout_of(spec, table, manifest));
+  require_memory(r.worker_peak_bytes, workers_here, "sweep: " + r.largest_task,
+                 "lower run.n_rods or run.t_end_T, raise run.sample_dt_T, or run fewer ranks per node");
+  if (!store_exists)
+    store::require_space(store_path, r.store.total_bytes, r.store.total_bytes,
+                         "sweep: the store " + store_path + " (" + std::to_string(table.tasks.size()) + " tasks)");
+}
+
+namespace {
 
 // The store at `path` must hold this sweep (as created from it) and every task of `table`.
 void check_existing_store(const std::string& path, const SweepSpec& spec, const TaskTable& table,
@@ -177,18 +211,22 @@ class TaskRunner {
     w_.begin_task(row);
     Report rep;
     rep.row = row;
+    // Only the computation can make a task fail; an exception from a store write below is the
+    // store's failure and propagates (the caller stops the campaign, the task stays pending).
+    TaskResult res;
+    std::string failure;
     try {
-      const TaskResult res = run_task(bed, task.input);
-      if (res.status == "done") {
-        w_.write_task(row, res, rank_);
-        rep.kind = static_cast<std::int64_t>(ReportKind::Done);
-        rep.trapped = res.trapped_count();
-      } else {
-        w_.mark_failed(row, res.failure_reason, rank_);
-        rep.kind = static_cast<std::int64_t>(ReportKind::Failed);
-      }
+      res = run_task(bed, task.input);
+      if (res.status != "done") failure = res.failure_reason.empty() ? "failed" : res.failure_reason;
     } catch (const std::exception& e) {
-      w_.mark_failed(row, e.what(), rank_);
+      failure = e.what();
+    }
+    if (failure.empty()) {
+      w_.write_task(row, res, rank_);
+      rep.kind = static_cast<std::int64_t>(ReportKind::Done);
+      rep.trapped = res.trapped_count();
+    } else {
+      w_.mark_failed(row, failure, rank_);
       rep.kind = static_cast<std::int64_t>(ReportKind::Failed);
     }
     return rep;
@@ -256,6 +294,8 @@ struct Dispatcher {
 void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out) {
   Dispatcher d(plan, size);
   int active = size - 1;
+  int lost = 0;               // rows whose write failed: still pending
+  bool store_failed = false;  // a worker could not write: stop as on a stop signal
   while (active > 0) {
     Report rep;
     MPI_Request req;
@@ -264,46 +304,69 @@ void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcom
     wait_sleeping(&req, &st, [&] { progress.tick(); });
     const int worker = st.MPI_SOURCE;
     const auto kind = static_cast<ReportKind>(rep.kind);
-    if (kind != ReportKind::Ready) {
+    if (kind == ReportKind::StoreFailed) {
+      store_failed = true;
+      ++lost;
+    } else if (kind != ReportKind::Ready) {
       const bool failed = kind == ReportKind::Failed;
       progress.finished(failed, plan.cost[static_cast<std::size_t>(rep.row)], rep.trapped);
       (failed ? out.failed : out.done)++;
       ++out.ran;
     }
-    Assignment a = g_stop_requested.load() ? Assignment{} : d.next(worker);
+    Assignment a = g_stop_requested.load() || store_failed ? Assignment{} : d.next(worker);
     if (a.row == kStop) --active; else progress.started();
     MPI_Send(&a, 2, MPI_INT64_T, worker, kTagAssign, comm);
     progress.tick();
   }
-  out.pending = static_cast<int>(d.pending.size());
+  out.pending = static_cast<int>(d.pending.size()) + lost;
 }
 
-void worker_loop(MPI_Comm comm, TaskRunner& runner) {
+// Returns the store failure that ended this worker's part ("" if none).
+std::string worker_loop(MPI_Comm comm, TaskRunner& runner) {
   Report rep;  // Ready
+  std::string failure;
   for (;;) {
     MPI_Send(&rep, 4, MPI_INT64_T, 0, kTagReport, comm);
     Assignment a;
     MPI_Request req;
     MPI_Irecv(&a, 2, MPI_INT64_T, 0, kTagAssign, comm, &req);
     wait_sleeping(&req, MPI_STATUS_IGNORE);
-    if (a.row == kStop) return;
-    rep = runner.run(static_cast<int>(a.row), a.write_bed != 0);
+    if (a.row == kStop) return failure;
+    try {
+      rep = runner.run(static_cast<int>(a.row), a.write_bed != 0);
+    } catch (const std::exception& e) {
+      // The store (or the bed) could not be written: tell the master, which sends kStop.
+      failure = e.what();
+      rep = Report{};
+      rep.kind = static_cast<std::int64_t>(ReportKind::StoreFailed);
+      rep.row = a.row;
+    }
   }
 }
 
-void serial_loop(TaskRunner& runner, Plan& plan, Progress& progress, Outcome& out) {
+std::string serial_loop(TaskRunner& runner, Plan& plan, Progress& progress, Outcome& out) {
   Dispatcher d(plan, 1);
+  std::string failure;
+  int lost = 0;
   while (!d.pending.empty() && !g_stop_requested.load()) {
     const Assignment a = d.next(0);
     progress.started();
-    const Report rep = runner.run(static_cast<int>(a.row), a.write_bed != 0);
+    Report rep;
+    try {
+      rep = runner.run(static_cast<int>(a.row), a.write_bed != 0);
+    } catch (const std::exception& e) {
+      failure = e.what();
+      lost = 1;
+      break;
+    }
     const bool failed = static_cast<ReportKind>(rep.kind) == ReportKind::Failed;
     progress.finished(failed, plan.cost[static_cast<std::size_t>(a.row)], rep.trapped);
     (failed ? out.failed : out.done)++;
     ++out.ran;
     progress.tick();
   }
-  out.pending = static_cast<int>(d.pending.size());
+  out.pending = static_cast<int>(d.pending.size()) + lost;
+  return failure;
 }
 
 }  // namespace
@@ -320,6 +383,16 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
   MPI_Comm_size(comm, &size);
   const std::string& path = opt.store_path;
   int exists = 0;
+  int local_ranks = 1;  // ranks on rank 0's node share its memory
+  {
+    MPI_Comm node;
+    MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+    MPI_Comm_size(node, &local_ranks);
+    MPI_Comm_free(&node);
+  }
+  // Rank 0 holds the store's lock until the store is closed (released on return or when the
+  // process dies).
+  store::StoreLock lock;
   on_root_agreed(comm, [&] {
     if (table.tasks.empty()) throw InputError("the sweep has no tasks");
     if (size > 1 && size - 1 > static_cast<int>(table.tasks.size()))
@@ -328,29 +401,57 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
                        " ranks (one master + one worker per task)");
     exists = std::filesystem::exists(path) ? 1 : 0;
     if (!exists && opt.must_exist) throw InputError("--resume " + path + ": no such store");
-    if (exists) {
-      check_existing_store(path, spec, table, opt);
-    } else {
+    if (std::filesystem::is_directory(path)) throw InputError("--store " + path + " is a directory");
+    if (!exists) {
       const auto parent = std::filesystem::absolute(path).parent_path();
       if (!std::filesystem::is_directory(parent))
         throw InputError("--store " + path + ": directory " + parent.string() + " does not exist");
     }
+    lock = store::StoreLock::acquire(path, "sweep");
+    // The lock is ours: the store may have appeared or gone since the first look.
+    exists = std::filesystem::exists(path) ? 1 : 0;
+    if (exists) {
+      check_existing_store(path, spec, table, opt);
+    }
+    check_resources(spec, table, opt.manifest_text, path, size > 1 ? std::max(local_ranks - 1, 1) : 1, exists != 0);
   });
   MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
 
   std::unique_ptr<store::StoreWriter> w;
   if (!exists) {
     // Created under a temporary name and renamed once complete, so the store at `path` always
-    // has its whole layout: a kill during creation leaves only the temporary file.
+    // has its whole layout: a kill during creation leaves only the temporary file. Its blocks
+    // are reserved before the rename: a store at `path` never runs out of disk.
     const std::string tmp = path + ".creating";
-    {
+    std::string err;
+    try {
       store::StoreWriter c = store::StoreWriter::create(tmp, layout_of(spec, table, opt.manifest_text), comm);
       c.close();
+    } catch (const std::exception& e) {
+      err = e.what();
     }
-    on_root_agreed(comm, [&] { std::filesystem::rename(tmp, path); });
+    agree_on_failure(comm, err);
+    on_root_agreed(comm, [&] {
+      try {
+        store::reserve_file(tmp, std::filesystem::file_size(tmp), "store " + path);
+      } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw;
+      }
+      std::filesystem::rename(tmp, path);
+    });
     MPI_Barrier(comm);
   }
-  w = std::make_unique<store::StoreWriter>(store::StoreWriter::open(path, comm));
+  {
+    std::string err;
+    try {
+      w = std::make_unique<store::StoreWriter>(store::StoreWriter::open(path, comm));
+    } catch (const std::exception& e) {
+      err = e.what();
+    }
+    agree_on_failure(comm, err);
+  }
 
   Plan plan;
   Outcome out;
@@ -368,16 +469,25 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
                    size > 1 ? size - 1 : 1, size > 1 ? "workers" : "rank");
   }
   TaskRunner runner(*w, table, rank);
+  std::string failure;  // this rank's store failure
   if (size == 1) {
-    serial_loop(runner, plan, *progress, out);
+    failure = serial_loop(runner, plan, *progress, out);
   } else if (rank == 0) {
     master_loop(comm, size, plan, *progress, out);
   } else {
-    worker_loop(comm, runner);
+    failure = worker_loop(comm, runner);
   }
   barrier_sleeping(comm);  // workers done early wait here without spinning
-  w->close();
+  try {
+    w->close();
+  } catch (const std::exception& e) {
+    if (failure.empty()) failure = e.what();
+  }
+  w.reset();
   if (rank == 0 && !opt.quiet) progress->final_line();
+  agree_on_failure(comm, failure.empty() ? failure
+                                         : "store " + path + ": " + failure +
+                                               "; the sweep stopped (finished tasks are kept: fix the cause, then resume)");
   std::int64_t o[5] = {out.total, out.done, out.failed, out.pending, out.ran};
   MPI_Bcast(o, 5, MPI_INT64_T, 0, comm);
   return {static_cast<int>(o[0]), static_cast<int>(o[1]), static_cast<int>(o[2]), static_cast<int>(o[3]),

@@ -15,6 +15,8 @@
 #include <atomic>
 #include <string>
 
+#include "core/error.hpp"
+#include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
 
@@ -39,6 +41,13 @@ struct Outcome {
   int ran = 0;          // tasks computed by this run
 };
 
+// A failure every rank of the campaign throws with the same message (a refused store, a second
+// writer, a store write error): rank 0 prints it once and every rank returns normally, so no
+// MPI_Abort is needed.
+struct AgreedFailure : RuntimeFailure {
+  using RuntimeFailure::RuntimeFailure;
+};
+
 // Set by SIGUSR1/SIGTERM handlers: the master stops handing out tasks, lets running ones
 // finish, and the run returns with pending > 0.
 extern std::atomic<bool> g_stop_requested;
@@ -46,7 +55,20 @@ void install_stop_handlers();
 
 // Collective over `comm`. `rows_selected`: only these task ids run (empty: all of `table`).
 // Bad input (a store of another sweep or version, a foreign file, more ranks than tasks + 1)
-// throws InputError on every rank before anything is written.
+// throws InputError on every rank before anything is written. Rank 0 holds the store's lock
+// (store_lock.hpp) from before the store is checked until it is closed: a second writer gets
+// AgreedFailure naming the holder. A disk too small for the store fails before creation (or
+// when its space is reserved); a store write error on any rank stops the campaign like a stop
+// signal (running tasks finish, nothing is recorded as failed) and then throws AgreedFailure.
+// The store layout of a sweep's task table (what run_campaign creates).
+store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table, const std::string& manifest = "");
+
+// InputError when a worker's largest task does not fit this node's memory (workers_here
+// workers share it); RuntimeFailure when a new store does not fit the free disk at
+// store_path. The same check as `rodperc plan --store`.
+void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
+                     const std::string& store_path, int workers_here, bool store_exists);
+
 Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Options& opt,
                      MPI_Comm comm);
 

@@ -11,7 +11,9 @@ constexpr int kTagReport = 101;
 constexpr int kTagAssign = 102;
 constexpr std::int64_t kStop = -1;
 
-enum class ReportKind : std::int64_t { Ready = 0, Done = 1, Failed = 2 };
+// StoreFailed: writing the row failed (the store's failure, not the task's): the master stops
+// handing out tasks; the row stays pending.
+enum class ReportKind : std::int64_t { Ready = 0, Done = 1, Failed = 2, StoreFailed = 3 };
 
 struct Report {
   std::int64_t kind = 0, row = -1, trapped = 0, rods = 0;

@@ -13,6 +13,7 @@
 #include "bed/bed_text_io.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/output_guard.hpp"
 #include "core/error.hpp"
 #include "store/atomic_file.hpp"
 #include "store/store.hpp"
@@ -21,9 +22,12 @@ namespace rodperc::cli {
 
 Bed load_bed_file(const std::string& path, const std::string& bed_id) {
   {
+    // Missing or a directory: bad input (exit 2); there but unreadable: a failure (exit 1).
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw InputError("bed '" + path + "' does not exist");
+    if (std::filesystem::is_directory(path, ec)) throw InputError("bed '" + path + "' is a directory, not a bed file");
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw RuntimeFailure("cannot read bed '" + path + "': " + std::strerror(errno));
-    if (std::filesystem::is_directory(path)) throw RuntimeFailure("cannot read bed '" + path + "': it is a directory");
   }
   if (store::is_hdf5_file(path)) return store::read_bed_h5(path, bed_id);
   if (!bed_id.empty()) throw InputError("--bed-id applies to HDF5 files; '" + path + "' is a text bed");
@@ -60,6 +64,7 @@ int cmd_bed(const std::vector<std::string>& argv) {
       .option("--bed-id", "ID", "which bed of a store holding several (for --import/--export)")
       .option("--format", "text|h5", "format written by --export", "text")
       .option("--out", "FILE", "the file to write (--export --format text: - for stdout)")
+      .flag("--force", "replace an existing --out file (never a campaign store)")
       .flag("--quiet", "no final line");
   if (!a.parse(argv)) return 0;
   const int modes = (a.has("--seed") ? 1 : 0) + (a.has("--import") ? 1 : 0) + (a.has("--export") ? 1 : 0);
@@ -72,6 +77,8 @@ int cmd_bed(const std::vector<std::string>& argv) {
   const std::string out = a.str("--out");
   const bool quiet = a.has("--quiet");
   const Material mat;
+  // Held until the new file is in place (an existing --out replaced with --force).
+  const store::StoreLock out_lock = out == "-" ? store::StoreLock{} : guard_output(out, a.has("--force"), "bed");
 
   if (a.has("--seed")) {
     BedProtocol p;

@@ -1,5 +1,7 @@
 // rodperc index: the derived results of physics.md section 8 into the store's /index group
 // (docs/index.md), optionally as CSV. Serial, after the sweep; re-runnable.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "index/store_index.hpp"
 #include "store/index_io.hpp"
 #include "store/store.hpp"
+#include "store/store_lock.hpp"
 #include "sweep/sweep_spec.hpp"
 
 namespace rodperc::cli {
@@ -61,10 +64,46 @@ void print_tables(const index::StoreIndex& idx) {
   }
 }
 
+// --csv DIR: created and probed for writing up front, so that an unwritable folder fails
+// before the store's /index is replaced.
+void check_csv_dir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError("index: --csv " + dir.string() + ": cannot create the folder" + (ec ? ": " + ec.message() : ""));
+  const std::filesystem::path probe = dir / ".rodperc-write-probe";
+  {
+    std::ofstream os(probe);
+    if (!os || !(os << "x") || !os.flush())
+      throw InputError("index: --csv " + dir.string() + ": the folder is not writable");
+  }
+  std::filesystem::remove(probe, ec);
+}
+
+// --out FILE: never the store itself nor another store, and in a writable folder.
+void check_index_out(const std::string& out, const std::string& store_path) {
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec)) {
+    if (std::filesystem::equivalent(out, store_path, ec))
+      throw InputError("index: --out " + out + " is the store itself (leave --out out to write into the store)");
+    if (std::filesystem::is_directory(out)) throw InputError("index: --out " + out + " is a directory");
+    bool is_store = false;
+    try {
+      store::StoreReader r(out);
+      is_store = true;
+    } catch (const std::exception&) {
+    }
+    if (is_store) throw InputError("index: --out " + out + " is a rodperc store: refusing to replace it");
+  }
+  const auto parent = std::filesystem::absolute(out).parent_path();
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw InputError("index: --out " + out + ": folder " + parent.string() + " is not writable");
+}
+
 }  // namespace
 
 int cmd_index(const std::vector<std::string>& argv) {
-  Args a("index", "rodperc index FILE [--csv DIR] [--partial] [--R-p R] [--quiet]",
+  Args a("index", "rodperc index FILE [--out INDEX.h5] [--csv DIR] [--partial] [--R-p R] [--quiet]",
          "Computes the derived results of a store (physics.md section 8; definitions and layout in\n"
          "docs/index.md) and writes them into its /index group, replacing a previous index:\n"
          "per task, per (R, L*, n) and per (R, L*) pooled over seeds: trapped fraction, penetration\n"
@@ -73,18 +112,29 @@ int cmd_index(const std::vector<std::string>& argv) {
          "<Z> and K_rot/K_tra of percolating rods, Z and distinct bed spheres of trapped rods,\n"
          "orientation and contact distributions, stopping distance s_d; per R: L*_c and c of\n"
          "lambda/d_L = c/(L* - L*_c). A quantity that cannot be computed is NaN with its reason\n"
-         "(listed at the end). Only /index is written, serially; run it after the sweep.");
+         "(listed at the end). Only /index is written, serially; run it after the sweep. While a\n"
+         "sweep writes the store (it holds FILE.lock) the store is refused; --out writes the index\n"
+         "into a file of its own instead and only reads the store (with --partial: during a sweep).");
   a.positional("FILE", "store written by rodperc sweep or rodperc run")
       .option("--csv", "DIR", "also write every table as CSV into DIR (created)")
-      .flag("--partial",
-            "index the finished tasks of a store that has pending or corrupt ones (only when no sweep is "
-            "writing it: a running sweep and the index write must not overlap)")
+      .option("--out", "FILE", "write the /index group into FILE (a new HDF5 file) instead of the store")
+      .flag("--partial", "index the finished tasks of a store that has pending or corrupt ones")
       .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
       .flag("--quiet", "print only the summary line");
   if (!a.parse(argv)) return 0;
   const std::string path = a.str("FILE");
   index::IndexParams prm;
   prm.R_p = a.number("--R-p", 4.5);
+  const bool to_file = a.has("--out");
+  // Every output is checked before anything is computed or written.
+  if (to_file) check_index_out(a.str("--out"), path);
+  if (!to_file) {
+    const std::string who = store::StoreLock::holder(path);
+    if (!who.empty())
+      throw RuntimeFailure("index: store '" + path + "' is being written by " + who +
+                           ": index it after that ends, or into its own file with --partial --out FILE");
+  }
+  if (a.has("--csv")) check_csv_dir(a.str("--csv"));
   std::vector<index::IndexTask> tasks;
   int pending = 0, corrupt = 0, failed = 0;
   index::StoreIndex idx;
@@ -112,7 +162,7 @@ int cmd_index(const std::vector<std::string>& argv) {
       throw InputError("index: " + path + " has " + std::to_string(pending + corrupt) + " unfinished tasks (" +
                        std::to_string(pending) + " pending, " + std::to_string(corrupt) +
                        " corrupt): a sweep may still be writing it. Index it after the sweep has ended (rodperc status " +
-                       path + "), or pass --partial to index the finished tasks when no sweep is running");
+                       path + "), or pass --partial to index the finished tasks (with --out FILE while a sweep runs)");
     idx = index::build_index(
         tasks,
         [&](const index::IndexTask& t) {
@@ -142,13 +192,13 @@ int cmd_index(const std::vector<std::string>& argv) {
   attrs.numbers["stop_skip_after_entry_T"] = prm.stop.skip_after_entry_T;
   attrs.numbers["stop_before_T"] = prm.stop.before_T;
   attrs.numbers["stop_after_T"] = prm.stop.after_T;
-  store::write_index(path, idx, attrs);
+  if (to_file)
+    store::write_index_file(a.str("--out"), path, idx, attrs);
+  else
+    store::write_index(path, idx, attrs);
 
   if (a.has("--csv")) {
     const std::filesystem::path dir = a.str("--csv");
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw RuntimeFailure("index: cannot create " + dir.string() + ": " + ec.message());
     auto open = [&](const std::string& name) {
       std::ofstream os(dir / name);
       if (!os) throw RuntimeFailure("index: cannot write " + (dir / name).string());

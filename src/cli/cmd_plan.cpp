@@ -2,13 +2,17 @@
 // --manifest, only the manifest).
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "bed/bed_protocol.hpp"
+#include "campaign/campaign.hpp"
+#include "campaign/resources.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "dem/percolation_run.hpp"
+#include "store/space.hpp"
 #include "sweep/manifest.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
@@ -44,13 +48,18 @@ double measure_ns_per_rod_step(const TaskTable& table, double seconds) {
 }  // namespace
 
 int cmd_plan(const std::vector<std::string>& argv) {
-  Args a("plan", "rodperc plan SWEEP [--json] [--manifest FILE] [--rate NS]",
+  Args a("plan", "rodperc plan SWEEP [--json] [--store FILE] [--ranks-per-node N] [--manifest FILE] [--rate NS]",
          "Validates a sweep file, expands it into its task table and prints the task count, the\n"
-         "beds to build and the cost: rod-steps (an upper bound: trapped rods are frozen) and\n"
-         "core-hours at a rate measured here in about a second. Runs nothing, writes nothing;\n"
-         "--manifest FILE writes the expanded task manifest (docs/sweep_format.md) instead.");
+         "beds to build, the cost (rod-steps, an upper bound: trapped rods are frozen, and\n"
+         "core-hours at a rate measured here in about a second), the store's size, the peak\n"
+         "memory of one worker and the free space where the store goes. Refuses what rodperc\n"
+         "sweep would refuse (a store larger than the free space: exit 1; a worker larger than the\n"
+         "memory here: exit 2). Runs nothing, writes nothing; --manifest FILE writes the expanded\n"
+         "task manifest (docs/sweep_format.md) instead.");
   a.positional("SWEEP", "sweep file (JSON)")
       .flag("--json", "print one JSON object instead of text")
+      .option("--store", "FILE", "where the store will be (its free space is checked)", ".")
+      .option("--ranks-per-node", "N", "workers sharing this node's memory", "1")
       .option("--manifest", "FILE", "write the task manifest to FILE")
       .option("--rate", "NS", "use this cost per rod-step [ns] instead of measuring one");
   if (!a.parse(argv)) return 0;
@@ -62,6 +71,13 @@ int cmd_plan(const std::vector<std::string>& argv) {
     std::printf("wrote %s: %zu tasks\n", a.str("--manifest").c_str(), table.tasks.size());
     return 0;
   }
+  // What sweep checks before it creates the store, with the same numbers.
+  const std::string dest = a.str("--store", ".");
+  const int per_node = static_cast<int>(a.integer("--ranks-per-node", 1, 1, 100000));
+  const campaign::Resources res = campaign::estimate_resources(campaign::layout_of(spec, table));
+  const store::SpaceAt space = store::space_at(dest);
+  const campaign::MemoryLimit mem = campaign::memory_limit();
+  campaign::check_resources(spec, table, "", dest, per_node, std::filesystem::is_regular_file(dest));
   const bool measured = !a.has("--rate");
   const double ns = measured ? measure_ns_per_rod_step(table, 1.0) : a.number("--rate");
   if (!(ns > 0)) a.fail("--rate must be > 0 ns");
@@ -81,6 +97,15 @@ int cmd_plan(const std::vector<std::string>& argv) {
     j["ns_per_rod_step"] = ns;
     j["rate_measured"] = measured;
     j["core_hours"] = core_hours;
+    j["store_bytes"] = res.store.total_bytes;
+    j["store_data_bytes"] = res.store.data_bytes;
+    j["store_trajectory_bytes"] = res.store.traj_bytes;
+    j["store_path"] = dest;
+    j["free_bytes_at_store"] = space.free_bytes;
+    j["worker_peak_memory_bytes"] = res.worker_peak_bytes;
+    j["worker_peak_task"] = res.largest_task;
+    j["memory_limit_bytes"] = mem.bytes;
+    j["memory_limit_source"] = mem.source;
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
@@ -94,6 +119,12 @@ int cmd_plan(const std::vector<std::string>& argv) {
   std::printf("  cost: %.3g rod-steps (upper bound), %.1f ns per rod-step (%s)\n", rod_steps, ns,
               measured ? "measured now" : "given");
   std::printf("  estimate: %.3g core-hours, %.3g hours on 64 workers\n", core_hours, core_hours / 64.0);
+  std::printf("  store: %s (trajectories %s); %s free at %s\n", store::human_bytes(res.store.total_bytes).c_str(),
+              store::human_bytes(res.store.traj_bytes).c_str(), store::human_bytes(space.free_bytes).c_str(),
+              space.dir.c_str());
+  std::printf("  memory: %s peak per worker (%s); %s available here (%s)\n",
+              store::human_bytes(res.worker_peak_bytes).c_str(), res.largest_task.c_str(),
+              store::human_bytes(mem.bytes).c_str(), mem.source.c_str());
   return 0;
 }
 

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -9,10 +10,13 @@
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
 #include "cli/args.hpp"
+#include "campaign/resources.hpp"
 #include "cli/commands.hpp"
+#include "cli/output_guard.hpp"
 #include "core/error.hpp"
 #include "dem/percolation_run.hpp"
 #include "store/atomic_file.hpp"
+#include "store/space.hpp"
 #include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
@@ -51,7 +55,8 @@ Args run_args() {
       .option("--contact-samples", "N", "contact points sampled per rod", "8")
       .option("--k-n", "DYN_CM", "normal spring constant [dyn/cm]", "1e5")
       .option("--gamma-n", "G_S", "normal dashpot [g/s]", "0.47")
-      .option("--out", "FILE", "the store to write (HDF5)")
+      .option("--out", "FILE", "the store to write (HDF5); an existing file needs --force")
+      .flag("--force", "replace an existing --out file (never a campaign store)")
       .flag("--quiet", "no progress or final line");
   return a;
 }
@@ -106,6 +111,30 @@ int cmd_run(const std::vector<std::string>& argv) {
     throw InputError("run: " + std::string(e.what()));
   }
 
+  // What the task will need, before anything is built: memory for its rods and the store's
+  // bytes at --out (InputError / RuntimeFailure naming the keys).
+  {
+    store::StoreLayoutSpec est;
+    est.kind = "task";
+    est.material = in.material;
+    store::BedSlot bs;
+    bs.id = "estimate";
+    bs.n_spheres = a.has("--bed") ? 1 : protocol.n_bed;
+    est.beds.push_back(bs);
+    est.tasks.push_back({task.id, task.input, 0});
+    campaign::Resources res;
+    try {
+      res = campaign::estimate_resources(est);
+    } catch (const InputError& e) {
+      throw InputError("run: " + std::string(e.what()));
+    }
+    campaign::require_memory(res.worker_peak_bytes, 1,
+                             "run: --rods " + std::to_string(in.run.n_rods) + " with --t-end " + a.str("--t-end", "200") +
+                                 " (" + std::to_string(res.largest_samples) + " samples per rod)",
+                             "lower --rods or --t-end, or raise --sample-dt");
+    store::require_space(out, res.store.total_bytes, res.store.total_bytes, "run: the store " + out);
+  }
+  const store::StoreLock out_lock = guard_output(out, a.has("--force"), "run");
   store::TempPath tmp(out);  // InputError when --out cannot be written
 
   // 2. The bed (unreadable file: runtime failure, exit 1).
@@ -136,6 +165,8 @@ int cmd_run(const std::vector<std::string>& argv) {
   slot.bed_index = 0;
   spec.tasks.push_back(slot);
   store::StoreWriter w = store::StoreWriter::create(tmp.path(), spec);
+  // Its blocks are allocated now: a disk too small fails here, not after the run.
+  store::reserve_file(tmp.path(), std::filesystem::file_size(tmp.path()), "run: the store " + out);
   w.write_bed(0, bed, stats);
   w.begin_task(0);
 

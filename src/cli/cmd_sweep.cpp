@@ -104,7 +104,7 @@ int run(const std::vector<std::string>& argv, int rank) {
   if (err) {
     bcast_text(msg);
     if (err == 2) throw InputError("sweep: " + msg);
-    throw RuntimeFailure("sweep: " + msg);
+    throw campaign::AgreedFailure("sweep: " + msg);
   }
   bcast_text(sweep_text);
   bcast_text(manifest_text);
@@ -150,6 +150,9 @@ int cmd_sweep(const std::vector<std::string>& argv) {
     return run(argv, rank);
   } catch (const InputError&) {
     if (rank != 0) return 2;  // every rank agreed on the error: rank 0 prints it once
+    throw;
+  } catch (const campaign::AgreedFailure&) {
+    if (rank != 0) return 1;  // likewise (a second writer, a full disk, a store write error)
     throw;
   } catch (const std::exception& e) {
     // A failure on one rank leaves the others waiting in a collective: take them all down.

@@ -31,6 +31,9 @@ struct ContactTiming {
 };
 
 // Throws InputError if the contact is overdamped (4 m_eff k_n <= gamma_n^2).
+// InputError naming the field (and its flag / sweep key) when a material constant is not a
+// finite positive number (gamma_n: finite, >= 0). contact_timing() calls it.
+void validate_material(const Material& mat);
 ContactTiming contact_timing(double m_eff_g, const Material& mat);
 
 }  // namespace rodperc

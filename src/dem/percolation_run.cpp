@@ -31,7 +31,7 @@ void check_run_params(const RunParams& p) {
     throw InputError(os.str());
   };
   if (p.n_rods < 1 || p.n_rods > 100000000) bad("rods", p.n_rods, "need 1 <= rods <= 1e8");
-  if (!(p.t_end_T > 0) || !std::isfinite(p.t_end_T)) bad("t_end", p.t_end_T, "need 0 < t_end (units of T)");
+  if (!(p.t_end_T > 0) || !(p.t_end_T <= 1e7)) bad("t_end", p.t_end_T, "need 0 < t_end <= 1e7 (units of T)");
   if (!(p.sample_dt_T > 0) || !(p.sample_dt_T <= p.t_end_T)) bad("sample_dt", p.sample_dt_T, "need 0 < sample_dt <= t_end");
   if (!(p.trap_window_T > 0)) bad("trap_window", p.trap_window_T, "need > 0");
   if (!(p.trap_threshold_V > 0)) bad("trap_threshold", p.trap_threshold_V, "need > 0");

@@ -209,6 +209,22 @@ void create_bed_group(hid_t beds, const BedSlot& slot, const std::string& F) {
                      "completion record [magic, checksum, state (1 written), bytes hashed]; all 0: not written yet", F);
 }
 
+std::uint64_t bed_group_bytes(const BedSlot& slot) {
+  // The layout is linear in spheres and bins: measure it on tiny buffers rather than
+  // allocating a bed's worth (an absurd n_spheres must be estimated, not allocated).
+  auto bytes_of = [](std::size_t n, std::size_t bins) {
+    BedBuffers b;
+    b.size(n, bins);
+    std::uint64_t s = 32;  // the completion record
+    for (const Item& it : items(b)) s += it.bytes;
+    return s;
+  };
+  const std::uint64_t base = bytes_of(0, 0);
+  const std::uint64_t per_sphere = bytes_of(1, 0) - base, per_bin = bytes_of(0, 1) - base;
+  return base + per_sphere * static_cast<std::uint64_t>(std::max<std::int64_t>(slot.n_spheres, 0)) +
+         per_bin * static_cast<std::uint64_t>(std::max(slot.stats_bins, 0));
+}
+
 BedSlot read_bed_slot(hid_t beds, const std::string& id, const std::string& F) {
   Hid g = bed_group(beds, id, F);
   BedSlot s;

@@ -13,6 +13,8 @@ namespace rodperc::store::detail {
 
 // Creates /beds/<slot.id> with its datasets (sized from the slot) and attributes.
 void create_bed_group(hid_t beds, const BedSlot& slot, const std::string& file);
+// Bytes of the bed's datasets (data only, as create_bed_group allocates them).
+std::uint64_t bed_group_bytes(const BedSlot& slot);
 BedSlot read_bed_slot(hid_t beds, const std::string& id, const std::string& file);
 // Writes positions, diameters, box, statistics, then the completion record.
 void write_bed_group(hid_t beds, const BedSlot& slot, const Bed& bed, const BedStats& stats,

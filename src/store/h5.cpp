@@ -1,5 +1,7 @@
 #include "store/h5.hpp"
 
+#include "store/test_hooks.hpp"
+
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -11,6 +13,10 @@ void init() {
   std::call_once(once, [] {
     // Read by HDF5 when it opens a file; the property list setting below covers 1.10.7+.
     setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);
+    // Every handle is owned (Hid, StoreFile) and closed on every path, so HDF5's own exit
+    // handler has nothing to do; after a failed H5Fclose (a full disk) it would try to close
+    // the half-closed file's datasets again and crash in H5D_close.
+    H5dont_atexit();
     H5open();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   });
@@ -35,6 +41,13 @@ std::string last_error() {
 
 void fail(const std::string& what, const std::string& file) {
   std::string why = last_error();
+  // The POSIX driver's message spells out time, descriptor, buffer and offsets: keep the
+  // system's reason only ("No space left on device").
+  if (const auto p = why.find("error message = '"); p != std::string::npos) {
+    const auto b = p + 17, e = why.find('\'', b);
+    const auto open = why.find(" (");
+    why = why.substr(0, open) + " (" + why.substr(b, e == std::string::npos ? std::string::npos : e - b) + ")";
+  }
   std::string msg = "HDF5: " + what + " failed for '" + file + "'";
   if (!why.empty()) msg += ": " + why;
   throw H5Error(msg);
@@ -75,6 +88,10 @@ Hid file_access(bool parallel, MPI_Comm comm, const std::string& file) {
     check_status(H5Pset_coll_metadata_write(fapl, true), "H5Pset_coll_metadata_write", file);
   } else {
     check_status(H5Pset_fapl_sec2(fapl), "H5Pset_fapl_sec2", file);
+    // No data sieve buffer: it would hold a write back until the dataset is closed, where a
+    // full disk shows up as an error nobody checks, and would let a completion record reach
+    // the disk before the data written earlier. Every H5Dwrite goes to the file, or fails.
+    check_status(H5Pset_sieve_buf_size(fapl, 0), "H5Pset_sieve_buf_size", file);
   }
 #if H5_VERSION_GE(1, 10, 7)
   check_status(H5Pset_file_locking(fapl, false, true), "H5Pset_file_locking", file);
@@ -186,6 +203,7 @@ void slab_io(bool write, hid_t dset, hid_t mtype, const std::vector<hsize_t>& st
   Hid mspace(check(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
                    "H5Screate_simple", file));
   if (write) {
+    store::test_hooks::before_write(file);
     check_status(H5Dwrite(dset, mtype, mspace, fspace, H5P_DEFAULT, buf), "H5Dwrite", file);
   } else {
     check_status(H5Dread(dset, mtype, mspace, fspace, H5P_DEFAULT, buf), "H5Dread", file);

@@ -1,17 +1,20 @@
 #include "store/index_io.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 
 #include "core/version.hpp"
 #include "store/h5.hpp"
+#include "store/atomic_file.hpp"
+#include "store/space.hpp"
 #include "store/store.hpp"
+#include "store/store_lock.hpp"
 
 namespace rodperc::store {
 
@@ -24,6 +27,7 @@ using index::Table;
 constexpr const char* kIndexGroup = "index";
 constexpr const char* kTmpGroup = "index.tmp";
 constexpr const char* kIndexFormat = "rodperc-index";
+constexpr const char* kIndexFileFormat = "rodperc-index-file";  // the file of index --out
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -46,38 +50,10 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-// Exclusive advisory lock held while the index is written.
-class FileLock {
- public:
-  explicit FileLock(const std::string& path) : path_(path) {
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw RuntimeFailure("cannot open store '" + path + "': " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int e = errno;
-      ::close(fd_);
-      fd_ = -1;
-      if (e == EWOULDBLOCK)
-        throw RuntimeFailure("store '" + path + "' is locked by another process (another rodperc index?); try again");
-      throw RuntimeFailure("cannot lock store '" + path + "': " + std::strerror(e));
-    }
-  }
-  FileLock(const FileLock&) = delete;
-  FileLock& operator=(const FileLock&) = delete;
-  ~FileLock() {
-    if (fd_ >= 0) {
-      ::flock(fd_, LOCK_UN);
-      ::close(fd_);
-    }
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
-
 Hid open_store(const std::string& path, bool write) {
   h5::init();
   if (!is_hdf5_file(path)) {
+    if (::access(path.c_str(), F_OK) != 0 && errno == ENOENT) throw InputError("store '" + path + "' does not exist");
     if (::access(path.c_str(), R_OK) != 0)
       throw RuntimeFailure("cannot open store '" + path + "': " + std::strerror(errno));
     throw InputError("'" + path + "' is not an HDF5 file (not a rodperc store)");
@@ -85,8 +61,13 @@ Hid open_store(const std::string& path, bool write) {
   Hid fapl = h5::file_access(false, MPI_COMM_SELF, path);
   Hid f(H5Fopen(path.c_str(), write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl));
   if (!f.valid()) h5::fail(std::string("opening the store") + (write ? " for writing its index" : ""), path);
-  if (!h5::has_attr(f, "format") || h5::attr_string(f, "format", path) != "rodperc-store")
-    throw InputError("'" + path + "' is not a rodperc store");
+  std::string fmt;
+  try {
+    if (h5::has_attr(f, "format")) fmt = h5::attr_string(f, "format", path);
+  } catch (const std::exception&) {
+    fmt = "(not a string)";
+  }
+  if (fmt != "rodperc-store" && fmt != kIndexFileFormat) throw InputError("'" + path + "' is not a rodperc store");
   return f;
 }
 
@@ -160,10 +141,23 @@ Table read_table(hid_t parent, const std::string& name, const std::string& F) {
 
 }  // namespace
 
-void write_index(const std::string& path, const index::StoreIndex& idx, const IndexAttributes& attrs) {
-  FileLock lock(path);
-  Hid f = open_store(path, true);
-  const std::string& F = path;
+namespace {
+
+// Bytes the new /index will take: its data plus about 2 KB of metadata per dataset, doubled
+// for the B-tree and heap growth of the groups (generous: this only sizes a reservation).
+std::uint64_t index_bytes(const index::StoreIndex& idx) {
+  std::uint64_t b = 256 * 1024;
+  for (const Table& t : idx.tables)
+    for (const Column& c : t.columns) {
+      std::size_t w = 8;
+      if (c.kind == Column::Kind::Str)
+        for (const auto& x : c.s) w = std::max(w, x.size());
+      b += 2048 + static_cast<std::uint64_t>(t.rows) * static_cast<std::uint64_t>(std::max<std::size_t>(c.width, 1)) * w;
+    }
+  return 2 * b;
+}
+
+void write_index_group(hid_t f, const index::StoreIndex& idx, const IndexAttributes& attrs, const std::string& F) {
   if (h5::exists(f, kTmpGroup))
     h5::check_status(H5Ldelete(f, kTmpGroup, H5P_DEFAULT), "removing a leftover /index.tmp", F);
   {
@@ -191,7 +185,48 @@ void write_index(const std::string& path, const index::StoreIndex& idx, const In
     h5::check_status(H5Ldelete(f, kIndexGroup, H5P_DEFAULT), "removing the previous /index", F);
   h5::check_status(H5Lmove(f, kTmpGroup, f, kIndexGroup, H5P_DEFAULT, H5P_DEFAULT), "renaming /index.tmp to /index", F);
   h5::check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing", F);
-  f.reset();
+}
+
+// Closes a file, throwing on failure (a Hid would only drop the reference).
+void close_file(Hid& f, const std::string& F) {
+  if (!f.valid()) return;
+  h5::check_status(H5Fclose(f.release()), "closing", F);
+}
+
+}  // namespace
+
+void write_index(const std::string& path, const index::StoreIndex& idx, const IndexAttributes& attrs) {
+  StoreLock lock = StoreLock::acquire(path, "index");
+  {
+    Hid probe = open_store(path, false);  // InputError for a foreign file, before any reservation
+  }
+  // The space the new index takes is reserved first (or found missing) while the store is
+  // still untouched: a full disk refuses here instead of failing half way through HDF5
+  // metadata writes, which would leave a store that no longer opens.
+  const std::uint64_t need = index_bytes(idx);
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  require_space(path, need, size + need, "rodperc index of '" + path + "'");
+  reserve_past_end(path, need, "rodperc index of '" + path + "'");
+  Hid f = open_store(path, true);
+  write_index_group(f, idx, attrs, path);
+  close_file(f, path);
+}
+
+void write_index_file(const std::string& out, const std::string& store_path, const index::StoreIndex& idx,
+                      const IndexAttributes& attrs) {
+  h5::init();
+  TempPath tmp(out);
+  {
+    Hid fapl = h5::file_access(false, MPI_COMM_SELF, tmp.path());
+    Hid f(H5Fcreate(tmp.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
+    if (!f.valid()) h5::fail("creating the index file", out);
+    h5::attr(f, "format", kIndexFileFormat, out);
+    h5::attr(f, "store", store_path, out);
+    write_index_group(f, idx, attrs, out);
+    close_file(f, out);
+  }
+  tmp.commit();
 }
 
 bool has_index(const std::string& path) {

@@ -1,14 +1,15 @@
 #pragma once
 // The /index group of a store (docs/index.md): serial HDF5 access, after a campaign.
 //
-// write_index() opens a closed store read-write with the POSIX driver and touches nothing but
-// /index: it writes the new tables into /index.tmp (removing a leftover of an interrupted
-// run first), then removes the old /index and renames /index.tmp to /index. An interruption
-// before the rename leaves the previous index in place; the task data are never written. While
-// it writes, it holds an exclusive flock on the file, so two `rodperc index` runs cannot
-// interleave. It cannot see a sweep that has the store open (sweeps take no lock and, with
-// file locking off, HDF5 cannot tell either): rodperc index refuses stores with unfinished
-// tasks unless told otherwise (cmd_index.cpp). HDF5 does not reuse the space of a removed
+// write_index() takes the store's writer lock (store_lock.hpp: refused while a sweep, a resume
+// or another index holds it), reserves the disk space the new index needs past the end of the
+// file (a full disk or `ulimit -f` refuses before anything is written), then opens the store
+// read-write with the POSIX driver and touches nothing but /index: it writes the new tables
+// into /index.tmp (removing a leftover of an interrupted run first), then removes the old
+// /index and renames /index.tmp to /index. An interruption before the rename leaves the
+// previous index in place; the task data are never written. write_index_file() writes the
+// same /index group into a file of its own (`rodperc index --out`), leaving the store
+// untouched: the way to index a store a sweep is writing. HDF5 does not reuse the space of a removed
 // group, so every rewrite leaves the size of the previous index unused in the file
 // (`h5repack` reclaims it).
 #include <map>
@@ -28,6 +29,11 @@ struct IndexAttributes {
 // Replaces /index of the store at `path`. InputError when the file is not a rodperc store;
 // RuntimeFailure (H5Error) when it cannot be written or another process holds the lock.
 void write_index(const std::string& path, const index::StoreIndex& idx, const IndexAttributes& attrs = {});
+
+// The same /index group into a new file `out` (format "rodperc-index-file", attribute "store"),
+// written under a temporary name and renamed; the store is only read.
+void write_index_file(const std::string& out, const std::string& store_path, const index::StoreIndex& idx,
+                      const IndexAttributes& attrs = {});
 
 // True when the store has a complete /index.
 bool has_index(const std::string& path);

@@ -1,5 +1,7 @@
 #include "store/store.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -414,15 +416,26 @@ class StoreFile {
     }
   }
 
+  // Closes every handle, even after a failure, then reports the first failure: a write that
+  // HDF5 still held (a full disk) must not pass as a clean close.
   void close() {
     if (!file.valid()) return;
+    herr_t bad = 0;
+    std::string first = "";
+    auto note = [&](herr_t st, const char* what) {
+      if (st < 0 && bad == 0) {
+        bad = st;
+        first = what;
+      }
+    };
+    if (writable && !parallel) note(H5Fflush(file, H5F_SCOPE_LOCAL), "flushing");
+    for (Hid& d : field_dsets) note(H5Dclose(d.release()), "closing a dataset");
     field_dsets.clear();
-    completion.reset();
-    attempts.reset();
-    rank_dset.reset();
-    beds_group.reset();
-    const hid_t f = file.release();
-    h5::check_status(H5Fclose(f), "closing the file", path);
+    for (Hid* d : {&completion, &attempts, &rank_dset})
+      if (d->valid()) note(H5Dclose(d->release()), "closing a dataset");
+    if (beds_group.valid()) note(H5Gclose(beds_group.release()), "closing /beds");
+    note(H5Fclose(file.release()), "closing the file");
+    if (bad < 0) h5::fail(first, path);
   }
 
   // Row geometry of a span for the task `row`.
@@ -778,7 +791,12 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
     }
     t.input.n = t.geometry.n;
     const TaskSampling smp = task_sampling(s.input.run, t.geometry);
-    if (smp.n_samples > 100000000) throw InputError(who + ": too many trajectory samples per rod");
+    // In doubles first: n_samples is an int and overflows before it can be compared.
+    const double approx_samples = s.input.run.t_end_T / std::max(s.input.run.sample_dt_T, t.geometry.dt_T);
+    if (smp.n_samples > 100000000 || smp.n_samples < 1 || approx_samples > 1e8)
+      throw InputError(who + ": t_end_T = " + std::to_string(s.input.run.t_end_T) + " with sample_dt_T = " +
+                       std::to_string(s.input.run.sample_dt_T) + " gives about " +
+                       std::to_string(static_cast<long long>(approx_samples)) + " trajectory samples per rod: at most 100000000 (lower t_end_T or raise sample_dt_T)");
     t.n_rods = s.input.run.n_rods;
     t.n_samples = smp.n_samples;
     t.sample_interval_T = smp.interval_T;
@@ -992,6 +1010,10 @@ void StoreFile::open(const std::string& p, bool write, MPI_Comm comm) {
   writable = write;
   {
     // Refuse anything that is not HDF5 with a clear message before HDF5 tries.
+    // A missing store (or a directory) is bad input, exit 2; an unreadable one a failure.
+    struct stat sb {};
+    if (::stat(path.c_str(), &sb) != 0 && errno == ENOENT) throw InputError("store '" + path + "' does not exist");
+    if (S_ISDIR(sb.st_mode)) throw InputError("store '" + path + "' is a directory, not a store file");
     FILE* fp = std::fopen(path.c_str(), "rb");
     if (!fp) throw RuntimeFailure("cannot open store '" + path + "': " + std::strerror(errno));
     std::fclose(fp);
@@ -1006,9 +1028,17 @@ void StoreFile::open(const std::string& p, bool write, MPI_Comm comm) {
 
 void StoreFile::read_info() {
   const std::string& F = path;
-  if (!h5::has_attr(file, "format") || h5::attr_string(file, "format", F) != kFormat) {
-    const std::string fmt = h5::has_attr(file, "format") ? h5::attr_string(file, "format", F) : "";
-    throw InputError("'" + path + "' is not a rodperc store" + (fmt.empty() ? "" : " (its format is '" + fmt + "')"));
+  {
+    // Any other file, including one whose `format` attribute is not a string (h5py writes
+    // numbers and arrays as readily as text), is simply not a store.
+    std::string fmt;
+    try {
+      if (h5::has_attr(file, "format")) fmt = h5::attr_string(file, "format", F);
+    } catch (const std::exception&) {
+      fmt = "(not a string)";
+    }
+    if (fmt != kFormat)
+      throw InputError("'" + path + "' is not a rodperc store" + (fmt.empty() ? "" : " (its format attribute is '" + fmt + "')"));
   }
   info.format = kFormat;
   info.format_version = static_cast<int>(h5::attr_int(file, "format_version", F));
@@ -1134,6 +1164,51 @@ std::string StoreReader::meta(const std::string& name) {
   Hid mt = h5::string_type(w);
   h5::check_status(H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading /meta/" + name, f_->path);
   return h5::unpack_string(buf.data(), w);
+}
+
+StoreSize estimate_store_size(const StoreLayoutSpec& spec) {
+  const StoreInfo info = plan_layout(spec);
+  StoreSize z;
+  const auto nt = static_cast<std::uint64_t>(info.tasks.size());
+  const auto rods = static_cast<std::uint64_t>(info.n_rods_total);
+  const auto contacts = static_cast<std::uint64_t>(info.contact_capacity_total);
+  std::uint64_t datasets = 0;
+  for (const Column& c : table_columns()) {
+    z.data_bytes += nt * elem_size(c.ty, c.strw);
+    ++datasets;
+  }
+  z.data_bytes += nt * (4 + 4 + 32);   // attempts, rank, completion
+  z.data_bytes += rods * (4 + 4);      // rods/task_row, rods/rod
+  datasets += 5;
+  for (const Field& f : result_fields()) {
+    const std::uint64_t es = elem_size(f.ty, f.strw);
+    const std::uint64_t w = f.span == Span::Traj ? static_cast<std::uint64_t>(info.max_samples)
+                                                 : static_cast<std::uint64_t>(std::max(f.width, 1));
+    switch (f.span) {
+      case Span::Task: z.data_bytes += nt * w * es; break;
+      case Span::Rod: z.data_bytes += rods * w * es; break;
+      case Span::Traj: z.data_bytes += rods * w * es; z.traj_bytes += rods * w * es; break;
+      case Span::Contact: z.data_bytes += contacts * w * es; break;
+    }
+    ++datasets;
+  }
+  for (const BedSlot& b : info.beds) {
+    z.data_bytes += detail::bed_group_bytes(b) + kIdWidth;
+    datasets += 24;
+  }
+  for (const auto& [name, text] : spec.meta) {
+    z.data_bytes += text.size() + 1;
+    ++datasets;
+  }
+  // HDF5 metadata: object headers with their units/description attributes (about 500 bytes
+  // per dataset, measured on the tiny and single-task stores), the root attributes and the
+  // superblock. Rounded up: the estimate should not fall below the real file.
+  z.metadata_bytes = 8 * 1024 + datasets * 512;
+  z.total_bytes = z.data_bytes + z.metadata_bytes;
+  z.max_rods_per_task = 0;
+  z.max_samples = info.max_samples;
+  for (const TaskLayout& t : info.tasks) z.max_rods_per_task = std::max<std::int64_t>(z.max_rods_per_task, t.n_rods);
+  return z;
 }
 
 bool is_hdf5_file(const std::string& path) {

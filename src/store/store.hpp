@@ -119,6 +119,16 @@ struct TaskStatus {
 // Computed layout of a spec (validates every task: InputError naming the task).
 StoreInfo plan_layout(const StoreLayoutSpec& spec);
 
+// Bytes a store of `spec` occupies once created (its whole layout is allocated then):
+// data_bytes exactly, metadata_bytes estimated (docs/store_layout.md, "Size").
+struct StoreSize {
+  std::uint64_t data_bytes = 0, metadata_bytes = 0, total_bytes = 0;
+  std::uint64_t traj_bytes = 0;         // of which trajectories
+  std::int64_t max_rods_per_task = 0;
+  int max_samples = 0;
+};
+StoreSize estimate_store_size(const StoreLayoutSpec& spec);
+
 class StoreFile;  // implementation
 
 class StoreWriter {

@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -228,11 +229,22 @@ json parse_strict(const std::string& text, const std::string& source) {
     std::string what = e.what();
     const auto pos = what.find("] ");
     if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw InputError(source + ": not valid JSON: " + what);
+    const std::string at = here();
+    throw InputError(source + ": not valid JSON" + (at.empty() ? "" : " at " + at) + ": " + what);
+  } catch (const json::exception& e) {
+    // Out of range numbers (1e400) and the like: the open containers still give the path.
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    const std::string at = here();
+    throw InputError(source + ": " + (at.empty() ? std::string("/") : at) + ": " + what +
+                     " (numbers must be finite doubles, at most about 1.8e308)");
   }
 }
 
 std::string read_text_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a sweep or manifest file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read: " + std::strerror(errno));
   std::ostringstream ss;
