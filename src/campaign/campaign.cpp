@@ -372,7 +372,11 @@ std::string serial_loop(TaskRunner& runner, Plan& plan, Progress& progress, Outc
 }  // namespace
 
 void install_stop_handlers() {
+  // mpirun (Open MPI 4.1) forwards SIGUSR1 and SIGUSR2 to every rank; SIGTERM to mpirun is
+  // not forwarded but turned into a kill of the job (README, "Stopping a sweep"). srun and
+  // scancel deliver SIGTERM to every rank, where it is a clean stop like SIGUSR1.
   std::signal(SIGUSR1, on_stop_signal);
+  std::signal(SIGUSR2, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 }
 
@@ -462,7 +466,8 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     out.done = plan.done;
     out.failed = plan.failed;
     progress = std::make_unique<Progress>(plan.total, plan.total_cost, plan.done + plan.failed,
-                                          plan.done_cost, opt.progress_interval_s, opt.progress_tty);
+                                          plan.done_cost, opt.quiet ? 1e300 : opt.progress_interval_s,
+                                          opt.progress_tty && !opt.quiet);  // --quiet: no progress lines
     if (!opt.quiet)
       std::fprintf(stderr, "rodperc sweep: %s: %d tasks, %d done, %d failed, %zu to run on %d %s\n",
                    path.c_str(), plan.total, plan.done, plan.failed, plan.rows.size(),

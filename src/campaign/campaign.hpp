@@ -48,7 +48,7 @@ struct AgreedFailure : RuntimeFailure {
   using RuntimeFailure::RuntimeFailure;
 };
 
-// Set by SIGUSR1/SIGTERM handlers: the master stops handing out tasks, lets running ones
+// Set by SIGUSR1/SIGUSR2/SIGTERM handlers: the master stops handing out tasks, lets running ones
 // finish, and the run returns with pending > 0.
 extern std::atomic<bool> g_stop_requested;
 void install_stop_handlers();

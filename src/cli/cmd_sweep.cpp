@@ -36,8 +36,12 @@ int run(const std::vector<std::string>& argv, int rank) {
          "the master (it hands out tasks, largest first, and prints progress to stderr); the\n"
          "other ranks build the beds they need, run tasks and write their results themselves.\n"
          "With one rank, that rank does everything. On an existing store the same command\n"
-         "resumes: verified finished tasks are kept, everything else runs. SIGUSR1 or SIGTERM:\n"
-         "no new task starts, running ones finish, the store stays consistent.");
+         "resumes: verified finished tasks are kept, everything else runs.\n"
+         "Clean stop (no new task starts, running ones finish, exit 3): SIGUSR1 or SIGUSR2 to\n"
+         "mpirun (it forwards them to every rank), or SIGTERM/SIGUSR1 to every rank (srun,\n"
+         "scancel --signal=TERM). SIGTERM or Ctrl-C to mpirun is NOT a clean stop: Open MPI kills\n"
+         "the ranks after 1 s; finished tasks are kept, the ones in flight rerun on resume.\n"
+         "One writer per store: a second sweep, resume or index on it is refused (FILE.lock).");
   a.positional("SWEEP", "sweep file (JSON); not with --resume or --manifest", false)
       .option("--store", "FILE", "campaign store (HDF5): created, or resumed when it exists")
       .option("--resume", "FILE", "resume this store with the sweep it records")

@@ -1,6 +1,8 @@
 // rodperc: rigid rods percolating through a frozen bed of spheres (docs in README.md).
 // Exit codes: 0 success, 1 runtime failure, 2 bad input or usage.
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <string>
@@ -38,6 +40,9 @@ int fail(int code, const std::string& msg) {
 
 int main(int argc, char** argv) {
   using namespace rodperc;
+  // Past `ulimit -f` a write fails with EFBIG instead of killing the process (SIGXFSZ), so the
+  // error paths run: one line, exit 1, temporary files removed.
+  std::signal(SIGXFSZ, SIG_IGN);
   if (argc < 2) {
     top_help(stderr);
     return 2;
@@ -59,15 +64,22 @@ int main(int argc, char** argv) {
   if (!cmd) return fail(2, "unknown command '" + name + "' (see rodperc --help)");
   std::vector<std::string> args(argv + 2, argv + argc);
   std::unique_ptr<cli::MpiSession> mpi;
+  int code = 0;
   try {
     if (cmd->before_mpi) cmd->before_mpi();
     if (cmd->needs_mpi) mpi = std::make_unique<cli::MpiSession>(&argc, &argv);
-    return cmd->run(args);
+    code = cmd->run(args);
   } catch (const InputError& e) {
-    return fail(2, e.what());
+    code = fail(2, e.what());
   } catch (const std::exception& e) {
-    return fail(1, e.what());
+    code = fail(1, e.what());
   } catch (...) {
-    return fail(1, "unknown error");
+    code = fail(1, "unknown error");
   }
+  // Every file has been closed by its owner by now (RAII, on every path). HDF5's exit handler
+  // would walk its identifiers again, and after a failed close on a full disk it crashes in
+  // H5F__close_cb / H5D_close: end here, after MPI_Finalize and with stdio flushed.
+  mpi.reset();
+  std::fflush(nullptr);
+  std::_Exit(code);
 }

@@ -2,6 +2,8 @@
 // Output that appears complete or not at all: write to `<final>.tmp-XXXXXX` in the same
 // directory, then commit() renames it over `final`. Destroying an uncommitted TempPath removes
 // the temporary file, so a failure leaves nothing at `final` (and an older file there intact).
+// A killed process cannot clean up: its `<final>.tmp-XXXXXX` is removed by the next TempPath
+// for the same `final` (each live TempPath holds a lock on its file, a dead one's is free).
 #include <string>
 
 namespace rodperc::store {
@@ -21,6 +23,7 @@ class TempPath {
 
  private:
   std::string final_, tmp_;
+  int fd_ = -1;  // holds the liveness lock on tmp_
   bool done_ = false;
 };
 
