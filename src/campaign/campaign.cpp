@@ -106,11 +106,12 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
 void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
                      const std::string& store_path, int workers_here, bool store_exists) {
   const Resources r = estimate_resources(layout_of(spec, table, manifest));
-  require_memory(r.worker_peak_bytes, workers_here, "sweep: " + r.largest_task,
-                 "lower run.n_rods or run.t_end_T, raise run.sample_dt_T, or run fewer ranks per node");
+  // The disk first: it does not depend on where the job runs.
   if (!store_exists)
     store::require_space(store_path, r.store.total_bytes, r.store.total_bytes,
                          "sweep: the store " + store_path + " (" + std::to_string(table.tasks.size()) + " tasks)");
+  require_memory(r.worker_peak_bytes, workers_here, "sweep: " + r.largest_task,
+                 "lower run.n_rods or run.t_end_T, raise run.sample_dt_T, or run fewer ranks per node");
 }
 
 namespace {

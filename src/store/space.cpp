@@ -34,7 +34,10 @@ SpaceAt space_at(const std::string& path) {
   fs::path p = fs::absolute(path, ec);
   s.dir = (fs::is_directory(p, ec) ? p : p.parent_path()).string();
   struct statvfs v {};
-  if (statvfs(s.dir.c_str(), &v) == 0) {
+  if (const char* fake = std::getenv("RODPERC_TEST_FREE_BYTES"); fake && *fake) {
+    // Test-only: a disk of this many free bytes, where no small file system can be mounted.
+    s.free_bytes = std::strtoull(fake, nullptr, 10);
+  } else if (statvfs(s.dir.c_str(), &v) == 0) {
     s.free_bytes = static_cast<std::uint64_t>(v.f_bavail) * static_cast<std::uint64_t>(v.f_frsize);
   } else {
     s.free_bytes = UINT64_MAX;

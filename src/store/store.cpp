@@ -12,6 +12,7 @@
 #include <limits>
 #include <sstream>
 #include <type_traits>
+#include <unordered_set>
 
 #include "bed/bed_stats.hpp"
 #include "core/error.hpp"
@@ -769,6 +770,7 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
   }
   std::int64_t rod_off = 0, cont_off = 0;
   int max_samples = 0;
+  std::unordered_set<std::string> ids;
   for (std::size_t i = 0; i < spec.tasks.size(); ++i) {
     const TaskSlot& s = spec.tasks[i];
     const std::string who = "task " + std::to_string(i) + " (id " + s.id + ")";
@@ -806,8 +808,8 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
     rod_off += t.n_rods;
     cont_off += t.contact_capacity;
     max_samples = std::max(max_samples, t.n_samples);
-    for (std::size_t c = 0; c < i; ++c)
-      if (info.tasks[c].id == s.id) throw InputError(who + ": the id appears twice in the task table");
+    // A set, not a scan of the rows before: a large task table must not take O(n^2).
+    if (!ids.insert(s.id).second) throw InputError(who + ": the id appears twice in the task table");
     info.tasks.push_back(std::move(t));
   }
   info.n_rods_total = rod_off;

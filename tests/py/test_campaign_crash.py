@@ -1,7 +1,11 @@
-"""Crash consistency: SIGKILL the whole mpirun at random moments of a small sweep, and a single
-worker rank; after each kill the store opens with h5dump and h5py and `rodperc status` is
-consistent; after the final resume the results equal those of an uninterrupted run, every task
-done exactly once."""
+"""Crash consistency: SIGKILL every process of the job at random moments of a small sweep, just
+before a rank's k-th store write (RODPERC_TEST_ABORT_BEFORE_WRITE), and a single worker rank;
+after each kill the store opens with h5dump and h5py and `rodperc status` is consistent; after
+the final resume the results equal those of an uninterrupted run, every task done exactly once.
+
+Open MPI 4.1's mpirun puts each rank in a process group of its own, so killing mpirun's group
+leaves the ranks writing for a while: the job is started as a session (start_new_session) and
+every process of the session is killed."""
 import os
 import random
 import signal
@@ -33,12 +37,26 @@ def wait_for_file(path, proc, timeout=120):
     return True
 
 
+def session_pids(sid):
+    """Live processes of session `sid` (zombies waiting for a reaper excluded)."""
+    out = subprocess.run(["ps", "-o", "pid=,stat=", "-s", str(sid)], capture_output=True, text=True).stdout
+    return [int(f[0]) for f in (l.split() for l in out.splitlines()) if len(f) == 2 and not f[1].startswith("Z")]
+
+
 def kill_group(proc):
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
+    """SIGKILL every process of the job's session (mpirun, its daemons, every rank)."""
+    for _ in range(3):
+        pids = session_pids(proc.pid)
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        if not pids:
+            break
+        time.sleep(0.05)
     proc.wait()
+    assert not session_pids(proc.pid), "a process of the job survived the kill"
 
 
 class CrashConsistency(unittest.TestCase):
@@ -91,7 +109,9 @@ class CrashConsistency(unittest.TestCase):
                 continue
             # A random moment of the run (the store exists: the kill hits the end of creation,
             # bed building, tasks in flight or the final close).
-            time.sleep(rng.uniform(0.0, 0.4 * self.duration))
+            # (Up to 0.8 of a run: now that the ranks really die with mpirun, earlier kills all
+            # land in the bed builds.)
+            time.sleep(rng.uniform(0.0, 0.8 * self.duration))
             finished = p.poll() is not None
             kill_group(p)
             st = self.check_consistent(store, done)
@@ -112,6 +132,33 @@ class CrashConsistency(unittest.TestCase):
         # No duplicates: every task appears once, done; attempts count the interrupted tries.
         ids = [t["id"] for t in st["tasks"]]
         self.assertEqual(len(ids), len(set(ids)))
+
+    def test_kill_just_before_the_kth_store_write(self):
+        # Every rank counts its own hyperslab writes (a task's slices, its completion record,
+        # attempts, beds); the first rank to reach write k dies, mpirun takes the job down, and
+        # whatever is left of the job is killed too.
+        store = os.path.join(self.dir, "write_killed.h5")
+        done = 0
+        # k = 1: the first write of creation; small k: between the slices of a first task; large
+        # k: around the completion record of a later task (about 75 writes per task).
+        for n, k in ((3, 1), (3, 4), (2, 40), (4, 76), (3, 150), (2, 230)):
+            env = dict(cu.ENV, RODPERC_TEST_ABORT_BEFORE_WRITE=str(k))
+            p = subprocess.Popen(cu.mpirun_cmd(n, "sweep", SWEEP, "--store", store, "--quiet"), env=env,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            try:
+                p.wait(timeout=120)
+            except subprocess.TimeoutExpired:
+                pass
+            kill_group(p)
+            if not os.path.exists(store):
+                # Killed while the store was being created: only the temporary file is left.
+                self.assertEqual(done, 0)
+                continue
+            st = self.check_consistent(store, done)
+            print("write kill n=%d k=%d: done %d pending %d corrupt %d" % (n, k, st["done"], st["pending"],
+                                                                        st["corrupt"]), file=sys.stderr)
+            done = st["done"]
+        self.finish_and_compare(store)
 
     def test_kill_one_worker_rank(self):
         store = os.path.join(self.dir, "worker_killed.h5")
