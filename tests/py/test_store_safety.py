@@ -51,7 +51,7 @@ def kill_session(proc, sig=signal.SIGKILL):
             os.kill(pid, sig)
         except ProcessLookupError:
             pass
-    proc.wait()
+    proc.communicate()
 
 
 def tmpfs(path, size_kb):
@@ -379,7 +379,8 @@ class StoreSafety(unittest.TestCase):
             f.attrs["format"] = 3
             f["x"] = [1, 2, 3]
         os.makedirs(os.path.join(d, "a_dir"), exist_ok=True)
-        run = [cu.BIN, "run", "--R", "7", "--Lstar", "1", "--rods", "8", "--t-end", "2", "--quiet", "--out"]
+        run_t = [cu.BIN, "run", "--R", "7", "--Lstar", "1", "--rods", "8", "--quiet", "--out"]
+        run = run_t[:-2] + ["--t-end", "2", "--quiet", "--out"]
         o = os.path.join(d, "bad_out.h5")
         missing = os.path.join(d, "missing.h5")
         # (command, expected exit code, message fragments): docs/errors.md summarises this table.
@@ -393,8 +394,8 @@ class StoreSafety(unittest.TestCase):
              ["--rods 100000000", "memory", "lower --rods"]),
             (["bash", "-c", "ulimit -v 4000000; exec %s run --R 7 --Lstar 1 --rods 1e5 --t-end 200 --out %s" % (cu.BIN, o)],
              2, ["--rods 100000 with --t-end 200", "memory", "ulimit -v"]),
-            (run + [o, "--t-end", "1e30", "--n-bed", "400"], 2, ["t_end", "1e7"]),
-            (run + [o, "--t-end", "1e7", "--n-bed", "400"], 2, ["trajectory samples per rod", "at most"]),
+            (run_t + [o, "--t-end", "1e30", "--n-bed", "400"], 2, ["t_end", "1e7"]),
+            (run_t + [o, "--t-end", "1e7", "--n-bed", "400"], 2, ["trajectory samples per rod", "at most"]),
             ([cu.BIN, "plan", huge_sweep, "--rate", "1"], 1, ["needs", "TB", "free"]),
             (cu.mpirun_cmd(2, "sweep", huge_sweep, "--store", os.path.join(d, "huge.h5"), "--quiet"), 1,
              ["needs", "TB", "free"]),
