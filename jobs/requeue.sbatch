@@ -4,6 +4,8 @@
 # a minute earlier than asked); the script forwards it to rodperc, which starts no new task,
 # lets running ones finish, and exits with code 3. The job then requeues itself and the next
 # run resumes the store. Tasks still running at the wall-time limit are the only loss.
+# (Under mpirun instead of srun, forward SIGUSR1 to mpirun: it passes SIGUSR1/SIGUSR2 to every
+# rank, while SIGTERM to mpirun kills them.)
 # Set account and partition (remove one '#') or pass them to sbatch (-A, -p).
 ##SBATCH --account=YOUR_ACCOUNT
 ##SBATCH --partition=YOUR_PARTITION
