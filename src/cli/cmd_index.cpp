@@ -229,7 +229,9 @@ int cmd_index(const std::vector<std::string>& argv) {
   std::printf("index: %s: %d tasks indexed, %d left out (%d failed, %d pending, %d corrupt), %zu groups, %zu quantities "
               "not computed%s\n",
               path.c_str(), idx.tasks_used, idx.tasks_excluded, failed, pending, corrupt, idx.find("groups")->rows,
-              idx.unfitted.size(), a.has("--csv") ? (", CSV in " + a.str("--csv")).c_str() : "");
+              idx.unfitted.size(),
+              ((to_file ? ", written to " + a.str("--out") : std::string()) +
+               (a.has("--csv") ? ", CSV in " + a.str("--csv") : std::string())).c_str());
   return 0;
 }
 
