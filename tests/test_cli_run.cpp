@@ -310,7 +310,7 @@ TEST(CliSummary, RefusesWhatIsNotAStore) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(lines(r.err), 1);
   r = cli("summary " + p("nothing_here.h5"));
-  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;  // a missing store is bad input (issue 9)
   EXPECT_EQ(lines(r.err), 1);
   r = cli("summary '" + bed_file() + "'");  // a bed file is not a store
   EXPECT_EQ(r.code, 2) << r.err;

@@ -577,7 +577,7 @@ TEST(StoreOpen, RefusesForeignAndIncompatibleFiles) {
   const std::string text = scratch("not_h5.txt").string();
   std::ofstream(text) << "box 1 1 1\n";
   EXPECT_THROW(StoreReader{text}, InputError);
-  EXPECT_THROW(StoreReader{scratch("does_not_exist.h5").string()}, RuntimeFailure);
+  EXPECT_THROW(StoreReader{scratch("does_not_exist.h5").string()}, InputError);  // missing: exit 2
   // An HDF5 file that is not a store.
   const std::string other = scratch("other.h5").string();
   H5Fclose(H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
