@@ -104,13 +104,13 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
 }
 
 void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
-                     const std::string& store_path, int workers_here, bool store_exists) {
+                     const std::string& store_path, int workers_here, bool store_exists, const std::string& who) {
   const Resources r = estimate_resources(layout_of(spec, table, manifest));
   // The disk first: it does not depend on where the job runs.
   if (!store_exists)
     store::require_space(store_path, r.store.total_bytes, r.store.total_bytes,
-                         "sweep: the store " + store_path + " (" + std::to_string(table.tasks.size()) + " tasks)");
-  require_memory(r.worker_peak_bytes, workers_here, "sweep: " + r.largest_task,
+                         who + ": the store " + store_path + " (" + std::to_string(table.tasks.size()) + " tasks)");
+  require_memory(r.worker_peak_bytes, workers_here, who + ": " + r.largest_task,
                  "lower run.n_rods or run.t_end_T, raise run.sample_dt_T, or run fewer ranks per node");
 }
 
@@ -461,8 +461,19 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
   Plan plan;
   Outcome out;
   std::unique_ptr<Progress> progress;
+  {
+    // Rank 0 verifies every row; a read error there must reach every rank (not an abort).
+    std::string err;
+    if (rank == 0) {
+      try {
+        plan = make_plan(*w, table, opt);
+      } catch (const std::exception& e) {
+        err = std::string("store ") + path + ": " + e.what();
+      }
+    }
+    agree_on_failure(comm, err);
+  }
   if (rank == 0) {
-    plan = make_plan(*w, table, opt);
     out.total = plan.total;
     out.done = plan.done;
     out.failed = plan.failed;

@@ -67,7 +67,8 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table, 
 // workers share it); RuntimeFailure when a new store does not fit the free disk at
 // store_path. The same check as `rodperc plan --store`.
 void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
-                     const std::string& store_path, int workers_here, bool store_exists);
+                     const std::string& store_path, int workers_here, bool store_exists,
+                     const std::string& who = "sweep");
 
 Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Options& opt,
                      MPI_Comm comm);

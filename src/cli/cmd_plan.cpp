@@ -77,7 +77,7 @@ int cmd_plan(const std::vector<std::string>& argv) {
   const campaign::Resources res = campaign::estimate_resources(campaign::layout_of(spec, table));
   const store::SpaceAt space = store::space_at(dest);
   const campaign::MemoryLimit mem = campaign::memory_limit();
-  campaign::check_resources(spec, table, "", dest, per_node, std::filesystem::is_regular_file(dest));
+  campaign::check_resources(spec, table, "", dest, per_node, std::filesystem::is_regular_file(dest), "plan");
   const bool measured = !a.has("--rate");
   const double ns = measured ? measure_ns_per_rod_step(table, 1.0) : a.number("--rate");
   if (!(ns > 0)) a.fail("--rate must be > 0 ns");

@@ -211,6 +211,10 @@ void write_index(const std::string& path, const index::StoreIndex& idx, const In
   Hid f = open_store(path, true);
   write_index_group(f, idx, attrs, path);
   close_file(f, path);
+  // Give back the reserved blocks the index did not use (a truncate to the same size drops
+  // the allocation past the end of the file); best effort.
+  const std::uint64_t now = std::filesystem::file_size(path, ec);
+  if (!ec) (void)::truncate(path.c_str(), static_cast<off_t>(now));
 }
 
 void write_index_file(const std::string& out, const std::string& store_path, const index::StoreIndex& idx,
