@@ -48,7 +48,7 @@ SpaceAt space_at(const std::string& path) {
 }
 
 namespace {
-// Test-only (tests/py/test_store_safety.py): RODPERC_TEST_NO_SPACE_CHECK=1 skips the checks and
+// Test-only (tests/py/test_store_limits.py): RODPERC_TEST_NO_SPACE_CHECK=1 skips the checks and
 // reservations, so that the tests can reach the write errors of a disk that fills up anyway.
 bool checks_off() {
   static const bool off = [] {

@@ -1,14 +1,10 @@
-"""Issue 9: a store that no command can break. One writer at a time (a second sweep, a resume
-or an index during a sweep is refused with one line naming the holder), a full disk is a clear
-refusal up front or a clean stop (never failed tasks, a hang or a segfault), run/bed never
-replace files silently, the documented stop signals, and every bad input of the table below
-refused with the documented exit code and one line that names the problem.
-
-Each case here failed on the code before issue 9 (see the issue's before/after table)."""
+"""Issue 9, limits: full disks (a clear refusal up front or a clean stop: never failed tasks, a
+hang or a segfault), run/bed never replace files silently, the table of bad inputs (exit code
+and one line naming the problem; docs/errors.md summarises it), and plan's store size against a
+real store. Each case failed on the code before issue 9."""
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -18,179 +14,10 @@ import h5py
 
 sys.path.insert(0, os.path.dirname(__file__))
 import campaign_util as cu  # noqa: E402
-
-TINY = cu.sweep_file("tiny.json")
-
-
-def write_json(path, obj):
-    with open(path, "w") as f:
-        json.dump(obj, f)
-    return path
+from safety_base import TINY, StoreSafetyBase, rodperc_lines, tmpfs, umount, write_json  # noqa: E402
 
 
-def rodperc_lines(stderr):
-    return [l for l in stderr.splitlines() if l.startswith("rodperc:")]
-
-
-def session_pids(sid):
-    """Live processes of session `sid` (zombies waiting for a reaper excluded)."""
-    out = subprocess.run(["ps", "-o", "pid=,stat=", "-s", str(sid)], capture_output=True, text=True).stdout
-    return [int(f[0]) for f in (l.split() for l in out.splitlines()) if len(f) == 2 and not f[1].startswith("Z")]
-
-
-def rank_pids(proc):
-    out = subprocess.run(["pgrep", "-s", str(proc.pid), "-x", "rodperc"], capture_output=True, text=True).stdout
-    return [int(x) for x in out.split()]
-
-
-def kill_session(proc, sig=signal.SIGKILL):
-    """Every process of the job: mpirun is started as a session leader (start_new_session) and
-    Open MPI 4.1 gives each rank its own process group inside that session."""
-    for pid in session_pids(proc.pid):
-        try:
-            os.kill(pid, sig)
-        except ProcessLookupError:
-            pass
-    proc.communicate()
-
-
-def tmpfs(path, size_kb):
-    """A small tmpfs at `path` where the machine allows it (root in CI): True when mounted."""
-    os.makedirs(path, exist_ok=True)
-    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=%dk" % size_kb, "tmpfs", path],
-                       capture_output=True, text=True)
-    return r.returncode == 0
-
-
-def umount(path):
-    subprocess.run(["umount", path], capture_output=True)
-
-
-class StoreSafety(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.dir = cu.tmpdir()
-        with open(TINY) as f:
-            cls.tiny = json.load(f)
-        cls.ref = os.path.join(cls.dir, "reference.h5")
-        r = cu.sweep(3, TINY, cls.ref)
-        assert r.returncode == 0, r.stderr
-        cls.ref_data = cu.datasets(cls.ref)
-        # A slower variant (same tasks, longer runs) that is still running when a second
-        # command comes: about 5 s at -n 3 on 2 cores.
-        slow = json.loads(json.dumps(cls.tiny))
-        slow["run"] = {"n_rods": 96, "t_end_T": 16}
-        cls.slow = write_json(os.path.join(cls.dir, "slow.json"), slow)
-
-    def path(self, name):
-        p = os.path.join(self.dir, name)
-        for q in (p, p + ".lock"):
-            if os.path.isdir(q):
-                shutil.rmtree(q)
-            elif os.path.exists(q):
-                os.remove(q)
-        return p
-
-    def start(self, n, sweep, store, *extra, env=None):
-        return subprocess.Popen(cu.mpirun_cmd(n, "sweep", sweep, "--store", store, "--quiet", *extra),
-                                env=env or cu.ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                start_new_session=True)
-
-    def finish(self, proc, timeout=180):
-        try:
-            out, err = proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            kill_session(proc)
-            self.fail("the sweep hung (killed after %d s)" % timeout)
-        return proc.returncode, err
-
-    def wait_done(self, store, proc, at_least=1, timeout=120):
-        t0 = time.time()
-        while time.time() - t0 < timeout and proc.poll() is None:
-            if os.path.exists(store):
-                r = cu.run([cu.BIN, "status", store, "--json"])
-                if r.returncode == 0 and json.loads(r.stdout)["done"] >= at_least:
-                    return True
-            time.sleep(0.2)
-        return False
-
-    def assert_one_line(self, stderr, *needles):
-        lines = rodperc_lines(stderr)
-        self.assertEqual(len(lines), 1, stderr)
-        for n in needles:
-            self.assertIn(n, lines[0])
-        self.assertNotIn("MPI_ABORT", stderr)
-
-    def assert_complete_once(self, store):
-        st = cu.status(store)
-        self.assertEqual(st["done"], st["total"], st)
-        self.assertEqual([t["attempts"] for t in st["tasks"]], [1] * st["total"], "a task was computed twice")
-
-    def assert_equals_reference(self, store):
-        data = cu.datasets(store)
-        for name, value in self.ref_data.items():
-            self.assertEqual(data[name], value, name + " differs from the uninterrupted run")
-
-    # ---- 1, 2: one writer ----
-
-    def test_two_sweeps_on_one_store(self):
-        for delay in (0.0, 0.5):
-            store = self.path("twice_%g.h5" % delay)
-            a = self.start(3, self.slow, store)
-            time.sleep(delay)
-            b = self.start(3, self.slow, store)
-            (ra, ea), (rb, eb) = self.finish(a), self.finish(b)
-            self.assertEqual(sorted([ra, rb]), [0, 1], ea + eb)
-            loser = eb if rb == 1 else ea
-            self.assert_one_line(loser, store, "is being written by rodperc sweep", "pid")
-            self.assert_complete_once(store)
-
-    def test_index_and_resume_while_a_sweep_writes(self):
-        store = self.path("busy.h5")
-        out = self.path("busy_index.h5")
-        p = self.start(3, self.slow, store)
-        self.assertTrue(self.wait_done(store, p), "no task finished")
-        before = cu.file_digest(store) if p.poll() is not None else None
-        r = cu.run([cu.BIN, "index", store, "--partial", "--quiet"])
-        self.assertEqual(r.returncode, 1, r.stderr)
-        self.assert_one_line(r.stderr, "is being written by rodperc sweep", "--out")
-        r = cu.run(cu.mpirun_cmd(2, "sweep", "--resume", store, "--quiet"))
-        self.assertEqual(r.returncode, 1, r.stderr)
-        self.assert_one_line(r.stderr, "is being written by")
-        # Readers stay allowed, and a partial index into its own file leaves the store alone.
-        self.assertEqual(cu.run([cu.BIN, "status", store]).returncode, 0)
-        r = cu.run([cu.BIN, "index", store, "--partial", "--out", out, "--quiet"])
-        self.assertEqual(r.returncode, 0, r.stderr)
-        with h5py.File(out, "r") as f:
-            self.assertIn("index", f)
-            self.assertEqual(f.attrs["format"].decode() if isinstance(f.attrs["format"], bytes) else f.attrs["format"],
-                             "rodperc-index-file")
-        rc, err = self.finish(p)
-        self.assertEqual(rc, 0, err)
-        if before is not None:
-            self.assertEqual(cu.file_digest(store), before)
-        self.assert_complete_once(store)
-        self.assert_equals_reference_slow(store)
-        r = cu.run([cu.BIN, "index", store, "--quiet"])
-        self.assertEqual(r.returncode, 0, r.stderr)
-
-    def assert_equals_reference_slow(self, store):
-        # h5py and h5dump open it, every task verifies.
-        with h5py.File(store, "r") as f:
-            self.assertIn("tasks", f)
-        self.assertEqual(subprocess.run(["h5dump", "-H", store], capture_output=True).returncode, 0)
-        st = cu.status(store)
-        self.assertEqual(st["corrupt"], 0)
-
-    def test_lock_left_by_a_killed_sweep_is_free(self):
-        store = self.path("stale.h5")
-        p = self.start(3, self.slow, store)
-        self.assertTrue(self.wait_done(store, p))
-        kill_session(p)
-        self.assertTrue(os.path.exists(store + ".lock"))
-        r = cu.run(cu.mpirun_cmd(3, "sweep", "--resume", store, "--quiet"))
-        self.assertEqual(r.returncode, 0, r.stderr)
-
+class StoreLimits(StoreSafetyBase):
     # ---- 3, 4, 6: full disks ----
 
     def test_store_larger_than_the_disk_fails_at_creation(self):
@@ -312,45 +139,6 @@ class StoreSafety(unittest.TestCase):
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assert_one_line(r.stderr, "exists", "--force")
         self.assertEqual(cu.run(bed_cmd + ["--force"]).returncode, 0)
-
-    # ---- 7: the documented stop signals (README, sweep --help, jobs/) ----
-
-    def stop_with(self, name, send):
-        store = self.path("signal_%s.h5" % name)
-        p = self.start(3, self.slow, store)
-        self.assertTrue(self.wait_done(store, p))
-        send(p)
-        t0 = time.time()
-        rc, err = self.finish(p, timeout=120)
-        return store, rc, err, time.time() - t0
-
-    def test_clean_stops(self):
-        cases = {
-            "usr1_to_mpirun": lambda p: os.kill(p.pid, signal.SIGUSR1),
-            "usr2_to_mpirun": lambda p: os.kill(p.pid, signal.SIGUSR2),
-            "term_to_every_rank": lambda p: [os.kill(q, signal.SIGTERM) for q in rank_pids(p)],
-        }
-        for name, send in cases.items():
-            store, rc, err, dt = self.stop_with(name, send)
-            self.assertIn(rc, (0, 3), name + ": " + err)  # 0 when the last tasks were running
-            st = cu.status(store)
-            self.assertEqual(st["failed"] + st["corrupt"], 0, name)
-            self.assertLess(dt, 60, name)
-            r = cu.sweep(3, self.slow, store)
-            self.assertEqual(r.returncode, 0, name + ": " + r.stderr)
-            self.assert_complete_once(store)
-
-    def test_sigterm_to_mpirun_is_a_kill_that_loses_nothing_finished(self):
-        # Documented: Open MPI 4.1 cannot forward SIGTERM (ess_base_forward_signals refuses it);
-        # it kills the ranks. Finished tasks stay, the ones in flight rerun on resume.
-        store, rc, err, dt = self.stop_with("term_to_mpirun", lambda p: os.kill(p.pid, signal.SIGTERM))
-        self.assertNotEqual(rc, 0)
-        st = cu.status(store)
-        self.assertGreaterEqual(st["done"], 1)
-        self.assertEqual(st["failed"], 0)
-        r = cu.sweep(3, self.slow, store)
-        self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertEqual(cu.status(store)["done"], st["total"])
 
     # ---- 8, 10: bad inputs ----
 
