@@ -13,10 +13,9 @@ void init() {
   std::call_once(once, [] {
     // Read by HDF5 when it opens a file; the property list setting below covers 1.10.7+.
     setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);
-    // Every handle is owned (Hid, StoreFile) and closed on every path, so HDF5's own exit
-    // handler has nothing to do; after a failed H5Fclose (a full disk) it would try to close
-    // the half-closed file's datasets again and crash in H5D_close.
-    H5dont_atexit();
+    // (HDF5's exit handler, which crashes after a failed H5Fclose on a full disk, cannot be
+    // switched off here: Debian's library is initialised when it is loaded, so H5dont_atexit
+    // comes too late. The CLI ends with _Exit instead: src/cli/main.cpp.)
     H5open();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   });
