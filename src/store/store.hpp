@@ -122,9 +122,15 @@ struct TaskStatus {
 // Computed layout of a spec (validates every task: InputError naming the task).
 StoreInfo plan_layout(const StoreLayoutSpec& spec);
 
-// Bytes of the datasets of a layout (task table, results, trajectories, traces, contacts and
-// beds; HDF5 metadata and /meta aside): what `rodperc plan` reports as the store size.
-std::int64_t dataset_bytes(const StoreInfo& info);
+// Bytes a store of `spec` occupies once created (its whole layout is allocated then):
+// data_bytes exactly, metadata_bytes estimated (docs/store_layout.md, "Size").
+struct StoreSize {
+  std::uint64_t data_bytes = 0, metadata_bytes = 0, total_bytes = 0;
+  std::uint64_t traj_bytes = 0;         // of which trajectories
+  std::int64_t max_rods_per_task = 0;
+  int max_samples = 0;
+};
+StoreSize estimate_store_size(const StoreLayoutSpec& spec);
 
 class StoreFile;  // implementation
 

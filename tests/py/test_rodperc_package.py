@@ -153,7 +153,8 @@ class PackageTest(unittest.TestCase):
         used = []
         self.f.visititems(lambda n, o: used.append(o.id.get_storage_size())
                           if isinstance(o, h5py.Dataset) and not n.startswith(("index", "meta")) else None)
-        self.assertLess(abs(plan["store_bytes"] - sum(used)), 0.02 * sum(used), (plan["store_bytes"], sum(used)))
+        self.assertLess(abs(plan["store_data_bytes"] - sum(used)), 0.02 * sum(used), (plan["store_data_bytes"], sum(used)))
+        self.assertGreaterEqual(plan["store_bytes"], plan["store_data_bytes"])  # plus HDF5 metadata
 
     def test_bed(self):
         b = self.s.bed(0)
