@@ -135,5 +135,5 @@ TEST(PoresCli, BadOptionsExitTwo) {
   EXPECT_EQ(cli("pores '" + bed + "' --trap-R 0.5").code, 2);
   EXPECT_EQ(cli("pores '" + bed + "' --trap-R 7:6:0.1").code, 2);
   EXPECT_EQ(cli("pores '" + bed + "' --write").code, 2);  // text bed
-  EXPECT_EQ(cli("pores '" + scratch("missing.txt").string() + "'").code, 1);
+  EXPECT_EQ(cli("pores '" + scratch("missing.txt").string() + "'").code, 2);  // a missing input is bad input (docs/errors.md)
 }

@@ -15,9 +15,10 @@ namespace rodperc::campaign {
 namespace {
 
 // Memory of one task in a worker: the result (per rod: its RodResult, three float trajectories
-// of n_samples and the sampled contact points), the same again packed for the store's write
-// (padded to the store's max_samples), the bed with its neighbour grid and candidate lists,
-// and the process itself.
+// of n_samples and the sampled contact points; the traces of traced rods), the same again packed
+// for the store's write (padded to the store's max_samples), the buffers of the rod being
+// integrated (arrest ticks, percolating samples), the bed with its neighbour grid and candidate
+// lists, and the process itself.
 constexpr std::uint64_t kProcessBytes = 64ull << 20;
 constexpr std::uint64_t kBedBytesPerSphere = 512;
 
@@ -27,7 +28,14 @@ std::uint64_t task_peak(const store::TaskLayout& t, int max_samples, std::int64_
                               12ull * static_cast<std::uint64_t>(t.input.run.contact_sample_per_rod);
   const auto per_rod_packed = 256ull + 12ull * static_cast<std::uint64_t>(max_samples) +
                               12ull * static_cast<std::uint64_t>(t.input.run.contact_sample_per_rod);
-  return kProcessBytes + rods * (per_rod_result + per_rod_packed) +
+  // Traced rods: five more float series per sample, in the result and packed again.
+  const auto traced = static_cast<std::uint64_t>(std::max(0, std::min(t.input.run.trace_rods, t.n_rods)));
+  const auto trace = traced * 40ull * static_cast<std::uint64_t>(max_samples);
+  // One rod at a time: its arrest ticks (32 B per arrest_resolution, src/dem/arrest_tracker.hpp)
+  // and its buffered percolating samples (about 64 B each, plus 16 B per contact).
+  const double ticks = 1.01 * t.input.run.t_end_T / t.input.run.arrest_resolution_T + 2;
+  const auto one_rod = static_cast<std::uint64_t>(32.0 * ticks) + 96ull * static_cast<std::uint64_t>(t.n_samples);
+  return kProcessBytes + rods * (per_rod_result + per_rod_packed) + trace + one_rod +
          kBedBytesPerSphere * static_cast<std::uint64_t>(std::max<std::int64_t>(n_spheres, 0));
 }
 
