@@ -33,7 +33,7 @@ int cmd_status(const std::vector<std::string>& argv) {
   Count all;
   for (std::size_t i = 0; i < info.tasks.size(); ++i) {
     const auto& t = info.tasks[i];
-    Count& c = groups[{t.input.size_ratio, round12(t.geometry.Lstar)}];
+    Count& c = groups[{t.input.size_ratio, Lstar_key(t.input.A, t.input.size_ratio)}];
     for (Count* k : {&c, &all}) {
       switch (st[i].state) {
         case store::TaskState::Done: ++k->done; break;
@@ -75,7 +75,7 @@ int cmd_status(const std::vector<std::string>& argv) {
     j["tasks"] = nlohmann::json::array();
     for (std::size_t i = 0; i < info.tasks.size(); ++i) {
       const auto& t = info.tasks[i];
-      j["tasks"].push_back({{"row", i}, {"id", t.id}, {"R", t.input.size_ratio}, {"Lstar", round12(t.geometry.Lstar)},
+      j["tasks"].push_back({{"row", i}, {"id", t.id}, {"R", t.input.size_ratio}, {"Lstar", Lstar_key(t.input.A, t.input.size_ratio)},
                             {"n", t.input.n}, {"seed", t.input.seed}, {"state", store::to_string(st[i].state)},
                             {"attempts", attempts.empty() ? 0 : attempts[i]}, {"detail", st[i].detail}});
     }

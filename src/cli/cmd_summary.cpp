@@ -31,7 +31,7 @@ nlohmann::json task_summary_json(const store::TaskLayout& t, const store::TaskSt
   j["id"] = t.id;
   j["status"] = store::to_string(st.state);
   j["R"] = t.input.size_ratio;
-  j["Lstar"] = round12(t.input.A / t.input.size_ratio);
+  j["Lstar"] = Lstar_key(t.input.A, t.input.size_ratio);
   j["A"] = t.input.A;
   j["n"] = t.input.n;
   j["seed"] = t.input.seed;

@@ -1,5 +1,6 @@
 #include "geometry/rod_geometry.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -115,5 +116,17 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
   g.dt_T = g.dt_s / mat.T_s();
   return g;
 }
+
+double round12(double x) {
+  if (!std::isfinite(x)) return x;
+  char buf[48];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 12);
+  double y = 0.0;
+  std::from_chars(buf, r.ptr, y);
+  return y == 0.0 ? 0.0 : y;  // fold -0
+}
+
+double Lstar_key(double A, double R) { return round12(A / R); }
+double A_of_Lstar(double Lstar, double R) { return round12(Lstar * R); }
 
 }  // namespace rodperc

@@ -53,6 +53,17 @@ struct RodGeometry {
 // The paper's rule (docs/physics.md section 2): 1 for A = 1, 5 for 1 < A < 5, 11 for A >= 5.
 int auto_constituents(double A);
 
+// Round to 12 significant digits: values computed by the sweep (range points, A = L* R,
+// L* = A / R) lose their last-bit noise, so that L* = 0.43 at R = 7 and A = 3.01 name the
+// same task and the store shows 3.01, not 3.0100000000000002. Idempotent.
+double round12(double x);
+
+// The L* of a task as stored, shown and grouped by (R, L*) everywhere: round12(A / R). The
+// one rule: /tasks/Lstar, the index groups, status and summary must agree on it.
+double Lstar_key(double A, double R);
+// The aspect ratio of a task given by its L*: round12(L* R) (the sweep's grids, `run --Lstar`).
+double A_of_Lstar(double Lstar, double R);
+
 // n = 0 means "auto" in the from_* factories.
 constexpr int kAutoN = 0;
 

@@ -15,14 +15,6 @@ namespace rodperc {
 using nlohmann::json;
 namespace ji = json_input;
 
-double round12(double x) {
-  if (!std::isfinite(x)) return x;
-  char buf[48];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 12);
-  double y = 0.0;
-  std::from_chars(buf, r.ptr, y);
-  return y == 0.0 ? 0.0 : y;  // fold -0
-}
 
 namespace {
 

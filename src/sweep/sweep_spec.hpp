@@ -76,11 +76,6 @@ std::vector<std::string> diff_specs(const SweepSpec& a, const SweepSpec& b);
 std::vector<std::string> diff_json(const nlohmann::json& a, const nlohmann::json& b,
                                    const std::string& path = "");
 
-// Round to 12 significant digits: values computed by the sweep (range points, A = L* R,
-// L* = A / R) lose their last-bit noise, so that L* = 0.43 at R = 7 and A = 3.01 name the
-// same task and the store shows 3.01, not 3.0100000000000002. Idempotent.
-double round12(double x);
-
 // Canonical JSON of the three parameter structs (every field, sorted keys). The bed's seed is
 // left out (each task's seed is its bed's seed); task ids add it back.
 nlohmann::json material_to_json(const Material& m);
