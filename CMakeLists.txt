@@ -90,8 +90,10 @@ find_library(XXHASH_LIBRARY xxhash REQUIRED)
 add_library(rodperc_xxhash INTERFACE)
 target_include_directories(rodperc_xxhash INTERFACE ${XXHASH_INCLUDE_DIR})
 target_link_libraries(rodperc_xxhash INTERFACE ${XXHASH_LIBRARY})
+# The store knows task inputs and results (physics), the index's tables and the pore types;
+# not sweeps: a task table reaches it as a StoreLayoutSpec.
 rodperc_library(rodperc_store GLOBS src/store/*.cpp
-  DEPS rodperc_physics rodperc_pores rodperc_index rodperc_sweep rodperc_hdf5 rodperc_xxhash nlohmann_json::nlohmann_json)
+  DEPS rodperc_physics rodperc_pores rodperc_index rodperc_hdf5 rodperc_xxhash)
 
 # Master/worker campaigns.
 rodperc_library(rodperc_campaign GLOBS src/campaign/*.cpp DEPS rodperc_store rodperc_sweep MPI::MPI_C)

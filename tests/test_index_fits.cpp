@@ -444,13 +444,24 @@ std::string synthetic_store(const std::string& name, int pending) {
   w.close();
   return path;
 }
+
+// The index into the store at `path`, with the summary rodperc index records.
+void write_index(const std::string& path, const StoreIndex& idx) {
+  store::IndexSummary sum;
+  sum.index_version = kIndexVersion;
+  sum.tasks_used = idx.tasks_used;
+  sum.tasks_excluded = idx.tasks_excluded;
+  sum.unfitted = static_cast<std::int64_t>(idx.unfitted.size());
+  sum.R_p = idx.params.R_p;
+  store::write_index(path, idx.tables, sum);
+}
 }  // namespace
 
 TEST(IndexStore, WritesReplacesAndReadsTheIndexGroupOnly) {
   const std::string path = synthetic_store("index.h5", 0);
   std::vector<TaskResult> four(campaign().results.begin() + 2, campaign().results.begin() + 6);
   StoreIndex idx = build_index(four);
-  store::write_index(path, idx);
+  write_index(path, idx);
   ASSERT_TRUE(store::has_index(path));
   std::vector<Table> back = store::read_index(path);
   ASSERT_EQ(back.size(), idx.tables.size());
@@ -478,7 +489,7 @@ TEST(IndexStore, WritesReplacesAndReadsTheIndexGroupOnly) {
   // Re-running replaces the group.
   IndexParams p;
   p.R_p = 4.0;
-  store::write_index(path, build_index(four, p));
+  write_index(path, build_index(four, p));
   EXPECT_DOUBLE_EQ(store::index_attr_number(path, "R_p"), 4.0);
   EXPECT_EQ(store::read_index(path).size(), idx.tables.size());
   // The task data are untouched: every task still verifies.
@@ -493,7 +504,7 @@ TEST(IndexStore, RefusesWhatIsNotAStore) {
     std::fputs("hello", f);
     std::fclose(f);
   }
-  EXPECT_THROW(store::write_index(path, build_index(std::vector<TaskResult>{})), InputError);
+  EXPECT_THROW(write_index(path, build_index(std::vector<TaskResult>{})), InputError);
   EXPECT_THROW(store::read_index(synthetic_store("no_index.h5", 0)), InputError);
 }
 

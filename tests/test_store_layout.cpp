@@ -21,6 +21,7 @@
 #include "dem/percolation_run.hpp"
 #include "index/percolation_velocity.hpp"
 #include "store/atomic_file.hpp"
+#include "store/bed_file.hpp"
 #include "store/hash64.hpp"
 #include "store/store.hpp"
 #include "scratch_dir.hpp"

@@ -6,7 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "store/store.hpp"
+#include "store/layout.hpp"
+#include "store/store_size.hpp"
 
 namespace rodperc::campaign {
 

@@ -16,27 +16,14 @@
 #include "cli/output_guard.hpp"
 #include "core/error.hpp"
 #include "store/atomic_file.hpp"
+#include "store/bed_file.hpp"
 #include "store/store.hpp"
 
 namespace rodperc::cli {
 
-Bed load_bed_file(const std::string& path, const std::string& bed_id) {
-  {
-    // Missing or a directory: bad input (exit 2); there but unreadable: a failure (exit 1).
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw InputError("bed '" + path + "' does not exist");
-    if (std::filesystem::is_directory(path, ec)) throw InputError("bed '" + path + "' is a directory, not a bed file");
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw RuntimeFailure("cannot read bed '" + path + "': " + std::strerror(errno));
-  }
-  if (store::is_hdf5_file(path)) return store::read_bed_h5(path, bed_id);
-  if (!bed_id.empty()) throw InputError("--bed-id applies to HDF5 files; '" + path + "' is a text bed");
-  return read_bed_text(path);
-}
-
 namespace {
 
-Bed read_any_bed(const std::string& path, const std::string& bed_id) { return load_bed_file(path, bed_id); }
+Bed read_any_bed(const std::string& path, const std::string& bed_id) { return store::load_bed_file(path, bed_id); }
 
 void report(const Bed& bed, const std::string& out) {
   std::printf("rodperc bed: wrote %s: bed %s, %zu spheres, box %.6g x %.6g x %.6g d_L, phi %.6f\n",

@@ -22,6 +22,16 @@ namespace rodperc::cli {
 
 namespace {
 
+store::IndexSummary index_summary(const index::StoreIndex& idx) {
+  store::IndexSummary s;
+  s.index_version = index::kIndexVersion;
+  s.tasks_used = idx.tasks_used;
+  s.tasks_excluded = idx.tasks_excluded;
+  s.unfitted = static_cast<std::int64_t>(idx.unfitted.size());
+  s.R_p = idx.params.R_p;
+  return s;
+}
+
 std::string f(double x, const char* fmt = "%.3f") {
   if (!std::isfinite(x)) return "-";
   char b[48];
@@ -172,7 +182,7 @@ int cmd_index(const std::vector<std::string>& argv) {
       it.state = store::to_string(st[row].state);
       it.detail = st[row].detail;
       it.R = t.input.size_ratio;
-      it.Lstar = round12(t.geometry.Lstar);
+      it.Lstar = Lstar_key(t.input.A, t.input.size_ratio);
       it.n = t.input.n;
       pending += st[row].state == store::TaskState::Pending;
       corrupt += st[row].state == store::TaskState::Corrupt;
@@ -233,9 +243,9 @@ int cmd_index(const std::vector<std::string>& argv) {
   attrs.numbers["trap_min_points"] = prm.trap.min_points;
   attrs.numbers["trap_max_points"] = prm.trap.max_points;
   if (to_file)
-    store::write_index_file(a.str("--out"), path, idx, attrs);
+    store::write_index_file(a.str("--out"), path, idx.tables, index_summary(idx), attrs);
   else
-    store::write_index(path, idx, attrs);
+    store::write_index(path, idx.tables, index_summary(idx), attrs);
 
   if (a.has("--csv")) {
     const std::filesystem::path dir = a.str("--csv");

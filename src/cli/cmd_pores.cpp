@@ -20,6 +20,8 @@
 #include "pores/pore_network.hpp"
 #include "pores/pore_stats.hpp"
 #include "store/atomic_file.hpp"
+#include "store/bed_file.hpp"
+#include "store/h5.hpp"
 #include "store/pores_io.hpp"
 #include "store/store.hpp"
 
@@ -220,7 +222,7 @@ int cmd_pores(const std::vector<std::string>& argv) {
   if (!(o.depth_cap_d_L > 0)) a.fail("--depth-cap must be > 0 d_L");
   o.seed = a.u64("--seed", 1);
 
-  const bool h5in = store::is_hdf5_file(in);
+  const bool h5in = h5::is_hdf5_file(in);
   if (a.has("--write") && !h5in) a.fail("--write needs an HDF5 bed file or store; '" + in + "' is a text bed");
   std::vector<std::string> ids{a.str("--bed-id", "")};
   if (h5in && !a.has("--bed-id")) ids = store::bed_ids_h5(in);
@@ -232,7 +234,7 @@ int cmd_pores(const std::vector<std::string>& argv) {
 
   json all = json::array();
   for (const std::string& id : ids) {
-    const Bed bed = load_bed_file(in, id);
+    const Bed bed = store::load_bed_file(in, id);
     store::PoresRecord rec;
     pores::PoreNetwork net;
     json j = analyse(bed, in, o, rec, net);

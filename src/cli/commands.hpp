@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "bed/bed.hpp"
-
 namespace rodperc::cli {
 
 struct Command {
@@ -21,10 +19,6 @@ struct Command {
 
 const std::vector<Command>& commands();
 const Command* find_command(const std::string& name);
-
-// A bed from a bed file, a store (HDF5, by signature) or a text file. RuntimeFailure (exit 1)
-// when the file cannot be read; InputError (exit 2) when its content is malformed.
-Bed load_bed_file(const std::string& path, const std::string& bed_id = "");
 
 int cmd_bed(const std::vector<std::string>& args);
 int cmd_run(const std::vector<std::string>& args);

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "store/h5.hpp"
 #include "store/store.hpp"
 
 namespace rodperc::cli {
@@ -12,7 +13,7 @@ store::StoreLock guard_output(const std::string& out, bool force, const std::str
   if (!std::filesystem::exists(out, ec)) return {};
   if (std::filesystem::is_directory(out, ec)) throw InputError(cmd + ": " + flag + " " + out + " is a directory");
   std::string kind;
-  if (store::is_hdf5_file(out)) {
+  if (h5::is_hdf5_file(out)) {
     try {
       store::StoreReader r(out);
       kind = r.info().kind;

@@ -3,7 +3,7 @@
 //
 //   std::vector<index::IndexTask> tasks = ...;           // every row: its result when finished
 //   index::StoreIndex idx = index::build_index(tasks);   // the tables
-//   store::write_index(path, idx);                       // into the store's /index group
+//   store::write_index(path, idx.tables, summary);       // into the store's /index group
 //
 // Tables (one row each):
 //   tasks      per finished task;

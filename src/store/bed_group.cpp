@@ -74,6 +74,36 @@ std::vector<Item> items(BedBuffers& b) {
   };
 }
 
+// Every statistic stored with a bed, as (buffer member, BedStats member), in one list that
+// packing and reading both walk (box and n come from the bed's own datasets).
+template <class B, class S, class F>
+void for_each_stat(B& b, S& s, F&& f) {
+  f(b.phi, s.phi);
+  f(b.r_max, s.r_max);
+  f(b.g_r_centres, s.g_r_centres);
+  f(b.g_r, s.g_r);
+  f(b.g_peak_r, s.g_peak_r);
+  f(b.g_peak, s.g_peak);
+  f(b.nn_gap, s.nn_gap);
+  f(b.nn_distance, s.nn_distance);
+  f(b.median_nn_gap, s.median_nn_gap);
+  f(b.median_nn_distance, s.median_nn_distance);
+  f(b.gap_hist, s.gap_hist);
+  f(b.gap_hist_lo, s.gap_hist_lo);
+  f(b.gap_hist_width, s.gap_hist_width);
+  f(b.max_overlap, s.max_overlap);
+  f(b.overlapping_pairs, s.overlapping_pairs);
+}
+
+// A scalar or a vector, converting the element type (long <-> int64 on disk).
+template <class T, class U>
+void copy_value(T& to, const U& from) {
+  if constexpr (requires { from.begin(); })
+    to.assign(from.begin(), from.end());
+  else
+    to = static_cast<T>(from);
+}
+
 BedBuffers pack(const Bed& bed, const BedStats& st) {
   BedBuffers b;
   const std::size_t n = bed.size();
@@ -85,21 +115,7 @@ BedBuffers pack(const Bed& bed, const BedStats& st) {
     b.diameters[i] = bed.d[i];
   }
   b.box = {bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L};
-  b.phi = st.phi;
-  b.r_max = st.r_max;
-  b.g_r_centres = st.g_r_centres;
-  b.g_r = st.g_r;
-  b.g_peak_r = st.g_peak_r;
-  b.g_peak = st.g_peak;
-  b.nn_gap = st.nn_gap;
-  b.nn_distance = st.nn_distance;
-  b.median_nn_gap = st.median_nn_gap;
-  b.median_nn_distance = st.median_nn_distance;
-  b.gap_hist.assign(st.gap_hist.begin(), st.gap_hist.end());
-  b.gap_hist_lo = st.gap_hist_lo;
-  b.gap_hist_width = st.gap_hist_width;
-  b.max_overlap = st.max_overlap;
-  b.overlapping_pairs = st.overlapping_pairs;
+  for_each_stat(b, st, [](auto& buf, const auto& stat) { copy_value(buf, stat); });
   return b;
 }
 
@@ -329,127 +345,13 @@ BedStats read_bed_stats_group(hid_t beds, const std::string& id, const std::stri
   const BedBuffers b = read_buffers(g, F);
   BedStats s;
   s.n = b.diameters.size();
-  s.phi = b.phi;
   s.box.Lx_d_L = b.box[0];
   s.box.Ly_d_L = b.box[1];
   s.box.Lz_d_L = b.box[2];
-  s.r_max = b.r_max;
-  s.g_r_centres = b.g_r_centres;
-  s.g_r = b.g_r;
-  s.g_peak_r = b.g_peak_r;
-  s.g_peak = b.g_peak;
-  s.nn_gap = b.nn_gap;
-  s.nn_distance = b.nn_distance;
-  s.median_nn_gap = b.median_nn_gap;
-  s.median_nn_distance = b.median_nn_distance;
-  s.gap_hist_lo = b.gap_hist_lo;
-  s.gap_hist_width = b.gap_hist_width;
-  s.gap_hist.assign(b.gap_hist.begin(), b.gap_hist.end());
-  s.max_overlap = b.max_overlap;
-  s.overlapping_pairs = static_cast<long>(b.overlapping_pairs);
+  for_each_stat(b, s, [](const auto& buf, auto& stat) { copy_value(stat, buf); });
   return s;
 }
 
 }  // namespace detail
-
-// ---- standalone bed files ----
-
-namespace {
-constexpr const char* kBedFormat = "rodperc-bed";
-
-struct OpenBeds {
-  Hid file, beds;
-  std::string id;
-};
-
-OpenBeds open_beds(const std::string& path, const std::string& bed_id) {
-  h5::init();
-  {
-    FILE* fp = std::fopen(path.c_str(), "rb");
-    if (!fp) throw RuntimeFailure("cannot open bed file '" + path + "': " + std::strerror(errno));
-    std::fclose(fp);
-  }
-  if (!is_hdf5_file(path)) throw InputError("'" + path + "' is not an HDF5 file");
-  OpenBeds o;
-  Hid fapl = h5::file_access(false, MPI_COMM_SELF, path);
-  o.file = Hid(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl));
-  if (!o.file.valid()) h5::fail("opening", path);
-  const std::string fmt = h5::has_attr(o.file, "format") ? h5::attr_string(o.file, "format", path) : "";
-  if (fmt != kBedFormat && fmt != "rodperc-store")
-    throw InputError("'" + path + "' is neither a rodperc bed file nor a rodperc store");
-  // The /beds part is unchanged since format 2 (3 added /trace to stores): beds of version 2
-  // files still load.
-  constexpr std::int64_t kOldestBedVersion = 2;
-  const std::int64_t ver = h5::attr_int(o.file, "format_version", path);
-  if (ver < kOldestBedVersion || ver > kStoreFormatVersion)
-    throw InputError("'" + path + "' has format version " + std::to_string(ver) + "; this rodperc reads beds of " +
-                     std::to_string(kOldestBedVersion) + " to " + std::to_string(kStoreFormatVersion));
-  o.beds = h5::open_group(o.file, "beds", path);
-  const auto ids = h5::read_strings(o.beds, "ids", path);
-  if (!bed_id.empty()) {
-    if (std::find(ids.begin(), ids.end(), bed_id) == ids.end())
-      throw InputError("'" + path + "' has no bed '" + bed_id + "'");
-    o.id = bed_id;
-  } else if (ids.size() == 1) {
-    o.id = ids[0];
-  } else {
-    std::string list;
-    for (const auto& i : ids) list += (list.empty() ? "" : ", ") + i;
-    throw InputError("'" + path + "' holds " + std::to_string(ids.size()) + " beds (" + list +
-                     "): choose one by its id");
-  }
-  return o;
-}
-
-void close_file(Hid& f, const std::string& path) {
-  if (!f.valid()) return;
-  h5::check_status(H5Fclose(f.release()), "closing", path);
-}
-}  // namespace
-
-void write_bed_h5(const Bed& bed, const std::string& path, const Material* material) {
-  h5::init();
-  const BedSlot slot = bed_slot(bed);
-  const BedStats stats = compute_bed_stats(bed, slot.stats_r_max_d_L, slot.stats_bins);
-  TempPath tmp(path);
-  {
-    Hid fapl = h5::file_access(false, MPI_COMM_SELF, tmp.path());
-    Hid f(H5Fcreate(tmp.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
-    if (!f.valid()) h5::fail("creating", path);
-    const std::string& F = path;
-    h5::attr(f, "format", kBedFormat, F);
-    h5::attr(f, "format_version", kStoreFormatVersion, F);
-    h5::attr(f, "code_version", kCodeVersion, F);
-    h5::attr(f, "layout_doc", "docs/store_layout.md of rodperc (section Beds)", F);
-    if (material) detail::write_material_attrs(f, *material, F);
-    {
-      Hid beds = h5::create_group(f, "beds", F);
-      Hid st = h5::string_type(kIdWidth);
-      Hid ids = h5::create_dataset(beds, "ids", st, {1}, "", "bed ids; bed b lives in /beds/<ids[b]>", F);
-      auto buf = h5::pack_strings({slot.id}, kIdWidth, "bed id");
-      h5::write_whole(ids, st, buf.data(), F);
-      detail::create_bed_group(beds, slot, F);
-      detail::write_bed_group(beds, slot, bed, stats, F);
-    }
-    close_file(f, path);
-  }
-  tmp.commit();
-}
-
-Bed read_bed_h5(const std::string& path, const std::string& bed_id) {
-  OpenBeds o = open_beds(path, bed_id);
-  Bed b = detail::read_bed_group(o.beds, o.id, path);
-  o.beds.reset();
-  close_file(o.file, path);
-  return b;
-}
-
-BedStats read_bed_stats_h5(const std::string& path, const std::string& bed_id) {
-  OpenBeds o = open_beds(path, bed_id);
-  BedStats s = detail::read_bed_stats_group(o.beds, o.id, path);
-  o.beds.reset();
-  close_file(o.file, path);
-  return s;
-}
 
 }  // namespace rodperc::store

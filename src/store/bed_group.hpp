@@ -6,8 +6,9 @@
 #include <string>
 
 #include "bed/bed.hpp"
+#include "bed/bed_stats.hpp"
 #include "store/h5.hpp"
-#include "store/store.hpp"
+#include "store/layout.hpp"
 
 namespace rodperc::store::detail {
 
@@ -23,9 +24,7 @@ TaskStatus verify_bed_group(hid_t beds, const std::string& id, const std::string
 Bed read_bed_group(hid_t beds, const std::string& id, const std::string& file);
 BedStats read_bed_stats_group(hid_t beds, const std::string& id, const std::string& file);
 
-// Completion records: [magic, checksum, state, bytes] (u64 x 4).
-constexpr std::uint64_t kRecordMagic = 0x31504d4f43504452ULL;  // "RDPCOMP1" little-endian
-enum RecordState : std::uint64_t { kRecDone = 1, kRecFailedWithData = 2, kRecFailedNoData = 3 };
+// Completion records: kRecordMagic and RecordState (layout.hpp).
 
 // Material attributes on an object (root of a store, or a bed group).
 void write_material_attrs(hid_t obj, const Material& m, const std::string& file);

@@ -2,6 +2,7 @@
 
 #include "store/test_hooks.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -378,6 +379,16 @@ std::string unpack_string(const char* p, std::size_t width) {
   std::size_t n = 0;
   while (n < width && p[n] != '\0') ++n;
   return std::string(p, n);
+}
+
+bool is_hdf5_file(const std::string& path) {
+  FILE* fp = std::fopen(path.c_str(), "rb");
+  if (!fp) return false;
+  unsigned char sig[8] = {};
+  const std::size_t n = std::fread(sig, 1, 8, fp);
+  std::fclose(fp);
+  static const unsigned char want[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  return n == 8 && std::memcmp(sig, want, 8) == 0;
 }
 
 }  // namespace rodperc::h5

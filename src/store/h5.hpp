@@ -2,13 +2,7 @@
 // Thin RAII and error layer over the HDF5 1.10 C API, shared by the store and the bed files.
 // Every failing call throws H5Error (a RuntimeFailure) whose message names the operation, the
 // file and HDF5's innermost reason; HDF5's own printing of its error stack is switched off.
-// The C API only: Open MPI's deprecated C++ bindings would need libmpi_cxx.
-#ifndef OMPI_SKIP_MPICXX
-#define OMPI_SKIP_MPICXX 1
-#endif
-#ifndef MPICH_SKIP_MPICXX
-#define MPICH_SKIP_MPICXX 1
-#endif
+// (The C API only: CMake defines OMPI_SKIP_MPICXX for every target.)
 #include <hdf5.h>
 
 #include <cstdint>
@@ -26,6 +20,9 @@ struct H5Error : RuntimeFailure {
 // Once per process: HDF5_USE_FILE_LOCKING=FALSE unless the user set it, H5open, silence the
 // automatic error stack printing. Every function here calls it.
 void init();
+
+// True when `path` starts with the HDF5 signature (false when it cannot be read).
+bool is_hdf5_file(const std::string& path);
 
 // The innermost message of HDF5's current error stack ("" when empty).
 std::string last_error();

@@ -13,7 +13,7 @@
 #include "store/h5.hpp"
 #include "store/atomic_file.hpp"
 #include "store/space.hpp"
-#include "store/store.hpp"
+#include "store/layout.hpp"
 #include "store/store_lock.hpp"
 
 namespace rodperc::store {
@@ -52,7 +52,7 @@ std::vector<std::string> split(const std::string& s) {
 
 Hid open_store(const std::string& path, bool write) {
   h5::init();
-  if (!is_hdf5_file(path)) {
+  if (!h5::is_hdf5_file(path)) {
     if (::access(path.c_str(), F_OK) != 0 && errno == ENOENT) throw InputError("store '" + path + "' does not exist");
     if (::access(path.c_str(), R_OK) != 0)
       throw RuntimeFailure("cannot open store '" + path + "': " + std::strerror(errno));
@@ -67,7 +67,7 @@ Hid open_store(const std::string& path, bool write) {
   } catch (const std::exception&) {
     fmt = "(not a string)";
   }
-  if (fmt != "rodperc-store" && fmt != kIndexFileFormat) throw InputError("'" + path + "' is not a rodperc store");
+  if (fmt != kStoreFormat && fmt != kIndexFileFormat) throw InputError("'" + path + "' is not a rodperc store");
   return f;
 }
 
@@ -145,9 +145,9 @@ namespace {
 
 // Bytes the new /index will take: its data plus about 2 KB of metadata per dataset, doubled
 // for the B-tree and heap growth of the groups (generous: this only sizes a reservation).
-std::uint64_t index_bytes(const index::StoreIndex& idx) {
+std::uint64_t index_bytes(const std::vector<Table>& tables) {
   std::uint64_t b = 256 * 1024;
-  for (const Table& t : idx.tables)
+  for (const Table& t : tables)
     for (const Column& c : t.columns) {
       std::size_t w = 8;
       if (c.kind == Column::Kind::Str)
@@ -157,23 +157,24 @@ std::uint64_t index_bytes(const index::StoreIndex& idx) {
   return 2 * b;
 }
 
-void write_index_group(hid_t f, const index::StoreIndex& idx, const IndexAttributes& attrs, const std::string& F) {
+void write_index_group(hid_t f, const std::vector<Table>& tables, const IndexSummary& sum, const IndexAttributes& attrs,
+                       const std::string& F) {
   if (h5::exists(f, kTmpGroup))
     h5::check_status(H5Ldelete(f, kTmpGroup, H5P_DEFAULT), "removing a leftover /index.tmp", F);
   {
     Hid g = h5::create_group(f, kTmpGroup, F);
     h5::attr(g, "format", kIndexFormat, F);
-    h5::attr(g, "index_version", static_cast<std::int64_t>(index::kIndexVersion), F);
+    h5::attr(g, "index_version", static_cast<std::int64_t>(sum.index_version), F);
     h5::attr(g, "code_version", std::string(kCodeVersion), F);
     h5::attr(g, "layout_doc", "docs/index.md", F);
-    h5::attr(g, "tasks_used", static_cast<std::int64_t>(idx.tasks_used), F);
-    h5::attr(g, "tasks_excluded", static_cast<std::int64_t>(idx.tasks_excluded), F);
-    h5::attr(g, "unfitted", static_cast<std::int64_t>(idx.unfitted.size()), F);
-    h5::attr(g, "R_p", idx.params.R_p, F);
+    h5::attr(g, "tasks_used", sum.tasks_used, F);
+    h5::attr(g, "tasks_excluded", sum.tasks_excluded, F);
+    h5::attr(g, "unfitted", sum.unfitted, F);
+    h5::attr(g, "R_p", sum.R_p, F);
     for (const auto& [k, v] : attrs.text) h5::attr(g, k, v, F);
     for (const auto& [k, v] : attrs.numbers) h5::attr(g, k, v, F);
     std::vector<std::string> names;
-    for (const Table& t : idx.tables) {
+    for (const Table& t : tables) {
       write_table(g, t, F);
       names.push_back(t.name);
     }
@@ -195,7 +196,8 @@ void close_file(Hid& f, const std::string& F) {
 
 }  // namespace
 
-void write_index(const std::string& path, const index::StoreIndex& idx, const IndexAttributes& attrs) {
+void write_index(const std::string& path, const std::vector<Table>& tables, const IndexSummary& summary,
+                 const IndexAttributes& attrs) {
   StoreLock lock = StoreLock::acquire(path, "index");
   {
     Hid probe = open_store(path, false);  // InputError for a foreign file, before any reservation
@@ -203,13 +205,13 @@ void write_index(const std::string& path, const index::StoreIndex& idx, const In
   // The space the new index takes is reserved first (or found missing) while the store is
   // still untouched: a full disk refuses here instead of failing half way through HDF5
   // metadata writes, which would leave a store that no longer opens.
-  const std::uint64_t need = index_bytes(idx);
+  const std::uint64_t need = index_bytes(tables);
   std::error_code ec;
   const std::uint64_t size = std::filesystem::file_size(path, ec);
   require_space(path, need, size + need, "rodperc index of '" + path + "'");
   reserve_past_end(path, need, "rodperc index of '" + path + "'");
   Hid f = open_store(path, true);
-  write_index_group(f, idx, attrs, path);
+  write_index_group(f, tables, summary, attrs, path);
   close_file(f, path);
   // Give back the reserved blocks the index did not use (a truncate to the same size drops
   // the allocation past the end of the file); best effort.
@@ -217,8 +219,8 @@ void write_index(const std::string& path, const index::StoreIndex& idx, const In
   if (!ec) (void)::truncate(path.c_str(), static_cast<off_t>(now));
 }
 
-void write_index_file(const std::string& out, const std::string& store_path, const index::StoreIndex& idx,
-                      const IndexAttributes& attrs) {
+void write_index_file(const std::string& out, const std::string& store_path, const std::vector<Table>& tables,
+                      const IndexSummary& summary, const IndexAttributes& attrs) {
   h5::init();
   TempPath tmp(out);
   {
@@ -227,7 +229,7 @@ void write_index_file(const std::string& out, const std::string& store_path, con
     if (!f.valid()) h5::fail("creating the index file", out);
     h5::attr(f, "format", kIndexFileFormat, out);
     h5::attr(f, "store", store_path, out);
-    write_index_group(f, idx, attrs, out);
+    write_index_group(f, tables, summary, attrs, out);
     close_file(f, out);
   }
   tmp.commit();

@@ -12,11 +12,11 @@
 // untouched: the way to index a store a sweep is writing. HDF5 does not reuse the space of a removed
 // group, so every rewrite leaves the size of the previous index unused in the file
 // (`h5repack` reclaims it).
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
-#include "index/campaign_index.hpp"
 #include "index/table.hpp"
 
 namespace rodperc::store {
@@ -26,14 +26,23 @@ struct IndexAttributes {
   std::map<std::string, double> numbers;     // f64 attributes of /index
 };
 
+// What /index records besides its tables (attributes written before IndexAttributes): the
+// index version and the counts of the build (index::StoreIndex has them).
+struct IndexSummary {
+  int index_version = 0;
+  std::int64_t tasks_used = 0, tasks_excluded = 0, unfitted = 0;
+  double R_p = 0;
+};
+
 // Replaces /index of the store at `path`. InputError when the file is not a rodperc store;
 // RuntimeFailure (H5Error) when it cannot be written or another process holds the lock.
-void write_index(const std::string& path, const index::StoreIndex& idx, const IndexAttributes& attrs = {});
+void write_index(const std::string& path, const std::vector<index::Table>& tables, const IndexSummary& summary,
+                 const IndexAttributes& attrs = {});
 
 // The same /index group into a new file `out` (format "rodperc-index-file", attribute "store"),
 // written under a temporary name and renamed; the store is only read.
-void write_index_file(const std::string& out, const std::string& store_path, const index::StoreIndex& idx,
-                      const IndexAttributes& attrs = {});
+void write_index_file(const std::string& out, const std::string& store_path, const std::vector<index::Table>& tables,
+                      const IndexSummary& summary, const IndexAttributes& attrs = {});
 
 // True when the store has a complete /index.
 bool has_index(const std::string& path);

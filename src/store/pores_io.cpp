@@ -13,7 +13,7 @@
 #include "core/version.hpp"
 #include "pores/pore_geometry.hpp"
 #include "store/h5.hpp"
-#include "store/store.hpp"
+#include "store/layout.hpp"
 
 namespace rodperc::store {
 
@@ -53,7 +53,7 @@ class Flock {
 
 Hid open_beds_file(const std::string& path, bool write) {
   h5::init();
-  if (!is_hdf5_file(path)) {
+  if (!h5::is_hdf5_file(path)) {
     if (::access(path.c_str(), R_OK) != 0) throw RuntimeFailure("cannot open '" + path + "': " + std::strerror(errno));
     throw InputError("'" + path + "' is not an HDF5 file");
   }
@@ -61,7 +61,7 @@ Hid open_beds_file(const std::string& path, bool write) {
   Hid f(H5Fopen(path.c_str(), write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl));
   if (!f.valid()) h5::fail(write ? "opening for writing its pore network" : "opening", path);
   const std::string fmt = h5::has_attr(f, "format") ? h5::attr_string(f, "format", path) : "";
-  if (fmt != "rodperc-bed" && fmt != "rodperc-store")
+  if (fmt != "rodperc-bed" && fmt != kStoreFormat)
     throw InputError("'" + path + "' is neither a rodperc bed file nor a rodperc store");
   return f;
 }

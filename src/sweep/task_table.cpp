@@ -39,7 +39,7 @@ json task_canonical_json(const TaskInput& in, const BedProtocol& bed) {
   return json{{"rodperc_task", 1},
               {"R", in.size_ratio},
               {"A", in.A},
-              {"Lstar", round12(in.A / in.size_ratio)},
+              {"Lstar", Lstar_key(in.A, in.size_ratio)},
               {"n", in.n},
               {"seed", in.seed},
               {"material", material_to_json(in.material)},
@@ -51,6 +51,13 @@ std::string task_id(const TaskInput& in, const BedProtocol& bed) {
   return hex16(fnv1a64(task_canonical_json(in, bed).dump()));
 }
 
+Task on_given_bed(const Task& t, const std::string& bed_id) {
+  Task r = t;
+  r.id = hex16(fnv1a64(task_canonical_json(t.input, t.bed.protocol).dump() + "|bed:" + bed_id));
+  r.bed.id = bed_id;
+  return r;
+}
+
 Task make_task(const TaskInput& in, const BedProtocol& bed_protocol, int index) {
   const RodGeometry g =
       RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction, in.run.mass_model());
@@ -59,7 +66,7 @@ Task make_task(const TaskInput& in, const BedProtocol& bed_protocol, int index) 
   t.input = in;
   t.input.n = g.n;
   t.input.A = g.A;  // 1 for spheres, min(A, n) within from_A's tolerance
-  t.Lstar = round12(g.A / in.size_ratio);
+  t.Lstar = Lstar_key(g.A, in.size_ratio);
   t.bed.protocol = bed_protocol;
   t.bed.protocol.seed = in.seed;
   t.bed.id = bed_protocol_id(t.bed.protocol, in.material);
@@ -150,7 +157,7 @@ TaskTable expand(const SweepSpec& spec) {
         for (int n : g.n) {
           TaskInput in = base;
           in.size_ratio = g.R[i];
-          in.A = g.by_Lstar ? round12(g.values[j] * g.R[i]) : g.values[j];
+          in.A = g.by_Lstar ? A_of_Lstar(g.values[j], g.R[i]) : g.values[j];
           in.n = n;
           // The geometry does not depend on the seed: check it once per combination.
           const std::string where = g.path + "/" + key + "/" + std::to_string(j);
@@ -179,7 +186,7 @@ TaskTable expand(const SweepSpec& spec) {
   for (const auto& e : spec.tasks) {
     TaskInput in = base;
     in.size_ratio = e.R;
-    in.A = e.by_Lstar ? round12(e.value * e.R) : e.value;
+    in.A = e.by_Lstar ? A_of_Lstar(e.value, e.R) : e.value;
     in.n = e.n;
     in.seed = e.seed;
     in.run = apply_run_override(spec.run, e);

@@ -24,7 +24,7 @@ struct Task {
   int index = 0;     // position in the full expansion of its sweep
   std::string id;    // 16 lower-case hex digits
   TaskInput input;   // n resolved (never kAutoN), A canonical (1 for spheres)
-  double Lstar = 0;  // round12(A / R), for display and grouping by (R, L*)
+  double Lstar = 0;  // Lstar_key(A, R), for display and grouping by (R, L*)
   BedKey bed;
   std::int64_t est_rod_steps = 0;  // n_rods * ceil(t_end / dt): an upper bound (no freezing)
   std::string origin;              // JSON path that produced it ("/grid/1", "/tasks/0")
@@ -53,6 +53,11 @@ TaskTable expand(const SweepSpec& spec);
 // with RodGeometry::from_A (InputError), resolves n = auto, sets the bed seed to in.seed,
 // computes the id and the cost. bed_protocol.seed is ignored.
 Task make_task(const TaskInput& in, const BedProtocol& bed_protocol, int index = 0);
+
+// The same task on a bed the user gave (`rodperc run --bed`) instead of its protocol's: the id
+// names the inputs and the bed actually used (a hash of the canonical JSON and the bed id),
+// and the task's bed is that bed.
+Task on_given_bed(const Task& t, const std::string& bed_id);
 
 // Canonical JSON of a task's physical inputs, the text its id hashes.
 nlohmann::json task_canonical_json(const TaskInput& in, const BedProtocol& bed);

@@ -1,0 +1,23 @@
+#pragma once
+// Standalone bed files (`rodperc bed`): format "rodperc-bed", one bed under /beds/<id>, in the
+// same group layout as a store's beds (bed_group.hpp).
+#include <string>
+
+#include "bed/bed.hpp"
+#include "bed/bed_stats.hpp"
+#include "core/units.hpp"
+
+namespace rodperc::store {
+
+// Computes the bed statistics, writes to `<path>.tmp-XXXXXX` and renames.
+void write_bed_h5(const Bed& bed, const std::string& path, const Material* material = nullptr);
+// A bed file or a store (`bed_id` picks one when the store holds several), bit-exact.
+Bed read_bed_h5(const std::string& path, const std::string& bed_id = "");
+BedStats read_bed_stats_h5(const std::string& path, const std::string& bed_id = "");
+
+// A bed from a bed file, a store (HDF5, by signature) or a text file. RuntimeFailure (exit 1)
+// when the file cannot be read; InputError (exit 2) when it is missing or its content is
+// malformed.
+Bed load_bed_file(const std::string& path, const std::string& bed_id = "");
+
+}  // namespace rodperc::store
