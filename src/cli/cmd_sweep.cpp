@@ -20,13 +20,6 @@ namespace {
 constexpr int kExitInterrupted = 3;
 constexpr int kExitSomeFailed = 4;
 
-void bcast_text(std::string& s) {
-  long long n = static_cast<long long>(s.size());
-  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-  s.resize(static_cast<std::size_t>(n));
-  if (n) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
-}
-
 int run(const std::vector<std::string>& argv, int rank) {
   Args a("sweep",
          "mpirun -n P rodperc sweep SWEEP --store FILE [options]\n"
@@ -70,49 +63,33 @@ int run(const std::vector<std::string>& argv, int rank) {
   // The sweep (and manifest) text: from the files, or from the store on --resume. Rank 0
   // reads, everyone parses the same text.
   std::string sweep_text, manifest_text, source;
-  int err = 0;
-  std::string msg;
-  if (rank == 0) {
-    try {
-      if (a.has("--resume")) {
-        store::StoreReader r(opt.store_path);
-        sweep_text = r.meta("sweep");
-        manifest_text = r.meta("manifest");
-        if (sweep_text.empty()) throw InputError("--resume " + opt.store_path + ": the store records no sweep (a single-task store?)");
-        source = opt.store_path + ":/meta/sweep";
-      } else if (a.has("--manifest")) {
-        std::FILE* f = std::fopen(a.str("--manifest").c_str(), "rb");
-        if (!f) throw InputError("--manifest " + a.str("--manifest") + ": cannot be read");
-        char buf[65536];
-        for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) manifest_text.append(buf, n);
-        std::fclose(f);
-        source = a.str("--manifest");
-        (void)parse_manifest(manifest_text, source);  // validates every entry
-      } else {
-        (void)SweepSpec::from_file(a.str("SWEEP"));  // validates with JSON paths
-        std::FILE* f = std::fopen(a.str("SWEEP").c_str(), "rb");
-        char buf[65536];
-        for (std::size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;) sweep_text.append(buf, n);
-        if (f) std::fclose(f);
-        source = a.str("SWEEP");
-      }
-    } catch (const InputError& e) {
-      err = 2;
-      msg = e.what();
-    } catch (const std::exception& e) {
-      err = 1;
-      msg = e.what();
+  campaign::on_root_agreed(MPI_COMM_WORLD, [&] {
+    if (a.has("--resume")) {
+      store::StoreReader r(opt.store_path);
+      sweep_text = r.meta("sweep");
+      manifest_text = r.meta("manifest");
+      if (sweep_text.empty()) throw InputError("--resume " + opt.store_path + ": the store records no sweep (a single-task store?)");
+      source = opt.store_path + ":/meta/sweep";
+    } else if (a.has("--manifest")) {
+      std::FILE* f = std::fopen(a.str("--manifest").c_str(), "rb");
+      if (!f) throw InputError("--manifest " + a.str("--manifest") + ": cannot be read");
+      char buf[65536];
+      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) manifest_text.append(buf, n);
+      std::fclose(f);
+      source = a.str("--manifest");
+      (void)parse_manifest(manifest_text, source);  // validates every entry
+    } else {
+      (void)SweepSpec::from_file(a.str("SWEEP"));  // validates with JSON paths
+      std::FILE* f = std::fopen(a.str("SWEEP").c_str(), "rb");
+      char buf[65536];
+      for (std::size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;) sweep_text.append(buf, n);
+      if (f) std::fclose(f);
+      source = a.str("SWEEP");
     }
-  }
-  MPI_Bcast(&err, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  if (err) {
-    bcast_text(msg);
-    if (err == 2) throw InputError("sweep: " + msg);
-    throw campaign::AgreedFailure("sweep: " + msg);
-  }
-  bcast_text(sweep_text);
-  bcast_text(manifest_text);
-  bcast_text(source);
+  }, "sweep: ");
+  campaign::bcast_string(sweep_text, MPI_COMM_WORLD);
+  campaign::bcast_string(manifest_text, MPI_COMM_WORLD);
+  campaign::bcast_string(source, MPI_COMM_WORLD);
 
   SweepSpec spec;
   TaskTable table;

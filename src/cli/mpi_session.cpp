@@ -1,12 +1,5 @@
 #include "cli/mpi_session.hpp"
 
-// The C API only: Open MPI's deprecated C++ bindings would need libmpi_cxx.
-#ifndef OMPI_SKIP_MPICXX
-#define OMPI_SKIP_MPICXX 1
-#endif
-#ifndef MPICH_SKIP_MPICXX
-#define MPICH_SKIP_MPICXX 1
-#endif
 #include <mpi.h>
 
 namespace rodperc::cli {
