@@ -14,6 +14,7 @@
 
 #include "bed/bed_protocol.hpp"
 #include "core/units.hpp"
+#include "store/bed_file.hpp"
 #include "store/store.hpp"
 
 namespace fs = std::filesystem;
@@ -210,10 +211,10 @@ TEST(CliRun, MissingBedExitsTwoUnreadableBedExitsOne) {
   expect_no_output("nobed.h5");
 }
 
-TEST(CliRun, NumericalFailureIsRecordedAndExitsOne) {
+TEST(CliRun, NumericalFailureIsRecordedAndExitsFour) {
   const Out r = cli("run --R 7 --Lstar 0.43 --rods 3 --t-end 8 --dt-fraction 3 --bed '" + bed_file() + "' --out " +
                         p("failed.h5"));
-  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.code, 4) << r.err;  // docs/errors.md: the task failed numerically
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_EQ(r.err.rfind("rodperc: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find("failed"), std::string::npos) << r.err;
@@ -223,6 +224,42 @@ TEST(CliRun, NumericalFailureIsRecordedAndExitsOne) {
   const json t = json::parse(s.out)["tasks"][0];
   EXPECT_EQ(t["status"], "failed");
   EXPECT_FALSE(t["failure_reason"].get<std::string>().empty());
+}
+
+// One executor (campaign::execute_task): a task that fails numerically leaves the same stored
+// state through `run` as through a one-task sweep: failed with its reason, no data, the same
+// checksum.
+TEST(CliRun, FailedTaskIsStoredAsByASweep) {
+  const Out r = cli("run --R 7 --Lstar 0.43 --seed 1 --rods 3 --t-end 8 --dt-fraction 3 --n-bed 300 --trace-rods 0 "
+                    "--quiet --out " + p("fail_run.h5"));
+  ASSERT_EQ(r.code, 4) << r.err;
+  {
+    std::ofstream f(dir() / "fail_sweep.json");
+    f << R"({"rodperc_sweep": 1, "name": "one-fails", "bed": {"n_bed": 300},
+             "run": {"n_rods": 3, "t_end_T": 8, "dt_fraction": 3},
+             "tasks": [{"R": 7, "Lstar": 0.43, "seed": 1}]})";
+  }
+  const Out s = cli("sweep " + p("fail_sweep.json") + " --store " + p("fail_sweep.h5") + " --quiet");
+  ASSERT_EQ(s.code, 4) << s.err;
+  rodperc::store::StoreReader a((dir() / "fail_run.h5").string()), b((dir() / "fail_sweep.h5").string());
+  ASSERT_EQ(a.info().tasks.size(), 1u);
+  ASSERT_EQ(b.info().tasks.size(), 1u);
+  EXPECT_EQ(a.info().kind, "task");
+  EXPECT_EQ(b.info().kind, "campaign");
+  EXPECT_EQ(a.info().tasks[0].id, b.info().tasks[0].id);
+  EXPECT_EQ(a.info().tasks[0].bed_id, b.info().tasks[0].bed_id);
+  const rodperc::store::TaskStatus sa = a.verify_task(0), sb = b.verify_task(0);
+  EXPECT_EQ(sa.state, rodperc::store::TaskState::Failed);
+  EXPECT_EQ(sb.state, rodperc::store::TaskState::Failed);
+  EXPECT_FALSE(sa.detail.empty());
+  EXPECT_EQ(sa.detail, sb.detail);
+  EXPECT_EQ(sa.checksum, sb.checksum);
+  EXPECT_EQ(sa.attempts, 1);
+  EXPECT_EQ(sb.attempts, 1);
+  const rodperc::TaskResult ra = a.read_task(0), rb = b.read_task(0);
+  EXPECT_TRUE(ra.rods.empty());  // no data: a failed task keeps its reason only
+  EXPECT_TRUE(rb.rods.empty());
+  EXPECT_EQ(ra.failure_reason, rb.failure_reason);
 }
 
 TEST(CliHelp, EverySubcommandHasHelp) {

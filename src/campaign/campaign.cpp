@@ -9,6 +9,8 @@
 
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
+#include "campaign/agreement.hpp"
+#include "campaign/execute_task.hpp"
 #include "campaign/polling.hpp"
 #include "campaign/progress.hpp"
 #include "campaign/protocol.hpp"
@@ -28,77 +30,39 @@ namespace {
 
 void on_stop_signal(int) { g_stop_requested.store(true); }
 
-// ---- agreement between ranks: rank 0 decides, everyone throws the same error ----
-
-void bcast_string(std::string& s, MPI_Comm comm) {
-  long long n = static_cast<long long>(s.size());
-  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, comm);
-  s.resize(static_cast<std::size_t>(n));
-  if (n) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, comm);
-}
-
-// Runs f on rank 0 only; an exception there is rethrown, with the same type, on every rank.
-template <class F>
-void on_root_agreed(MPI_Comm comm, F&& f) {
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  int kind = 0;  // 0 ok, 2 input error, 1 runtime failure
-  std::string msg;
-  if (rank == 0) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      kind = 2;
-      msg = e.what();
-    } catch (const std::exception& e) {
-      kind = 1;
-      msg = e.what();
-    }
-  }
-  MPI_Bcast(&kind, 1, MPI_INT, 0, comm);
-  if (kind == 0) return;
-  bcast_string(msg, comm);
-  if (kind == 2) throw InputError(msg);
-  throw AgreedFailure(msg);
-}
-
-// Every rank passes its own failure ("" if none); when any rank has one, every rank throws the
-// lowest failing rank's message.
-void agree_on_failure(MPI_Comm comm, const std::string& mine) {
-  int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
-  int who = mine.empty() ? size : rank;
-  MPI_Allreduce(MPI_IN_PLACE, &who, 1, MPI_INT, MPI_MIN, comm);
-  if (who == size) return;
-  std::string msg = mine;
-  long long n = static_cast<long long>(msg.size());
-  MPI_Bcast(&n, 1, MPI_LONG_LONG, who, comm);
-  msg.resize(static_cast<std::size_t>(n));
-  if (n) MPI_Bcast(msg.data(), static_cast<int>(n), MPI_CHAR, who, comm);
-  throw AgreedFailure(msg);
-}
-
 }  // namespace
 
 // Public (campaign.hpp): `rodperc plan` sizes the store from the same layout.
+store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& material,
+                                       const std::vector<Task>& tasks, const std::vector<store::BedSlot>& beds) {
+  store::StoreLayoutSpec s;
+  s.kind = kind;
+  s.material = material;
+  s.beds = beds;
+  std::map<std::string, int> bed_index;
+  for (std::size_t b = 0; b < beds.size(); ++b) bed_index.emplace(beds[b].id, static_cast<int>(b));
+  for (const Task& t : tasks) {
+    const auto it = bed_index.find(t.bed.id);
+    if (it == bed_index.end())
+      throw InputError("task " + t.id + ": its bed " + t.bed.id + " is not among the store's " +
+                       std::to_string(beds.size()) + " beds");
+    s.tasks.push_back({t.id, t.input, it->second});
+  }
+  return s;
+}
+
 store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
                                  const std::string& manifest) {
-  store::StoreLayoutSpec s;
-  s.kind = "campaign";
-  s.material = spec.material;
-  const auto beds = table.beds();
-  std::map<std::string, int> bed_index;
-  for (const BedKey& b : beds) {
+  std::vector<store::BedSlot> slots;
+  for (const BedKey& b : table.beds()) {
     store::BedSlot slot;
     slot.id = b.id;
     slot.n_spheres = b.protocol.n_bed;
     slot.origin = "protocol";
     slot.protocol = b.protocol;
-    bed_index[b.id] = static_cast<int>(s.beds.size());
-    s.beds.push_back(slot);
+    slots.push_back(slot);
   }
-  for (const Task& t : table.tasks) s.tasks.push_back({t.id, t.input, bed_index.at(t.bed.id)});
+  store::StoreLayoutSpec s = layout_of_tasks("campaign", spec.material, table.tasks, slots);
   s.meta["sweep"] = spec.to_json().dump(2);
   if (!manifest.empty()) s.meta["manifest"] = manifest;
   return s;
@@ -210,27 +174,11 @@ class TaskRunner {
     const Task& task = *by_id_.at(lay.id);
     const Bed& bed = bed_for(lay.bed_index, task);
     if (write_bed) w_.write_bed(lay.bed_index, bed, compute_bed_stats(bed));
-    w_.begin_task(row);
+    const Execution ex = execute_task(w_, row, bed, task.input, rank_);
     Report rep;
     rep.row = row;
-    // Only the computation can make a task fail; an exception from a store write below is the
-    // store's failure and propagates (the caller stops the campaign, the task stays pending).
-    TaskResult res;
-    std::string failure;
-    try {
-      res = run_task(bed, task.input);
-      if (res.status != "done") failure = res.failure_reason.empty() ? "failed" : res.failure_reason;
-    } catch (const std::exception& e) {
-      failure = e.what();
-    }
-    if (failure.empty()) {
-      w_.write_task(row, res, rank_);
-      rep.kind = static_cast<std::int64_t>(ReportKind::Done);
-      rep.trapped = res.trapped_count();
-    } else {
-      w_.mark_failed(row, failure, rank_);
-      rep.kind = static_cast<std::int64_t>(ReportKind::Failed);
-    }
+    rep.kind = static_cast<std::int64_t>(ex.done ? ReportKind::Done : ReportKind::Failed);
+    if (ex.done) rep.trapped = ex.result.trapped_count();
     return rep;
   }
   const std::set<int>& beds_held() const { return held_; }

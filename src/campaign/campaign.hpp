@@ -15,6 +15,7 @@
 #include <atomic>
 #include <string>
 
+#include "campaign/agreement.hpp"
 #include "core/error.hpp"
 #include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -41,27 +42,10 @@ struct Outcome {
   int ran = 0;          // tasks computed by this run
 };
 
-// A failure every rank of the campaign throws with the same message (a refused store, a second
-// writer, a store write error): rank 0 prints it once and every rank returns normally, so no
-// MPI_Abort is needed.
-struct AgreedFailure : RuntimeFailure {
-  using RuntimeFailure::RuntimeFailure;
-};
-
 // Set by SIGUSR1/SIGUSR2/SIGTERM handlers: the master stops handing out tasks, lets running ones
 // finish, and the run returns with pending > 0.
 extern std::atomic<bool> g_stop_requested;
 void install_stop_handlers();
-
-// Collective over `comm`. `rows_selected`: only these task ids run (empty: all of `table`).
-// Bad input (a store of another sweep or version, a foreign file, more ranks than tasks + 1)
-// throws InputError on every rank before anything is written. Rank 0 holds the store's lock
-// (store_lock.hpp) from before the store is checked until it is closed: a second writer gets
-// AgreedFailure naming the holder. A disk too small for the store fails before creation (or
-// when its space is reserved); a store write error on any rank stops the campaign like a stop
-// signal (running tasks finish, nothing is recorded as failed) and then throws AgreedFailure.
-// The store layout of a sweep's task table (what run_campaign creates).
-store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table, const std::string& manifest = "");
 
 // InputError when a worker's largest task does not fit this node's memory (workers_here
 // workers share it); RuntimeFailure when a new store does not fit the free disk at
@@ -70,11 +54,24 @@ void check_resources(const SweepSpec& spec, const TaskTable& table, const std::s
                      const std::string& store_path, int workers_here, bool store_exists,
                      const std::string& who = "sweep");
 
+// Collective over `comm`. `rows_selected`: only these task ids run (empty: all of `table`).
+// Bad input (a store of another sweep or version, a foreign file, more ranks than tasks + 1)
+// throws InputError on every rank before anything is written. Rank 0 holds the store's lock
+// (store_lock.hpp) from before the store is checked until it is closed: a second writer gets
+// AgreedFailure naming the holder. A disk too small for the store fails before creation (or
+// when its space is reserved); a store write error on any rank stops the campaign like a stop
+// signal (running tasks finish, nothing is recorded as failed) and then throws AgreedFailure.
 Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Options& opt,
                      MPI_Comm comm);
 
+// The store layout of tasks and their beds, the one way a task table becomes a store (a
+// campaign's, and the single task of `rodperc run`): the beds in order, each task in order
+// pointing at its bed by Task::bed.id (InputError when that bed is not among `beds`).
+store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& material,
+                                       const std::vector<Task>& tasks, const std::vector<store::BedSlot>& beds);
+
 // The store layout a campaign of `table` creates (tasks, beds, the sweep and manifest text).
 store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
-                                 const std::string& manifest);
+                                 const std::string& manifest = "");
 
 }  // namespace rodperc::campaign

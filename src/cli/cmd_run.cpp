@@ -11,12 +11,15 @@
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
 #include "cli/args.hpp"
+#include "campaign/campaign.hpp"
+#include "campaign/execute_task.hpp"
 #include "campaign/resources.hpp"
 #include "cli/commands.hpp"
 #include "cli/output_guard.hpp"
 #include "core/error.hpp"
 #include "dem/percolation_run.hpp"
 #include "store/atomic_file.hpp"
+#include "store/bed_file.hpp"
 #include "store/space.hpp"
 #include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -67,9 +70,14 @@ Args run_args() {
       .option("--gamma-n", "G_S", "normal dashpot [g/s]", "0.47")
       .option("--out", "FILE", "the store to write (HDF5); an existing file needs --force")
       .flag("--force", "replace an existing --out file (never a campaign store)")
-      .flag("--quiet", "no progress or final line");
+      .flag("--quiet", "no progress or final line")
+      .epilog("exit codes: 0 done, 2 bad input (nothing written), 1 runtime failure (nothing at --out),\n"
+              "4 the task failed numerically (recorded in --out as failed, with its reason and no data)");
   return a;
 }
+
+// docs/errors.md: the task failed numerically (the same code as a sweep with a failed task).
+constexpr int kExitTaskFailed = 4;
 
 bool stderr_is_tty() { return isatty(fileno(stderr)) != 0; }
 
@@ -88,7 +96,7 @@ int cmd_run(const std::vector<std::string>& argv) {
   if (a.has("--Lstar")) {
     const double Ls = a.number("--Lstar");
     if (!(Ls > 0)) a.fail("--Lstar = " + a.str("--Lstar") + " is invalid: L* must be > 0 (and >= 1/R)");
-    in.A = round12(Ls * in.size_ratio);
+    in.A = A_of_Lstar(Ls, in.size_ratio);
   } else {
     in.A = a.number("--A");
   }
@@ -141,14 +149,10 @@ int cmd_run(const std::vector<std::string>& argv) {
   // What the task will need, before anything is built: memory for its rods and the store's
   // bytes at --out (InputError / RuntimeFailure naming the keys).
   {
-    store::StoreLayoutSpec est;
-    est.kind = "task";
-    est.material = in.material;
-    store::BedSlot bs;
-    bs.id = "estimate";
+    store::BedSlot bs;  // the bed's size before it is loaded: 1 sphere stands for a --bed file
+    bs.id = task.bed.id;
     bs.n_spheres = a.has("--bed") ? 1 : protocol.n_bed;
-    est.beds.push_back(bs);
-    est.tasks.push_back({task.id, task.input, 0});
+    const store::StoreLayoutSpec est = campaign::layout_of_tasks("task", in.material, {task}, {bs});
     campaign::Resources res;
     try {
       res = campaign::estimate_resources(est);
@@ -167,41 +171,31 @@ int cmd_run(const std::vector<std::string>& argv) {
   // 2. The bed (unreadable file: runtime failure, exit 1).
   Bed bed;
   if (a.has("--bed")) {
-    bed = load_bed_file(a.str("--bed"), a.str("--bed-id", ""));
+    bed = store::load_bed_file(a.str("--bed"), a.str("--bed-id", ""));
   } else {
     if (!quiet && stderr_is_tty())
       std::fprintf(stderr, "rodperc run: building the bed of seed %llu (%d spheres)...\n",
                    static_cast<unsigned long long>(in.seed), protocol.n_bed);
     bed = build_bed(task.bed.protocol, in.material);
   }
-  std::string id = task.id;
-  if (a.has("--bed")) {
-    // The id names the inputs and the bed actually used.
-    id = hex16(fnv1a64(task_canonical_json(task.input, task.bed.protocol).dump() + "|bed:" + bed.id));
-  }
+  // The id names the inputs and the bed actually used.
+  if (a.has("--bed")) task = on_given_bed(task, bed.id);
+  const std::string& id = task.id;
   const BedStats stats = compute_bed_stats(bed);
 
-  // 3. The store: layout, bed, task.
-  store::StoreLayoutSpec spec;
-  spec.kind = "task";
-  spec.material = in.material;
-  spec.beds.push_back(store::bed_slot(bed));
-  store::TaskSlot slot;
-  slot.id = id;
-  slot.input = task.input;
-  slot.bed_index = 0;
-  spec.tasks.push_back(slot);
+  // 3. The store: the one-task campaign layout, the bed, the task (campaign::execute_task:
+  // a failed task is recorded with its reason and no data, as in a sweep).
+  const store::StoreLayoutSpec spec = campaign::layout_of_tasks("task", in.material, {task}, {store::bed_slot(bed)});
   store::StoreWriter w = store::StoreWriter::create(tmp.path(), spec);
   // Its blocks are allocated now: a disk too small fails here, not after the run.
   store::reserve_file(tmp.path(), std::filesystem::file_size(tmp.path()), "run: the store " + out);
   w.write_bed(0, bed, stats);
-  w.begin_task(0);
 
   const bool progress = !quiet && stderr_is_tty();
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
   const int n_rods = in.run.n_rods;
-  TaskResult res = run_task(bed, task.input, 0, -1, [&](int done) {
+  const campaign::Execution ex = campaign::execute_task(w, 0, bed, task.input, 0, [&](int done) {
     if (!progress) return;
     const auto now = std::chrono::steady_clock::now();
     if (done < n_rods && now - last < std::chrono::milliseconds(500)) return;
@@ -211,19 +205,20 @@ int cmd_run(const std::vector<std::string>& argv) {
                  el / done * (n_rods - done));
     if (done == n_rods) std::fputc('\n', stderr);
   });
-  w.write_task(0, res, 0);
   const store::TaskStatus st = w.verify_task(0);
   w.close();
   if (st.state != store::TaskState::Done && st.state != store::TaskState::Failed)
     throw RuntimeFailure("run: the store's task verifies as " + std::string(store::to_string(st.state)) +
                          (st.detail.empty() ? "" : ": " + st.detail));
   tmp.commit();
-  if (res.status != "done") {
-    // Recorded in the store (status failed, its reason); exit 1 so that scripts notice.
+  if (!ex.done) {
+    // Recorded in the store (status failed, its reason, no data); the exit code of a sweep
+    // with a failed task, so that scripts notice.
     std::fprintf(stderr, "rodperc: run: task %s failed (recorded in %s): %s\n", id.c_str(), out.c_str(),
-                 res.failure_reason.c_str());
-    return 1;
+                 ex.failure.c_str());
+    return kExitTaskFailed;
   }
+  const TaskResult& res = ex.result;
   if (!quiet)
     std::printf("rodperc run: wrote %s: task %s, %d rods, %d trapped, %.2f s\n", out.c_str(), id.c_str(),
                 static_cast<int>(res.rods.size()), res.trapped_count(), res.wall_s);

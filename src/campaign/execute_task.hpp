@@ -1,0 +1,26 @@
+#pragma once
+// One task executed into a store: the one way `rodperc run` and a campaign worker run a task,
+// so that the single-task store of `run` is literally the one-task campaign store.
+#include <string>
+
+#include "bed/bed.hpp"
+#include "dem/percolation_run.hpp"
+#include "dem/task.hpp"
+#include "store/store.hpp"
+
+namespace rodperc::campaign {
+
+struct Execution {
+  bool done = false;
+  std::string failure;  // why the task failed (empty when done), as recorded in the store
+  TaskResult result;    // the result when done (rods, trapped count, wall time)
+};
+
+// Runs the task of store row `row` on `bed` and records it: attempts += 1, then either its
+// results (done) or the failure with its reason and no data (a numerical failure of the run,
+// or any exception from the computation). Only the computation can fail a task: an exception
+// from a store write propagates (the row stays pending, the caller stops).
+Execution execute_task(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input, int rank = 0,
+                       const RodProgress& progress = {});
+
+}  // namespace rodperc::campaign
