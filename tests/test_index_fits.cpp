@@ -1,12 +1,9 @@
-// The index (src/index, src/store/index_io): fits on synthetic data whose answers are known,
-// within the errors they state; refusals that say why; the /index group of a store.
+// The index (src/index): fits on synthetic data whose answers are known, within the errors they
+// state; refusals that say why. The /index group of a store and `rodperc index`: test_index_cli.cpp.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <random>
 #include <string>
 
@@ -16,17 +13,15 @@
 #include "index/stopping.hpp"
 #include "index/campaign_index.hpp"
 #include "index/trapping.hpp"
-#include "store/index_io.hpp"
-#include "store/store.hpp"
-#include "scratch_dir.hpp"
+#include "index_fixtures.hpp"
 
 using namespace rodperc;
 using namespace rodperc::index;
-namespace fs = std::filesystem;
+using rodperc::testing::campaign;
+using rodperc::testing::Synth;
+using rodperc::testing::synthetic_task;
 
 namespace {
-
-fs::path scratch(const std::string& name) { return rodperc::testing::scratch_in("index", name); }
 
 // Trap depths from an exponential of mean lambda; each rod reaches, by the end of the run, an
 // independent depth C in [censor, censor + 5]: it is trapped when its trap depth is above C, and
@@ -42,75 +37,6 @@ void draw_depths(std::mt19937_64& rng, double lambda, int N, double censor, std:
     if (d <= C) trap.push_back(d);
     else free.push_back(C);
   }
-}
-
-struct Synth {
-  double v = 0.2;          // mean percolation speed [V]
-  double v_spread = 0.03;  // rod-to-rod spread
-  double lambda = INFINITY;  // trap depths ~ Exp(lambda); infinite: nobody traps
-  double t_d = 4, k = 1;   // deceleration before the trap (stopping_model)
-  double noise = 0.01;     // per-sample noise on z [d_L] while the rod moves (at rest it is still)
-  double detection_lag_T = 0;  // trap time - arrest time
-};
-
-// A task whose rods enter at t ~ 0.3 T, fall at their own speed, and (when their drawn depth
-// is reached before t_end) decelerate as stopping_model says and stop there.
-TaskResult synthetic_task(double R, double Lstar, std::uint64_t seed, int rods, double t_end, const Synth& s,
-                          std::mt19937_64& rng) {
-  TaskResult r;
-  r.input.size_ratio = R;
-  r.input.A = Lstar * R;
-  r.input.n = auto_constituents(r.input.A);
-  r.input.seed = seed;
-  r.input.run.n_rods = rods;
-  r.input.run.t_end_T = t_end;
-  r.input.run.sample_dt_T = 0.1;
-  r.geometry = task_geometry(r.input);
-  r.input.n = r.geometry.n;
-  const TaskSampling smp = task_sampling(r.input.run, r.geometry);
-  const int ns = smp.n_samples;
-  r.n_samples = ns;
-  r.rods.resize(rods);
-  r.traj_z_d_L.assign(static_cast<std::size_t>(rods) * ns, 0.f);
-  r.traj_theta_deg = r.traj_vz_V = r.traj_z_d_L;
-  std::normal_distribution<double> nv(s.v, s.v_spread), nz(0, s.noise);
-  std::uniform_real_distribution<double> ue(0.2, 0.4);
-  std::exponential_distribution<double> ex(std::isfinite(s.lambda) ? 1.0 / s.lambda : 1.0);
-  for (int i = 0; i < rods; ++i) {
-    RodResult& rr = r.rods[i];
-    for (double& a : rr.contact_polar_trap_deg) a = NAN;
-    const double te = ue(rng), v = std::fmax(0.05, nv(rng));
-    rr.entry_time_T = te;
-    const double D = std::isfinite(s.lambda) ? ex(rng) : INFINITY;
-    const double sd = v * s.t_d / (s.k + 1);
-    const double before = D >= sd ? s.t_d + (D - sd) / v : s.t_d * std::pow(D / sd, 1.0 / (s.k + 1));
-    const double t_trap = te + before;
-    const bool trapped = std::isfinite(D) && t_trap + 2.0 < t_end;
-    for (int j = 0; j < ns; ++j) {
-      const double t = j * smp.interval_T;
-      double z;
-      if (t < te) z = 0.2;
-      else if (!std::isfinite(D)) z = -v * (t - te);
-      else if (t < t_trap) z = -D + stopping_model(t - t_trap, v, s.t_d, s.k);
-      else z = -D;
-      if (t >= te && !(trapped && t >= t_trap)) z += nz(rng);
-      r.traj_z_d_L[static_cast<std::size_t>(i) * ns + j] = static_cast<float>(z);
-    }
-    if (trapped) {
-      rr.trapped = 1;
-      rr.arrested = 1;
-      rr.arrest_time_T = t_trap;
-      rr.arrest_depth_d_L = D;
-      rr.trap_time_T = t_trap + s.detection_lag_T;  // the detector fires after the rod has stopped
-      rr.trap_depth_d_L = D;
-      rr.Z_trap = 5;
-      rr.distinct_trap = 4;
-      rr.theta_trap_deg = 45;
-    }
-    rr.final_z_d_L = r.traj_z_d_L[static_cast<std::size_t>(i) * ns + ns - 1];
-  }
-  r.t_reached_T = t_end;
-  return r;
 }
 
 }  // namespace
@@ -353,29 +279,7 @@ TEST(IndexStopping, SaysWhyItCannotFit) {
   EXPECT_FALSE(f.ok);
 }
 
-// ---- the whole index on synthetic tasks ----
-
-namespace {
-struct Campaign {
-  std::vector<TaskResult> results;
-};
-// R = 7: lambda(L*) = 1.1/(L* - 0.52) at trapping lengths, a passing L* = 0.43; two seeds each.
-const Campaign& campaign() {
-  static const Campaign c = [] {
-    Campaign k;
-    std::mt19937_64 rng(2024);
-    for (double L : {0.43, 0.6, 0.65, 0.71, 0.86, 1.0}) {
-      for (std::uint64_t seed : {1, 2}) {
-        Synth s;
-        s.lambda = L < 0.5 ? INFINITY : 1.1 / (L - 0.52);
-        k.results.push_back(synthetic_task(7, L, seed, 400, 160, s, rng));
-      }
-    }
-    return k;
-  }();
-  return c;
-}
-}  // namespace
+// ---- the whole index on synthetic tasks (campaign(): index_fixtures.hpp) ----
 
 TEST(IndexBuild, PoolsSeedsAndRecoversTheCriticalLength) {
   const StoreIndex idx = build_index(campaign().results);
@@ -420,114 +324,3 @@ TEST(IndexBuild, PoolsSeedsAndRecoversTheCriticalLength) {
     listed = listed || (u.table == "groups" && u.quantity == "lambda" && u.reason == "no rod trapped");
   EXPECT_TRUE(listed);
 }
-
-// ---- /index in a store ----
-
-namespace {
-std::string synthetic_store(const std::string& name, int pending) {
-  const std::string path = scratch(name).string();
-  store::StoreLayoutSpec spec;
-  spec.kind = "campaign";
-  store::BedSlot b;
-  b.id = "synthetic-bed";
-  b.n_spheres = 1;
-  spec.beds.push_back(b);
-  const auto& res = campaign().results;
-  for (std::size_t i = 0; i < 4; ++i) {
-    store::TaskSlot s;
-    s.id = "t" + std::to_string(i);
-    s.input = res[i + 2].input;
-    spec.tasks.push_back(s);
-  }
-  store::StoreWriter w = store::StoreWriter::create(path, spec);
-  for (int i = 0; i < 4 - pending; ++i) w.write_task(i, res[static_cast<std::size_t>(i) + 2]);
-  w.close();
-  return path;
-}
-}  // namespace
-
-TEST(IndexStore, WritesReplacesAndReadsTheIndexGroupOnly) {
-  const std::string path = synthetic_store("index.h5", 0);
-  std::vector<TaskResult> four(campaign().results.begin() + 2, campaign().results.begin() + 6);
-  StoreIndex idx = build_index(four);
-  store::write_index(path, idx);
-  ASSERT_TRUE(store::has_index(path));
-  std::vector<Table> back = store::read_index(path);
-  ASSERT_EQ(back.size(), idx.tables.size());
-  for (std::size_t k = 0; k < back.size(); ++k) {
-    const Table& a = idx.tables[k];
-    const Table& b = back[k];
-    EXPECT_EQ(a.name, b.name);
-    ASSERT_EQ(a.rows, b.rows) << a.name;
-    ASSERT_EQ(a.columns.size(), b.columns.size()) << a.name;
-    for (std::size_t c = 0; c < a.columns.size(); ++c) {
-      const Column& x = a.columns[c];
-      const Column& y = b.columns[c];
-      EXPECT_EQ(x.name, y.name);
-      EXPECT_EQ(x.width, y.width) << x.name;
-      EXPECT_EQ(x.units, y.units) << x.name;
-      EXPECT_EQ(x.family, y.family) << x.name;
-      EXPECT_EQ(x.i, y.i) << x.name;
-      EXPECT_EQ(x.s, y.s) << x.name;
-      ASSERT_EQ(x.f.size(), y.f.size()) << x.name;
-      for (std::size_t q = 0; q < x.f.size(); ++q)
-        if (!(std::isnan(x.f[q]) && std::isnan(y.f[q]))) EXPECT_EQ(x.f[q], y.f[q]) << x.name;
-    }
-  }
-  EXPECT_DOUBLE_EQ(store::index_attr_number(path, "R_p"), 4.5);
-  // Re-running replaces the group.
-  IndexParams p;
-  p.R_p = 4.0;
-  store::write_index(path, build_index(four, p));
-  EXPECT_DOUBLE_EQ(store::index_attr_number(path, "R_p"), 4.0);
-  EXPECT_EQ(store::read_index(path).size(), idx.tables.size());
-  // The task data are untouched: every task still verifies.
-  store::StoreReader rd(path);
-  for (const store::TaskStatus& st : rd.verify_all()) EXPECT_EQ(st.state, store::TaskState::Done) << st.detail;
-}
-
-TEST(IndexStore, RefusesWhatIsNotAStore) {
-  const std::string path = scratch("not_a_store.h5").string();
-  {
-    FILE* f = std::fopen(path.c_str(), "w");
-    std::fputs("hello", f);
-    std::fclose(f);
-  }
-  EXPECT_THROW(store::write_index(path, build_index(std::vector<TaskResult>{})), InputError);
-  EXPECT_THROW(store::read_index(synthetic_store("no_index.h5", 0)), InputError);
-}
-
-#ifdef RODPERC_BIN
-namespace {
-int run_cli(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string s;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) s.append(buf, n);
-  const int st = pclose(p);
-  if (out) *out = s;
-  return WEXITSTATUS(st);
-}
-}  // namespace
-
-TEST(IndexCli, RefusesUnfinishedStoresUnlessPartialAndWritesCsv) {
-  const std::string path = synthetic_store("partial.h5", 1);
-  std::string out;
-  EXPECT_EQ(run_cli("index " + path, &out), 2) << out;
-  EXPECT_NE(out.find("unfinished"), std::string::npos) << out;
-  EXPECT_FALSE(store::has_index(path));
-  const std::string csv = scratch("csv").string();
-  EXPECT_EQ(run_cli("index " + path + " --partial --csv " + csv, &out), 0) << out;
-  EXPECT_TRUE(store::has_index(path));
-  for (const char* f : {"tasks.csv", "groups.csv", "groups_n.csv", "critical.csv", "excluded.csv", "unfitted.csv",
-                        "groups_zbar.csv", "groups_stop.csv", "groups_trapfrac.csv"})
-    EXPECT_TRUE(fs::exists(fs::path(csv) / f)) << f;
-  const std::vector<Table> back = store::read_index(path);
-  for (const Table& t : back)
-    if (t.name == "excluded") {
-      ASSERT_EQ(t.rows, 1u);
-      EXPECT_EQ(t.find("state")->s[0], "pending");
-    }
-}
-#endif
