@@ -2,7 +2,7 @@
 
 The pore network of each bed comes from `rodperc pores STORE --write` (the group
 /beds/<id>/pores, docs/store_layout.md); the DEM side from the store's /index (`rodperc index`).
-figures.py registers the two figures below; scripts/pores_vs_dem.py prints the comparison table.
+analysis/figures/pores.py registers the two figures below; scripts/pores_vs_dem.py prints the comparison table.
 Python 3 with numpy, matplotlib and h5py only.
 """
 import numpy as np
@@ -68,7 +68,7 @@ def comparison(store):
 
 
 def register(figure, Unsupported):
-    """Adds the figures to figures.py's registry (figure: its decorator)."""
+    """Adds the figures to the registry of analysis/figures/ (figure: its decorator)."""
     import matplotlib.pyplot as plt
 
     def need(c):

@@ -6,7 +6,7 @@
 
 Use from anywhere with PYTHONPATH=/path/to/rodperc/analysis, or install it once with
 `pip install -e /path/to/rodperc/analysis` (README.md, "Analysis in Python"). pandas is
-imported only by open_store: `rodperc.h5` needs numpy and h5py alone (figures.py uses it).
+imported only by open_store: `rodperc.h5` needs numpy and h5py alone (the figures use it).
 """
 from . import h5  # noqa: F401
 
