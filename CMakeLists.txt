@@ -11,20 +11,36 @@ endif()
 # -O3 without -ffast-math: results must be bit-reproducible and IEEE (NaN checks work).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(RODPERC_NATIVE "Tune for the build machine (-march=native)" OFF)
+# As HOOMD and Cabana do: the physics can be built and tested on a machine without MPI, HDF5 or
+# JSON. ON builds rodperc_physics, rodperc_index, rodperc_pores (when CGAL is found), the
+# benchmarks and the tests that link only those (test_physics_*, test_bed_*, test_dem_*,
+# test_index_* but test_index_cli, test_pores_geometry*, test_pores_network*); no store,
+# campaign, sweep or CLI, no MPI or Python tests.
+option(RODPERC_PHYSICS_ONLY "Only the physics libraries and their tests: no MPI, HDF5 or JSON" OFF)
+option(BUILD_TESTING "Build the tests (GoogleTest, MPI and Python)" ON)
 
-find_package(MPI REQUIRED COMPONENTS C)
-add_compile_definitions(OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)  # C API only: no libmpi_cxx
-set(HDF5_PREFER_PARALLEL TRUE)
-find_package(HDF5 REQUIRED COMPONENTS C)
-if(NOT HDF5_IS_PARALLEL)
-  message(FATAL_ERROR "rodperc needs parallel HDF5 (Debian: libhdf5-openmpi-dev); found a serial build")
+if(NOT RODPERC_PHYSICS_ONLY)
+  find_package(MPI REQUIRED COMPONENTS C)
+  add_compile_definitions(OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)  # C API only: no libmpi_cxx
+  set(HDF5_PREFER_PARALLEL TRUE)
+  find_package(HDF5 REQUIRED COMPONENTS C)
+  if(NOT HDF5_IS_PARALLEL)
+    message(FATAL_ERROR "rodperc needs parallel HDF5 (Debian: libhdf5-openmpi-dev); found a serial build")
+  endif()
+  find_package(nlohmann_json 3.10 REQUIRED)
 endif()
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(GTest REQUIRED)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+endif()
 find_package(Threads REQUIRED)
-# Pore networks (src/pores): CGAL's regular triangulation, header-only (Debian libcgal-dev).
-find_package(CGAL REQUIRED)
+# Pore networks (src/pores): CGAL's regular triangulation, header-only (Debian libcgal-dev);
+# optional in a physics-only build.
+if(RODPERC_PHYSICS_ONLY)
+  find_package(CGAL QUIET)
+else()
+  find_package(CGAL REQUIRED)
+endif()
 
 # Code version recorded in every store: git describe when available.
 execute_process(COMMAND git describe --always --dirty --tags
@@ -54,10 +70,14 @@ rodperc_warnings(rodperc_physics)
 
 # Pore networks of beds (issue 13): physics + CGAL, no MPI, HDF5 or JSON. CGAL is linked
 # privately: only src/pores/periodic_tetrahedralisation_cgal.cpp includes its headers.
-file(GLOB RODPERC_PORES_SRC CONFIGURE_DEPENDS src/pores/*.cpp)
-add_library(rodperc_pores STATIC ${RODPERC_PORES_SRC})
-target_link_libraries(rodperc_pores PUBLIC rodperc_physics PRIVATE CGAL::CGAL)
-rodperc_warnings(rodperc_pores)
+if(TARGET CGAL::CGAL)
+  file(GLOB RODPERC_PORES_SRC CONFIGURE_DEPENDS src/pores/*.cpp)
+  add_library(rodperc_pores STATIC ${RODPERC_PORES_SRC})
+  target_link_libraries(rodperc_pores PUBLIC rodperc_physics PRIVATE CGAL::CGAL)
+  rodperc_warnings(rodperc_pores)
+else()
+  message(STATUS "CGAL not found: no src/pores (rodperc_pores) in this physics-only build")
+endif()
 
 # A library of the files of some folders; INTERFACE while a folder is still empty.
 function(rodperc_library name)
@@ -76,34 +96,38 @@ endfunction()
 # Derived results (fits). Physics result types + Eigen only.
 rodperc_library(rodperc_index GLOBS src/index/*.cpp DEPS rodperc_physics)
 
-# Sweep files, task table, manifests.
-rodperc_library(rodperc_sweep GLOBS src/sweep/*.cpp DEPS rodperc_physics nlohmann_json::nlohmann_json)
+if(NOT RODPERC_PHYSICS_ONLY)
+  # Sweep files, task table, manifests.
+  rodperc_library(rodperc_sweep GLOBS src/sweep/*.cpp DEPS rodperc_physics nlohmann_json::nlohmann_json)
 
-# HDF5 store (parallel through MPI-IO).
-add_library(rodperc_hdf5 INTERFACE)
-target_include_directories(rodperc_hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(rodperc_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
-target_link_libraries(rodperc_hdf5 INTERFACE ${HDF5_C_LIBRARIES} MPI::MPI_C)
-# XXH64 of the completion records: Debian's libxxhash (no CMake config file: header + library).
-find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
-find_library(XXHASH_LIBRARY xxhash REQUIRED)
-add_library(rodperc_xxhash INTERFACE)
-target_include_directories(rodperc_xxhash INTERFACE ${XXHASH_INCLUDE_DIR})
-target_link_libraries(rodperc_xxhash INTERFACE ${XXHASH_LIBRARY})
-rodperc_library(rodperc_store GLOBS src/store/*.cpp
-  DEPS rodperc_physics rodperc_pores rodperc_index rodperc_sweep rodperc_hdf5 rodperc_xxhash nlohmann_json::nlohmann_json)
+  # HDF5 store (parallel through MPI-IO).
+  add_library(rodperc_hdf5 INTERFACE)
+  target_include_directories(rodperc_hdf5 INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+  target_compile_definitions(rodperc_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+  target_link_libraries(rodperc_hdf5 INTERFACE ${HDF5_C_LIBRARIES} MPI::MPI_C)
+  # XXH64 of the completion records: Debian's libxxhash (no CMake config file: header + library).
+  find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+  find_library(XXHASH_LIBRARY xxhash REQUIRED)
+  add_library(rodperc_xxhash INTERFACE)
+  target_include_directories(rodperc_xxhash INTERFACE ${XXHASH_INCLUDE_DIR})
+  target_link_libraries(rodperc_xxhash INTERFACE ${XXHASH_LIBRARY})
+  rodperc_library(rodperc_store GLOBS src/store/*.cpp
+    DEPS rodperc_physics rodperc_pores rodperc_index rodperc_sweep rodperc_hdf5 rodperc_xxhash nlohmann_json::nlohmann_json)
 
-# Master/worker campaigns.
-rodperc_library(rodperc_campaign GLOBS src/campaign/*.cpp DEPS rodperc_store rodperc_sweep MPI::MPI_C)
+  # Master/worker campaigns.
+  rodperc_library(rodperc_campaign GLOBS src/campaign/*.cpp DEPS rodperc_store rodperc_sweep MPI::MPI_C)
 
-file(GLOB RODPERC_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
-if(RODPERC_CLI_SRC)
-  add_executable(rodperc ${RODPERC_CLI_SRC})
-  target_link_libraries(rodperc PRIVATE rodperc_store rodperc_sweep rodperc_index
-    rodperc_campaign rodperc_pores nlohmann_json::nlohmann_json)
-  rodperc_warnings(rodperc)
+  file(GLOB RODPERC_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
+  if(RODPERC_CLI_SRC)
+    add_executable(rodperc ${RODPERC_CLI_SRC})
+    target_link_libraries(rodperc PRIVATE rodperc_store rodperc_sweep rodperc_index
+      rodperc_campaign rodperc_pores nlohmann_json::nlohmann_json)
+    rodperc_warnings(rodperc)
+  endif()
+endif()  # NOT RODPERC_PHYSICS_ONLY
+
+if(BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(tests)
 endif()
-
-enable_testing()
-add_subdirectory(tests)
 add_subdirectory(bench)

@@ -1,26 +1,42 @@
 include(GoogleTest)
 
-# Every tests/test_*.cpp is one GoogleTest executable linked against the whole library stack.
-# Tests find the CLI binary, the source tree and the Debian python through these definitions.
+# Every tests/test_*.cpp is one GoogleTest executable, linked against the libraries its name
+# says it may use (so a test of the physics cannot reach the store by accident). Tests find the
+# CLI binary, the source tree and the Debian python through these definitions. A test whose
+# libraries are not built (RODPERC_PHYSICS_ONLY) is skipped.
 file(GLOB RODPERC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${RODPERC_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  # test_physics_* and test_bed_* see only the physics library (it must not need MPI/HDF5/JSON);
-  # test_pores_geometry* and test_pores_network* the pore library; test_sweep_* the sweep
-  # library; the rest the whole stack.
+  # test_physics_*, test_bed_* and test_dem_* see only the physics library (it must not need
+  # MPI/HDF5/JSON); test_pores_geometry* and test_pores_network* the pore library; test_index_*
+  # the index library (but test_index_cli: the /index group of a store and `rodperc index`);
+  # test_sweep_* the sweep library; the rest the whole stack and the CLI binary.
+  set(whole_stack OFF)
   if(name MATCHES "^test_(physics|bed|dem)_")
-    target_link_libraries(${name} PRIVATE rodperc_physics GTest::gtest GTest::gtest_main)
+    set(libs rodperc_physics)
   elseif(name MATCHES "^test_pores_geometry|^test_pores_network")
-    target_link_libraries(${name} PRIVATE rodperc_pores GTest::gtest GTest::gtest_main)
+    set(libs rodperc_pores)
+  elseif(name MATCHES "^test_index_" AND NOT name STREQUAL "test_index_cli")
+    set(libs rodperc_index)
   elseif(name MATCHES "^test_sweep_")
-    target_link_libraries(${name} PRIVATE rodperc_sweep GTest::gtest GTest::gtest_main)
+    set(libs rodperc_sweep)
   else()
-    target_link_libraries(${name} PRIVATE rodperc_store rodperc_sweep rodperc_index
-      rodperc_campaign GTest::gtest GTest::gtest_main)
+    set(libs rodperc_store rodperc_sweep rodperc_index rodperc_campaign)
+    set(whole_stack ON)
   endif()
+  set(missing OFF)
+  foreach(lib ${libs})
+    if(NOT TARGET ${lib})
+      set(missing ON)
+    endif()
+  endforeach()
+  if(missing)
+    continue()
+  endif()
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE RODPERC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  if(TARGET rodperc AND NOT name MATCHES "^test_(physics|bed|dem|sweep)_|^test_pores_geometry|^test_pores_network")
+  if(TARGET rodperc AND whole_stack)
     target_compile_definitions(${name} PRIVATE RODPERC_BIN="$<TARGET_FILE:rodperc>")
     add_dependencies(${name} rodperc)
   endif()
@@ -30,7 +46,7 @@ endforeach()
 # MPI tests (Cabana-style): one executable with an MPI-aware main, registered at 1, 2 and 4
 # ranks. --oversubscribe because CI has 2 cores; root needs the two OMPI_ALLOW variables.
 file(GLOB RODPERC_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.cpp)
-if(RODPERC_MPI_TESTS)
+if(RODPERC_MPI_TESTS AND TARGET rodperc)
   add_executable(test_mpi ${RODPERC_MPI_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_main.cpp)
   target_link_libraries(test_mpi PRIVATE rodperc_store rodperc_sweep
     rodperc_campaign GTest::gtest MPI::MPI_C)
@@ -44,8 +60,11 @@ if(RODPERC_MPI_TESTS)
   endforeach()
 endif()
 
-# Python analysis tests run with Debian's interpreter.
+# Python analysis tests run with Debian's interpreter (they drive the CLI binary).
 file(GLOB RODPERC_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/py/test_*.py)
+if(NOT TARGET rodperc)
+  set(RODPERC_PY_TESTS "")
+endif()
 foreach(py ${RODPERC_PY_TESTS})
   get_filename_component(name ${py} NAME_WE)
   add_test(NAME py_${name} COMMAND /usr/bin/python3 ${py})
