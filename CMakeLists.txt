@@ -17,6 +17,15 @@ option(RODPERC_NATIVE "Tune for the build machine (-march=native)" OFF)
 # test_index_* but test_index_cli, test_pores_geometry*, test_pores_network*); no store,
 # campaign, sweep or CLI, no MPI or Python tests.
 option(RODPERC_PHYSICS_ONLY "Only the physics libraries and their tests: no MPI, HDF5 or JSON" OFF)
+# BUILD_TESTING: CGAL's CMake files declare it too, default OFF, so a build folder configured
+# before rodperc had this option caches OFF ("Build the testing tree.") that nobody chose: such a
+# cache is set ON once. -DBUILD_TESTING=OFF on a fresh folder, or on any later configure, holds.
+get_property(rodperc_bt_doc CACHE BUILD_TESTING PROPERTY HELPSTRING)
+if(DEFINED CACHE{BUILD_TESTING} AND rodperc_bt_doc STREQUAL "Build the testing tree."
+   AND NOT DEFINED CACHE{RODPERC_BUILD_TESTING_OWNED})
+  set(BUILD_TESTING ON CACHE BOOL "Build the tests (GoogleTest, MPI and Python)" FORCE)
+endif()
+set(RODPERC_BUILD_TESTING_OWNED ON CACHE INTERNAL "BUILD_TESTING is rodperc's option in this cache")
 option(BUILD_TESTING "Build the tests (GoogleTest, MPI and Python)" ON)
 
 if(NOT RODPERC_PHYSICS_ONLY)
