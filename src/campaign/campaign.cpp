@@ -1,5 +1,8 @@
 #include "campaign/campaign.hpp"
 
+#include <time.h>
+
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -293,8 +296,30 @@ struct Dispatcher {
   }
 };
 
-void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out) {
+double process_cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// What the master's dispatch cost (bench/master_ceiling.sh reads it): assignments handed out,
+// the loop's wall time and the master process's CPU time in it (Open MPI's threads included).
+// The second half of the assignments is timed apart: by then every worker holds its bed, so
+// that rate is the steady one.
+struct DispatchStats {
+  std::int64_t assignments = 0, messages = 0;
+  double wall_s = 0, cpu_s = 0;
+  std::int64_t half_assignments = 0;
+  double half_wall_s = 0, half_cpu_s = 0;
+};
+
+void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out, DispatchStats& ds) {
+  const auto w0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_s();
   Dispatcher d(plan, size);
+  const std::int64_t half = static_cast<std::int64_t>(plan.rows.size() / 2);
+  auto wh = w0;
+  double ch = c0;
   int active = size - 1;
   int lost = 0;               // rows whose write failed: still pending
   bool store_failed = false;  // a worker could not write: stop as on a stop signal
@@ -316,11 +341,27 @@ void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcom
       ++out.ran;
     }
     Assignment a = g_stop_requested.load() || store_failed ? Assignment{} : d.next(worker);
-    if (a.row == kStop) --active; else progress.started();
+    if (a.row == kStop) {
+      --active;
+    } else {
+      progress.started();
+      if (++ds.assignments == half) {
+        wh = std::chrono::steady_clock::now();
+        ch = process_cpu_s();
+      }
+    }
     MPI_Send(&a, 2, MPI_INT64_T, worker, kTagAssign, comm);
+    ds.messages += 2;
     progress.tick();
   }
   out.pending = static_cast<int>(d.pending.size()) + lost;
+  ds.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  ds.cpu_s = process_cpu_s() - c0;
+  if (half > 0 && ds.assignments >= half) {
+    ds.half_assignments = ds.assignments - half;
+    ds.half_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wh).count();
+    ds.half_cpu_s = process_cpu_s() - ch;
+  }
 }
 
 // Returns the store failure that ended this worker's part ("" if none).
@@ -488,10 +529,11 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
   }
   TaskRunner runner(*w, table, rank);
   std::string failure;  // this rank's store failure
+  DispatchStats ds;
   if (size == 1) {
     failure = serial_loop(runner, plan, *progress, out);
   } else if (rank == 0) {
-    master_loop(comm, size, plan, *progress, out);
+    master_loop(comm, size, plan, *progress, out, ds);
   } else {
     failure = worker_loop(comm, runner);
   }
@@ -502,7 +544,23 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     if (failure.empty()) failure = e.what();
   }
   w.reset();
-  if (rank == 0 && !opt.quiet) progress->final_line();
+  if (rank == 0 && !opt.quiet) {
+    progress->final_line();
+    if (size > 1 && ds.assignments > 0)
+      std::fprintf(stderr,
+                   "rodperc sweep: master: %lld assignments, %lld messages in %.3f s (%.0f assignments/s), "
+                   "%.3f s CPU (%.1f us per assignment)\n",
+                   static_cast<long long>(ds.assignments), static_cast<long long>(ds.messages), ds.wall_s,
+                   static_cast<double>(ds.assignments) / ds.wall_s, ds.cpu_s,
+                   ds.cpu_s / static_cast<double>(ds.assignments) * 1e6);
+    if (ds.half_assignments > 0)
+      std::fprintf(stderr,
+                   "rodperc sweep: master, second half: %lld assignments in %.3f s (%.0f assignments/s), "
+                   "%.3f s CPU (%.1f us per assignment)\n",
+                   static_cast<long long>(ds.half_assignments), ds.half_wall_s,
+                   static_cast<double>(ds.half_assignments) / ds.half_wall_s, ds.half_cpu_s,
+                   ds.half_cpu_s / static_cast<double>(ds.half_assignments) * 1e6);
+  }
   agree_on_failure(comm, failure.empty() ? failure
                                          : "store " + path + ": " + failure +
                                                "; the sweep stopped (finished tasks are kept: fix the cause, then resume)");
