@@ -14,7 +14,7 @@
 //   bench_scaling rods   [t_end_T=0.25] [repeats=3] [max_rods=10000]
 //       100 .. 10000 rods inside the 3000-sphere bed.
 //   bench_scaling phases [rods=100]
-//       Real drops (rods start above the bed as in a campaign): runs to t_end = 1.4, 5, 20, 70 T;
+//       Real drops (rods start above the bed as in a campaign): runs to t_end = 1.4, 5, 20, 70, 150 T;
 //       the cost of each window is the difference of consecutive runs (a rod's trajectory does
 //       not depend on t_end). Falling (0..1.4 T: 1 d_L of free fall), entering and percolating,
 //       and, at L* = 0.71, mostly frozen (trapped rods are no longer integrated: rod-steps
@@ -211,7 +211,7 @@ int bench_rods(double t_end, int repeats, int max_rods) {
 
 int bench_phases(int rods) {
   const Bed bed = make_bed_for_seed(1, 3000, Material{});
-  const double ends[] = {1.4, 5, 20, 70};
+  const double ends[] = {1.4, 5, 20, 70, 150};
   const Case cases[] = {{7, 0.43, 5}, {7, 0.71, 8}};
   std::printf("# real drops (campaign start), %d rods, 3000-sphere bed; window cost = difference of runs to t_end\n", rods);
   std::printf("| case | window [T] | rod-steps in window | active rods (mean fraction) | trapped at end | ns/rod-step CPU | wall | ns per rod per step (CPU, frozen rods cost 0) |\n");

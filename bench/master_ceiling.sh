@@ -17,8 +17,9 @@ trap 'rm -rf "$d"' EXIT
 /usr/bin/python3 - "$d/tiny.json" "$TASKS" <<'PY'
 import json, sys
 n = int(sys.argv[2])
-# Distinct tasks: L* from 0.2 in steps of 1e-4 (R = 7, n = 5, one seed: one bed).
-tasks = [{"R": 7, "Lstar": round(0.2 + 1e-4 * i, 6), "n": 5, "seed": 1} for i in range(n)]
+# Distinct tasks: L* from 0.2 to 0.6 in steps of 1e-4, then the next n (R = 7, n = 5, 6, ...,
+# one seed: one bed).
+tasks = [{"R": 7, "Lstar": round(0.2 + 1e-4 * (i % 4000), 6), "n": 5 + i // 4000, "seed": 1} for i in range(n)]
 json.dump({"name": "tiny-tasks", "bed": {"n_bed": 300},
            "run": {"n_rods": 1, "t_end_T": 0.001, "sample_dt_T": 0.001}, "tasks": tasks},
           open(sys.argv[1], "w"))

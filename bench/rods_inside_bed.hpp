@@ -2,6 +2,8 @@
 // Rods started inside the bed for the benchmarks (the percolating phase without the fall):
 // uniform x, y, depth 2..Lz-1 d_L, isotropic axis, at rest, rejecting any overlap with the bed
 // (minimum image). Deterministic in the rod index.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "bed/bed.hpp"
@@ -20,7 +22,17 @@ inline RodState inside_bed(const Bed& bed, const RodGeometry& g, std::int64_t ro
     s.r[2] = -2.0 - rs.uniform() * (bed.box.Lz_d_L - 3.0);
     rs.unit_vector(s.u[0], s.u[1], s.u[2]);
     bool clear = true;
+    double reach_axis = 0;  // farthest constituent centre from the rod centre
+    for (double off : g.offsets_d_L) reach_axis = std::max(reach_axis, std::fabs(off));
     for (std::size_t j = 0; j < bed.size() && clear; ++j) {
+      {  // exact early out: no constituent can touch a sphere this far from the centre
+        double c[3] = {s.r[0] - bed.x[j], s.r[1] - bed.y[j], s.r[2] - bed.z[j]};
+        c[0] = PeriodicBox::min_image(c[0], bed.box.Lx_d_L);
+        c[1] = PeriodicBox::min_image(c[1], bed.box.Ly_d_L);
+        c[2] = PeriodicBox::min_image(c[2], bed.box.Lz_d_L);
+        const double far = reach_axis + 0.5 * (g.d_S_d_L + bed.d[j]) + 1e-9;
+        if (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > far * far) continue;
+      }
       for (double off : g.offsets_d_L) {
         double d[3] = {s.r[0] + off * s.u[0] - bed.x[j], s.r[1] + off * s.u[1] - bed.y[j],
                        s.r[2] + off * s.u[2] - bed.z[j]};
