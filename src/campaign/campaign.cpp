@@ -261,26 +261,30 @@ class TaskRunner {
 
 struct Dispatcher {
   Plan& plan;
-  std::vector<int> pending;  // rows, largest first
+  // Rows still to hand out, stored smallest first so that the head of the queue (the largest)
+  // is at the back: taking it, or a task a few places behind it, is O(1) instead of moving the
+  // whole queue (16 us per assignment at 10^5 pending rows; bench/master_ceiling.sh).
+  std::vector<int> pending;
   std::vector<std::set<int>> beds_of_worker;
   std::vector<char> bed_claimed;
 
-  Dispatcher(Plan& p, int ranks) : plan(p), pending(p.rows), beds_of_worker(static_cast<std::size_t>(ranks)),
-                                   bed_claimed(p.bed_written) {}
+  Dispatcher(Plan& p, int ranks) : plan(p), pending(p.rows.rbegin(), p.rows.rend()),
+                                   beds_of_worker(static_cast<std::size_t>(ranks)), bed_claimed(p.bed_written) {}
 
   // Largest-first, but a task whose bed the worker already holds is preferred when it costs at
   // least half as much as the head of the queue (a bed costs seconds to build).
   Assignment next(int worker) {
     Assignment a;
     if (pending.empty()) return a;
-    std::size_t pick = 0;
-    const std::int64_t head = plan.cost[static_cast<std::size_t>(pending[0])];
+    const std::size_t n = pending.size();
+    std::size_t pick = n - 1;  // the head
+    const std::int64_t head = plan.cost[static_cast<std::size_t>(pending[n - 1])];
     auto& held = beds_of_worker[static_cast<std::size_t>(worker)];
-    for (std::size_t i = 0; i < pending.size(); ++i) {
-      const int row = pending[i];
+    for (std::size_t k = 0; k < n; ++k) {  // k places behind the head
+      const int row = pending[n - 1 - k];
       if (2 * plan.cost[static_cast<std::size_t>(row)] < head) break;
       if (held.count(plan.bed_of_row[static_cast<std::size_t>(row)])) {
-        pick = i;
+        pick = n - 1 - k;
         break;
       }
     }

@@ -39,6 +39,22 @@ class Determinism(unittest.TestCase):
         self.assertTrue(ranks <= {1, 2}, ranks)
 
 
+    def test_master_reports_its_dispatch_cost(self):
+        # Without --quiet the master's closing line counts every assignment (bench/master_ceiling.sh
+        # reads it): one per task, two messages per assignment plus one report and one stop per worker.
+        import re
+        d = cu.tmpdir()
+        path = os.path.join(d, "stats.h5")
+        r = cu.run(cu.mpirun_cmd(3, "sweep", cu.sweep_file("tiny.json"), "--store", path))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        total = cu.status(path)["total"]
+        m = re.search(r"master: (\d+) assignments, (\d+) messages in [0-9.]+ s \(\d+ assignments/s\), "
+                      r"[0-9.]+ s CPU \([0-9.]+ us per assignment\)", r.stderr)
+        self.assertIsNotNone(m, r.stderr)
+        self.assertEqual(int(m.group(1)), total)
+        self.assertEqual(int(m.group(2)), 2 * total + 2 * 2)
+
+
 class MasterIdles(unittest.TestCase):
     def test_master_does_not_spin_while_workers_compute(self):
         import json, signal, subprocess, time
