@@ -11,6 +11,11 @@
 //   bench_scaling bed-protocol [n_bed=12000] [rods=200] [t_end_T=0.5]
 //       A bed built by the protocol with aspect_x, aspect_y scaled by sqrt(n_bed/3000) (same
 //       phi and Lz); prints the build time too. Slow: minutes for 12000 spheres.
+//   bench_scaling write-bed FILE      the paper's 3000-sphere bed as text (for bed-one)
+//   bench_scaling bed-one FILE K [rods=40] [t_end_T=3]
+//       One run of n = 5, L* = 0.43 on the bed of FILE tiled K x K, for instruction counts
+//       (valgrind --tool=callgrind --toggle-collect='*run_task*'; bench/cost_scaling.sh
+//       --callgrind); prints "rod_steps N".
 //   bench_scaling rods   [t_end_T=0.25] [repeats=3] [max_rods=10000]
 //       100 .. 10000 rods inside the 3000-sphere bed.
 //   bench_scaling phases [rods=100]
@@ -31,6 +36,7 @@
 #include <vector>
 
 #include "bed/bed_protocol.hpp"
+#include "bed/bed_text_io.hpp"
 #include "dem/percolation_run.hpp"
 #include "rods_inside_bed.hpp"
 
@@ -176,6 +182,19 @@ int bench_bed_protocol(int n_bed, int rods, double t_end) {
   return 0;
 }
 
+int bench_bed_one(const std::string& file, int k, int rods, double t_end) {
+  const Bed base = read_bed_text(file);
+  const Bed bed = tile(base, k, k);
+  const TaskInput in = input_of(kCases[0], rods, t_end, true);
+  const RodGeometry g = task_geometry(in);
+  std::vector<RodState> starts;
+  for (int i = 0; i < rods; ++i) starts.push_back(rodperc::bench::inside_bed(base, g, i));
+  auto start = [&](std::int64_t rod) { return starts[static_cast<std::size_t>(rod)]; };
+  const TaskResult r = run_task(bed, in, 0, -1, {}, start);
+  std::printf("spheres %zu rod_steps %lld\n", bed.size(), static_cast<long long>(r.rod_steps));
+  return 0;
+}
+
 int bench_rods(double t_end, int repeats, int max_rods) {
   const Bed bed = make_bed_for_seed(1, 3000, Material{});
   std::vector<int> counts;
@@ -247,6 +266,12 @@ int main(int argc, char** argv) {
   if (mode == "bed") return bench_bed(static_cast<int>(arg(2, 200)), arg(3, 0.5), static_cast<int>(arg(4, 3)));
   if (mode == "bed-protocol")
     return bench_bed_protocol(static_cast<int>(arg(2, 12000)), static_cast<int>(arg(3, 200)), arg(4, 0.5));
+  if (mode == "write-bed" && argc > 2) {
+    write_bed_text(make_bed_for_seed(1, 3000, Material{}), argv[2]);
+    return 0;
+  }
+  if (mode == "bed-one" && argc > 3)
+    return bench_bed_one(argv[2], std::atoi(argv[3]), static_cast<int>(arg(4, 40)), arg(5, 3));
   if (mode == "rods") return bench_rods(arg(2, 0.25), static_cast<int>(arg(3, 3)), static_cast<int>(arg(4, 10000)));
   if (mode == "phases") return bench_phases(static_cast<int>(arg(2, 100)));
   std::fprintf(stderr, "usage: bench_scaling bed|bed-protocol|rods|phases [args] (see the file's header)\n");

@@ -6,9 +6,13 @@
 #   3. ns per rod-step across the phases of a real drop (bench_scaling phases).
 #   4. worker peak memory and store bytes per task vs rods and samples (rodperc plan --json,
 #      the estimate sweep checks before it starts; no run).
-# About 3 minutes on a shared 2-core machine.    bench/cost_scaling.sh [BUILD_DIR=build]
+#   5. with --callgrind: instructions per rod-step vs bed size (valgrind, load-independent):
+#      40 rods, 3 T, n = 5, L* = 0.43, on the 3000 bed tiled 1x1, 2x2, 4x4 (about 2 minutes more).
+# About 3 minutes on a shared 2-core machine.    bench/cost_scaling.sh [--callgrind] [BUILD_DIR=build]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+CG=0
+if [ "${1:-}" = "--callgrind" ]; then CG=1; shift; fi
 B=${1:-build}
 "$B/bench/bench_scaling" bed 200 3 3
 "$B/bench/bench_scaling" rods 1 2
@@ -39,3 +43,20 @@ print("| %d | %g | %g | %d | %d | %s | %.0f B | %s | %s |" % (rods, t_end, dt, s
       p["store_bytes"] / rods, mb(p["store_trajectory_bytes"]), mb(p["worker_peak_memory_bytes"])))
 PY
 done
+if [ "$CG" = 1 ]; then
+  echo "# instructions per rod-step (callgrind, collection inside run_task only, its setup included)"
+  echo "| spheres | rod-steps | instructions | per rod-step | vs 3000 |"
+  echo "|---|---|---|---|---|"
+  "$B/bench/bench_scaling" write-bed "$d/bed.txt"
+  ref=""
+  for k in 1 2 4; do
+    valgrind --tool=callgrind --toggle-collect='*run_task*' --callgrind-out-file="$d/cg.out" \
+      "$B/bench/bench_scaling" bed-one "$d/bed.txt" "$k" 40 3 > "$d/cg.run" 2> "$d/cg.log"
+    ir=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$d/cg.log" | tail -1)
+    rs=$(sed -n 's/.*rod_steps \([0-9]*\).*/\1/p' "$d/cg.run")
+    sp=$(sed -n 's/spheres \([0-9]*\).*/\1/p' "$d/cg.run")
+    per=$(awk -v a="$ir" -v b="$rs" 'BEGIN {printf "%.1f", a / b}')
+    [ -n "$ref" ] || ref=$per
+    echo "| $sp | $rs | $ir | $per | $(awk -v a="$per" -v b="$ref" 'BEGIN {printf "%.3f", a / b}') |"
+  done
+fi
