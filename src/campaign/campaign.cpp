@@ -1,5 +1,8 @@
 #include "campaign/campaign.hpp"
 
+#include <time.h>
+
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -206,26 +209,30 @@ class TaskRunner {
 
 struct Dispatcher {
   Plan& plan;
-  std::vector<int> pending;  // rows, largest first
+  // Rows still to hand out, stored smallest first so that the head of the queue (the largest)
+  // is at the back: taking it, or a task a few places behind it, is O(1) instead of moving the
+  // whole queue (16 us per assignment at 10^5 pending rows; bench/master_ceiling.sh).
+  std::vector<int> pending;
   std::vector<std::set<int>> beds_of_worker;
   std::vector<char> bed_claimed;
 
-  Dispatcher(Plan& p, int ranks) : plan(p), pending(p.rows), beds_of_worker(static_cast<std::size_t>(ranks)),
-                                   bed_claimed(p.bed_written) {}
+  Dispatcher(Plan& p, int ranks) : plan(p), pending(p.rows.rbegin(), p.rows.rend()),
+                                   beds_of_worker(static_cast<std::size_t>(ranks)), bed_claimed(p.bed_written) {}
 
   // Largest-first, but a task whose bed the worker already holds is preferred when it costs at
   // least half as much as the head of the queue (a bed costs seconds to build).
   Assignment next(int worker) {
     Assignment a;
     if (pending.empty()) return a;
-    std::size_t pick = 0;
-    const std::int64_t head = plan.cost[static_cast<std::size_t>(pending[0])];
+    const std::size_t n = pending.size();
+    std::size_t pick = n - 1;  // the head
+    const std::int64_t head = plan.cost[static_cast<std::size_t>(pending[n - 1])];
     auto& held = beds_of_worker[static_cast<std::size_t>(worker)];
-    for (std::size_t i = 0; i < pending.size(); ++i) {
-      const int row = pending[i];
+    for (std::size_t k = 0; k < n; ++k) {  // k places behind the head
+      const int row = pending[n - 1 - k];
       if (2 * plan.cost[static_cast<std::size_t>(row)] < head) break;
       if (held.count(plan.bed_of_row[static_cast<std::size_t>(row)])) {
-        pick = i;
+        pick = n - 1 - k;
         break;
       }
     }
@@ -241,8 +248,30 @@ struct Dispatcher {
   }
 };
 
-void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out) {
+double process_cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// What the master's dispatch cost (bench/master_ceiling.sh reads it): assignments handed out,
+// the loop's wall time and the master process's CPU time in it (Open MPI's threads included).
+// The second half of the assignments is timed apart: by then every worker holds its bed, so
+// that rate is the steady one.
+struct DispatchStats {
+  std::int64_t assignments = 0, messages = 0;
+  double wall_s = 0, cpu_s = 0;
+  std::int64_t half_assignments = 0;
+  double half_wall_s = 0, half_cpu_s = 0;
+};
+
+void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out, DispatchStats& ds) {
+  const auto w0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_s();
   Dispatcher d(plan, size);
+  const std::int64_t half = static_cast<std::int64_t>(plan.rows.size() / 2);
+  auto wh = w0;
+  double ch = c0;
   int active = size - 1;
   int lost = 0;               // rows whose write failed: still pending
   bool store_failed = false;  // a worker could not write: stop as on a stop signal
@@ -264,11 +293,27 @@ void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcom
       ++out.ran;
     }
     Assignment a = g_stop_requested.load() || store_failed ? Assignment{} : d.next(worker);
-    if (a.row == kStop) --active; else progress.started();
+    if (a.row == kStop) {
+      --active;
+    } else {
+      progress.started();
+      if (++ds.assignments == half) {
+        wh = std::chrono::steady_clock::now();
+        ch = process_cpu_s();
+      }
+    }
     MPI_Send(&a, 2, MPI_INT64_T, worker, kTagAssign, comm);
+    ds.messages += 2;
     progress.tick();
   }
   out.pending = static_cast<int>(d.pending.size()) + lost;
+  ds.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  ds.cpu_s = process_cpu_s() - c0;
+  if (half > 0 && ds.assignments >= half) {
+    ds.half_assignments = ds.assignments - half;
+    ds.half_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wh).count();
+    ds.half_cpu_s = process_cpu_s() - ch;
+  }
 }
 
 // Returns the store failure that ended this worker's part ("" if none).
@@ -436,10 +481,11 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
   }
   TaskRunner runner(*w, table, rank);
   std::string failure;  // this rank's store failure
+  DispatchStats ds;
   if (size == 1) {
     failure = serial_loop(runner, plan, *progress, out);
   } else if (rank == 0) {
-    master_loop(comm, size, plan, *progress, out);
+    master_loop(comm, size, plan, *progress, out, ds);
   } else {
     failure = worker_loop(comm, runner);
   }
@@ -450,7 +496,23 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     if (failure.empty()) failure = e.what();
   }
   w.reset();
-  if (rank == 0 && !opt.quiet) progress->final_line();
+  if (rank == 0 && !opt.quiet) {
+    progress->final_line();
+    if (size > 1 && ds.assignments > 0)
+      std::fprintf(stderr,
+                   "rodperc sweep: master: %lld assignments, %lld messages in %.3f s (%.0f assignments/s), "
+                   "%.3f s CPU (%.1f us per assignment)\n",
+                   static_cast<long long>(ds.assignments), static_cast<long long>(ds.messages), ds.wall_s,
+                   static_cast<double>(ds.assignments) / ds.wall_s, ds.cpu_s,
+                   ds.cpu_s / static_cast<double>(ds.assignments) * 1e6);
+    if (ds.half_assignments > 0)
+      std::fprintf(stderr,
+                   "rodperc sweep: master, second half: %lld assignments in %.3f s (%.0f assignments/s), "
+                   "%.3f s CPU (%.1f us per assignment)\n",
+                   static_cast<long long>(ds.half_assignments), ds.half_wall_s,
+                   static_cast<double>(ds.half_assignments) / ds.half_wall_s, ds.half_cpu_s,
+                   ds.half_cpu_s / static_cast<double>(ds.half_assignments) * 1e6);
+  }
   agree_on_failure(comm, failure.empty() ? failure
                                          : "store " + path + ": " + failure +
                                                "; the sweep stopped (finished tasks are kept: fix the cause, then resume)");
