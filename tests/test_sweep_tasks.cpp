@@ -38,7 +38,9 @@ TEST(SweepTasks, Fnv1aMatchesTheReferenceVectors) {
 // "rodperc_task" in task_canonical_json when the meaning of an input changes).
 TEST(SweepTasks, IdOfTheDefaultTaskIsPinned) {
   const Task t = make_task(TaskInput{}, BedProtocol{});
-  EXPECT_EQ(t.id, "ca757e2782b7da7d");  // store format 3: trace_rods joined the canonical inputs (2: arrest, drop gap, mass model)
+  // Store format 4: mu, kt_ratio and gammat_ratio (friction, issue 14) joined the canonical inputs
+  // (3: trace_rods; 2: arrest, drop gap, mass model). The frictionless results are unchanged.
+  EXPECT_EQ(t.id, "c815bfcbdd113600");
   EXPECT_EQ(t.id.size(), 16u);
   const Task again = make_task(TaskInput{}, BedProtocol{}, 7);
   EXPECT_EQ(again.id, t.id);  // the id does not depend on the position
@@ -49,10 +51,10 @@ TEST(SweepTasks, IdOfTheDefaultTaskIsPinned) {
 // left out of the task id: this size check catches that (update it together with the table).
 TEST(SweepTasks, ParameterTablesCoverTheStructs) {
   EXPECT_EQ(sizeof(Material), 40u) << "add the new Material field to material_fields()";
-  EXPECT_EQ(sizeof(RunParams), 152u) << "add the new RunParams field to run_fields()";
+  EXPECT_EQ(sizeof(RunParams), 176u) << "add the new RunParams field to run_fields()";
   EXPECT_EQ(sizeof(BedProtocol), 120u) << "add the new BedProtocol field to bed_fields()";
   EXPECT_EQ(material_to_json(Material{}).size(), 5u);
-  EXPECT_EQ(run_to_json(RunParams{}).size(), 21u);
+  EXPECT_EQ(run_to_json(RunParams{}).size(), 24u);  // 21 + mu, kt_ratio, gammat_ratio
   EXPECT_EQ(bed_to_json(BedProtocol{}).size(), 14u);  // all but the seed
 }
 
@@ -154,6 +156,8 @@ TEST(SweepTasks, IdsChangeWithEveryPhysicalInput) {
   in.material.k_n_dyn_cm = 2e5, differs(in, bed), in = TaskInput{};
   in.run.t_end_T = 100, differs(in, bed), in = TaskInput{};
   in.run.clip_attractive = true, differs(in, bed), in = TaskInput{};
+  in.run.mu = 0.5, differs(in, bed), in = TaskInput{};
+  in.run.kt_ratio = 0.5, differs(in, bed), in = TaskInput{};
   in.run.n_rods = 999, differs(in, bed), in = TaskInput{};
   bed.n_bed = 2000, differs(in, bed), bed = BedProtocol{};
   bed.affine = false, differs(in, bed), bed = BedProtocol{};

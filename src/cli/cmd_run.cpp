@@ -63,6 +63,9 @@ Args run_args() {
       .option("--unpause-descent", "D", "unpaused: descent after a rest of --rest-time [d_L]", "0.5")
       .option("--mass", "cylinder|spheres", "rod mass: uniform cylinder, or n m_S (MercuryDPM's clump tool)", "cylinder")
       .option("--inertia", "cylinder|spheres", "rod inertia I_perp: uniform cylinder, or sum of the spheres", "cylinder")
+      .option("--mu", "MU", "sliding friction coefficient; 0 is the frictionless model (docs/physics.md 3.1)", "0")
+      .option("--kt-ratio", "K", "tangential stiffness k_t / k_n (with --mu > 0)", "2/7")
+      .option("--gammat-ratio", "G", "tangential damping gamma_t / gamma_n (with --mu > 0)", "0.5")
       .option("--k-n", "DYN_CM", "normal spring constant [dyn/cm]", "1e5")
       .option("--gamma-n", "G_S", "normal dashpot [g/s]", "0.47")
       .option("--out", "FILE", "the store to write (HDF5); an existing file needs --force")
@@ -121,6 +124,14 @@ int cmd_run(const std::vector<std::string>& argv) {
   };
   in.run.mass_sum_of_spheres = model("--mass");
   in.run.inertia_sum_of_spheres = model("--inertia");
+  in.run.mu = a.number("--mu", in.run.mu);
+  in.run.kt_ratio = a.number("--kt-ratio", in.run.kt_ratio);
+  in.run.gammat_ratio = a.number("--gammat-ratio", in.run.gammat_ratio);
+  if (!(in.run.mu >= 0 && in.run.mu <= 100)) a.fail("--mu = " + a.str("--mu") + " is invalid: need 0 <= mu <= 100");
+  if (!(in.run.kt_ratio > 0 && in.run.kt_ratio <= 100))
+    a.fail("--kt-ratio = " + a.str("--kt-ratio") + " is invalid: need 0 < k_t/k_n <= 100");
+  if (!(in.run.gammat_ratio >= 0 && in.run.gammat_ratio <= 100))
+    a.fail("--gammat-ratio = " + a.str("--gammat-ratio") + " is invalid: need 0 <= gamma_t/gamma_n <= 100");
   a.forbid_together("--bed", "--n-bed");
   if (a.has("--bed-id") && !a.has("--bed")) a.fail("--bed-id needs --bed");
   BedProtocol protocol;

@@ -16,6 +16,7 @@ void PercolatingSampler::add(double t_T, const RodState& s, double theta_deg, co
   smp.contacts = 0;
   for (int c = 0; c < 3; ++c) smp.v[c] = s.v[c];
   smp.w2 = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
+  smp.erot = integ.friction() ? integ.rotational_energy() : 0.5 * I_perp_ * smp.w2;
   integ.for_each_contact([&](const Contact& c) {
     ++smp.contacts;
     const double polar = std::acos(std::fmax(-1.0, std::fmin(1.0, c.n[2]))) * kRadToDeg;
@@ -44,7 +45,7 @@ void PercolatingSampler::commit_before(double t_arrest_T, std::uint64_t seed, st
     ps.vv_sum[3] += vx * vy; ps.vv_sum[4] += vx * vz; ps.vv_sum[5] += vy * vz;
     ps.v2v_sum[0] += v2 * vx; ps.v2v_sum[1] += v2 * vy; ps.v2v_sum[2] += v2 * vz;
     ps.v4_sum += v2 * v2;
-    const double erot = 0.5 * I_perp_ * smp.w2;
+    const double erot = smp.erot;
     ps.omega2_sum += smp.w2;
     ps.Erot2_sum += erot * erot;
     for (int c = 0; c < smp.contacts; ++c, ++ci) {

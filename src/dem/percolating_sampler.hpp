@@ -43,6 +43,7 @@ class PercolatingSampler {
     int contacts;  // entries in contact_bins_ / contact_n_ (x3)
     double v[3];
     double w2;
+    double erot;  // m_L g d_L (with friction it counts the spin about the axis, I_par)
   };
   double I_perp_;
   int reservoir_size_;

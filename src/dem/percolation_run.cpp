@@ -140,7 +140,7 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
 
   const BedImageGrid grid(bed);
   const DynamicsParams dyn = make_dynamics(g, in.material, rp.clip_attractive, rp.skin_d_L,
-                                           rp.max_overlap_fraction);
+                                           rp.max_overlap_fraction, rp.mu, rp.kt_ratio, rp.gammat_ratio);
   const double dt = g.dt_T;
   const TaskSampling sampling = task_sampling(rp, g);
   const std::int64_t n_steps = sampling.n_steps;

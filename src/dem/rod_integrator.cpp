@@ -7,9 +7,20 @@
 namespace rodperc {
 
 DynamicsParams make_dynamics(const RodGeometry& geom, const Material& mat, bool clip_attractive,
-                             double skin_d_L, double max_overlap_fraction) {
+                             double skin_d_L, double max_overlap_fraction, double mu,
+                             double kt_ratio, double gammat_ratio) {
   DynamicsParams p;
   p.law = LinearSpringDashpot{mat.k_n_reduced(), mat.gamma_n_reduced(), clip_attractive};
+  if (!(mu >= 0) || !std::isfinite(mu))
+    throw InputError("mu = " + std::to_string(mu) + " is invalid: need a finite mu >= 0");
+  if (mu > 0) {
+    if (!(kt_ratio > 0) || !std::isfinite(kt_ratio))
+      throw InputError("kt_ratio = " + std::to_string(kt_ratio) + " is invalid: need k_t / k_n > 0");
+    if (!(gammat_ratio >= 0) || !std::isfinite(gammat_ratio))
+      throw InputError("gammat_ratio = " + std::to_string(gammat_ratio) +
+                       " is invalid: need gamma_t / gamma_n >= 0");
+    p.tangential = TangentialSpringDashpot{kt_ratio * p.law.k_n, gammat_ratio * p.law.gamma_n, mu};
+  }
   p.gravity = 1.0;
   p.dt_T = geom.dt_T;
   if (!(skin_d_L > 0) || skin_d_L > 1.0)
@@ -36,11 +47,30 @@ RodIntegrator::RodIntegrator(const BedImageGrid& grid, const RodGeometry& geom,
   cand_.reach.reserve(64);
   cand_.reach2.reserve(64);
   cand_.sphere.reserve(64);
+  friction_ = p_.tangential.mu > 0;
+  if (friction_) {
+    I_par_ = geom.I_par_m_L_d_L2;
+    if (!(I_par_ > 0)) throw InputError("friction needs the axial inertia I_par > 0");
+    inv_I_par_ = 1.0 / I_par_;
+    hist_.reserve(3 * 256 * static_cast<std::size_t>(n_));
+    stamp_.reserve(256 * static_cast<std::size_t>(n_));
+    saved_.reserve(4 * static_cast<std::size_t>(n_));
+  }
 }
 
 void RodIntegrator::reset(const RodState& s) {
   s_ = s;
   free_steps_ = 0;
+  if (friction_) {
+    // A new state: no history. The springs of contacts present now start at zero.
+    grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
+    eval_ = 0;
+    hist_.assign(3 * cand_.size() * n_, 0.0);
+    stamp_.assign(cand_.size() * n_, -1);
+    compute_forces_friction(false);
+    prepare_rotation();
+    return;
+  }
   grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
   compute_forces();
   rot_w2_ = s_.w[0] * s_.w[0] + s_.w[1] * s_.w[1] + s_.w[2] * s_.w[2];
@@ -82,7 +112,10 @@ void RodIntegrator::rebuild_if_needed() {
   const double lim2 = half * half;
   if (dr0 * dr0 + dr1 * dr1 + dr2 * dr2 > lim2 ||
       half_axis_ * half_axis_ * (du0 * du0 + du1 * du1 + du2 * du2) > lim2) {
-    grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
+    if (friction_)
+      gather_keeping_history();
+    else
+      grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
   }
 }
 
@@ -210,13 +243,243 @@ double RodIntegrator::kinetic_energy() const {
     v2 += s_.v[c] * s_.v[c];
     w2 += s_.w[c] * s_.w[c];
   }
+  if (friction_) {
+    const double wp = s_.w[0] * s_.u[0] + s_.w[1] * s_.u[1] + s_.w[2] * s_.u[2];
+    return 0.5 * M_ * v2 + 0.5 * I_ * (w2 - wp * wp) + 0.5 * I_par_ * wp * wp;
+  }
   return 0.5 * M_ * v2 + 0.5 * I_ * w2;
 }
 
 double RodIntegrator::elastic_energy() const {
   double e = 0;
   for_each_contact([&](const Contact& c) { e += 0.5 * p_.law.k_n * c.alpha * c.alpha; });
+  if (friction_) {
+    // The tangential springs of the contacts of the last force evaluation.
+    for (std::size_t idx = 0; idx < stamp_.size(); ++idx) {
+      if (stamp_[idx] != eval_) continue;
+      const double* xi = &hist_[3 * idx];
+      e += 0.5 * p_.tangential.k_t * (xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+    }
+  }
   return e;
+}
+
+// ---- Friction: docs/physics.md sections 3.1 and 4.1 ----------------------------------------
+
+void RodIntegrator::gather_keeping_history() {
+  // The springs of the pairs in contact at the last evaluation, keyed by bed sphere, image
+  // position and constituent (the slots of the new list differ).
+  saved_.clear();
+  const std::size_t nc = cand_.size();
+  for (std::size_t i = 0; i < nc; ++i)
+    for (int k = 0; k < n_; ++k) {
+      const std::size_t idx = i * n_ + k;
+      if (stamp_[idx] != eval_) continue;
+      const double* xi = &hist_[3 * idx];
+      saved_.push_back({cand_.sphere[i], k, cand_.x[i], cand_.y[i], cand_.z[i], {xi[0], xi[1], xi[2]}});
+    }
+  grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
+  const std::size_t m = cand_.size();
+  hist_.assign(3 * m * n_, 0.0);
+  stamp_.assign(m * n_, -1);
+  constexpr double kSameImage_d_L = 1e-9;  // images are built as centre + box shifts
+  for (const SavedSpring& sv : saved_) {
+    for (std::size_t i = 0; i < m; ++i) {
+      if (cand_.sphere[i] != sv.sphere || std::fabs(cand_.x[i] - sv.x) > kSameImage_d_L ||
+          std::fabs(cand_.y[i] - sv.y) > kSameImage_d_L || std::fabs(cand_.z[i] - sv.z) > kSameImage_d_L)
+        continue;
+      const std::size_t idx = i * n_ + sv.k;
+      for (int c = 0; c < 3; ++c) hist_[3 * idx + c] = sv.xi[c];
+      stamp_[idx] = eval_;
+      break;
+    }
+  }
+}
+
+void RodIntegrator::compute_forces_friction(bool update_history) {
+  double Fx = 0, Fy = 0, Fz = 0;
+  double Tx = 0, Ty = 0, Tz = 0;
+  double Ftx = 0, Fty = 0, Ftz = 0;
+  int contacts = 0, sliding = 0;
+  double max_alpha = 0;
+  const std::int64_t prev = eval_++;
+  const double rx = s_.r[0], ry = s_.r[1], rz = s_.r[2];
+  const double ux = s_.u[0], uy = s_.u[1], uz = s_.u[2];
+  const double wx = s_.w[0], wy = s_.w[1], wz = s_.w[2];
+  const double h = half_axis_;
+  const double a = 0.5 * d_S_;  // constituent radius
+  const double dt = p_.dt_T;
+  const TangentialSpringDashpot& tl = p_.tangential;
+  const std::size_t nc = cand_.size();
+  const double* cx = cand_.x.data();
+  const double* cy = cand_.y.data();
+  const double* cz = cand_.z.data();
+  const double* reach2 = cand_.reach2.data();
+  double min_clear2 = 1e300;
+  std::size_t min_i = 0;
+  for (std::size_t i = 0; i < nc; ++i) {
+    const double dx = cx[i] - rx, dy = cy[i] - ry, dz = cz[i] - rz;
+    const double t = std::clamp(dx * ux + dy * uy + dz * uz, -h, h);
+    const double px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
+    const double clear2 = px * px + py * py + pz * pz - reach2[i];
+    if (clear2 < min_clear2) {
+      min_clear2 = clear2;
+      min_i = i;
+    }
+    if (clear2 >= 0.0) continue;
+    const double reach = cand_.reach[i];
+    for (int k = 0; k < n_; ++k) {
+      const double s = s_k_[k];
+      const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
+      const double d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 >= reach2[i]) continue;
+      const double d = std::sqrt(d2);
+      const double inv_d = 1.0 / d;
+      const double nx = ex * inv_d, ny = ey * inv_d, nz = ez * inv_d;
+      const double alpha = reach - d;
+      // Contact point: the middle of the overlap, a - alpha/2 from the constituent centre along
+      // -n (MercuryDPM's convention); rho is its lever arm from the centre of mass.
+      const double b = a - 0.5 * alpha;
+      const double qx = s * ux - b * nx, qy = s * uy - b * ny, qz = s * uz - b * nz;
+      const double vcx = s_.v[0] + (wy * qz - wz * qy);
+      const double vcy = s_.v[1] + (wz * qx - wx * qz);
+      const double vcz = s_.v[2] + (wx * qy - wy * qx);
+      const double vn = vcx * nx + vcy * ny + vcz * nz;
+      const double fn = p_.law.force(alpha, -vn);  // w x n has no normal part: alpha_dot as before
+      const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
+      const std::size_t idx = i * n_ + k;
+      double* xi = &hist_[3 * idx];
+      if (stamp_[idx] != prev) {
+        xi[0] = xi[1] = xi[2] = 0.0;  // a new contact
+      } else {
+        // Rotate the spring into the current tangent plane, keeping its length.
+        const double old2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+        const double xn = xi[0] * nx + xi[1] * ny + xi[2] * nz;
+        xi[0] -= xn * nx;
+        xi[1] -= xn * ny;
+        xi[2] -= xn * nz;
+        const double new2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+        if (new2 > 0.0) {
+          const double sc = std::sqrt(old2 / new2);
+          xi[0] *= sc;
+          xi[1] *= sc;
+          xi[2] *= sc;
+        }
+      }
+      stamp_[idx] = eval_;
+      if (update_history) {
+        xi[0] += vtx * dt;
+        xi[1] += vty * dt;
+        xi[2] += vtz * dt;
+      }
+      double ftx = -tl.k_t * xi[0] - tl.gamma_t * vtx;
+      double fty = -tl.k_t * xi[1] - tl.gamma_t * vty;
+      double ftz = -tl.k_t * xi[2] - tl.gamma_t * vtz;
+      const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+      const double limit = tl.mu * std::fabs(fn);
+      if (ft2 > limit * limit) {
+        // Coulomb: the force at the limit, the spring set consistently with it.
+        const double sc = limit / std::sqrt(ft2);
+        ftx *= sc;
+        fty *= sc;
+        ftz *= sc;
+        const double inv_kt = 1.0 / tl.k_t;
+        xi[0] = -(ftx + tl.gamma_t * vtx) * inv_kt;
+        xi[1] = -(fty + tl.gamma_t * vty) * inv_kt;
+        xi[2] = -(ftz + tl.gamma_t * vtz) * inv_kt;
+        ++sliding;
+      }
+      const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
+      Fx += fx;
+      Fy += fy;
+      Fz += fz;
+      Ftx += ftx;
+      Fty += fty;
+      Ftz += ftz;
+      Tx += qy * fz - qz * fy;
+      Ty += qz * fx - qx * fz;
+      Tz += qx * fy - qy * fx;
+      ++contacts;
+      max_alpha = std::max(max_alpha, alpha);
+    }
+  }
+  F_[0] = Fx; F_[1] = Fy; F_[2] = Fz;
+  T_[0] = Tx; T_[1] = Ty; T_[2] = Tz;
+  Ft_[0] = Ftx; Ft_[1] = Fty; Ft_[2] = Ftz;
+  contacts_ = contacts;
+  sliding_ = sliding;
+  max_alpha_ = max_alpha;
+  if (contacts == 0 && p_.skip_free_flight) {
+    const double clearance = nc ? std::sqrt(min_clear2 + reach2[min_i]) - cand_.reach[min_i] : 1e300;
+    plan_free_flight(clearance);  // |omega| bounds h |omega_perp|, constant in free flight
+  } else {
+    free_steps_ = 0;
+  }
+}
+
+void RodIntegrator::kick_angular(double half_dt) {
+  RodState& s = s_;
+  const double tp = T_[0] * s.u[0] + T_[1] * s.u[1] + T_[2] * s.u[2];
+  for (int c = 0; c < 3; ++c)
+    s.w[c] += half_dt * ((T_[c] - tp * s.u[c]) * inv_I_ + tp * s.u[c] * inv_I_par_);
+}
+
+void RodIntegrator::prepare_rotation() {
+  const RodState& s = s_;
+  w_par_ = s.w[0] * s.u[0] + s.w[1] * s.u[1] + s.w[2] * s.u[2];
+  for (int c = 0; c < 3; ++c) L_[c] = I_ * (s.w[c] - w_par_ * s.u[c]) + I_par_ * w_par_ * s.u[c];
+  L_mag_ = std::sqrt(L_[0] * L_[0] + L_[1] * L_[1] + L_[2] * L_[2]);
+  if (!(L_mag_ > 0.0)) return;
+  for (int c = 0; c < 3; ++c) e_[c] = L_[c] / L_mag_;
+  // Precession rate |L| / I_perp: cos and sin of the angle over one step.
+  const double Om = L_mag_ * inv_I_;
+  double sa_over_w;
+  rotation_coefficients(Om * Om, rig_c_, sa_over_w);
+  rig_s_ = sa_over_w * Om;
+}
+
+void RodIntegrator::rotate_rigid() {
+  if (!(L_mag_ > 0.0)) return;
+  RodState& s = s_;
+  const double ex = e_[0], ey = e_[1], ez = e_[2];
+  const double eu = ex * s.u[0] + ey * s.u[1] + ez * s.u[2];
+  const double cx = ey * s.u[2] - ez * s.u[1];
+  const double cy = ez * s.u[0] - ex * s.u[2];
+  const double cz = ex * s.u[1] - ey * s.u[0];
+  const double k1 = eu * (1.0 - rig_c_);
+  const double ux = s.u[0] * rig_c_ + cx * rig_s_ + ex * k1;
+  const double uy = s.u[1] * rig_c_ + cy * rig_s_ + ey * k1;
+  const double uz = s.u[2] * rig_c_ + cz * rig_s_ + ez * k1;
+  const double q = 0.5 * (3.0 - (ux * ux + uy * uy + uz * uz));  // Newton step to |u| = 1
+  s.u[0] = ux * q;
+  s.u[1] = uy * q;
+  s.u[2] = uz * q;
+  // omega from the conserved L and omega_par with the new axis.
+  for (int c = 0; c < 3; ++c)
+    s.w[c] = w_par_ * s.u[c] + (L_[c] - I_par_ * w_par_ * s.u[c]) * inv_I_;
+}
+
+bool RodIntegrator::full_step_friction() {
+  const double dt = p_.dt_T;
+  const double hm = 0.5 * dt * inv_M_;
+  RodState& s = s_;
+  if (contacts_ > 0) {
+    for (int c = 0; c < 3; ++c) s.v[c] += hm * F_[c];
+    kick_angular(0.5 * dt);
+    prepare_rotation();
+  }
+  s.v[2] -= half_g_dt_;
+  for (int c = 0; c < 3; ++c) s.r[c] += dt * s.v[c];
+  rotate_rigid();
+  rebuild_if_needed();
+  compute_forces_friction(true);
+  if (contacts_ > 0) {
+    for (int c = 0; c < 3; ++c) s.v[c] += hm * F_[c];
+    kick_angular(0.5 * dt);
+    prepare_rotation();
+  }
+  s.v[2] -= half_g_dt_;
+  return max_alpha_ <= p_.max_overlap_d_L;
 }
 
 }  // namespace rodperc

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "dem/bed_image_grid.hpp"
 #include "dem/contact_law.hpp"
@@ -15,6 +16,9 @@ namespace rodperc {
 
 struct DynamicsParams {
   LinearSpringDashpot law;
+  // mu = 0 (the default): frictionless, the axis-perpendicular rotation of docs/physics.md
+  // section 4. mu > 0: the tangential law and the full rigid-body rotation of sections 3.1, 4.1.
+  TangentialSpringDashpot tangential;
   double gravity = 1.0;   // in units of g (1 in a real run; 0 for isolated collision tests)
   double dt_T = 0;
   double skin_d_L = 0.08;
@@ -22,8 +26,11 @@ struct DynamicsParams {
   bool skip_free_flight = true;  // skip the contact search while no contact can begin
 };
 
+// mu > 0 turns friction on with k_t = kt_ratio k_n and gamma_t = gammat_ratio gamma_n.
 DynamicsParams make_dynamics(const RodGeometry& geom, const Material& mat, bool clip_attractive,
-                             double skin_d_L, double max_overlap_fraction);
+                             double skin_d_L, double max_overlap_fraction, double mu = 0,
+                             double kt_ratio = TangentialSpringDashpot::kDefaultKtRatio,
+                             double gammat_ratio = TangentialSpringDashpot::kDefaultGammatRatio);
 
 // A contact of constituent k with a candidate bed-sphere image.
 struct Contact {
@@ -45,17 +52,29 @@ class RodIntegrator {
   // the half-step velocities, half kick). Returns false on a runaway overlap. While the rod is
   // provably in free flight (its clearance to every bed sphere exceeds the distance it can
   // travel) the contact search is skipped.
+  // With friction (mu > 0) the same order with the full rigid-body rotation (section 4.1); the
+  // branch is taken the same way for a whole task.
   bool step() {
     if (free_steps_ > 0) {
-      free_step();
+      if (friction_)
+        free_step_friction();
+      else
+        free_step();
       return true;
     }
-    return full_step();
+    return friction_ ? full_step_friction() : full_step();
   }
 
   // k free-flight steps in a row (k <= free_flight_steps_left()), adding each step's |v_z| to
   // `abs_vz_sum` in order (the trap detector's running bin sum).
   void free_run(std::int64_t k, double& abs_vz_sum) {
+    if (friction_) {
+      for (std::int64_t i = 0; i < k; ++i) {
+        free_step_friction();
+        abs_vz_sum += std::fabs(s_.v[2]);
+      }
+      return;
+    }
     for (std::int64_t i = 0; i < k; ++i) {
       free_step();
       abs_vz_sum += std::fabs(s_.v[2]);
@@ -71,9 +90,22 @@ class RodIntegrator {
   std::int64_t free_flight_steps_left() const { return free_steps_; }
   double max_overlap_d_L() const { return max_alpha_; }
 
-  // Energies in m_L g d_L: for the energy-conservation check.
+  // Energies in m_L g d_L: for the energy-conservation check. With friction the kinetic energy
+  // counts the spin about the axis (I_par) and the elastic energy the tangential springs.
   double kinetic_energy() const;
   double elastic_energy() const;
+
+  bool friction() const { return friction_; }
+  // Rotational kinetic energy [m_L g d_L]: I_perp |omega_perp|^2 / 2 + I_par omega_par^2 / 2.
+  double rotational_energy() const {
+    const double wp = s_.w[0] * s_.u[0] + s_.w[1] * s_.u[1] + s_.w[2] * s_.u[2];
+    const double w2 = s_.w[0] * s_.w[0] + s_.w[1] * s_.w[1] + s_.w[2] * s_.w[2];
+    return 0.5 * I_ * (w2 - wp * wp) + 0.5 * (friction_ ? I_par_ : I_) * wp * wp;
+  }
+  // Contacts at the Coulomb limit (sliding) in the last force call; 0 without friction.
+  int sliding_contacts() const { return sliding_; }
+  // Sum over the contacts of the last force call of the tangential contact force [m_L g].
+  const double* tangential_force() const { return Ft_; }
 
   // Calls f(const Contact&) for every contact at the current state (not used in the step).
   template <class F>
@@ -108,6 +140,27 @@ class RodIntegrator {
   }
   void rotation_coefficients(double w2, double& c, double& sa_over_w) const;
   void compute_forces();
+
+  // Friction (mu > 0): docs/physics.md sections 3.1 and 4.1.
+  bool full_step_friction();
+  void free_step_friction() {
+    --free_steps_;
+    RodState& s = s_;
+    s.v[2] -= half_g_dt_;
+    for (int c = 0; c < 3; ++c) s.r[c] += p_.dt_T * s.v[c];
+    rotate_rigid();
+    s.v[2] -= half_g_dt_;
+  }
+  // Angular half kick with the body inertia: L += dt/2 T, i.e. omega_par += dt/2 T_par / I_par,
+  // omega_perp += dt/2 T_perp / I_perp.
+  void kick_angular(double half_dt);
+  // Caches L = I_perp omega_perp + I_par omega_par u and the rotation of the free symmetric top.
+  void prepare_rotation();
+  // The exact torque-free motion of a symmetric top over dt: u turns about the fixed L by
+  // |L| dt / I_perp, omega_par is constant, omega_perp = (L - I_par omega_par u) / I_perp.
+  void rotate_rigid();
+  void compute_forces_friction(bool update_history);
+  void gather_keeping_history();
   void rebuild_if_needed();
   void plan_free_flight(double min_clearance);
 
@@ -122,6 +175,25 @@ class RodIntegrator {
   double rot_w2_ = 0, rot_c_ = 1, rot_s_ = 0;  // rotation coefficients of the current omega
   CandidateList cand_;
   int contacts_ = 0;
+  // Friction state. History per (candidate slot, constituent) pair, index i * n + k: the
+  // tangential spring xi [d_L] and the force evaluation it was last in contact at. A pair not in
+  // contact at the previous evaluation starts from xi = 0 (a contact that ends resets its
+  // spring); a candidate-list rebuild carries the springs of the contacts that persist.
+  bool friction_ = false;
+  double I_par_ = 0, inv_I_par_ = 0;
+  std::vector<double> hist_;
+  std::vector<std::int64_t> stamp_;
+  std::int64_t eval_ = 0;
+  struct SavedSpring {
+    std::int32_t sphere;
+    int k;
+    double x, y, z, xi[3];
+  };
+  std::vector<SavedSpring> saved_;
+  double L_[3] = {0, 0, 0}, e_[3] = {0, 0, 1}, L_mag_ = 0, w_par_ = 0;
+  double rig_c_ = 1, rig_s_ = 0;  // cos and sin of |L| dt / I_perp
+  int sliding_ = 0;
+  double Ft_[3] = {0, 0, 0};
   double max_alpha_ = 0;
   // Steps left in which no contact can begin (free flight): forces are gravity alone, exactly
   // what compute_forces would return, so skipping the contact search changes nothing.

@@ -38,6 +38,12 @@ struct RunParams {
   // Full trajectories (unwrapped x, y and the axis u per sample) for the rods with index <
   // trace_rods; 0 for none (the campaign default: 20 bytes per traced sample in the store).
   int trace_rods = 0;
+  // Friction (docs/physics.md sections 3.1, 4.1): mu = 0 is the frictionless model, bit for bit.
+  // The ratios are dimensionless: k_t = kt_ratio k_n, gamma_t = gammat_ratio gamma_n (defaults
+  // 2/7 and 1/2, LAMMPS pair gran's Kt = NULL and gamma_t = NULL).
+  double mu = 0.0;
+  double kt_ratio = 2.0 / 7.0;
+  double gammat_ratio = 0.5;
   MassModel mass_model() const { return {mass_sum_of_spheres, inertia_sum_of_spheres}; }
 };
 

@@ -92,6 +92,7 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
   if (n == 1) {
     g.M_g = m_S;
     g.I_perp_g_cm2 = 0.1 * m_S * d_S_cm * d_S_cm;  // solid sphere; irrelevant (no torque)
+    g.I_par_g_cm2 = g.I_perp_g_cm2;                  // the same about every axis
   } else {
     const double M_cyl = std::numbers::pi * d_S_cm * d_S_cm * l_cm * mat.rho_g_cm3 / 4.0;
     g.M_g = mass.mass_sum_of_spheres ? n * m_S : M_cyl;
@@ -100,15 +101,18 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
       double s2 = 0;
       for (double s : g.offsets_d_L) s2 += s * s;
       g.I_perp_g_cm2 = m_S * (s2 * mat.d_L_cm * mat.d_L_cm + n * d_S_cm * d_S_cm / 10.0);
+      g.I_par_g_cm2 = m_S * n * d_S_cm * d_S_cm / 10.0;  // each sphere's 2/5 m (d_S/2)^2
     } else {
       // The cylinder's own inertia whatever the mass model: the two choices stay independent.
       g.I_perp_g_cm2 = M_cyl * (l_cm * l_cm / 12.0 + d_S_cm * d_S_cm / 16.0);
+      g.I_par_g_cm2 = M_cyl * d_S_cm * d_S_cm / 8.0;  // solid cylinder: M (d_S/2)^2 / 2
     }
   }
   g.mass_model = mass;
   const double m_L = mat.m_L_g();
   g.M_m_L = g.M_g / m_L;
   g.I_perp_m_L_d_L2 = g.I_perp_g_cm2 / (m_L * mat.d_L_cm * mat.d_L_cm);
+  g.I_par_m_L_d_L2 = g.I_par_g_cm2 / (m_L * mat.d_L_cm * mat.d_L_cm);
 
   g.contact = contact_timing(m_L * m_S / (m_L + m_S), mat);
   g.dt_s = g.contact.t_c_s * dt_fraction;

@@ -36,6 +36,10 @@ struct RodGeometry {
   double I_perp_g_cm2;   // about an axis through the centre, perpendicular to u
   double M_m_L;          // M in units of m_L
   double I_perp_m_L_d_L2;  // I_perp in m_L d_L^2
+  // About the axis u (used only with friction, docs/physics.md section 4.1): M_cyl d_S^2 / 8
+  // for the uniform cylinder, n m_S d_S^2 / 10 for the sum of spheres (and the sphere).
+  double I_par_g_cm2;
+  double I_par_m_L_d_L2;
 
   ContactTiming contact;  // constituent vs bed sphere (m_eff of m_S and m_L)
   double dt_s;            // t_c * dt_fraction

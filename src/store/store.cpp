@@ -198,6 +198,9 @@ const std::vector<Column>& table_columns() {
     c.push_back(RP_COL(std::uint8_t, "mass_sum_of_spheres", "1", "1: M = n m_S (MercuryDPM clump tool); 0: uniform cylinder", input.run.mass_sum_of_spheres));
     c.push_back(RP_COL(std::uint8_t, "inertia_sum_of_spheres", "1", "1: I_perp = m_S (sum s_k^2 + n d_S^2/10); 0: uniform cylinder", input.run.inertia_sum_of_spheres));
     c.push_back(RP_COL(std::int32_t, "trace_rods", "1", "rods with index < this store their full trajectory in /trace/*", input.run.trace_rods));
+    c.push_back(RP_COL(double, "mu", "1", "sliding friction coefficient (0: frictionless)", input.run.mu));
+    c.push_back(RP_COL(double, "kt_ratio", "1", "tangential stiffness k_t / k_n (used when mu > 0)", input.run.kt_ratio));
+    c.push_back(RP_COL(double, "gammat_ratio", "1", "tangential damping gamma_t / gamma_n (used when mu > 0)", input.run.gammat_ratio));
     // Geometry and contact timing.
     c.push_back(RP_COL(double, "d_S_d_L", "d_L", "constituent diameter d_S", geometry.d_S_d_L));
     c.push_back(RP_COL(double, "l_d_L", "d_L", "rod length l (end to end)", geometry.l_d_L));
@@ -207,6 +210,8 @@ const std::vector<Column>& table_columns() {
     c.push_back(RP_COL(double, "I_perp_g_cm2", "g cm^2", "inertia about a perpendicular axis through the centre", geometry.I_perp_g_cm2));
     c.push_back(RP_COL(double, "M_m_L", "m_L", "rod mass in bed-sphere masses", geometry.M_m_L));
     c.push_back(RP_COL(double, "I_perp_m_L_d_L2", "m_L d_L^2", "I_perp in reduced units", geometry.I_perp_m_L_d_L2));
+    c.push_back(RP_COL(double, "I_par_g_cm2", "g cm^2", "inertia about the axis (used when mu > 0)", geometry.I_par_g_cm2));
+    c.push_back(RP_COL(double, "I_par_m_L_d_L2", "m_L d_L^2", "I_par in reduced units", geometry.I_par_m_L_d_L2));
     c.push_back(RP_COL(double, "m_eff_g", "g", "effective mass of a constituent-bed contact", geometry.contact.m_eff_g));
     c.push_back(RP_COL(double, "t_c_s", "s", "contact duration t_c", geometry.contact.t_c_s));
     c.push_back(RP_COL(double, "e", "1", "normal restitution e = exp(-gamma_n t_c / (2 m_eff))", geometry.contact.e));

@@ -71,6 +71,9 @@ const std::vector<Field<RunParams>>& run_fields() {
       {"mass_sum_of_spheres", &RunParams::mass_sum_of_spheres, {}},
       {"inertia_sum_of_spheres", &RunParams::inertia_sum_of_spheres, {}},
       {"trace_rods", &RunParams::trace_rods, ji::closed(0, 10'000'000)},
+      {"mu", &RunParams::mu, ji::closed(0, 100)},
+      {"kt_ratio", &RunParams::kt_ratio, ji::open_closed(0, 100)},
+      {"gammat_ratio", &RunParams::gammat_ratio, ji::closed(0, 100)},
   };
   return f;
 }
