@@ -1,7 +1,8 @@
 // Cost of the DEM in the percolating phase: ns per rod-step and per constituent-sphere-step,
 // one core. Rods start inside the bed (uniform random positions at depth 2..Lz-1 d_L, at rest,
 // rejecting overlaps) so that the timed steps are all percolation, not free fall.
-//   bench_dem [rods] [t_end_T] [n_bed]   (instruction counts: a small n_bed under callgrind)
+//   bench_dem [rods] [t_end_T] [n_bed] [mu]   (instruction counts: a small n_bed under callgrind;
+//   mu > 0 times the frictional path, docs/physics.md sections 3.1 and 4.1)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   const int rods = argc > 1 ? std::atoi(argv[1]) : 200;
   const double t_end = argc > 2 ? std::atof(argv[2]) : 2.0;
   const int n_bed = argc > 3 ? std::atoi(argv[3]) : 3000;
+  const double mu = argc > 4 ? std::atof(argv[4]) : 0.0;
   const Bed bed = make_bed_for_seed(1, n_bed, Material{});
   struct Case { double R, Lstar; int n; } cases[] = {{7, 0.43, 5}, {7, 1.0, 11}};
   for (const Case& c : cases) {
@@ -29,6 +31,7 @@ int main(int argc, char** argv) {
     in.n = c.n;
     in.run.n_rods = rods;
     in.run.t_end_T = t_end;
+    in.run.mu = mu;
     in.run.confirm_window_T = 1e9;  // never freeze: every rod-step is timed work
     const RodGeometry g = task_geometry(in);
     std::vector<RodState> starts;  // placed before timing: rejection sampling is slow
@@ -38,8 +41,8 @@ int main(int argc, char** argv) {
     const TaskResult r = run_task(bed, in, 0, -1, {}, start);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double per_rod_step = s / static_cast<double>(r.rod_steps) * 1e9;
-    std::printf("R=%g L*=%g n=%d: %lld rod-steps in %.2f s: %.2f ns/rod-step, %.2f ns/constituent-sphere-step, <Z>=%.3f\n",
-                c.R, c.Lstar, c.n, static_cast<long long>(r.rod_steps), s, per_rod_step,
+    std::printf("R=%g L*=%g n=%d mu=%g: %lld rod-steps in %.2f s: %.2f ns/rod-step, %.2f ns/constituent-sphere-step, <Z>=%.3f\n",
+                c.R, c.Lstar, c.n, mu, static_cast<long long>(r.rod_steps), s, per_rod_step,
                 per_rod_step / c.n, r.perc.samples ? r.perc.Z_sum / static_cast<double>(r.perc.samples) : 0.0);
   }
   return 0;

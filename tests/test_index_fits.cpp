@@ -531,3 +531,13 @@ TEST(IndexCli, RefusesUnfinishedStoresUnlessPartialAndWritesCsv) {
     }
 }
 #endif
+
+TEST(IndexBuild, RefusesToPoolTasksOfDifferentFriction) {
+  // Groups are keyed by (R, L*) only: two friction coefficients at one (R, L*) would be pooled
+  // into one lambda and v_p, so the index refuses them (issue 14).
+  std::vector<TaskResult> results = campaign().results;
+  results.back().input.run.mu = 0.3;
+  EXPECT_THROW(build_index(results), InputError);
+  for (TaskResult& r : results) r.input.run.mu = 0.3;  // one mu throughout: indexed as before
+  EXPECT_EQ(build_index(results).tasks_used, 12);
+}

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.hpp"
 #include "index/group_rows.hpp"
 
 namespace rodperc::index {
@@ -140,6 +141,14 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     results.reserve(s.size());
     std::vector<Item> items;
     for (const IndexTask* t : s) results.push_back(load(*t));
+    // Groups are keyed by (R, L*) (and n) only: tasks of different friction coefficients must
+    // not be pooled into one lambda or v_p (issue 14; grouping by mu is future work).
+    for (const TaskResult& r : results)
+      if (r.input.run.mu != results.front().input.run.mu)
+        throw InputError("the index groups tasks by (R, L*) only, and R = " + num(r.geometry.size_ratio) +
+                         ", L* = " + num(r.geometry.Lstar) + " has tasks with mu = " +
+                         num(results.front().input.run.mu) + " and mu = " + num(r.input.run.mu) +
+                         ": index one friction coefficient per store");
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (results[i].rods.empty()) {
         exclude(*s[i], "done (no rods)");
