@@ -147,6 +147,27 @@ TEST(CliRun, WithoutBedTheSeedsBedIsBuiltAndStored) {
   EXPECT_EQ(rd.verify_task(0).state, rodperc::store::TaskState::Done);
 }
 
+TEST(CliRun, FrictionParametersReachTheStore) {
+  // rodperc run --mu (docs/physics.md 3.1): the friction inputs and I_par are task columns, and
+  // read back as the task's inputs; the default is frictionless.
+  const std::string common = "run --R 7 --Lstar 0.43 --n 5 --seed 1 --rods 3 --t-end 2 --quiet --bed '" + bed_file() + "' --out ";
+  ASSERT_EQ(cli(common + p("fric.h5") + " --mu 0.4 --kt-ratio 0.3 --gammat-ratio 0.2").code, 0);
+  ASSERT_EQ(cli(common + p("nofric.h5")).code, 0);
+  rodperc::store::StoreReader f((dir() / "fric.h5").string());
+  const rodperc::TaskResult r = f.read_task(0);
+  EXPECT_EQ(r.input.run.mu, 0.4);
+  EXPECT_EQ(r.input.run.kt_ratio, 0.3);
+  EXPECT_EQ(r.input.run.gammat_ratio, 0.2);
+  EXPECT_GT(r.geometry.I_par_m_L_d_L2, 0);
+  EXPECT_EQ(r.status, "done");
+  rodperc::store::StoreReader n((dir() / "nofric.h5").string());
+  const rodperc::TaskResult q = n.read_task(0);
+  EXPECT_EQ(q.input.run.mu, 0.0);
+  EXPECT_EQ(q.input.run.kt_ratio, 2.0 / 7.0);
+  EXPECT_EQ(q.input.run.gammat_ratio, 0.5);
+  EXPECT_NE(f.info().tasks[0].id, n.info().tasks[0].id);
+}
+
 TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
   const std::string ok = "--seed 1 --rods 2 --t-end 1 --bed '" + bed_file() + "' --out " + p("bad.h5");
   const struct {
@@ -167,6 +188,9 @@ TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
       {"run --R 7 --Lstar 0.43 --t-end -1 --bed '" + bed_file() + "' --out " + p("bad.h5"), "t_end"},
       {"run --R 7 --Lstar 0.43 --t-end nan --bed '" + bed_file() + "' --out " + p("bad.h5"), "finite"},
       {"run --R 7 --Lstar 0.43 --rods 2", "missing --out"},
+      {"run --R 7 --Lstar 0.43 --mu -0.1 " + ok, "--mu"},
+      {"run --R 7 --Lstar 0.43 --mu 0.5 --kt-ratio 0 " + ok, "--kt-ratio"},
+      {"run --R 7 --Lstar 0.43 --mu 0.5 --gammat-ratio -1 " + ok, "--gammat-ratio"},
       {"run --R 7 --Lstar 0.43 --n-bed 300 " + ok, "cannot be used together"},
       {"run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed '" + bed_file() + "' --out " + p("no/such/dir/bad.h5"),
        "cannot write output"},
