@@ -156,6 +156,9 @@ TEST(SweepSpec, OutOfRangeValuesAreRefusedWithTheirPath) {
   refused(with(R"("run": {"t_end_T": -1})"), "/run/t_end_T");
   refused(with(R"("run": {"n_rods": 0})"), "/run/n_rods");
   refused(with(R"("run": {"dt_fraction": 200})"), "/run/dt_fraction");
+  refused(with(R"("run": {"mu": -0.1})"), "/run/mu");
+  refused(with(R"("run": {"kt_ratio": 0})"), "/run/kt_ratio");
+  refused(with(R"("run": {"gammat_ratio": -1})"), "/run/gammat_ratio");
   refused(with(R"("run": {"t_end_T": 1, "sample_dt_T": 2})"), "/run/sample_dt_T");
   refused(with(R"("material": {"gamma_n_g_s": -0.1})"), "/material/gamma_n_g_s");
   refused(with(R"("material": {"gamma_n_g_s": 1e3})"), "/material");  // overdamped bed contacts

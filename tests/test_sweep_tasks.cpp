@@ -237,3 +237,16 @@ TEST(SweepTasks, ExplicitTaskRunOverrideChangesOnlyThatTask) {
     EXPECT_NE(std::string(e.what()).find("/tasks/0/run/dt_fraction"), std::string::npos) << e.what();
   }
 }
+
+// Friction (issue 14): mu is a run key, for the whole sweep or per explicit task, and part of the
+// task id.
+TEST(SweepTasks, FrictionIsARunKeyOfTheSweepAndOfExplicitTasks) {
+  const rodperc::TaskTable t = rodperc::table_of(R"({"run": {"mu": 0.3}, "grid": {"R": [7], "Lstar": [0.43]},
+      "tasks": [{"R": 7, "Lstar": 0.43, "run": {"mu": 0.5, "kt_ratio": 0.4}}]})");
+  ASSERT_EQ(t.tasks.size(), 2u);
+  EXPECT_EQ(t.tasks[0].input.run.mu, 0.3);
+  EXPECT_EQ(t.tasks[0].input.run.kt_ratio, 2.0 / 7.0);
+  EXPECT_EQ(t.tasks[1].input.run.mu, 0.5);
+  EXPECT_EQ(t.tasks[1].input.run.kt_ratio, 0.4);
+  EXPECT_NE(t.tasks[0].id, t.tasks[1].id);
+}
