@@ -1,7 +1,9 @@
 #pragma once
 // State of one rigid linear rod in reduced units (d_L, T, V = d_L/T). The axis u is a unit
-// vector; omega is kept perpendicular to u (no spin about the axis: every force passes
-// through the axis, docs/physics.md section 4).
+// vector. Frictionless, omega is kept perpendicular to u (no spin about the axis: every force
+// passes through the axis, docs/physics.md section 4); with friction omega has all three
+// components and omega . u is the spin about the axis (section 4.1). The rod is axisymmetric,
+// so its orientation about u never enters the forces.
 namespace rodperc {
 
 struct RodState {
