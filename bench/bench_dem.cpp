@@ -23,7 +23,10 @@ int main(int argc, char** argv) {
   const int n_bed = argc > 3 ? std::atoi(argv[3]) : 3000;
   const double mu = argc > 4 ? std::atof(argv[4]) : 0.0;
   const Bed bed = make_bed_for_seed(1, n_bed, Material{});
-  struct Case { double R, Lstar; int n; } cases[] = {{7, 0.43, 5}, {7, 1.0, 11}};
+  struct Case {
+    double R, Lstar;
+    int n;
+  } cases[] = {{7, 0.43, 5}, {7, 1.0, 11}};
   for (const Case& c : cases) {
     TaskInput in;
     in.size_ratio = c.R;
@@ -41,9 +44,12 @@ int main(int argc, char** argv) {
     const TaskResult r = run_task(bed, in, 0, -1, {}, start);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double per_rod_step = s / static_cast<double>(r.rod_steps) * 1e9;
-    std::printf("R=%g L*=%g n=%d mu=%g: %lld rod-steps in %.2f s: %.2f ns/rod-step, %.2f ns/constituent-sphere-step, <Z>=%.3f\n",
-                c.R, c.Lstar, c.n, mu, static_cast<long long>(r.rod_steps), s, per_rod_step,
-                per_rod_step / c.n, r.perc.samples ? r.perc.Z_sum / static_cast<double>(r.perc.samples) : 0.0);
+    std::printf(
+        "R=%g L*=%g n=%d mu=%g: %lld rod-steps in %.2f s: %.2f ns/rod-step, %.2f "
+        "ns/constituent-sphere-step, <Z>=%.3f\n",
+        c.R, c.Lstar, c.n, mu, static_cast<long long>(r.rod_steps), s, per_rod_step,
+        per_rod_step / c.n,
+        r.perc.samples ? r.perc.Z_sum / static_cast<double>(r.perc.samples) : 0.0);
   }
   return 0;
 }

@@ -3,12 +3,12 @@
 //
 //   bench_peer_lammps prepare --Lstar 0.43 --n 5 [--R 7] [--rods 1000] [--equil-steps 40000]
 //                             [--bed-cache DIR] --out DIR
-//     Builds (or loads from DIR/bed-<bed_protocol_id>.bin, writing it there when missing) the default bed
-//     make_bed_for_seed(1, 3000, Material{}); places the rods inside the bed without overlaps,
-//     at rest, exactly as bench_dem does; integrates them with rodperc for --equil-steps steps
-//     (the equilibration: the rods leave the at-rest start and percolate), each rod then a few
-//     steps more until it is not in the middle of a collision; writes the resulting
-//     state (DIR/state.bin, exact doubles) and the equivalent LAMMPS input: DIR/data.lmp (atoms,
+//     Builds (or loads from DIR/bed-<bed_protocol_id>.bin, writing it there when missing) the
+//     default bed make_bed_for_seed(1, 3000, Material{}); places the rods inside the bed without
+//     overlaps, at rest, exactly as bench_dem does; integrates them with rodperc for --equil-steps
+//     steps (the equilibration: the rods leave the at-rest start and percolate), each rod then a
+//     few steps more until it is not in the middle of a collision; writes the resulting state
+//     (DIR/state.bin, exact doubles) and the equivalent LAMMPS input: DIR/data.lmp (atoms,
 //     velocities, molecule IDs), DIR/rigid.txt (fix rigid/small infile: uniform-cylinder mass
 //     and inertia, centre-of-mass velocity, angular momentum, image flags), DIR/in.lmp and
 //     DIR/info.txt (scales and parameters, key = value).
@@ -42,8 +42,8 @@
 #include "core/random.hpp"
 #include "dem/bed_image_grid.hpp"
 #include "dem/percolation_run.hpp"
-#include "rods_inside_bed.hpp"
 #include "dem/rod_integrator.hpp"
+#include "rods_inside_bed.hpp"
 
 using namespace rodperc;
 
@@ -81,7 +81,9 @@ constexpr char kBedMagic[8] = {'R', 'P', 'B', 'E', 'D', '0', '1', '\0'};
 constexpr char kStateMagic[8] = {'R', 'P', 'S', 'T', 'A', '0', '1', '\0'};
 
 template <class T>
-void put(std::ofstream& f, const T& v) { f.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+void put(std::ofstream& f, const T& v) {
+  f.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
 template <class T>
 void get(std::ifstream& f, T& v) {
   f.read(reinterpret_cast<char*>(&v), sizeof(T));
@@ -91,7 +93,9 @@ void get(std::ifstream& f, T& v) {
 void write_bed(const Bed& bed, std::ofstream& f) {
   f.write(kBedMagic, 8);
   put(f, static_cast<std::int64_t>(bed.size()));
-  put(f, bed.box.Lx_d_L); put(f, bed.box.Ly_d_L); put(f, bed.box.Lz_d_L);
+  put(f, bed.box.Lx_d_L);
+  put(f, bed.box.Ly_d_L);
+  put(f, bed.box.Lz_d_L);
   for (const std::vector<double>* v : {&bed.x, &bed.y, &bed.z, &bed.d})
     for (double x : *v) put(f, x);
 }
@@ -103,7 +107,9 @@ Bed read_bed(std::ifstream& f, const std::string& id) {
   std::int64_t n = 0;
   get(f, n);
   Bed bed;
-  get(f, bed.box.Lx_d_L); get(f, bed.box.Ly_d_L); get(f, bed.box.Lz_d_L);
+  get(f, bed.box.Lx_d_L);
+  get(f, bed.box.Ly_d_L);
+  get(f, bed.box.Lz_d_L);
   for (std::vector<double>* v : {&bed.x, &bed.y, &bed.z, &bed.d}) {
     v->resize(static_cast<std::size_t>(n));
     for (double& x : *v) get(f, x);
@@ -119,7 +125,8 @@ Bed load_or_build_bed(const std::string& cache_dir) {
   BedProtocol p;
   p.seed = 1;
   p.n_bed = 3000;
-  const std::string path = cache_dir.empty() ? "" : cache_dir + "/bed-" + bed_protocol_id(p, Material{}) + ".bin";
+  const std::string path =
+      cache_dir.empty() ? "" : cache_dir + "/bed-" + bed_protocol_id(p, Material{}) + ".bin";
   if (!path.empty() && std::filesystem::exists(path)) {
     std::ifstream f(path, std::ios::binary);
     return read_bed(f, "peer-bed");
@@ -170,7 +177,7 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
   const double d_S = g.d_S_d_L * dL;
   const double M = g.M_g, Ip = g.I_perp_g_cm2;
   const double I_ax = M * d_S * d_S / 8.0;  // uniform cylinder about its axis (never excited)
-  const double m_atom = M / g.n;           // constituent masses sum to M: gravity per atom = M g
+  const double m_atom = M / g.n;            // constituent masses sum to M: gravity per atom = M g
   const double rho_atom = m_atom / (std::numbers::pi * d_S * d_S * d_S / 6.0);
   const std::size_t nb = bed.size();
   const std::size_t natoms = nb + rods.size() * static_cast<std::size_t>(g.n);
@@ -178,25 +185,32 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
   auto image = [](double x, double lo, double L, double& wrapped) {
     const double k = std::floor((x - lo) / L);
     wrapped = x - k * L;
-    if (wrapped >= lo + L) { wrapped -= L; return static_cast<long>(k) + 1; }
-    if (wrapped < lo) { wrapped += L; return static_cast<long>(k) - 1; }
+    if (wrapped >= lo + L) {
+      wrapped -= L;
+      return static_cast<long>(k) + 1;
+    }
+    if (wrapped < lo) {
+      wrapped += L;
+      return static_cast<long>(k) - 1;
+    }
     return static_cast<long>(k);
   };
 
   {
     std::ofstream f(dir + "/data.lmp");
-    f << "LAMMPS data file: rodperc peer, R = " << g.size_ratio << ", L* = " << g.Lstar << ", n = " << g.n
-      << ", " << rods.size() << " rods, bed of " << nb << " (cgs)\n\n";
+    f << "LAMMPS data file: rodperc peer, R = " << g.size_ratio << ", L* = " << g.Lstar
+      << ", n = " << g.n << ", " << rods.size() << " rods, bed of " << nb << " (cgs)\n\n";
     f << natoms << " atoms\n2 atom types\n\n";
-    f << "0 " << g17(Lx) << " xlo xhi\n0 " << g17(Ly) << " ylo yhi\n" << g17(-Lz) << " 0 zlo zhi\n\n";
+    f << "0 " << g17(Lx) << " xlo xhi\n0 " << g17(Ly) << " ylo yhi\n"
+      << g17(-Lz) << " 0 zlo zhi\n\n";
     f << "Atoms # sphere\n\n";
     long id = 1;
     for (std::size_t j = 0; j < nb; ++j, ++id) {
       double x, y, z;
       const long ix = image(bed.x[j] * dL, 0, Lx, x), iy = image(bed.y[j] * dL, 0, Ly, y),
                  iz = image(bed.z[j] * dL, -Lz, Lz, z);
-      f << id << " 1 " << g17(bed.d[j] * dL) << " " << g17(mat.rho_g_cm3) << " " << g17(x) << " " << g17(y)
-        << " " << g17(z) << " " << ix << " " << iy << " " << iz << "\n";
+      f << id << " 1 " << g17(bed.d[j] * dL) << " " << g17(mat.rho_g_cm3) << " " << g17(x) << " "
+        << g17(y) << " " << g17(z) << " " << ix << " " << iy << " " << iz << "\n";
     }
     for (const RodState& s : rods)
       for (int k = 0; k < g.n; ++k, ++id) {
@@ -205,8 +219,8 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
         const long ix = image((s.r[0] + off * s.u[0]) * dL, 0, Lx, x);
         const long iy = image((s.r[1] + off * s.u[1]) * dL, 0, Ly, y);
         const long iz = image((s.r[2] + off * s.u[2]) * dL, -Lz, Lz, z);
-        f << id << " 2 " << g17(d_S) << " " << g17(rho_atom) << " " << g17(x) << " " << g17(y) << " "
-          << g17(z) << " " << ix << " " << iy << " " << iz << "\n";
+        f << id << " 2 " << g17(d_S) << " " << g17(rho_atom) << " " << g17(x) << " " << g17(y)
+          << " " << g17(z) << " " << ix << " " << iy << " " << iz << "\n";
       }
     f << "\nVelocities\n\n";
     id = 1;
@@ -219,7 +233,8 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
         const double wxa[3] = {s.w[1] * a[2] - s.w[2] * a[1], s.w[2] * a[0] - s.w[0] * a[2],
                                s.w[0] * a[1] - s.w[1] * a[0]};
         f << id;
-        for (int c = 0; c < 3; ++c) f << " " << g17((s.v[c] + wxa[c]) * V);  // omega x a is in d_L/T = V
+        for (int c = 0; c < 3; ++c)
+          f << " " << g17((s.v[c] + wxa[c]) * V);  // omega x a is in d_L/T = V
         for (int c = 0; c < 3; ++c) f << " " << g17(s.w[c] / T);
         f << "\n";
       }
@@ -233,17 +248,20 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
     // fix rigid/small infile: ID masstotal xcm ycm zcm ixx iyy izz ixy ixz iyz vxcm vycm vzcm
     // lx ly lz ixcm iycm izcm; inertia in the space frame: I_perp (1 - u u) + I_ax u u.
     std::ofstream f(dir + "/rigid.txt");
-    f << "# rodperc peer: uniform-cylinder mass and inertia of RodGeometry (cgs)\n" << rods.size() << "\n";
+    f << "# rodperc peer: uniform-cylinder mass and inertia of RodGeometry (cgs)\n"
+      << rods.size() << "\n";
     for (std::size_t r = 0; r < rods.size(); ++r) {
       const RodState& s = rods[r];
       double x, y, z;
       const long ix = image(s.r[0] * dL, 0, Lx, x), iy = image(s.r[1] * dL, 0, Ly, y),
                  iz = image(s.r[2] * dL, -Lz, Lz, z);
       const double* u = s.u;
-      auto I = [&](int a, int b) { return Ip * ((a == b ? 1.0 : 0.0) - u[a] * u[b]) + I_ax * u[a] * u[b]; };
-      f << r + 1 << " " << g17(M) << " " << g17(x) << " " << g17(y) << " " << g17(z) << " " << g17(I(0, 0))
-        << " " << g17(I(1, 1)) << " " << g17(I(2, 2)) << " " << g17(I(0, 1)) << " " << g17(I(0, 2)) << " "
-        << g17(I(1, 2));
+      auto I = [&](int a, int b) {
+        return Ip * ((a == b ? 1.0 : 0.0) - u[a] * u[b]) + I_ax * u[a] * u[b];
+      };
+      f << r + 1 << " " << g17(M) << " " << g17(x) << " " << g17(y) << " " << g17(z) << " "
+        << g17(I(0, 0)) << " " << g17(I(1, 1)) << " " << g17(I(2, 2)) << " " << g17(I(0, 1)) << " "
+        << g17(I(0, 2)) << " " << g17(I(1, 2));
       for (int c = 0; c < 3; ++c) f << " " << g17(s.v[c] * V);
       // omega is perpendicular to u (no axial spin): L = I_perp omega.
       for (int c = 0; c < 3; ++c) f << " " << g17(Ip * s.w[c] / T);
@@ -268,8 +286,10 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
       << "read_data       data.lmp fix prop NULL Molecules\n"
       << "group           bed type 1\n"
       << "group           rods type 2\n"
-      << "# normal-only linear spring-dashpot: Kt = 0, gamma_t = 0, xmu = 0. gran/hooke's damping is\n"
-      << "# meff * gamma_n * v_n with meff = the rod's body mass (bed frozen), so gamma_n / M here.\n"
+      << "# normal-only linear spring-dashpot: Kt = 0, gamma_t = 0, xmu = 0. gran/hooke's damping "
+         "is\n"
+      << "# meff * gamma_n * v_n with meff = the rod's body mass (bed frozen), so gamma_n / M "
+         "here.\n"
       << "pair_style      gran/hooke " << g17(mat.k_n_dyn_cm) << " 0.0 " << g17(mat.gamma_n_g_s / M)
       << " 0.0 0.0 0\n"
       << "pair_coeff      * *\n"
@@ -290,19 +310,23 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
   {
     std::ofstream f(dir + "/info.txt");
     f << std::setprecision(17);
-    f << "R = " << g.size_ratio << "\nLstar = " << g.Lstar << "\nn = " << g.n << "\nrods = " << rods.size()
-      << "\nd_L_cm = " << dL << "\nT_s = " << T << "\nV_cm_s = " << V << "\ndt_s = " << g.dt_s
-      << "\ndt_T = " << g.dt_T << "\nM_g = " << M << "\nI_perp_g_cm2 = " << Ip << "\nI_axial_g_cm2 = " << I_ax
-      << "\nl_d_L = " << g.l_d_L << "\nd_S_d_L = " << g.d_S_d_L << "\nsample_steps = "
-      << std::max<long long>(1, std::llround(0.05 / g.dt_T)) << "\nskin_d_L = " << skin_d_L
-      << "\ngamma_n_lammps_per_s = " << mat.gamma_n_g_s / M << "\n";
+    f << "R = " << g.size_ratio << "\nLstar = " << g.Lstar << "\nn = " << g.n
+      << "\nrods = " << rods.size() << "\nd_L_cm = " << dL << "\nT_s = " << T << "\nV_cm_s = " << V
+      << "\ndt_s = " << g.dt_s << "\ndt_T = " << g.dt_T << "\nM_g = " << M
+      << "\nI_perp_g_cm2 = " << Ip << "\nI_axial_g_cm2 = " << I_ax << "\nl_d_L = " << g.l_d_L
+      << "\nd_S_d_L = " << g.d_S_d_L
+      << "\nsample_steps = " << std::max<long long>(1, std::llround(0.05 / g.dt_T))
+      << "\nskin_d_L = " << skin_d_L << "\ngamma_n_lammps_per_s = " << mat.gamma_n_g_s / M << "\n";
   }
 }
 
-void write_state(const std::string& path, const Bed& bed, const Case& c, const std::vector<RodState>& rods) {
+void write_state(const std::string& path, const Bed& bed, const Case& c,
+                 const std::vector<RodState>& rods) {
   std::ofstream f(path, std::ios::binary);
   f.write(kStateMagic, 8);
-  put(f, c.R); put(f, c.Lstar); put(f, static_cast<std::int64_t>(c.n));
+  put(f, c.R);
+  put(f, c.Lstar);
+  put(f, static_cast<std::int64_t>(c.n));
   put(f, static_cast<std::int64_t>(rods.size()));
   for (const RodState& s : rods)
     for (const double* a : {s.r, s.u, s.v, s.w})
@@ -316,7 +340,10 @@ void read_state(const std::string& path, Bed& bed, Case& c, std::vector<RodState
   f.read(magic, 8);
   if (!f || std::memcmp(magic, kStateMagic, 8) != 0) die(path + " is not a state file");
   std::int64_t n = 0, nr = 0;
-  get(f, c.R); get(f, c.Lstar); get(f, n); get(f, nr);
+  get(f, c.R);
+  get(f, c.Lstar);
+  get(f, n);
+  get(f, nr);
   c.n = static_cast<int>(n);
   rods.resize(static_cast<std::size_t>(nr));
   for (RodState& s : rods)
@@ -354,17 +381,21 @@ int cmd_prepare(const Args& args) {
     // the middle of a fast collision reads as a spurious energy gain when the spring releases.
     long extra = 0;
     while (integ.elastic_energy() > 0.01 * g.M_m_L) {
-      if (++extra > 20000 || !integ.step()) die("rod " + std::to_string(i) + " does not leave its contact");
+      if (++extra > 20000 || !integ.step())
+        die("rod " + std::to_string(i) + " does not leave its contact");
     }
     extra_max = std::max(extra_max, extra);
     states.push_back(integ.state());
   }
   write_state(out + "/state.bin", bed, c, states);
   // LAMMPS's neighbour skin: 0.1 d_L (tuned on this machine: 0.05 and 0.2 d_L are slower).
-  write_lammps(out, bed, g, in.material, states, std::atof(args.get("--lammps-skin", "0.1").c_str()));
-  std::printf("prepared R=%g L*=%g n=%d: %d rods, %ld equilibration steps (%.3f T, + at most %ld to end outside a collision), dt = %.6g s, sample every %lld steps\n",
-              c.R, c.Lstar, c.n, rods, equil, static_cast<double>(equil) * g.dt_T, extra_max, g.dt_s,
-              std::max<long long>(1, std::llround(0.05 / g.dt_T)));
+  write_lammps(out, bed, g, in.material, states,
+               std::atof(args.get("--lammps-skin", "0.1").c_str()));
+  std::printf(
+      "prepared R=%g L*=%g n=%d: %d rods, %ld equilibration steps (%.3f T, + at most %ld to end "
+      "outside a collision), dt = %.6g s, sample every %lld steps\n",
+      c.R, c.Lstar, c.n, rods, equil, static_cast<double>(equil) * g.dt_T, extra_max, g.dt_s,
+      std::max<long long>(1, std::llround(0.05 / g.dt_T)));
   return 0;
 }
 
@@ -375,7 +406,8 @@ int cmd_run(const Args& args) {
   read_state(args.get("--state"), bed, c, states);
   const long steps = std::atol(args.get("--steps", "0").c_str());
   const long sample = std::atol(args.get("--sample", "0").c_str());
-  if (steps <= 0 || sample <= 0 || steps % sample != 0) die("run needs --steps N --sample S with S dividing N");
+  if (steps <= 0 || sample <= 0 || steps % sample != 0)
+    die("run needs --steps N --sample S with S dividing N");
   int rods = static_cast<int>(states.size());
   if (args.has("--rods")) rods = std::min(rods, std::atoi(args.get("--rods").c_str()));
   TaskInput in = task_input(c, rods);
@@ -404,9 +436,10 @@ int cmd_run(const Args& args) {
     return v[v.size() / 2];
   };
   const double s = median(walls), cs = median(cpus);
-  std::printf("rodperc_ns_per_rod_step %.4f rodperc_cpu_ns_per_rod_step %.4f rod_steps %lld wall_s %.4f",
-              s / static_cast<double>(r.rod_steps) * 1e9, cs / static_cast<double>(r.rod_steps) * 1e9,
-              static_cast<long long>(r.rod_steps), s);
+  std::printf(
+      "rodperc_ns_per_rod_step %.4f rodperc_cpu_ns_per_rod_step %.4f rod_steps %lld wall_s %.4f",
+      s / static_cast<double>(r.rod_steps) * 1e9, cs / static_cast<double>(r.rod_steps) * 1e9,
+      static_cast<long long>(r.rod_steps), s);
   if (repeat > 1) {
     std::printf(" (median of %d:", repeat);
     for (double w : walls) std::printf(" %.2f", w / static_cast<double>(r.rod_steps) * 1e9);
@@ -442,6 +475,8 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     die(e.what());
   }
-  std::fprintf(stderr, "usage: bench_peer_lammps prepare|run ... (see the head of bench/bench_peer_lammps.cpp)\n");
+  std::fprintf(
+      stderr,
+      "usage: bench_peer_lammps prepare|run ... (see the head of bench/bench_peer_lammps.cpp)\n");
   return 2;
 }

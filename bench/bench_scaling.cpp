@@ -19,8 +19,8 @@
 //   bench_scaling rods   [t_end_T=0.25] [repeats=3] [max_rods=10000]
 //       100 .. 10000 rods inside the 3000-sphere bed.
 //   bench_scaling phases [rods=100]
-//       Real drops (rods start above the bed as in a campaign): runs to t_end = 1.4, 5, 20, 70, 150 T;
-//       the cost of each window is the difference of consecutive runs (a rod's trajectory does
+//       Real drops (rods start above the bed as in a campaign): runs to t_end = 1.4, 5, 20, 70, 150
+//       T; the cost of each window is the difference of consecutive runs (a rod's trajectory does
 //       not depend on t_end). Falling (0..1.4 T: 1 d_L of free fall), entering and percolating,
 //       and, at L* = 0.71, mostly frozen (trapped rods are no longer integrated: rod-steps
 //       excludes them, and the active fraction says how many are left).
@@ -110,7 +110,8 @@ Timed timed_run(const Bed& bed, const TaskInput& in, const InitialState& start) 
 double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b) {
   if (a.size() != b.size()) return INFINITY;
   double m = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::fabs(static_cast<double>(a[i]) - b[i]));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    m = std::max(m, std::fabs(static_cast<double>(a[i]) - b[i]));
   return m;
 }
 
@@ -121,12 +122,17 @@ double mean_Z(const TaskResult& r) {
 int bench_bed(int rods, double t_end, int repeats) {
   const auto b0 = wall_now();
   const Bed base = make_bed_for_seed(1, 3000, Material{});
-  std::printf("# bed: make_bed_for_seed(1, 3000) built in %.1f s; box %.3f x %.3f x %.3f d_L, phi %.4f\n",
-              wall_now() - b0, base.box.Lx_d_L, base.box.Ly_d_L, base.box.Lz_d_L, base.packing_fraction());
+  std::printf(
+      "# bed: make_bed_for_seed(1, 3000) built in %.1f s; box %.3f x %.3f x %.3f d_L, phi %.4f\n",
+      wall_now() - b0, base.box.Lx_d_L, base.box.Ly_d_L, base.box.Lz_d_L, base.packing_fraction());
   const std::vector<Bed> beds = {base, tile(base, 2, 2), tile(base, 4, 4)};
-  std::printf("# %d rods started inside the first 3000-sphere tile, %.2f T, never frozen; %d repeats, medians\n", rods,
-              t_end, repeats);
-  std::printf("| case | spheres | box x, y [d_L] | phi | rod-steps | ns/rod-step CPU | wall | vs 3000 (CPU) | <Z> | max dz vs 3000 [d_L] |\n");
+  std::printf(
+      "# %d rods started inside the first 3000-sphere tile, %.2f T, never frozen; %d repeats, "
+      "medians\n",
+      rods, t_end, repeats);
+  std::printf(
+      "| case | spheres | box x, y [d_L] | phi | rod-steps | ns/rod-step CPU | wall | vs 3000 "
+      "(CPU) | <Z> | max dz vs 3000 [d_L] |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Case& c : kCases) {
     const TaskInput in = input_of(c, rods, t_end, true);
@@ -145,10 +151,12 @@ int bench_bed(int rods, double t_end, int repeats) {
       }
     const double ref = median(cpu[0]);
     for (std::size_t b = 0; b < beds.size(); ++b)
-      std::printf("| n=%d L*=%g | %zu | %.2f x %.2f | %.4f | %lld | %.2f | %.2f | %.3f | %.3f | %.1e |\n", c.n, c.Lstar,
-                  beds[b].size(), beds[b].box.Lx_d_L, beds[b].box.Ly_d_L, beds[b].packing_fraction(),
-                  static_cast<long long>(res[b].rod_steps), median(cpu[b]), median(wall[b]), median(cpu[b]) / ref,
-                  mean_Z(res[b]), max_abs_diff(res[b].traj_z_d_L, res[0].traj_z_d_L));
+      std::printf(
+          "| n=%d L*=%g | %zu | %.2f x %.2f | %.4f | %lld | %.2f | %.2f | %.3f | %.3f | %.1e |\n",
+          c.n, c.Lstar, beds[b].size(), beds[b].box.Lx_d_L, beds[b].box.Ly_d_L,
+          beds[b].packing_fraction(), static_cast<long long>(res[b].rod_steps), median(cpu[b]),
+          median(wall[b]), median(cpu[b]) / ref, mean_Z(res[b]),
+          max_abs_diff(res[b].traj_z_d_L, res[0].traj_z_d_L));
     std::fflush(stdout);
   }
   return 0;
@@ -164,9 +172,11 @@ int bench_bed_protocol(int n_bed, int rods, double t_end) {
   const auto b0 = wall_now();
   const Bed bed = build_bed(p, Material{});
   const double built = wall_now() - b0;
-  std::printf("# protocol bed: %zu spheres, aspect %.2f:%.2f:%.2f, built in %.1f s; box %.3f x %.3f x %.3f d_L, phi %.4f\n",
-              bed.size(), p.aspect_x, p.aspect_y, p.aspect_z, built, bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L,
-              bed.packing_fraction());
+  std::printf(
+      "# protocol bed: %zu spheres, aspect %.2f:%.2f:%.2f, built in %.1f s; box %.3f x %.3f x %.3f "
+      "d_L, phi %.4f\n",
+      bed.size(), p.aspect_x, p.aspect_y, p.aspect_z, built, bed.box.Lx_d_L, bed.box.Ly_d_L,
+      bed.box.Lz_d_L, bed.packing_fraction());
   for (const Case& c : kCases) {
     const TaskInput in = input_of(c, rods, t_end, true);
     const RodGeometry g = task_geometry(in);
@@ -174,10 +184,11 @@ int bench_bed_protocol(int n_bed, int rods, double t_end) {
     for (int i = 0; i < rods; ++i) starts.push_back(rodperc::bench::inside_bed(bed, g, i));
     auto start = [&](std::int64_t rod) { return starts[static_cast<std::size_t>(rod)]; };
     const Timed t = timed_run(bed, in, start);
-    std::printf("| n=%d L*=%g | %zu (protocol) | %.2f x %.2f | %.4f | %lld | %.2f | %.2f | <Z> %.3f |\n", c.n, c.Lstar,
-                bed.size(), bed.box.Lx_d_L, bed.box.Ly_d_L, bed.packing_fraction(),
-                static_cast<long long>(t.r.rod_steps), t.cpu / static_cast<double>(t.r.rod_steps) * 1e9,
-                t.wall / static_cast<double>(t.r.rod_steps) * 1e9, mean_Z(t.r));
+    std::printf(
+        "| n=%d L*=%g | %zu (protocol) | %.2f x %.2f | %.4f | %lld | %.2f | %.2f | <Z> %.3f |\n",
+        c.n, c.Lstar, bed.size(), bed.box.Lx_d_L, bed.box.Ly_d_L, bed.packing_fraction(),
+        static_cast<long long>(t.r.rod_steps), t.cpu / static_cast<double>(t.r.rod_steps) * 1e9,
+        t.wall / static_cast<double>(t.r.rod_steps) * 1e9, mean_Z(t.r));
   }
   return 0;
 }
@@ -200,8 +211,11 @@ int bench_rods(double t_end, int repeats, int max_rods) {
   std::vector<int> counts;
   for (int r : {100, 300, 1000, 3000, 10000})
     if (r <= max_rods) counts.push_back(r);
-  std::printf("# rods inside the 3000-sphere bed, %.2f T, never frozen; %d repeats, medians\n", t_end, repeats);
-  std::printf("| case | rods | rod-steps | ns/rod-step CPU | wall | vs 100 rods (CPU) | trajectory buffers [MB] |\n");
+  std::printf("# rods inside the 3000-sphere bed, %.2f T, never frozen; %d repeats, medians\n",
+              t_end, repeats);
+  std::printf(
+      "| case | rods | rod-steps | ns/rod-step CPU | wall | vs 100 rods (CPU) | trajectory buffers "
+      "[MB] |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const Case& c : kCases) {
     const RodGeometry g = task_geometry(input_of(c, 1, t_end, true));
@@ -220,9 +234,9 @@ int bench_rods(double t_end, int repeats, int max_rods) {
         mb[k] = 4.0 * static_cast<double>(t.r.traj_z_d_L.size() * 3) / 1e6;
       }
     for (std::size_t k = 0; k < counts.size(); ++k)
-      std::printf("| n=%d L*=%g | %d | %lld | %.2f | %.2f | %.3f | %.2f |\n", c.n, c.Lstar, counts[k],
-                  static_cast<long long>(steps[k]), median(cpu[k]), median(wall[k]), median(cpu[k]) / median(cpu[0]),
-                  mb[k]);
+      std::printf("| n=%d L*=%g | %d | %lld | %.2f | %.2f | %.3f | %.2f |\n", c.n, c.Lstar,
+                  counts[k], static_cast<long long>(steps[k]), median(cpu[k]), median(wall[k]),
+                  median(cpu[k]) / median(cpu[0]), mb[k]);
     std::fflush(stdout);
   }
   return 0;
@@ -232,8 +246,13 @@ int bench_phases(int rods) {
   const Bed bed = make_bed_for_seed(1, 3000, Material{});
   const double ends[] = {1.4, 5, 20, 70, 150};
   const Case cases[] = {{7, 0.43, 5}, {7, 0.71, 8}};
-  std::printf("# real drops (campaign start), %d rods, 3000-sphere bed; window cost = difference of runs to t_end\n", rods);
-  std::printf("| case | window [T] | rod-steps in window | active rods (mean fraction) | trapped at end | ns/rod-step CPU | wall | ns per rod per step (CPU, frozen rods cost 0) |\n");
+  std::printf(
+      "# real drops (campaign start), %d rods, 3000-sphere bed; window cost = difference of runs "
+      "to t_end\n",
+      rods);
+  std::printf(
+      "| case | window [T] | rod-steps in window | active rods (mean fraction) | trapped at end | "
+      "ns/rod-step CPU | wall | ns per rod per step (CPU, frozen rods cost 0) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const Case& c : cases) {
     double prev_t = 0, prev_cpu = 0, prev_wall = 0;
@@ -244,9 +263,9 @@ int bench_phases(int rods) {
       const double drs = static_cast<double>(t.r.rod_steps - prev_rs);
       const double dsteps = static_cast<double>(t.r.steps - prev_steps);
       const double dcpu = t.cpu - prev_cpu, dwall = t.wall - prev_wall;
-      std::printf("| n=%d L*=%g | %.1f .. %.1f | %.0f | %.3f | %d | %.2f | %.2f | %.2f |\n", c.n, c.Lstar, prev_t, e, drs,
-                  drs / (rods * dsteps), t.r.trapped_count(), dcpu / drs * 1e9, dwall / drs * 1e9,
-                  dcpu / (rods * dsteps) * 1e9);
+      std::printf("| n=%d L*=%g | %.1f .. %.1f | %.0f | %.3f | %d | %.2f | %.2f | %.2f |\n", c.n,
+                  c.Lstar, prev_t, e, drs, drs / (rods * dsteps), t.r.trapped_count(),
+                  dcpu / drs * 1e9, dwall / drs * 1e9, dcpu / (rods * dsteps) * 1e9);
       std::fflush(stdout);
       prev_t = e;
       prev_cpu = t.cpu;
@@ -263,17 +282,21 @@ int bench_phases(int rods) {
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   auto arg = [&](int i, double dflt) { return argc > i ? std::atof(argv[i]) : dflt; };
-  if (mode == "bed") return bench_bed(static_cast<int>(arg(2, 200)), arg(3, 0.5), static_cast<int>(arg(4, 3)));
+  if (mode == "bed")
+    return bench_bed(static_cast<int>(arg(2, 200)), arg(3, 0.5), static_cast<int>(arg(4, 3)));
   if (mode == "bed-protocol")
-    return bench_bed_protocol(static_cast<int>(arg(2, 12000)), static_cast<int>(arg(3, 200)), arg(4, 0.5));
+    return bench_bed_protocol(static_cast<int>(arg(2, 12000)), static_cast<int>(arg(3, 200)),
+                              arg(4, 0.5));
   if (mode == "write-bed" && argc > 2) {
     write_bed_text(make_bed_for_seed(1, 3000, Material{}), argv[2]);
     return 0;
   }
   if (mode == "bed-one" && argc > 3)
     return bench_bed_one(argv[2], std::atoi(argv[3]), static_cast<int>(arg(4, 40)), arg(5, 3));
-  if (mode == "rods") return bench_rods(arg(2, 0.25), static_cast<int>(arg(3, 3)), static_cast<int>(arg(4, 10000)));
+  if (mode == "rods")
+    return bench_rods(arg(2, 0.25), static_cast<int>(arg(3, 3)), static_cast<int>(arg(4, 10000)));
   if (mode == "phases") return bench_phases(static_cast<int>(arg(2, 100)));
-  std::fprintf(stderr, "usage: bench_scaling bed|bed-protocol|rods|phases [args] (see the file's header)\n");
+  std::fprintf(
+      stderr, "usage: bench_scaling bed|bed-protocol|rods|phases [args] (see the file's header)\n");
   return 2;
 }

@@ -71,3 +71,11 @@ foreach(py ${RODPERC_PY_TESTS})
   set_tests_properties(py_${name} PROPERTIES TIMEOUT 600
     ENVIRONMENT "RODPERC_BIN=$<TARGET_FILE:rodperc>;RODPERC_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+
+# The C++ sources follow .clang-format: part of the test command (scripts/check_format.sh).
+find_program(RODPERC_CLANG_FORMAT clang-format)
+if(RODPERC_CLANG_FORMAT)
+  add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format.sh)
+else()
+  message(WARNING "clang-format not found: the format check is not registered (scripts/setup.sh installs it)")
+endif()

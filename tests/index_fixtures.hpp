@@ -14,18 +14,18 @@
 namespace rodperc::testing {
 
 struct Synth {
-  double v = 0.2;          // mean percolation speed [V]
-  double v_spread = 0.03;  // rod-to-rod spread
+  double v = 0.2;            // mean percolation speed [V]
+  double v_spread = 0.03;    // rod-to-rod spread
   double lambda = INFINITY;  // trap depths ~ Exp(lambda); infinite: nobody traps
-  double t_d = 4, k = 1;   // deceleration before the trap (stopping_model)
-  double noise = 0.01;     // per-sample noise on z [d_L] while the rod moves (at rest it is still)
+  double t_d = 4, k = 1;     // deceleration before the trap (stopping_model)
+  double noise = 0.01;  // per-sample noise on z [d_L] while the rod moves (at rest it is still)
   double detection_lag_T = 0;  // trap time - arrest time
 };
 
 // A task whose rods enter at t ~ 0.3 T, fall at their own speed, and (when their drawn depth
 // is reached before t_end) decelerate as stopping_model says and stop there.
-inline TaskResult synthetic_task(double R, double Lstar, std::uint64_t seed, int rods, double t_end, const Synth& s,
-                          std::mt19937_64& rng) {
+inline TaskResult synthetic_task(double R, double Lstar, std::uint64_t seed, int rods, double t_end,
+                                 const Synth& s, std::mt19937_64& rng) {
   TaskResult r;
   r.input.size_ratio = R;
   r.input.A = Lstar * R;
@@ -52,16 +52,21 @@ inline TaskResult synthetic_task(double R, double Lstar, std::uint64_t seed, int
     rr.entry_time_T = te;
     const double D = std::isfinite(s.lambda) ? ex(rng) : INFINITY;
     const double sd = v * s.t_d / (s.k + 1);
-    const double before = D >= sd ? s.t_d + (D - sd) / v : s.t_d * std::pow(D / sd, 1.0 / (s.k + 1));
+    const double before =
+        D >= sd ? s.t_d + (D - sd) / v : s.t_d * std::pow(D / sd, 1.0 / (s.k + 1));
     const double t_trap = te + before;
     const bool trapped = std::isfinite(D) && t_trap + 2.0 < t_end;
     for (int j = 0; j < ns; ++j) {
       const double t = j * smp.interval_T;
       double z;
-      if (t < te) z = 0.2;
-      else if (!std::isfinite(D)) z = -v * (t - te);
-      else if (t < t_trap) z = -D + index::stopping_model(t - t_trap, v, s.t_d, s.k);
-      else z = -D;
+      if (t < te)
+        z = 0.2;
+      else if (!std::isfinite(D))
+        z = -v * (t - te);
+      else if (t < t_trap)
+        z = -D + index::stopping_model(t - t_trap, v, s.t_d, s.k);
+      else
+        z = -D;
       if (t >= te && !(trapped && t >= t_trap)) z += nz(rng);
       r.traj_z_d_L[static_cast<std::size_t>(i) * ns + j] = static_cast<float>(z);
     }

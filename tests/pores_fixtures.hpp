@@ -47,8 +47,8 @@ inline Bed fcc(int cells) {
 
 // Random sequential addition of non-overlapping spheres (diameters d_small or d_large, the
 // fraction of large ones given) in an L^3 box: a loose random bed without overlaps.
-inline Bed random_bed(int n, double L, std::uint64_t seed, double d_small = 1.0, double d_large = 1.0,
-                      double large_fraction = 0.0) {
+inline Bed random_bed(int n, double L, std::uint64_t seed, double d_small = 1.0,
+                      double d_large = 1.0, double large_fraction = 0.0) {
   Bed b = empty_bed(L, L, L, "rsa");
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -59,7 +59,8 @@ inline Bed random_bed(int n, double L, std::uint64_t seed, double d_small = 1.0,
     const double x = u(rng) * L, y = u(rng) * L, z = -u(rng) * L;
     bool ok = true;
     for (std::size_t i = 0; i < b.size() && ok; ++i) {
-      const double dx = PeriodicBox::min_image(x - b.x[i], L), dy = PeriodicBox::min_image(y - b.y[i], L),
+      const double dx = PeriodicBox::min_image(x - b.x[i], L),
+                   dy = PeriodicBox::min_image(y - b.y[i], L),
                    dz = PeriodicBox::min_image(z - b.z[i], L);
       const double c = 0.5 * (d + b.d[i]);
       ok = dx * dx + dy * dy + dz * dz >= c * c;

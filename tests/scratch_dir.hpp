@@ -12,7 +12,8 @@ namespace rodperc::testing {
 inline std::filesystem::path scratch_in(const std::string& tag, const std::string& name) {
   namespace fs = std::filesystem;
   static const fs::path dir = [&] {
-    fs::path d = fs::temp_directory_path() / ("rodperc_test_" + tag + "_" + std::to_string(getpid()));
+    fs::path d =
+        fs::temp_directory_path() / ("rodperc_test_" + tag + "_" + std::to_string(getpid()));
     fs::create_directories(d);
     return d;
   }();

@@ -7,10 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "bed/bed_protocol.hpp"
 #include "core/units.hpp"
@@ -53,7 +52,8 @@ struct Out {
 
 Out cli(const std::string& args) {
   const fs::path o = dir() / "stdout.txt", e = dir() / "stderr.txt";
-  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " > '" + o.string() + "' 2> '" + e.string() + "' < /dev/null";
+  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " > '" + o.string() + "' 2> '" +
+                          e.string() + "' < /dev/null";
   const int st = std::system(cmd.c_str());
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
 }
@@ -86,8 +86,8 @@ void expect_no_output(const std::string& name) {
 }  // namespace
 
 TEST(CliRun, RunThenSummaryJson) {
-  const Out r = cli("run --R 7 --Lstar 0.43 --n 5 --seed 1 --rods 12 --t-end 10 --bed '" + bed_file() +
-                        "' --out " + p("one.h5"));
+  const Out r = cli("run --R 7 --Lstar 0.43 --n 5 --seed 1 --rods 12 --t-end 10 --bed '" +
+                    bed_file() + "' --out " + p("one.h5"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("wrote"), std::string::npos);
   const Out s = cli("summary " + p("one.h5") + " --json");
@@ -96,8 +96,9 @@ TEST(CliRun, RunThenSummaryJson) {
   ASSERT_TRUE(j.contains("tasks"));
   ASSERT_EQ(j["tasks"].size(), 1u);
   const json& t = j["tasks"][0];
-  for (const char* k : {"R", "Lstar", "A", "n", "seed", "rods", "delta", "e", "dt", "steps", "trapped", "Z_trapped",
-                        "trap_depth_mean", "vp", "vp_err", "vp_reason", "wall_s", "status", "id"})
+  for (const char* k :
+       {"R", "Lstar", "A", "n", "seed", "rods", "delta", "e", "dt", "steps", "trapped", "Z_trapped",
+        "trap_depth_mean", "vp", "vp_err", "vp_reason", "wall_s", "status", "id"})
     EXPECT_TRUE(t.contains(k)) << k;
   EXPECT_EQ(t["R"].get<double>(), 7.0);
   EXPECT_EQ(t["Lstar"].get<double>(), 0.43);
@@ -133,7 +134,8 @@ TEST(CliRun, RunThenSummaryJson) {
 }
 
 TEST(CliRun, WithoutBedTheSeedsBedIsBuiltAndStored) {
-  const Out r = cli("run --R 7 --A 1 --n 1 --seed 3 --rods 4 --t-end 3 --n-bed 300 --quiet --out " + p("sphere.h5"));
+  const Out r = cli("run --R 7 --A 1 --n 1 --seed 3 --rods 4 --t-end 3 --n-bed 300 --quiet --out " +
+                    p("sphere.h5"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.out.empty());  // --quiet
   rodperc::BedProtocol proto;
@@ -151,7 +153,9 @@ TEST(CliRun, WithoutBedTheSeedsBedIsBuiltAndStored) {
 TEST(CliRun, FrictionParametersReachTheStore) {
   // rodperc run --mu (docs/physics.md 3.1): the friction inputs and I_par are task columns, and
   // read back as the task's inputs; the default is frictionless.
-  const std::string common = "run --R 7 --Lstar 0.43 --n 5 --seed 1 --rods 3 --t-end 2 --quiet --bed '" + bed_file() + "' --out ";
+  const std::string common =
+      "run --R 7 --Lstar 0.43 --n 5 --seed 1 --rods 3 --t-end 2 --quiet --bed '" + bed_file() +
+      "' --out ";
   ASSERT_EQ(cli(common + p("fric.h5") + " --mu 0.4 --kt-ratio 0.3 --gammat-ratio 0.2").code, 0);
   ASSERT_EQ(cli(common + p("nofric.h5")).code, 0);
   rodperc::store::StoreReader f((dir() / "fric.h5").string());
@@ -170,7 +174,8 @@ TEST(CliRun, FrictionParametersReachTheStore) {
 }
 
 TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
-  const std::string ok = "--seed 1 --rods 2 --t-end 1 --bed '" + bed_file() + "' --out " + p("bad.h5");
+  const std::string ok =
+      "--seed 1 --rods 2 --t-end 1 --bed '" + bed_file() + "' --out " + p("bad.h5");
   const struct {
     std::string args, needle;
   } cases[] = {
@@ -186,14 +191,17 @@ TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
       {"run --R 7 --Lstar 0.43 --n 99 " + ok, "--n"},
       {"run --R 7 --Lstar 0.43 --n many " + ok, "not an integer"},
       {"run --R 7 --Lstar 0.43 --rods 0 --bed '" + bed_file() + "' --out " + p("bad.h5"), "rods"},
-      {"run --R 7 --Lstar 0.43 --t-end -1 --bed '" + bed_file() + "' --out " + p("bad.h5"), "t_end"},
-      {"run --R 7 --Lstar 0.43 --t-end nan --bed '" + bed_file() + "' --out " + p("bad.h5"), "finite"},
+      {"run --R 7 --Lstar 0.43 --t-end -1 --bed '" + bed_file() + "' --out " + p("bad.h5"),
+       "t_end"},
+      {"run --R 7 --Lstar 0.43 --t-end nan --bed '" + bed_file() + "' --out " + p("bad.h5"),
+       "finite"},
       {"run --R 7 --Lstar 0.43 --rods 2", "missing --out"},
       {"run --R 7 --Lstar 0.43 --mu -0.1 " + ok, "--mu"},
       {"run --R 7 --Lstar 0.43 --mu 0.5 --kt-ratio 0 " + ok, "--kt-ratio"},
       {"run --R 7 --Lstar 0.43 --mu 0.5 --gammat-ratio -1 " + ok, "--gammat-ratio"},
       {"run --R 7 --Lstar 0.43 --n-bed 300 " + ok, "cannot be used together"},
-      {"run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed '" + bed_file() + "' --out " + p("no/such/dir/bad.h5"),
+      {"run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed '" + bed_file() + "' --out " +
+           p("no/such/dir/bad.h5"),
        "cannot write output"},
       {"bed --seed 1 --import x --out " + p("bad.h5"), "exactly one"},
       {"bed --seed 1 --n-bed 0 --out " + p("bad.h5"), "--n-bed"},
@@ -214,13 +222,15 @@ TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
 
 TEST(CliRun, MissingBedExitsTwoUnreadableBedExitsOne) {
   // A missing --bed is bad input (exit 2, issue 9); a damaged one a runtime failure (exit 1).
-  const Out r = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("missing_bed.h5") + " --out " + p("nobed.h5"));
+  const Out r = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("missing_bed.h5") +
+                    " --out " + p("nobed.h5"));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_EQ(r.err.rfind("rodperc: ", 0), 0u);
   EXPECT_NE(r.err.find("missing_bed.h5"), std::string::npos) << r.err;
   expect_no_output("nobed.h5");
-  const Out t = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("missing_bed.txt") + " --out " + p("nobed.h5"));
+  const Out t = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("missing_bed.txt") +
+                    " --out " + p("nobed.h5"));
   EXPECT_EQ(t.code, 2) << t.err;
   expect_no_output("nobed.h5");
   // A corrupted HDF5 file (the signature, then garbage).
@@ -228,7 +238,8 @@ TEST(CliRun, MissingBedExitsTwoUnreadableBedExitsOne) {
     std::ofstream f(dir() / "garbage.h5", std::ios::binary);
     f << "\x89HDF\r\n\x1a\n" << std::string(2000, 'x');
   }
-  const Out g = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("garbage.h5") + " --out " + p("nobed.h5"));
+  const Out g = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("garbage.h5") +
+                    " --out " + p("nobed.h5"));
   EXPECT_EQ(g.code, 1) << g.err;
   EXPECT_EQ(lines(g.err), 1) << g.err;
   EXPECT_NE(g.err.find("garbage.h5"), std::string::npos) << g.err;
@@ -236,8 +247,8 @@ TEST(CliRun, MissingBedExitsTwoUnreadableBedExitsOne) {
 }
 
 TEST(CliRun, NumericalFailureIsRecordedAndExitsFour) {
-  const Out r = cli("run --R 7 --Lstar 0.43 --rods 3 --t-end 8 --dt-fraction 3 --bed '" + bed_file() + "' --out " +
-                        p("failed.h5"));
+  const Out r = cli("run --R 7 --Lstar 0.43 --rods 3 --t-end 8 --dt-fraction 3 --bed '" +
+                    bed_file() + "' --out " + p("failed.h5"));
   EXPECT_EQ(r.code, 4) << r.err;  // docs/errors.md: the task failed numerically
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_EQ(r.err.rfind("rodperc: ", 0), 0u) << r.err;
@@ -254,8 +265,11 @@ TEST(CliRun, NumericalFailureIsRecordedAndExitsFour) {
 // state through `run` as through a one-task sweep: failed with its reason, no data, the same
 // checksum.
 TEST(CliRun, FailedTaskIsStoredAsByASweep) {
-  const Out r = cli("run --R 7 --Lstar 0.43 --seed 1 --rods 3 --t-end 8 --dt-fraction 3 --n-bed 300 --trace-rods 0 "
-                    "--quiet --out " + p("fail_run.h5"));
+  const Out r =
+      cli("run --R 7 --Lstar 0.43 --seed 1 --rods 3 --t-end 8 --dt-fraction 3 --n-bed 300 "
+          "--trace-rods 0 "
+          "--quiet --out " +
+          p("fail_run.h5"));
   ASSERT_EQ(r.code, 4) << r.err;
   {
     std::ofstream f(dir() / "fail_sweep.json");
@@ -263,9 +277,11 @@ TEST(CliRun, FailedTaskIsStoredAsByASweep) {
              "run": {"n_rods": 3, "t_end_T": 8, "dt_fraction": 3},
              "tasks": [{"R": 7, "Lstar": 0.43, "seed": 1}]})";
   }
-  const Out s = cli("sweep " + p("fail_sweep.json") + " --store " + p("fail_sweep.h5") + " --quiet");
+  const Out s =
+      cli("sweep " + p("fail_sweep.json") + " --store " + p("fail_sweep.h5") + " --quiet");
   ASSERT_EQ(s.code, 4) << s.err;
-  rodperc::store::StoreReader a((dir() / "fail_run.h5").string()), b((dir() / "fail_sweep.h5").string());
+  rodperc::store::StoreReader a((dir() / "fail_run.h5").string()),
+      b((dir() / "fail_sweep.h5").string());
   ASSERT_EQ(a.info().tasks.size(), 1u);
   ASSERT_EQ(b.info().tasks.size(), 1u);
   EXPECT_EQ(a.info().kind, "task");
@@ -332,12 +348,14 @@ TEST(CliBed, TextImportThenExportGivesTheInputNumbers) {
     while (ls >> x) v.push_back(x);
     rows.push_back(v);
   }
-  const std::vector<std::vector<double>> want = {{4, 4, 5.5},           {0.5, 0.5, -0.5, 1.0}, {1.5, 1.5, -1.5, 0.9},
-                                                 {2.5, 2.5, -2.5, 1.0}, {3.25, 0.125, -4.75, 1.1}, {0.1, 3.9, -5.4, 0.95}};
+  const std::vector<std::vector<double>> want = {
+      {4, 4, 5.5},           {0.5, 0.5, -0.5, 1.0},     {1.5, 1.5, -1.5, 0.9},
+      {2.5, 2.5, -2.5, 1.0}, {3.25, 0.125, -4.75, 1.1}, {0.1, 3.9, -5.4, 0.95}};
   ASSERT_EQ(rows.size(), want.size()) << slurp(dir() / "out.txt");
   for (std::size_t i = 0; i < want.size(); ++i) {
     ASSERT_GE(rows[i].size(), 3u);
-    for (std::size_t k = 0; k < want[i].size() && k < rows[i].size(); ++k) EXPECT_EQ(rows[i][k], want[i][k]) << i << "," << k;
+    for (std::size_t k = 0; k < want[i].size() && k < rows[i].size(); ++k)
+      EXPECT_EQ(rows[i][k], want[i][k]) << i << "," << k;
     if (i > 0 && rows[i].size() == 3) EXPECT_EQ(want[i][3], 1.0);
   }
   // h5 export, and the bed imported from it, are the same bed; text beds run too.
@@ -349,7 +367,8 @@ TEST(CliBed, TextImportThenExportGivesTheInputNumbers) {
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.z, b.z);
   EXPECT_EQ(a.d, b.d);
-  r = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 2 --quiet --bed " + p("in.txt") + " --out " + p("textbed.h5"));
+  r = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 2 --quiet --bed " + p("in.txt") + " --out " +
+          p("textbed.h5"));
   EXPECT_EQ(r.code, 0) << r.err;
   // Malformed text is bad input.
   {

@@ -16,8 +16,8 @@ namespace {
 constexpr double kTick = 0.01;
 
 // Feeds z(t) (x = y = 0) at 0.01 T ticks up to t_end and returns the tracker's verdict.
-ArrestResult track(const std::function<double(double)>& z, double t_end, double eps = 0.05, double rest = 10,
-                   double descent = 0.5) {
+ArrestResult track(const std::function<double(double)>& z, double t_end, double eps = 0.05,
+                   double rest = 10, double descent = 0.5) {
   ArrestTracker a(eps, rest, descent);
   a.begin_rod();
   const int n = static_cast<int>(std::lround(t_end / kTick));
@@ -52,10 +52,14 @@ TEST(ArrestTracker, APauseFollowedByMoreDescentIsUnpausedAndArrestsAtTheEnd) {
   EXPECT_NEAR(r.t_arrest_T, 30.0 - 0.05 / 0.4, 1.5 * kTick);
   EXPECT_TRUE(r.unpaused);
   // The same pause but only 0.3 d_L of further descent: not unpaused.
-  auto z2 = [](double t) { return t < 25 ? std::fmax(-0.2 * t, -1.0) : -1.0 - 0.3 * std::fmin(1.0, (t - 25) / 5); };
+  auto z2 = [](double t) {
+    return t < 25 ? std::fmax(-0.2 * t, -1.0) : -1.0 - 0.3 * std::fmin(1.0, (t - 25) / 5);
+  };
   EXPECT_FALSE(track(z2, 45).unpaused);
   // A pause shorter than rest_time: not unpaused either.
-  auto z3 = [](double t) { return t < 5 ? -0.2 * t : (t < 10 ? -1.0 : -1.0 - 0.4 * std::fmin(5.0, t - 10)); };
+  auto z3 = [](double t) {
+    return t < 5 ? -0.2 * t : (t < 10 ? -1.0 : -1.0 - 0.4 * std::fmin(5.0, t - 10));
+  };
   EXPECT_FALSE(track(z3, 45).unpaused);
 }
 
@@ -63,7 +67,9 @@ TEST(ArrestTracker, ARodRockingInItsCageIsAtRestFromItsArrival) {
   // Falls to z = -2 by t = 10, then slides back and forth 6e-3 d_L at 4 reversals per T, as
   // frictionless rods do in a cage: the window criterion never holds (mean |v_z| ~ 0.1 V),
   // but the centre never leaves 0.05 d_L of its final position.
-  auto z = [](double t) { return t < 10 ? -0.2 * t : -2.0 + 6e-3 * std::sin(2 * M_PI * 2 * (t - 10)); };
+  auto z = [](double t) {
+    return t < 10 ? -0.2 * t : -2.0 + 6e-3 * std::sin(2 * M_PI * 2 * (t - 10));
+  };
   const ArrestResult r = track(z, 60);
   EXPECT_NEAR(r.t_arrest_T, 10.0 - (0.05 - 6e-3) / 0.2, 0.06);
   EXPECT_GT(r.rest_T, 49.5);
@@ -184,7 +190,8 @@ TEST(PercolationRunArrest, PercolatingSamplesEndAtTheArrest) {
     for (int j = 0; j < s.n_samples; ++j) {
       const double t = j * s.interval_T;
       const float z = r.traj_z_d_L[i * s.n_samples + j], vz = r.traj_vz_V[i * s.n_samples + j];
-      if (!(z < -r.input.run.percolating_depth_d_L && std::fabs(vz) > r.input.run.percolating_vz_V)) continue;
+      if (!(z < -r.input.run.percolating_depth_d_L && std::fabs(vz) > r.input.run.percolating_vz_V))
+        continue;
       if (rr.trapped && t >= rr.trap_time_T) continue;  // the detector's window: never counted
       if (t < rr.arrest_time_T) {
         ++before;
@@ -205,7 +212,8 @@ TEST(PercolationRunArrest, MassModelsOfTheClumpTool) {
   const Material m;
   const RodGeometry cyl = RodGeometry::from_A(7, 3.01, 5, m);
   const RodGeometry sph = RodGeometry::from_A(7, 3.01, 5, m, 1.0 / 50, MassModel{true, true});
-  const RodGeometry mass_only = RodGeometry::from_A(7, 3.01, 5, m, 1.0 / 50, MassModel{true, false});
+  const RodGeometry mass_only =
+      RodGeometry::from_A(7, 3.01, 5, m, 1.0 / 50, MassModel{true, false});
   const double m_S = m.rho_g_cm3 * M_PI * std::pow(m.d_L_cm / 7, 3) / 6;
   EXPECT_NEAR(sph.M_g, 5 * m_S, 1e-15);
   EXPECT_NEAR(sph.M_g / cyl.M_g, 1.107, 0.001);

@@ -33,8 +33,9 @@ Range restitution(double R, bool clip) {
 
 TEST(ContactLaw, HeadOnRestitutionUnclippedMatchesTheAnalyticValue) {
   // e = exp(-gamma t_c / 2m) with m = m_S (fixed bed sphere): 0.666, 0.505, 0.294. Velocity
-  // Verlet at dt = t_c/50 gives about 0.674, 0.512, 0.296 (the figures the checks were first specified with); measured here at the
-  // most favourable onset phase 0.665, 0.513, 0.296 (the R = 5 figure is 0.009 high; docs/physics.md sections 9 and 10).
+  // Verlet at dt = t_c/50 gives about 0.674, 0.512, 0.296 (the figures the checks were first
+  // specified with); measured here at the most favourable onset phase 0.665, 0.513, 0.296 (the R =
+  // 5 figure is 0.009 high; docs/physics.md sections 9 and 10).
   const double R[] = {5, 7, 10};
   const double spec_vv[] = {0.674, 0.512, 0.296};
   const double exact[] = {0.666, 0.505, 0.294};
@@ -77,7 +78,9 @@ TEST(Integrator, FreeFallIsExactToRoundOff) {
   RodState s;
   s.r[2] = 100.0;
   s.w[0] = 3.0;  // spinning does not change the fall
-  s.u[0] = 0; s.u[1] = 0; s.u[2] = 1;
+  s.u[0] = 0;
+  s.u[1] = 0;
+  s.u[2] = 1;
   integ.reset(s);
   const int steps = 200000;
   for (int i = 0; i < steps; ++i) integ.step();
@@ -104,9 +107,13 @@ double oblique_energy_error(double dt_scale) {
   RodIntegrator integ(grid, g, p);
   RodState s;
   const double c = std::cos(0.7), sn = std::sin(0.7);
-  s.u[0] = sn; s.u[2] = c;
-  s.r[0] = 5 + 0.1; s.r[1] = 5.03; s.r[2] = -5 + 0.5 * (1 + g.d_S_d_L) + 0.25;
-  s.v[2] = -1.0; s.v[0] = 0.2;
+  s.u[0] = sn;
+  s.u[2] = c;
+  s.r[0] = 5 + 0.1;
+  s.r[1] = 5.03;
+  s.r[2] = -5 + 0.5 * (1 + g.d_S_d_L) + 0.25;
+  s.v[2] = -1.0;
+  s.v[0] = 0.2;
   integ.reset(s);
   const double e0 = total_energy(integ, g, 0);
   double err = 0;
@@ -144,7 +151,10 @@ TEST(Integrator, UndampedRodInABedConservesEnergyWithoutDriftOver1e6Steps) {
     if (i % 100 == 0) {
       const double e = total_energy(integ, g, 1.0) - e0;
       max_dev = std::max(max_dev, std::fabs(e));
-      if (i <= chunk) first += e; else if (i > steps - chunk) last += e;
+      if (i <= chunk)
+        first += e;
+      else if (i > steps - chunk)
+        last += e;
     }
   }
   const double scale = g.M_m_L * 1.0;  // M g d_L
@@ -169,10 +179,13 @@ TEST(Integrator, NoSpinAboutTheAxisThroughContacts) {
     const double wn = std::sqrt(s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2]);
     const double* T = integ.torque();
     const double tn = std::sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]);
-    if (wn > 0) worst_spin = std::max(worst_spin, std::fabs(s.w[0] * s.u[0] + s.w[1] * s.u[1] + s.w[2] * s.u[2]) / wn);
+    if (wn > 0)
+      worst_spin =
+          std::max(worst_spin, std::fabs(s.w[0] * s.u[0] + s.w[1] * s.u[1] + s.w[2] * s.u[2]) / wn);
     if (tn > 0) {
       ++contacts;
-      worst_torque = std::max(worst_torque, std::fabs(T[0] * s.u[0] + T[1] * s.u[1] + T[2] * s.u[2]) / tn);
+      worst_torque =
+          std::max(worst_torque, std::fabs(T[0] * s.u[0] + T[1] * s.u[1] + T[2] * s.u[2]) / tn);
     }
     const double un = s.u[0] * s.u[0] + s.u[1] * s.u[1] + s.u[2] * s.u[2];
     ASSERT_NEAR(un, 1.0, 1e-14);
@@ -190,7 +203,8 @@ TEST(InitialConditions, IsotropicOrientationsFlatInCosTheta) {
   for (int i = 0; i < N; ++i) {
     const RodState s = initial_rod_state(box, g, 9, i);
     ++h[std::min(bins - 1, static_cast<int>(std::fabs(s.u[2]) * bins))];
-    ASSERT_GE(s.r[0], 0); ASSERT_LT(s.r[0], box.Lx_d_L);
+    ASSERT_GE(s.r[0], 0);
+    ASSERT_LT(s.r[0], box.Lx_d_L);
     ASSERT_DOUBLE_EQ(s.r[2], 1.0 + 0.5 * g.l_d_L);
   }
   // P(theta)/sin(theta) flat <=> |cos theta| uniform. Chi-square with 9 dof: 99.9% at 27.9.

@@ -67,9 +67,9 @@ Groove groove(double phi, double beta, const Material& mat) {
 }
 
 struct Rest {
-  double slide_d_L;  // displacement of the centre along u (negative: down the slope)
-  int contacts;      // at the end
-  int sliding;       // contacts at the Coulomb limit at the end
+  double slide_d_L;     // displacement of the centre along u (negative: down the slope)
+  int contacts;         // at the end
+  int sliding;          // contacts at the Coulomb limit at the end
   std::int64_t builds;  // candidate-list builds
 };
 
@@ -138,8 +138,14 @@ Bounce drop_on_sphere(double theta, double mu, double V = 1.0) {
   double dp[3];
   for (int c = 0; c < 3; ++c) dp[c] = g.M_m_L * (integ.state().v[c] - s.v[c]);
   const double* w = integ.state().w;
-  return {dot(dp, n0), -dot(dp, t0), w[1], std::hypot(w[0], w[2]),
-          static_cast<double>(sliding) / in_contact, g.M_m_L, 0.5 * g.d_S_d_L, g.I_par_m_L_d_L2};
+  return {dot(dp, n0),
+          -dot(dp, t0),
+          w[1],
+          std::hypot(w[0], w[2]),
+          static_cast<double>(sliding) / in_contact,
+          g.M_m_L,
+          0.5 * g.d_S_d_L,
+          g.I_par_m_L_d_L2};
 }
 
 double total_energy(const RodIntegrator& integ, const RodGeometry& g, double gravity) {
@@ -201,7 +207,8 @@ TEST(Friction, OffCentreBounceMatchesTheLinearSpringAnalysis) {
     for (double f : {0.5, 0.9, 1.1, 3.0}) {
       const double mu = f * mu_star;
       const Bounce b = drop_on_sphere(th, mu);
-      SCOPED_TRACE("theta = " + std::to_string(theta_deg) + " deg, mu / mu* = " + std::to_string(f));
+      SCOPED_TRACE("theta = " + std::to_string(theta_deg) +
+                   " deg, mu / mu* = " + std::to_string(f));
       const double Vn = std::cos(th), Vt = std::sin(th);
       EXPECT_NEAR(b.J_n, 2 * b.M * Vn, 0.01 * 2 * b.M * Vn);  // elastic normal bounce
       const bool sticks = mu >= mu_star;
@@ -254,8 +261,10 @@ TEST(Friction, EnergyNeverGrowsInAFrictionalCollision) {
       for (; i < 200000; ++i) {
         integ.step();
         e_max = std::max(e_max, total_energy(integ, g, 0));
-        if (integ.contacts() > 0) touched = true;
-        else if (touched && integ.free_flight_steps_left() > 100) break;
+        if (integ.contacts() > 0)
+          touched = true;
+        else if (touched && integ.free_flight_steps_left() > 100)
+          break;
       }
       ASSERT_TRUE(touched) << trial;
       const double e1 = total_energy(integ, g, 0);
@@ -283,10 +292,16 @@ TEST(Friction, FreeRotationConservesEnergyAndTheAxisNormOver1e6Steps) {
     p.skip_free_flight = fast;
     RodIntegrator integ(grid, g, p);
     RodState s;
-    s.r[0] = 5; s.r[1] = 5; s.r[2] = 3;
+    s.r[0] = 5;
+    s.r[1] = 5;
+    s.r[2] = 3;
     const double tilt = 0.6;
-    s.u[0] = std::sin(tilt); s.u[1] = 0; s.u[2] = std::cos(tilt);
-    s.w[0] = 2.0; s.w[1] = -1.5; s.w[2] = 40.0;  // a fast spin about (near) the axis
+    s.u[0] = std::sin(tilt);
+    s.u[1] = 0;
+    s.u[2] = std::cos(tilt);
+    s.w[0] = 2.0;
+    s.w[1] = -1.5;
+    s.w[2] = 40.0;  // a fast spin about (near) the axis
     integ.reset(s);
     const double e0 = integ.kinetic_energy();
     const double wp0 = dot(s.w, s.u);

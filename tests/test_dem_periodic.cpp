@@ -54,16 +54,23 @@ void compare_at(const Tiles& t, const double r_small[3], const double r_tiled[3]
   RodState s;
   rs.unit_vector(s.u[0], s.u[1], s.u[2]);
   for (int k = 0; k < 3; ++k) s.v[k] = rs.uniform() - 0.5;
-  s.w[0] = s.u[1]; s.w[1] = -s.u[0]; s.w[2] = 0;  // perpendicular to u
+  s.w[0] = s.u[1];
+  s.w[1] = -s.u[0];
+  s.w[2] = 0;  // perpendicular to u
   RodState sa = s, sb = s;
-  for (int k = 0; k < 3; ++k) { sa.r[k] = r_small[k]; sb.r[k] = r_tiled[k]; }
+  for (int k = 0; k < 3; ++k) {
+    sa.r[k] = r_small[k];
+    sb.r[k] = r_tiled[k];
+  }
   a.reset(sa);
   b.reset(sb);
   EXPECT_EQ(a.contacts(), b.contacts()) << "trial " << trial;
   touching += a.contacts() > 0;
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(a.force()[k], b.force()[k], 1e-9 * (1 + std::fabs(b.force()[k]))) << "trial " << trial;
-    EXPECT_NEAR(a.torque()[k], b.torque()[k], 1e-9 * (1 + std::fabs(b.torque()[k]))) << "trial " << trial;
+    EXPECT_NEAR(a.force()[k], b.force()[k], 1e-9 * (1 + std::fabs(b.force()[k])))
+        << "trial " << trial;
+    EXPECT_NEAR(a.torque()[k], b.torque()[k], 1e-9 * (1 + std::fabs(b.torque()[k])))
+        << "trial " << trial;
   }
 }
 
@@ -105,7 +112,9 @@ TEST(PeriodicBed, NothingAboveTheTopFace) {
   const RodGeometry g = RodGeometry::from_A(7, 1, 1, mat);
   RodIntegrator integ(grid, g, make_dynamics(g, mat, false, 0.08, 10));
   RodState s;
-  s.r[0] = 1.5; s.r[1] = 1.5; s.r[2] = 0.3;  // would overlap the image of the lower sphere at z = +0.4
+  s.r[0] = 1.5;
+  s.r[1] = 1.5;
+  s.r[2] = 0.3;  // would overlap the image of the lower sphere at z = +0.4
   integ.reset(s);
   EXPECT_EQ(integ.contacts(), 0);
   s.r[2] = -0.5 + 0.5 * (1 + g.d_S_d_L) - 0.001;  // on the upper sphere

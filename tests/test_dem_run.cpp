@@ -183,7 +183,8 @@ TEST(PercolationRun, TracedRodsStoreTheirWholeStateConsistentWithZAndTheta) {
   for (const auto* v : {&r.trace_x_d_L, &r.trace_y_d_L, &r.trace_ux, &r.trace_uy, &r.trace_uz})
     ASSERT_EQ(v->size(), 8 * ns);
   // Tracing is observation only.
-  for (std::size_t i = 0; i < r.rods.size(); ++i) EXPECT_TRUE(same_rod(r.rods[i], plain.rods[i])) << i;
+  for (std::size_t i = 0; i < r.rods.size(); ++i)
+    EXPECT_TRUE(same_rod(r.rods[i], plain.rods[i])) << i;
   EXPECT_EQ(r.traj_z_d_L, plain.traj_z_d_L);
   EXPECT_EQ(r.traj_theta_deg, plain.traj_theta_deg);
   EXPECT_EQ(std::memcmp(&r.perc, &plain.perc, sizeof(PercolatingStats)), 0);
@@ -191,8 +192,8 @@ TEST(PercolationRun, TracedRodsStoreTheirWholeStateConsistentWithZAndTheta) {
   for (std::size_t i = 0; i < 8; ++i) {
     frozen += r.rods[i].frozen;
     // t = 0: the initial state, exactly.
-    const RodState s0 = initial_rod_state(small_bed().box, r.geometry, in.seed, static_cast<std::int64_t>(i),
-                                          in.run.drop_gap_d_L);
+    const RodState s0 = initial_rod_state(small_bed().box, r.geometry, in.seed,
+                                          static_cast<std::int64_t>(i), in.run.drop_gap_d_L);
     EXPECT_EQ(r.trace_x_d_L[i * ns], static_cast<float>(s0.r[0]));
     EXPECT_EQ(r.trace_y_d_L[i * ns], static_cast<float>(s0.r[1]));
     EXPECT_EQ(r.trace_uz[i * ns], static_cast<float>(s0.u[2]));

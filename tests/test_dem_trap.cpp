@@ -100,7 +100,9 @@ TaskResult drop_in_triangle(double R) {
   in.run.t_end_T = 40.0;
   return run_task(bed, in, 0, -1, {}, [](std::int64_t) {
     RodState s;
-    s.r[0] = 5; s.r[1] = 5; s.r[2] = -0.85;
+    s.r[0] = 5;
+    s.r[1] = 5;
+    s.r[2] = -0.85;
     return s;
   });
 }
@@ -116,7 +118,8 @@ TEST(TrianglePore, SphereAtR63IsTrappedWithThreeContacts) {
   EXPECT_EQ(r.rods[0].Z_trap, 3);
   EXPECT_EQ(r.rods[0].distinct_trap, 3);
   EXPECT_NEAR(r.rods[0].final_z_d_L, -1.0, 0.06);
-  EXPECT_LT(r.steps, static_cast<std::int64_t>(39.0 / r.geometry.dt_T));  // frozen, not run to t_end
+  EXPECT_LT(r.steps,
+            static_cast<std::int64_t>(39.0 / r.geometry.dt_T));  // frozen, not run to t_end
   EXPECT_EQ(r.trapped_count(), 1);
 }
 

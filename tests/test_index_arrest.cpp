@@ -6,10 +6,10 @@
 #include <random>
 
 #include "dem/percolation_run.hpp"
+#include "index/campaign_index.hpp"
 #include "index/percolation_velocity.hpp"
 #include "index/stopping.hpp"
 #include "index/stopping_speed.hpp"
-#include "index/campaign_index.hpp"
 #include "index/trapping.hpp"
 
 using namespace rodperc;
@@ -19,13 +19,13 @@ namespace {
 
 struct Stops {
   double v = 0.2, v_spread = 0.01;
-  double lambda = 6;        // arrest depths ~ D0 + Exp(lambda)
+  double lambda = 6;  // arrest depths ~ D0 + Exp(lambda)
   double D0 = 0;
-  double stop_share = 1;    // share of the rods that stop at all (others fall for ever)
-  double caged_share = 0.5; // of the stopped rods: caged (never detected); the rest trapped
+  double stop_share = 1;     // share of the rods that stop at all (others fall for ever)
+  double caged_share = 0.5;  // of the stopped rods: caged (never detected); the rest trapped
   double detection_lag_T = 15;
-  double t_d = 0, k = 1;    // deceleration before the stop (stopping_model); 0: none
-  double rock_d_L = 6e-3;   // rocking amplitude after the stop
+  double t_d = 0, k = 1;   // deceleration before the stop (stopping_model); 0: none
+  double rock_d_L = 6e-3;  // rocking amplitude after the stop
 };
 
 // Rods enter at t ~ 0.3 T, fall at their own speed, and stop (if they do) at their depth,
@@ -60,10 +60,14 @@ TaskResult stopping_rods(int rods, double t_end, const Stops& p, std::uint64_t s
     for (int j = 0; j < s.n_samples; ++j) {
       const double t = j * s.interval_T;
       double z;
-      if (t < te) z = 0.2;
-      else if (!arrested || t < t_a - p.t_d) z = -v * (t - te);
-      else if (t < t_a) z = -D + stopping_model(t - t_a, v, p.t_d, p.k);
-      else z = -D + p.rock_d_L * std::sin(2 * M_PI * 4 * (t - t_a));
+      if (t < te)
+        z = 0.2;
+      else if (!arrested || t < t_a - p.t_d)
+        z = -v * (t - te);
+      else if (t < t_a)
+        z = -D + stopping_model(t - t_a, v, p.t_d, p.k);
+      else
+        z = -D + p.rock_d_L * std::sin(2 * M_PI * 4 * (t - t_a));
       r.traj_z_d_L[static_cast<std::size_t>(i) * s.n_samples + j] = static_cast<float>(z);
     }
     if (arrested) {
@@ -188,10 +192,12 @@ TEST(IndexRegime, ChiSquaredQuantilesOfEvenDegrees) {
   EXPECT_NEAR(chi2_quantile_even(5, 0.5), 9.3418, 1e-4);
   EXPECT_NEAR(chi2_quantile_even(20, 0.025), 24.4330, 1e-3);
   // Large k (a thousand arrested rods): no under- or overflow, and the Wilson-Hilferty branch
-  // (k > 2000) meets the exact one. chi2_{0.975}(2000) = 2125.842, chi2_{0.025}(2000) = 1877.946 (scipy).
+  // (k > 2000) meets the exact one. chi2_{0.975}(2000) = 2125.842, chi2_{0.025}(2000) = 1877.946
+  // (scipy).
   EXPECT_NEAR(chi2_quantile_even(1000, 0.975), 2125.84, 0.05);
   EXPECT_NEAR(chi2_quantile_even(1000, 0.025), 1877.946, 0.05);
-  EXPECT_NEAR(chi2_quantile_even(2001, 0.975) / chi2_quantile_even(2000, 0.975), 4002.0 / 4000.0, 1e-3);
+  EXPECT_NEAR(chi2_quantile_even(2001, 0.975) / chi2_quantile_even(2000, 0.975), 4002.0 / 4000.0,
+              1e-3);
   const double q = chi2_quantile_even(5000, 0.5);
   EXPECT_NEAR(q, 9999.333, 0.5);
 }
@@ -216,8 +222,10 @@ TEST(IndexRegime, OneRodInThreeHundredDoesNotMakeACaseTrapping) {
   std::vector<double> arrested, rest;
   for (int i = 0; i < 300; ++i) {
     const double d = ex(rng);
-    if (d < 25) arrested.push_back(d);
-    else rest.push_back(25);
+    if (d < 25)
+      arrested.push_back(d);
+    else
+      rest.push_back(25);
   }
   c = classify_regime(arrested, rest);
   EXPECT_EQ(c.regime, Regime::Trapping);
@@ -236,7 +244,8 @@ TEST(IndexRegime, TheIndexShowsTheThreeClasses) {
   pass.lambda = 15;
   Stops trap;
   trap.lambda = 3;
-  std::vector<TaskResult> res = {stopping_rods(300, 100, pass, 11), stopping_rods(300, 100, trap, 12)};
+  std::vector<TaskResult> res = {stopping_rods(300, 100, pass, 11),
+                                 stopping_rods(300, 100, trap, 12)};
   res[1].input.A = res[1].geometry.A = 7.0;
   res[0].input.A = 3.01;
   res[0].input.n = 5;

@@ -101,7 +101,8 @@ TEST(IndexStore, WritesReplacesAndReadsTheIndexGroupOnly) {
   EXPECT_EQ(store::read_index(path).size(), idx.tables.size());
   // The task data are untouched: every task still verifies.
   store::StoreReader rd(path);
-  for (const store::TaskStatus& st : rd.verify_all()) EXPECT_EQ(st.state, store::TaskState::Done) << st.detail;
+  for (const store::TaskStatus& st : rd.verify_all())
+    EXPECT_EQ(st.state, store::TaskState::Done) << st.detail;
 }
 
 TEST(IndexStore, RefusesWhatIsNotAStore) {
@@ -138,8 +139,9 @@ TEST(IndexCli, RefusesUnfinishedStoresUnlessPartialAndWritesCsv) {
   const std::string csv = scratch("csv").string();
   EXPECT_EQ(run_cli("index " + path + " --partial --csv " + csv, &out), 0) << out;
   EXPECT_TRUE(store::has_index(path));
-  for (const char* f : {"tasks.csv", "groups.csv", "groups_n.csv", "critical.csv", "excluded.csv", "unfitted.csv",
-                        "groups_zbar.csv", "groups_stop.csv", "groups_trapfrac.csv"})
+  for (const char* f :
+       {"tasks.csv", "groups.csv", "groups_n.csv", "critical.csv", "excluded.csv", "unfitted.csv",
+        "groups_zbar.csv", "groups_stop.csv", "groups_trapfrac.csv"})
     EXPECT_TRUE(fs::exists(fs::path(csv) / f)) << f;
   const std::vector<Table> back = store::read_index(path);
   for (const Table& t : back)

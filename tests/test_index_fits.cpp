@@ -1,5 +1,6 @@
 // The index (src/index): fits on synthetic data whose answers are known, within the errors they
-// state; refusals that say why. The /index group of a store and `rodperc index`: test_index_cli.cpp.
+// state; refusals that say why. The /index group of a store and `rodperc index`:
+// test_index_cli.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,9 +10,9 @@
 
 #include "core/error.hpp"
 #include "dem/percolation_run.hpp"
+#include "index/campaign_index.hpp"
 #include "index/percolation_velocity.hpp"
 #include "index/stopping.hpp"
-#include "index/campaign_index.hpp"
 #include "index/trapping.hpp"
 #include "index_fixtures.hpp"
 
@@ -26,16 +27,18 @@ namespace {
 // Trap depths from an exponential of mean lambda; each rod reaches, by the end of the run, an
 // independent depth C in [censor, censor + 5]: it is trapped when its trap depth is above C, and
 // free at C otherwise (non-informative censoring, as a run of fixed length does).
-void draw_depths(std::mt19937_64& rng, double lambda, int N, double censor, std::vector<double>& trap,
-                 std::vector<double>& free) {
+void draw_depths(std::mt19937_64& rng, double lambda, int N, double censor,
+                 std::vector<double>& trap, std::vector<double>& free) {
   std::exponential_distribution<double> ex(1.0 / lambda);
   std::uniform_real_distribution<double> u(0, 1);
   trap.clear();
   free.clear();
   for (int i = 0; i < N; ++i) {
     const double d = ex(rng), C = censor + 5 * u(rng);
-    if (d <= C) trap.push_back(d);
-    else free.push_back(C);
+    if (d <= C)
+      trap.push_back(d);
+    else
+      free.push_back(C);
   }
 }
 
@@ -63,7 +66,8 @@ TEST(IndexTrapLength, RecoversLambdaWithinItsStatedError) {
       EXPECT_LE(f.depth_max_d_L, 20.0);
       EXPECT_GT(f.depth_max_d_L, 3 * lambda > 15 ? 5.0 : 2 * lambda);
       // The error is of the size counting statistics allow (lambda / sqrt(N_trap)).
-      EXPECT_LT(f.lambda_err_d_L, 2.0 * lambda / std::sqrt(static_cast<double>(f.trapped_in_range)));
+      EXPECT_LT(f.lambda_err_d_L,
+                2.0 * lambda / std::sqrt(static_cast<double>(f.trapped_in_range)));
     }
   }
   // Gaussian: 95.4% within 2 sigma, 99.7% within 3.
@@ -302,8 +306,10 @@ TEST(IndexBuild, PoolsSeedsAndRecoversTheCriticalLength) {
       EXPECT_EQ(g->find("lambda_reason")->s[i], "no rod trapped");
     } else {
       EXPECT_EQ(g->find("passing")->i[i], 0);
-      const double lam = 1.1 / (L - 0.52), fit = g->find("lambda_d_L")->f[i], err = g->find("lambda_err_d_L")->f[i];
-      EXPECT_LT(std::fabs(fit - lam), 3.5 * err) << "L* = " << L << ": " << fit << " +- " << err << " vs " << lam;
+      const double lam = 1.1 / (L - 0.52), fit = g->find("lambda_d_L")->f[i],
+                   err = g->find("lambda_err_d_L")->f[i];
+      EXPECT_LT(std::fabs(fit - lam), 3.5 * err)
+          << "L* = " << L << ": " << fit << " +- " << err << " vs " << lam;
       EXPECT_NEAR(g->find("Z_trap_mean")->f[i], 5.0, 1e-12);
       EXPECT_EQ(g->find("Z_trap_hist")->i[i * (kMaxZ + 1) + 5], g->find("trapped")->i[i]);
     }
@@ -321,7 +327,8 @@ TEST(IndexBuild, PoolsSeedsAndRecoversTheCriticalLength) {
   // Every NaN of the groups table is listed with its reason.
   bool listed = false;
   for (const Unfitted& u : idx.unfitted)
-    listed = listed || (u.table == "groups" && u.quantity == "lambda" && u.reason == "no rod trapped");
+    listed =
+        listed || (u.table == "groups" && u.quantity == "lambda" && u.reason == "no rod trapped");
   EXPECT_TRUE(listed);
 }
 

@@ -85,7 +85,8 @@ TEST(PercolationVelocity, ArrestedRodsLeaveTheAverageAtTheirArrest) {
     r.rods[i].arrest_time_T = 6.0;
     r.rods[i].trap_time_T = 16.0;  // the detector fires 10 T later: the arrest is what counts
     for (int j = 0; j < s.n_samples; ++j)
-      if (j * s.interval_T >= 6.0) r.traj_z_d_L[static_cast<std::size_t>(i) * s.n_samples + j] = -1.4f;
+      if (j * s.interval_T >= 6.0)
+        r.traj_z_d_L[static_cast<std::size_t>(i) * s.n_samples + j] = -1.4f;
   }
   const PercolationVelocity f = percolation_velocity(r);
   ASSERT_TRUE(f.ok) << f.reason;

@@ -11,8 +11,11 @@ using namespace rodperc;
 
 TEST(RodGeometry, LengthIdentityForSeveralCases) {
   const Material mat;
-  struct C { double R, A; int n; } cases[] = {{7, 3.01, 5}, {7, 7, 11}, {5, 1.5, 5}, {10, 10, 11},
-                                              {6.46, 5, 5}, {8, 2, 2}, {9, 4.2, 5}};
+  struct C {
+    double R, A;
+    int n;
+  } cases[] = {{7, 3.01, 5}, {7, 7, 11}, {5, 1.5, 5}, {10, 10, 11},
+               {6.46, 5, 5}, {8, 2, 2},  {9, 4.2, 5}};
   for (const C& c : cases) {
     const RodGeometry g = RodGeometry::from_A(c.R, c.A, c.n, mat);
     const double d_S = 1.0 / c.R;
@@ -80,15 +83,15 @@ void expect_refused(double R, double A, int n, const char* needle) {
 }
 
 TEST(RodGeometry, InvalidCombinationsAreRefusedWithTheRange) {
-  expect_refused(7, 6, 5, "1 < A <= n");         // A > n
-  expect_refused(7, 0.5, 5, "A must be");         // A < 1
-  expect_refused(7, 2, 1, "requires A = 1");      // sphere with A != 1
-  expect_refused(1.0, 2, 5, "R must be");         // R <= 1
+  expect_refused(7, 6, 5, "1 < A <= n");      // A > n
+  expect_refused(7, 0.5, 5, "A must be");     // A < 1
+  expect_refused(7, 2, 1, "requires A = 1");  // sphere with A != 1
+  expect_refused(1.0, 2, 5, "R must be");     // R <= 1
   expect_refused(0.5, 2, 5, "R must be");
   expect_refused(7, 2, 65, "n must be in [1, 64]");
   expect_refused(NAN, 2, 5, "R must be");
   expect_refused(7, INFINITY, 5, "A must be");
-  expect_refused(7, 1.0, 5, "1 < A <= n");        // A = 1 needs n = 1
+  expect_refused(7, 1.0, 5, "1 < A <= n");  // A = 1 needs n = 1
   EXPECT_THROW(RodGeometry::from_Lstar(7, -1, 5, Material{}), InputError);
 }
 

@@ -7,9 +7,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "pores/pore_geometry.hpp"
 #include "scratch_dir.hpp"
@@ -21,7 +20,9 @@ using namespace rodperc;
 
 namespace {
 
-fs::path scratch(const std::string& name) { return rodperc::testing::scratch_in("pores_cli", name); }
+fs::path scratch(const std::string& name) {
+  return rodperc::testing::scratch_in("pores_cli", name);
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -37,7 +38,8 @@ struct Out {
 
 Out cli(const std::string& args) {
   const fs::path o = scratch("stdout.txt"), e = scratch("stderr.txt");
-  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " > '" + o.string() + "' 2> '" + e.string() + "' < /dev/null";
+  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " > '" + o.string() + "' 2> '" +
+                          e.string() + "' < /dev/null";
   const int st = std::system(cmd.c_str());
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
 }
@@ -48,13 +50,15 @@ std::string fcc_text(const std::string& name, double squeeze = 1.0) {
   const fs::path p = scratch(name);
   std::ofstream out(p);
   const double a = std::sqrt(2.0), L = 3 * a;
-  out << std::setprecision(17) << "# FCC, touching spheres\nbox " << L << " " << L << " " << L * squeeze << "\n";
+  out << std::setprecision(17) << "# FCC, touching spheres\nbox " << L << " " << L << " "
+      << L * squeeze << "\n";
   const double basis[4][3] = {{0, 0, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}, {0.5, 0.5, 0}};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k)
         for (const auto& s : basis)
-          out << (i + s[0]) * a + 0.1 << " " << (j + s[1]) * a + 0.1 << " " << -((k + s[2]) * a + 0.1) * squeeze << "\n";
+          out << (i + s[0]) * a + 0.1 << " " << (j + s[1]) * a + 0.1 << " "
+              << -((k + s[2]) * a + 0.1) * squeeze << "\n";
   return p.string();
 }
 
@@ -135,5 +139,6 @@ TEST(PoresCli, BadOptionsExitTwo) {
   EXPECT_EQ(cli("pores '" + bed + "' --trap-R 0.5").code, 2);
   EXPECT_EQ(cli("pores '" + bed + "' --trap-R 7:6:0.1").code, 2);
   EXPECT_EQ(cli("pores '" + bed + "' --write").code, 2);  // text bed
-  EXPECT_EQ(cli("pores '" + scratch("missing.txt").string() + "'").code, 2);  // a missing input is bad input (docs/errors.md)
+  EXPECT_EQ(cli("pores '" + scratch("missing.txt").string() + "'").code,
+            2);  // a missing input is bad input (docs/errors.md)
 }

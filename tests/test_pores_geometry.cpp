@@ -21,7 +21,8 @@ namespace {
 struct RegularTet {
   Ball v[4];
   RegularTet() {
-    const double s = 1.0 / std::sqrt(8.0);  // vertices (+-1, +-1, +-1) with even sign, edge sqrt(8) s
+    const double s =
+        1.0 / std::sqrt(8.0);  // vertices (+-1, +-1, +-1) with even sign, edge sqrt(8) s
     v[0] = {s, s, s, 0.5};
     v[1] = {s, -s, -s, 0.5};
     v[2] = {-s, s, -s, 0.5};
@@ -54,17 +55,25 @@ TEST(PoresGeometry, PolydisperseThroatMatchesDescartes) {
   // Any order of the three, and the plane tilted in space.
   EXPECT_NEAR(throat_diameter_d_L(c, a, b), 2 * r4, 1e-12);
   const double cs = std::cos(0.7), sn = std::sin(0.7);
-  auto tilt = [&](Ball p) { return Ball{p.x, cs * p.y - sn * p.z + 3, sn * p.y + cs * p.z - 2, p.r}; };
+  auto tilt = [&](Ball p) {
+    return Ball{p.x, cs * p.y - sn * p.z + 3, sn * p.y + cs * p.z - 2, p.r};
+  };
   EXPECT_NEAR(throat_diameter_d_L(tilt(b), tilt(c), tilt(a)), 2 * r4, 1e-12);
 }
 
 TEST(PoresGeometry, GrowingEverySphereShrinksTheGapByTheSameAmount) {
   // The sphere tangent to spheres of radii r_i + e has radius r - e: exact for any radii.
-  const Ball a{0.1, 0.0, 0.0, 0.5}, b{1.3, 0.2, 0.0, 0.7}, c{0.6, 1.2, 0.1, 0.4}, d{0.7, 0.5, 1.1, 0.6};
+  const Ball a{0.1, 0.0, 0.0, 0.5}, b{1.3, 0.2, 0.0, 0.7}, c{0.6, 1.2, 0.1, 0.4},
+      d{0.7, 0.5, 1.1, 0.6};
   const double e = 0.05;
-  auto grow = [&](Ball p) { p.r += e; return p; };
-  EXPECT_NEAR(pore_diameter_d_L(grow(a), grow(b), grow(c), grow(d)), pore_diameter_d_L(a, b, c, d) - 2 * e, 1e-12);
-  EXPECT_NEAR(throat_diameter_d_L(grow(a), grow(b), grow(c)), throat_diameter_d_L(a, b, c) - 2 * e, 1e-12);
+  auto grow = [&](Ball p) {
+    p.r += e;
+    return p;
+  };
+  EXPECT_NEAR(pore_diameter_d_L(grow(a), grow(b), grow(c), grow(d)),
+              pore_diameter_d_L(a, b, c, d) - 2 * e, 1e-12);
+  EXPECT_NEAR(throat_diameter_d_L(grow(a), grow(b), grow(c)), throat_diameter_d_L(a, b, c) - 2 * e,
+              1e-12);
 }
 
 TEST(PoresGeometry, OverlapsCloseTheThroat) {
@@ -99,7 +108,8 @@ TEST(PoresLattice, FccThroatsArePackedTrianglesAndOctahedra) {
   std::map<long, int> pores, throats;
   for (double p : net.pore_diameter_d_L) ++pores[std::lround(p * 1e6)];
   for (const Throat& t : net.throats) ++throats[std::lround(t.diameter_d_L * 1e6)];
-  const long tet = std::lround((std::sqrt(6.0) / 2 - 1) * 1e6), oct = std::lround((std::sqrt(2.0) - 1) * 1e6);
+  const long tet = std::lround((std::sqrt(6.0) / 2 - 1) * 1e6),
+             oct = std::lround((std::sqrt(2.0) - 1) * 1e6);
   const long tri = std::lround((2 / std::sqrt(3.0) - 1) * 1e6);
   ASSERT_EQ(pores.size(), 2u);
   EXPECT_EQ(pores[tet], static_cast<int>(2 * bed.size()));
@@ -116,7 +126,8 @@ TEST(PoresLattice, FccThroatsArePackedTrianglesAndOctahedra) {
   EXPECT_EQ(s.throats.ratio_hist[54], static_cast<long>(8 * bed.size()));
   EXPECT_EQ(s.throats.ratio_hist[14], static_cast<long>(4 * bed.size()));
   EXPECT_NEAR(s.throats.mean_size_ratio, (8 * kR_t + 4 / (std::sqrt(2.0) - 1)) / 12, 1e-6);
-  EXPECT_NEAR(s.mean_pore_size_ratio, 1.0 / ((2 * (std::sqrt(6.0) / 2 - 1) + 4 * (std::sqrt(2.0) - 1)) / 6), 1e-6);
+  EXPECT_NEAR(s.mean_pore_size_ratio,
+              1.0 / ((2 * (std::sqrt(6.0) / 2 - 1) + 4 * (std::sqrt(2.0) - 1)) / 6), 1e-6);
 }
 
 TEST(PoresLattice, PolydisperseLatticeThroatIsTheHandComputedOne) {

@@ -75,7 +75,8 @@ bool winds_in_z(const PoreNetwork& net, double w) {
     ++label;
   }
   for (std::size_t p = 0; p < n; ++p)
-    if (comp[static_cast<std::size_t>(K) * n + p] == comp[static_cast<std::size_t>(K - 1) * n + p]) return true;
+    if (comp[static_cast<std::size_t>(K) * n + p] == comp[static_cast<std::size_t>(K - 1) * n + p])
+      return true;
   return false;
 }
 
@@ -87,10 +88,12 @@ Bed layered_bed(bool with_layer) {
   Bed b = fx::empty_bed(Lx, Ly, Lz, with_layer ? "layer" : "lattice");
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 5; ++j)
-      for (int k = 0; k < 3; ++k) fx::add_sphere(b, 1.2 * i + 0.3, Ly / 5 * j + 0.2, -0.5 - 1.3 * k);
+      for (int k = 0; k < 3; ++k)
+        fx::add_sphere(b, 1.2 * i + 0.3, Ly / 5 * j + 0.2, -0.5 - 1.3 * k);
   if (with_layer)
     for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 8; ++j) fx::add_sphere(b, i + 0.5 * (j % 2) + 0.05, j * std::sqrt(3.0) / 2 + 0.1, -4.3);
+      for (int j = 0; j < 8; ++j)
+        fx::add_sphere(b, i + 0.5 * (j % 2) + 0.05, j * std::sqrt(3.0) / 2 + 0.1, -4.3);
   return b;
 }
 

@@ -19,11 +19,12 @@ std::vector<unsigned char> bytes() {
 
 TEST(StoreHash, DigestsOfTheStoresChecksumsAreUnchanged) {
   const std::vector<unsigned char> b = bytes();
-  const std::pair<int, const char*> want[] = {{0, "ef46db3751d8e999"},    {1, "a96c7f0ce858bbb7"},
-                                              {3, "bed43740ee6332bb"},    {31, "6711d55e306b5d8f"},
-                                              {32, "07f7b8e3bc5d6e25"},   {33, "09f85eeb4e1cbe9f"},
-                                              {100, "9ddada11d3dc2d8f"},  {1000, "0bf0bdbcc82eb373"}};
-  for (const auto& [n, hex] : want) EXPECT_EQ(Hash64::hex(Hash64::of(b.data(), n)), hex) << n << " bytes";
+  const std::pair<int, const char*> want[] = {
+      {0, "ef46db3751d8e999"},   {1, "a96c7f0ce858bbb7"},   {3, "bed43740ee6332bb"},
+      {31, "6711d55e306b5d8f"},  {32, "07f7b8e3bc5d6e25"},  {33, "09f85eeb4e1cbe9f"},
+      {100, "9ddada11d3dc2d8f"}, {1000, "0bf0bdbcc82eb373"}};
+  for (const auto& [n, hex] : want)
+    EXPECT_EQ(Hash64::hex(Hash64::of(b.data(), n)), hex) << n << " bytes";
   EXPECT_EQ(Hash64::hex(Hash64::of(b.data(), 100, 42)), "42c8b9ebf60e6ba4");
 }
 

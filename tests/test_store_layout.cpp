@@ -1,8 +1,8 @@
 // The HDF5 store: bit-exact round trips of real task results and beds, completion records that
 // detect partial or overwritten data, the task table, refusals of foreign files.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <bit>
@@ -19,11 +19,11 @@
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "dem/percolation_run.hpp"
+#include "scratch_dir.hpp"
 #include "store/atomic_file.hpp"
 #include "store/bed_file.hpp"
 #include "store/hash64.hpp"
 #include "store/store.hpp"
-#include "scratch_dir.hpp"
 
 using namespace rodperc;
 using namespace rodperc::store;
@@ -89,7 +89,8 @@ void expect_same_geometry(const RodGeometry& a, const RodGeometry& b) {
   EXPECT_SAME(a.delta_d_L, b.delta_d_L);
   EXPECT_SAME(a.half_axis_d_L, b.half_axis_d_L);
   ASSERT_EQ(a.offsets_d_L.size(), b.offsets_d_L.size());
-  for (std::size_t i = 0; i < a.offsets_d_L.size(); ++i) EXPECT_SAME(a.offsets_d_L[i], b.offsets_d_L[i]);
+  for (std::size_t i = 0; i < a.offsets_d_L.size(); ++i)
+    EXPECT_SAME(a.offsets_d_L[i], b.offsets_d_L[i]);
   EXPECT_SAME(a.M_g, b.M_g);
   EXPECT_SAME(a.I_perp_g_cm2, b.I_perp_g_cm2);
   EXPECT_SAME(a.M_m_L, b.M_m_L);
@@ -145,7 +146,8 @@ void expect_same_result(const TaskResult& a, const TaskResult& b) {
     EXPECT_EQ(r.distinct_trap, s.distinct_trap);
     EXPECT_SAME(r.theta_trap_deg, s.theta_trap_deg);
     EXPECT_SAME(r.psi_trap_deg, s.psi_trap_deg);
-    for (int k = 0; k < kTrapContactSlots; ++k) EXPECT_SAME(r.contact_polar_trap_deg[k], s.contact_polar_trap_deg[k]);
+    for (int k = 0; k < kTrapContactSlots; ++k)
+      EXPECT_SAME(r.contact_polar_trap_deg[k], s.contact_polar_trap_deg[k]);
     EXPECT_SAME(r.entry_time_T, s.entry_time_T);
     EXPECT_SAME(r.inst_trap_time_T, s.inst_trap_time_T);
     EXPECT_SAME(r.inst_trap_depth_d_L, s.inst_trap_depth_d_L);
@@ -160,7 +162,8 @@ void expect_same_result(const TaskResult& a, const TaskResult& b) {
     EXPECT_EQ(p.theta_hist[i], q.theta_hist[i]);
     EXPECT_SAME(p.vz_sum_by_theta_V[i], q.vz_sum_by_theta_V[i]);
   }
-  for (int i = 0; i < kContactAngleBins; ++i) EXPECT_EQ(p.contact_angle_hist[i], q.contact_angle_hist[i]);
+  for (int i = 0; i < kContactAngleBins; ++i)
+    EXPECT_EQ(p.contact_angle_hist[i], q.contact_angle_hist[i]);
   EXPECT_SAME(p.Z_sum, q.Z_sum);
   for (int i = 0; i < 3; ++i) {
     EXPECT_SAME(p.v_sum[i], q.v_sum[i]);
@@ -171,17 +174,19 @@ void expect_same_result(const TaskResult& a, const TaskResult& b) {
   EXPECT_SAME(p.omega2_sum, q.omega2_sum);
   EXPECT_SAME(p.Erot2_sum, q.Erot2_sum);
   ASSERT_EQ(a.contact_points.size(), b.contact_points.size());
-  for (std::size_t i = 0; i < a.contact_points.size(); ++i) EXPECT_SAME(a.contact_points[i], b.contact_points[i]);
+  for (std::size_t i = 0; i < a.contact_points.size(); ++i)
+    EXPECT_SAME(a.contact_points[i], b.contact_points[i]);
   EXPECT_EQ(a.n_samples, b.n_samples);
   ASSERT_EQ(a.traj_z_d_L.size(), b.traj_z_d_L.size());
   ASSERT_EQ(a.traj_theta_deg.size(), b.traj_theta_deg.size());
   ASSERT_EQ(a.traj_vz_V.size(), b.traj_vz_V.size());
   EXPECT_EQ(0, std::memcmp(a.traj_z_d_L.data(), b.traj_z_d_L.data(), 4 * a.traj_z_d_L.size()));
-  EXPECT_EQ(0, std::memcmp(a.traj_theta_deg.data(), b.traj_theta_deg.data(), 4 * a.traj_theta_deg.size()));
+  EXPECT_EQ(0, std::memcmp(a.traj_theta_deg.data(), b.traj_theta_deg.data(),
+                           4 * a.traj_theta_deg.size()));
   EXPECT_EQ(0, std::memcmp(a.traj_vz_V.data(), b.traj_vz_V.data(), 4 * a.traj_vz_V.size()));
   EXPECT_EQ(a.n_trace, b.n_trace);
-  for (auto m : {&TaskResult::trace_x_d_L, &TaskResult::trace_y_d_L, &TaskResult::trace_ux, &TaskResult::trace_uy,
-                 &TaskResult::trace_uz}) {
+  for (auto m : {&TaskResult::trace_x_d_L, &TaskResult::trace_y_d_L, &TaskResult::trace_ux,
+                 &TaskResult::trace_uy, &TaskResult::trace_uz}) {
     ASSERT_EQ((a.*m).size(), (b.*m).size());
     EXPECT_EQ(0, std::memcmp((a.*m).data(), (b.*m).data(), 4 * (a.*m).size()));
   }
@@ -258,14 +263,16 @@ TEST(StoreHash, Xxh64KnownVectors) {
   std::string big(1000, 'x');
   for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<char>(i * 31 + 7);
   Hash64 h;
-  for (std::size_t i = 0, k = 1; i < big.size(); i += k, k = k % 37 + 1) h.add(big.data() + i, std::min(k, big.size() - i));
+  for (std::size_t i = 0, k = 1; i < big.size(); i += k, k = k % 37 + 1)
+    h.add(big.data() + i, std::min(k, big.size() - i));
   EXPECT_EQ(h.digest(), Hash64::of(big.data(), big.size()));
 }
 
 TEST(StoreLayout, ResultsAreWhatTheTestNeeds) {
   const Runs& r = runs();
   EXPECT_EQ(r.rod.status, "done");
-  EXPECT_GT(r.fat.trapped_count(), 0) << "the trapping task should trap rods (contact fields exercised)";
+  EXPECT_GT(r.fat.trapped_count(), 0)
+      << "the trapping task should trap rods (contact fields exercised)";
   EXPECT_FALSE(r.fat.contact_points.empty());
   EXPECT_NE(r.sphere.n_samples, r.rod.n_samples);
   EXPECT_EQ(r.failed.status, "failed");
@@ -433,7 +440,8 @@ TEST(StoreVerify, DetectsATruncatedSliceAndRecoversOnRewrite) {
   ASSERT_NE(off, HADDR_UNDEF);
   const std::size_t row_bytes = 4 * static_cast<std::size_t>(info.max_samples);
   const std::size_t first = static_cast<std::size_t>(t.rod_offset) * row_bytes;
-  const std::size_t half = row_bytes * static_cast<std::size_t>(t.n_rods) / 2;  // second half of the slice
+  const std::size_t half =
+      row_bytes * static_cast<std::size_t>(t.n_rods) / 2;  // second half of the slice
   {
     std::vector<char> zeros(half, 0);
     const int fd = ::open(path.c_str(), O_WRONLY);
@@ -470,7 +478,8 @@ TEST(StoreVerify, AGarbledRecordIsCorruptAndAZeroRecordPending) {
     std::vector<std::uint64_t> rec(6 * 4);
     H5Dread(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, rec.data());
     rec[0 * 4 + 0] ^= 1;  // row 0: magic broken
-    rec[1 * 4 + 0] = rec[1 * 4 + 1] = rec[1 * 4 + 2] = rec[1 * 4 + 3] = 0;  // row 1: never completed
+    rec[1 * 4 + 0] = rec[1 * 4 + 1] = rec[1 * 4 + 2] = rec[1 * 4 + 3] =
+        0;               // row 1: never completed
     rec[2 * 4 + 2] = 2;  // row 2: state changed from done to failed: the hash covers the state
     H5Dwrite(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, rec.data());
     H5Dclose(d);
@@ -485,7 +494,7 @@ TEST(StoreVerify, AGarbledRecordIsCorruptAndAZeroRecordPending) {
 TEST(StoreWriter, RefusesResultsThatDoNotFitTheRow) {
   const std::string path = scratch("wrong_row.h5").string();
   StoreWriter w = StoreWriter::create(path, campaign_spec());
-  EXPECT_THROW(w.write_task(0, runs().fat, 0), RuntimeFailure);  // another task's result
+  EXPECT_THROW(w.write_task(0, runs().fat, 0), RuntimeFailure);        // another task's result
   TaskResult partial = run_task(small_bed(), runs().rod.input, 0, 3);  // a block of rods
   EXPECT_THROW(w.write_task(0, partial, 0), RuntimeFailure);
   EXPECT_THROW(w.write_task(99, runs().rod, 0), InputError);
@@ -593,7 +602,8 @@ TEST(StoreBeds, BedFileRoundTripIsBitExact) {
   Bed poly = bed;
   poly.origin = "import:test";
   poly.id = "poly";
-  for (std::size_t i = 0; i < poly.size(); ++i) poly.d[i] = 0.9 + 0.2 * static_cast<double>(i % 3) / 2.0;
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    poly.d[i] = 0.9 + 0.2 * static_cast<double>(i % 3) / 2.0;
   write_bed_h5(poly, path);
   const Bed pb = read_bed_h5(path);
   EXPECT_EQ(pb.origin, "import:test");
@@ -652,7 +662,8 @@ TEST(StoreOpen, RefusesForeignAndIncompatibleFiles) {
   write_bed_h5(small_bed(), bedfile);
   EXPECT_THROW(StoreReader{bedfile}, InputError);
   // Beds of format 2 files still load (the /beds layout did not change in 3); other versions not.
-  for (const std::int64_t v : {std::int64_t{2}, std::int64_t{1}, std::int64_t{kStoreFormatVersion + 1}}) {
+  for (const std::int64_t v :
+       {std::int64_t{2}, std::int64_t{1}, std::int64_t{kStoreFormatVersion + 1}}) {
     {
       RawFile raw(bedfile);
       hid_t a = H5Aopen(raw.f, "format_version", H5P_DEFAULT);
@@ -726,6 +737,7 @@ TEST(StoreDocs, EveryDatasetIsDocumented) {
   for (std::string n : names) {
     if (n.rfind(bed_prefix, 0) == 0) n = "beds/<bed_id>/" + n.substr(bed_prefix.size());
     if (n.rfind("meta/", 0) == 0) n = "meta/<name>";
-    EXPECT_NE(doc.find("/" + n + "`"), std::string::npos) << "/" << n << " is not in docs/store_layout.md";
+    EXPECT_NE(doc.find("/" + n + "`"), std::string::npos)
+        << "/" << n << " is not in docs/store_layout.md";
   }
 }

@@ -17,7 +17,9 @@ using namespace rodperc;
 using namespace rodperc::store;
 
 namespace {
-std::string p(const std::string& name) { return rodperc::testing::scratch_in("lock", name).string(); }
+std::string p(const std::string& name) {
+  return rodperc::testing::scratch_in("lock", name).string();
+}
 }  // namespace
 
 TEST(StoreLock, SecondWriterIsRefusedNamingTheHolder) {
@@ -85,9 +87,9 @@ TEST(Space, ReserveFileAllocatesTheBlocks) {
 TEST(TempPath, LeftoversOfDeadWritersAreRemovedLiveOnesKept) {
   const std::string out = p("out.h5");
   { std::ofstream(out + ".tmp-DEADAA") << "x"; }  // a killed run's leftover: nobody locks it
-  TempPath live(out);                              // removes it, and locks its own
+  TempPath live(out);                             // removes it, and locks its own
   EXPECT_FALSE(std::filesystem::exists(out + ".tmp-DEADAA"));
-  TempPath second(out);                            // must not remove the live one
+  TempPath second(out);  // must not remove the live one
   EXPECT_TRUE(std::filesystem::exists(live.path()));
   EXPECT_TRUE(std::filesystem::exists(second.path()));
 }

@@ -54,7 +54,7 @@ TEST(SweepTasks, ParameterTablesCoverTheStructs) {
   EXPECT_EQ(sizeof(RunParams), 176u) << "add the new RunParams field to run_fields()";
   EXPECT_EQ(sizeof(BedProtocol), 120u) << "add the new BedProtocol field to bed_fields()";
   EXPECT_EQ(material_to_json(Material{}).size(), 5u);
-  EXPECT_EQ(run_to_json(RunParams{}).size(), 24u);  // 21 + mu, kt_ratio, gammat_ratio
+  EXPECT_EQ(run_to_json(RunParams{}).size(), 24u);    // 21 + mu, kt_ratio, gammat_ratio
   EXPECT_EQ(bed_to_json(BedProtocol{}).size(), 14u);  // all but the seed
 }
 
@@ -231,17 +231,20 @@ TEST(SweepTasks, ExplicitTaskRunOverrideChangesOnlyThatTask) {
   // Canonical JSON keeps the override (round trip).
   EXPECT_EQ(rodperc::SweepSpec::from_json(s.to_json()).to_json(), s.to_json());
   try {
-    rodperc::SweepSpec::parse(R"({"tasks": [{"R": 7, "Lstar": 0.43, "run": {"dt_fraction": -1}}]})");
+    rodperc::SweepSpec::parse(
+        R"({"tasks": [{"R": 7, "Lstar": 0.43, "run": {"dt_fraction": -1}}]})");
     ADD_FAILURE() << "accepted a negative dt_fraction";
   } catch (const rodperc::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/tasks/0/run/dt_fraction"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/tasks/0/run/dt_fraction"), std::string::npos)
+        << e.what();
   }
 }
 
 // Friction (issue 14): mu is a run key, for the whole sweep or per explicit task, and part of the
 // task id.
 TEST(SweepTasks, FrictionIsARunKeyOfTheSweepAndOfExplicitTasks) {
-  const rodperc::TaskTable t = rodperc::table_of(R"({"run": {"mu": 0.3}, "grid": {"R": [7], "Lstar": [0.43]},
+  const rodperc::TaskTable t =
+      rodperc::table_of(R"({"run": {"mu": 0.3}, "grid": {"R": [7], "Lstar": [0.43]},
       "tasks": [{"R": 7, "Lstar": 0.43, "run": {"mu": 0.5, "kt_ratio": 0.4}}]})");
   ASSERT_EQ(t.tasks.size(), 2u);
   EXPECT_EQ(t.tasks[0].input.run.mu, 0.3);

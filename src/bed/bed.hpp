@@ -16,7 +16,7 @@ struct BedProtocol {
   int n_bed = 3000;
   double phi_initial = 0.1;
   double aspect_x = 20, aspect_y = 20, aspect_z = 36;  // initial box ratios
-  double strain_compress = 1e-3;    // per step
+  double strain_compress = 1e-3;                       // per step
   double phi_max = 0.65;
   double strain_decompress = 2e-4;  // per step
   double phi_final = 0.60;

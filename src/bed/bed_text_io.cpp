@@ -18,9 +18,9 @@
 namespace rodperc {
 namespace {
 
-constexpr double kMaxBoxSide = 1000.0;    // d_L
-constexpr double kMaxBoxVolume = 1e8;     // d_L^3 (about 1e8 spheres)
-constexpr double kMaxDiameter = 100.0;    // d_L
+constexpr double kMaxBoxSide = 1000.0;  // d_L
+constexpr double kMaxBoxVolume = 1e8;   // d_L^3 (about 1e8 spheres)
+constexpr double kMaxDiameter = 100.0;  // d_L
 
 [[noreturn]] void fail(const std::string& name, long line, const std::string& what) {
   throw InputError(name + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what);
@@ -96,12 +96,14 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
                std::string("box side ") + axis[a] + " = " + t[a + 1] + " must be positive");
         // The neighbour grid has a cell per bed diameter: a side of 1e9 would need 1e27 cells.
         if (L[a] > kMaxBoxSide)
-          fail(name, lineno, std::string("box side ") + axis[a] + " = " + t[a + 1] + " is too large: at most " +
-                                 shortest(kMaxBoxSide) + " d_L");
+          fail(name, lineno,
+               std::string("box side ") + axis[a] + " = " + t[a + 1] + " is too large: at most " +
+                   shortest(kMaxBoxSide) + " d_L");
       }
       if (L[0] * L[1] * L[2] > kMaxBoxVolume)
-        fail(name, lineno, "box volume Lx*Ly*Lz = " + shortest(L[0] * L[1] * L[2]) + " is too large: at most " +
-                               shortest(kMaxBoxVolume) + " d_L^3");
+        fail(name, lineno,
+             "box volume Lx*Ly*Lz = " + shortest(L[0] * L[1] * L[2]) + " is too large: at most " +
+                 shortest(kMaxBoxVolume) + " d_L^3");
       bed.box = PeriodicBox{L[0], L[1], L[2]};
       have_box = true;
       continue;
@@ -116,11 +118,13 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
     // Diameters are in units of d_L (about 1); a sphere wider than the box overlaps its own
     // periodic images, and a huge one makes the neighbour search visit the whole image lattice.
     if (v[3] > kMaxDiameter)
-      fail(name, lineno, "diameter d = " + t[3] + " is too large: at most " + shortest(kMaxDiameter) + " d_L");
+      fail(name, lineno,
+           "diameter d = " + t[3] + " is too large: at most " + shortest(kMaxDiameter) + " d_L");
     const double min_side = std::min({bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L});
     if (!(v[3] < min_side))
-      fail(name, lineno, "diameter d = " + t[3] + " does not fit the box: need d < the smallest box side " +
-                             shortest(min_side));
+      fail(name, lineno,
+           "diameter d = " + t[3] + " does not fit the box: need d < the smallest box side " +
+               shortest(min_side));
     bed.x.push_back(into(v[0], bed.box.Lx_d_L, 0.0));
     bed.y.push_back(into(v[1], bed.box.Ly_d_L, 0.0));
     bed.z.push_back(into(v[2], bed.box.Lz_d_L, -bed.box.Lz_d_L));
@@ -134,12 +138,14 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
     std::vector<std::size_t> order(bed.x.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     auto key = [&](std::size_t i) { return std::array<double, 3>{bed.x[i], bed.y[i], bed.z[i]}; };
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
     for (std::size_t k = 1; k < order.size(); ++k)
       if (key(order[k]) == key(order[k - 1]))
-        fail(name, 0, "spheres " + std::to_string(std::min(order[k], order[k - 1]) + 1) + " and " +
-                          std::to_string(std::max(order[k], order[k - 1]) + 1) +
-                          " (in file order) have the same centre: coincident spheres are not a bed");
+        fail(name, 0,
+             "spheres " + std::to_string(std::min(order[k], order[k - 1]) + 1) + " and " +
+                 std::to_string(std::max(order[k], order[k - 1]) + 1) +
+                 " (in file order) have the same centre: coincident spheres are not a bed");
   }
   bed.origin = "import:" + name;
   bed.id = bed_content_id(bed);

@@ -37,7 +37,8 @@ void on_stop_signal(int) { g_stop_requested.store(true); }
 
 // Public (campaign.hpp): `rodperc plan` sizes the store from the same layout.
 store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& material,
-                                       const std::vector<Task>& tasks, const std::vector<store::BedSlot>& beds) {
+                                       const std::vector<Task>& tasks,
+                                       const std::vector<store::BedSlot>& beds) {
   store::StoreLayoutSpec s;
   s.kind = kind;
   s.material = material;
@@ -72,14 +73,17 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
 }
 
 void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
-                     const std::string& store_path, int workers_here, bool store_exists, const std::string& who) {
+                     const std::string& store_path, int workers_here, bool store_exists,
+                     const std::string& who) {
   const Resources r = estimate_resources(layout_of(spec, table, manifest));
   // The disk first: it does not depend on where the job runs.
   if (!store_exists)
-    store::require_space(store_path, r.store.total_bytes, r.store.total_bytes,
-                         who + ": the store " + store_path + " (" + std::to_string(table.tasks.size()) + " tasks)");
-  require_memory(r.worker_peak_bytes, workers_here, who + ": " + r.largest_task,
-                 "lower run.n_rods or run.t_end_T, raise run.sample_dt_T, or run fewer ranks per node");
+    store::require_space(
+        store_path, r.store.total_bytes, r.store.total_bytes,
+        who + ": the store " + store_path + " (" + std::to_string(table.tasks.size()) + " tasks)");
+  require_memory(
+      r.worker_peak_bytes, workers_here, who + ": " + r.largest_task,
+      "lower run.n_rods or run.t_end_T, raise run.sample_dt_T, or run fewer ranks per node");
 }
 
 namespace {
@@ -120,19 +124,21 @@ void check_existing_store(const std::string& path, const SweepSpec& spec, const 
   }
   for (const Task& t : table.tasks)
     if (r->info().task_row(t.id) < 0)
-      throw InputError("store " + path + " has no task " + t.id + " (R = " + std::to_string(t.input.size_ratio) +
-                       ", L* = " + std::to_string(t.Lstar) + "): it was made by another sweep or code version");
+      throw InputError(
+          "store " + path + " has no task " + t.id + " (R = " + std::to_string(t.input.size_ratio) +
+          ", L* = " + std::to_string(t.Lstar) + "): it was made by another sweep or code version");
   if (r->info().code_version != kCodeVersion && !opt.allow_code_version_change)
-    throw InputError("store " + path + " was written by rodperc " + r->info().code_version +
-                     ", this is " + kCodeVersion +
-                     ": mixing versions breaks reproducibility (pass --allow-version-change to resume anyway)");
+    throw InputError(
+        "store " + path + " was written by rodperc " + r->info().code_version + ", this is " +
+        kCodeVersion +
+        ": mixing versions breaks reproducibility (pass --allow-version-change to resume anyway)");
 }
 
 struct Plan {
-  std::vector<int> rows;          // to run, in dispatch order (store rows)
+  std::vector<int> rows;           // to run, in dispatch order (store rows)
   std::vector<std::int64_t> cost;  // by store row
   std::vector<int> bed_of_row;
-  std::vector<char> bed_written;   // by bed index
+  std::vector<char> bed_written;  // by bed index
   int total = 0, done = 0, failed = 0;
   std::int64_t total_cost = 0, done_cost = 0;
 };
@@ -193,7 +199,8 @@ class TaskRunner {
     Bed bed = build_bed(task.bed.protocol, task.input.material);
     const std::string& want = w_.info().beds[static_cast<std::size_t>(index)].id;
     if (bed.id != want)
-      throw RuntimeFailure("bed built for " + want + " has id " + bed.id + " (code version mismatch?)");
+      throw RuntimeFailure("bed built for " + want + " has id " + bed.id +
+                           " (code version mismatch?)");
     held_.insert(index);
     return beds_.emplace(index, std::move(bed)).first->second;
   }
@@ -216,8 +223,11 @@ struct Dispatcher {
   std::vector<std::set<int>> beds_of_worker;
   std::vector<char> bed_claimed;
 
-  Dispatcher(Plan& p, int ranks) : plan(p), pending(p.rows.rbegin(), p.rows.rend()),
-                                   beds_of_worker(static_cast<std::size_t>(ranks)), bed_claimed(p.bed_written) {}
+  Dispatcher(Plan& p, int ranks)
+      : plan(p),
+        pending(p.rows.rbegin(), p.rows.rend()),
+        beds_of_worker(static_cast<std::size_t>(ranks)),
+        bed_claimed(p.bed_written) {}
 
   // Largest-first, but a task whose bed the worker already holds is preferred when it costs at
   // least half as much as the head of the queue (a bed costs seconds to build).
@@ -265,7 +275,8 @@ struct DispatchStats {
   double half_wall_s = 0, half_cpu_s = 0;
 };
 
-void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out, DispatchStats& ds) {
+void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out,
+                 DispatchStats& ds) {
   const auto w0 = std::chrono::steady_clock::now();
   const double c0 = process_cpu_s();
   Dispatcher d(plan, size);
@@ -400,7 +411,8 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
                        " ranks (one master + one worker per task)");
     exists = std::filesystem::exists(path) ? 1 : 0;
     if (!exists && opt.must_exist) throw InputError("--resume " + path + ": no such store");
-    if (std::filesystem::is_directory(path)) throw InputError("--store " + path + " is a directory");
+    if (std::filesystem::is_directory(path))
+      throw InputError("--store " + path + " is a directory");
     if (!exists) {
       const auto parent = std::filesystem::absolute(path).parent_path();
       if (!std::filesystem::is_directory(parent))
@@ -412,7 +424,8 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     if (exists) {
       check_existing_store(path, spec, table, opt);
     }
-    check_resources(spec, table, opt.manifest_text, path, size > 1 ? std::max(local_ranks - 1, 1) : 1, exists != 0);
+    check_resources(spec, table, opt.manifest_text, path,
+                    size > 1 ? std::max(local_ranks - 1, 1) : 1, exists != 0);
   });
   MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
 
@@ -424,7 +437,8 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     const std::string tmp = path + ".creating";
     std::string err;
     try {
-      store::StoreWriter c = store::StoreWriter::create(tmp, layout_of(spec, table, opt.manifest_text), comm);
+      store::StoreWriter c =
+          store::StoreWriter::create(tmp, layout_of(spec, table, opt.manifest_text), comm);
       c.close();
     } catch (const std::exception& e) {
       err = e.what();
@@ -471,9 +485,10 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     out.total = plan.total;
     out.done = plan.done;
     out.failed = plan.failed;
-    progress = std::make_unique<Progress>(plan.total, plan.total_cost, plan.done + plan.failed,
-                                          plan.done_cost, opt.quiet ? 1e300 : opt.progress_interval_s,
-                                          opt.progress_tty && !opt.quiet);  // --quiet: no progress lines
+    progress =
+        std::make_unique<Progress>(plan.total, plan.total_cost, plan.done + plan.failed,
+                                   plan.done_cost, opt.quiet ? 1e300 : opt.progress_interval_s,
+                                   opt.progress_tty && !opt.quiet);  // --quiet: no progress lines
     if (!opt.quiet)
       std::fprintf(stderr, "rodperc sweep: %s: %d tasks, %d done, %d failed, %zu to run on %d %s\n",
                    path.c_str(), plan.total, plan.done, plan.failed, plan.rows.size(),
@@ -499,27 +514,31 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
   if (rank == 0 && !opt.quiet) {
     progress->final_line();
     if (size > 1 && ds.assignments > 0)
-      std::fprintf(stderr,
-                   "rodperc sweep: master: %lld assignments, %lld messages in %.3f s (%.0f assignments/s), "
-                   "%.3f s CPU (%.1f us per assignment)\n",
-                   static_cast<long long>(ds.assignments), static_cast<long long>(ds.messages), ds.wall_s,
-                   static_cast<double>(ds.assignments) / ds.wall_s, ds.cpu_s,
-                   ds.cpu_s / static_cast<double>(ds.assignments) * 1e6);
+      std::fprintf(
+          stderr,
+          "rodperc sweep: master: %lld assignments, %lld messages in %.3f s (%.0f assignments/s), "
+          "%.3f s CPU (%.1f us per assignment)\n",
+          static_cast<long long>(ds.assignments), static_cast<long long>(ds.messages), ds.wall_s,
+          static_cast<double>(ds.assignments) / ds.wall_s, ds.cpu_s,
+          ds.cpu_s / static_cast<double>(ds.assignments) * 1e6);
     if (ds.half_assignments > 0)
-      std::fprintf(stderr,
-                   "rodperc sweep: master, second half: %lld assignments in %.3f s (%.0f assignments/s), "
-                   "%.3f s CPU (%.1f us per assignment)\n",
-                   static_cast<long long>(ds.half_assignments), ds.half_wall_s,
-                   static_cast<double>(ds.half_assignments) / ds.half_wall_s, ds.half_cpu_s,
-                   ds.half_cpu_s / static_cast<double>(ds.half_assignments) * 1e6);
+      std::fprintf(
+          stderr,
+          "rodperc sweep: master, second half: %lld assignments in %.3f s (%.0f assignments/s), "
+          "%.3f s CPU (%.1f us per assignment)\n",
+          static_cast<long long>(ds.half_assignments), ds.half_wall_s,
+          static_cast<double>(ds.half_assignments) / ds.half_wall_s, ds.half_cpu_s,
+          ds.half_cpu_s / static_cast<double>(ds.half_assignments) * 1e6);
   }
-  agree_on_failure(comm, failure.empty() ? failure
-                                         : "store " + path + ": " + failure +
-                                               "; the sweep stopped (finished tasks are kept: fix the cause, then resume)");
+  agree_on_failure(
+      comm, failure.empty()
+                ? failure
+                : "store " + path + ": " + failure +
+                      "; the sweep stopped (finished tasks are kept: fix the cause, then resume)");
   std::int64_t o[5] = {out.total, out.done, out.failed, out.pending, out.ran};
   MPI_Bcast(o, 5, MPI_INT64_T, 0, comm);
-  return {static_cast<int>(o[0]), static_cast<int>(o[1]), static_cast<int>(o[2]), static_cast<int>(o[3]),
-          static_cast<int>(o[4])};
+  return {static_cast<int>(o[0]), static_cast<int>(o[1]), static_cast<int>(o[2]),
+          static_cast<int>(o[3]), static_cast<int>(o[4])};
 }
 
 }  // namespace rodperc::campaign

@@ -1,5 +1,6 @@
 #pragma once
-// A campaign: every task of a task table run on MPI into one store (ARCHITECTURE.md, "The store and the campaign").
+// A campaign: every task of a task table run on MPI into one store (ARCHITECTURE.md, "The store and
+// the campaign").
 //
 // Rank 0 is the master: it checks or creates the store, hands out tasks on demand (largest
 // estimated cost first, preferring tasks whose bed the worker already holds), never spins
@@ -25,21 +26,21 @@ namespace rodperc::campaign {
 
 struct Options {
   std::string store_path;
-  bool must_exist = false;          // --resume: refuse to create
-  bool retry_failed = false;        // also rerun tasks recorded as failed
+  bool must_exist = false;    // --resume: refuse to create
+  bool retry_failed = false;  // also rerun tasks recorded as failed
   bool allow_code_version_change = false;
   double progress_interval_s = 60;  // non-terminal progress lines
   bool progress_tty = false;
   bool quiet = false;
-  std::string manifest_text;        // stored as /meta/manifest when the store is created
+  std::string manifest_text;  // stored as /meta/manifest when the store is created
 };
 
 struct Outcome {
-  int total = 0;        // tasks in the store selected for this run
-  int done = 0;         // done after the run (including earlier runs)
+  int total = 0;  // tasks in the store selected for this run
+  int done = 0;   // done after the run (including earlier runs)
   int failed = 0;
-  int pending = 0;      // still unfinished (interrupted)
-  int ran = 0;          // tasks computed by this run
+  int pending = 0;  // still unfinished (interrupted)
+  int ran = 0;      // tasks computed by this run
 };
 
 // Set by SIGUSR1/SIGUSR2/SIGTERM handlers: the master stops handing out tasks, lets running ones
@@ -68,7 +69,8 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
 // campaign's, and the single task of `rodperc run`): the beds in order, each task in order
 // pointing at its bed by Task::bed.id (InputError when that bed is not among `beds`).
 store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& material,
-                                       const std::vector<Task>& tasks, const std::vector<store::BedSlot>& beds);
+                                       const std::vector<Task>& tasks,
+                                       const std::vector<store::BedSlot>& beds);
 
 // The store layout a campaign of `table` creates (tasks, beds, the sweep and manifest text).
 store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,

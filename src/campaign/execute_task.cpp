@@ -4,8 +4,8 @@
 
 namespace rodperc::campaign {
 
-Execution execute_task(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input, int rank,
-                       const RodProgress& progress) {
+Execution execute_task(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input,
+                       int rank, const RodProgress& progress) {
   w.begin_task(row);
   Execution ex;
   try {

@@ -20,7 +20,7 @@ struct Execution {
 // results (done) or the failure with its reason and no data (a numerical failure of the run,
 // or any exception from the computation). Only the computation can fail a task: an exception
 // from a store write propagates (the row stays pending, the caller stops).
-Execution execute_task(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input, int rank = 0,
-                       const RodProgress& progress = {});
+Execution execute_task(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input,
+                       int rank = 0, const RodProgress& progress = {});
 
 }  // namespace rodperc::campaign

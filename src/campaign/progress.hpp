@@ -14,7 +14,7 @@ class Progress {
            double interval_s, bool tty);
   void started();
   void finished(bool failed, std::int64_t cost, std::int64_t trapped);
-  void tick();    // prints if due
+  void tick();  // prints if due
   void final_line();
   std::string line() const;
 

@@ -24,17 +24,21 @@ constexpr std::uint64_t kBedBytesPerSphere = 512;
 
 std::uint64_t task_peak(const store::TaskLayout& t, int max_samples, std::int64_t n_spheres) {
   const auto rods = static_cast<std::uint64_t>(t.n_rods);
-  const auto per_rod_result = sizeof(RodResult) + 12ull * static_cast<std::uint64_t>(t.n_samples) +
-                              12ull * static_cast<std::uint64_t>(t.input.run.contact_sample_per_rod);
-  const auto per_rod_packed = 256ull + 12ull * static_cast<std::uint64_t>(max_samples) +
-                              12ull * static_cast<std::uint64_t>(t.input.run.contact_sample_per_rod);
+  const auto per_rod_result =
+      sizeof(RodResult) + 12ull * static_cast<std::uint64_t>(t.n_samples) +
+      12ull * static_cast<std::uint64_t>(t.input.run.contact_sample_per_rod);
+  const auto per_rod_packed =
+      256ull + 12ull * static_cast<std::uint64_t>(max_samples) +
+      12ull * static_cast<std::uint64_t>(t.input.run.contact_sample_per_rod);
   // Traced rods: five more float series per sample, in the result and packed again.
-  const auto traced = static_cast<std::uint64_t>(std::max(0, std::min(t.input.run.trace_rods, t.n_rods)));
+  const auto traced =
+      static_cast<std::uint64_t>(std::max(0, std::min(t.input.run.trace_rods, t.n_rods)));
   const auto trace = traced * 40ull * static_cast<std::uint64_t>(max_samples);
   // One rod at a time: its arrest ticks (32 B per arrest_resolution, src/dem/arrest_tracker.hpp)
   // and its buffered percolating samples (about 64 B each, plus 16 B per contact).
   const double ticks = 1.01 * t.input.run.t_end_T / t.input.run.arrest_resolution_T + 2;
-  const auto one_rod = static_cast<std::uint64_t>(32.0 * ticks) + 96ull * static_cast<std::uint64_t>(t.n_samples);
+  const auto one_rod =
+      static_cast<std::uint64_t>(32.0 * ticks) + 96ull * static_cast<std::uint64_t>(t.n_samples);
   return kProcessBytes + rods * (per_rod_result + per_rod_packed) + trace + one_rod +
          kBedBytesPerSphere * static_cast<std::uint64_t>(std::max<std::int64_t>(n_spheres, 0));
 }
@@ -50,7 +54,8 @@ std::uint64_t meminfo_available() {
 }
 
 std::uint64_t cgroup_max() {
-  for (const char* p : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+  for (const char* p :
+       {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
     std::ifstream in(p);
     std::string v;
     if (in >> v && v != "max") {
@@ -77,8 +82,8 @@ Resources estimate_resources(const store::StoreLayoutSpec& spec) {
     if (p > r.worker_peak_bytes) {
       r.worker_peak_bytes = p;
       std::ostringstream os;
-      os << "task " << t.id << " (R " << t.input.size_ratio << ", A " << t.input.A << ", " << t.n_rods << " rods, "
-         << t.n_samples << " samples per rod)";
+      os << "task " << t.id << " (R " << t.input.size_ratio << ", A " << t.input.A << ", "
+         << t.n_rods << " rods, " << t.n_samples << " samples per rod)";
       r.largest_task = os.str();
       r.largest_rods = t.n_rods;
       r.largest_samples = t.n_samples;
@@ -99,17 +104,23 @@ MemoryLimit memory_limit() {
   return m;
 }
 
-void require_memory(std::uint64_t per_worker, int workers_here, const std::string& what, const std::string& hint) {
+void require_memory(std::uint64_t per_worker, int workers_here, const std::string& what,
+                    const std::string& hint) {
   const MemoryLimit lim = memory_limit();
   const int w = std::max(workers_here, 1);
   if (lim.bytes == UINT64_MAX) return;
   // The address space limit is per process; the others are shared by the workers here.
-  const std::uint64_t allowed = lim.source.find("ulimit") != std::string::npos ? lim.bytes : lim.bytes / static_cast<std::uint64_t>(w);
+  const std::uint64_t allowed = lim.source.find("ulimit") != std::string::npos
+                                    ? lim.bytes
+                                    : lim.bytes / static_cast<std::uint64_t>(w);
   if (per_worker <= allowed) return;
-  std::string msg = what + " needs about " + store::human_bytes(per_worker) + " of memory" +
-                    (w > 1 ? " per worker (" + std::to_string(w) + " workers on this node)" : std::string()) +
-                    "; " + (w > 1 && lim.source.find("ulimit") == std::string::npos ? "each may use " : "this process may use ") +
-                    store::human_bytes(allowed) + " (" + lim.source + ")";
+  std::string msg =
+      what + " needs about " + store::human_bytes(per_worker) + " of memory" +
+      (w > 1 ? " per worker (" + std::to_string(w) + " workers on this node)" : std::string()) +
+      "; " +
+      (w > 1 && lim.source.find("ulimit") == std::string::npos ? "each may use "
+                                                               : "this process may use ") +
+      store::human_bytes(allowed) + " (" + lim.source + ")";
   if (!hint.empty()) msg += ": " + hint;
   throw InputError(msg);
 }

@@ -12,9 +12,9 @@
 namespace rodperc::campaign {
 
 struct Resources {
-  store::StoreSize store;             // bytes of the store
+  store::StoreSize store;               // bytes of the store
   std::uint64_t worker_peak_bytes = 0;  // memory of one worker at its largest task
-  std::string largest_task;           // what sets worker_peak_bytes: "task ID (R, L*, rods, samples)"
+  std::string largest_task;  // what sets worker_peak_bytes: "task ID (R, L*, rods, samples)"
   std::int64_t largest_rods = 0;
   int largest_samples = 0;
 };
@@ -31,6 +31,7 @@ MemoryLimit memory_limit();
 // InputError when `per_worker` x `workers_here` does not fit memory_limit(): "<what> needs
 // about N of memory per worker (W workers here); this machine allows M (source)". `hint` says
 // which keys to change.
-void require_memory(std::uint64_t per_worker, int workers_here, const std::string& what, const std::string& hint);
+void require_memory(std::uint64_t per_worker, int workers_here, const std::string& what,
+                    const std::string& hint);
 
 }  // namespace rodperc::campaign

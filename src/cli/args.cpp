@@ -17,7 +17,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
     std::swap(prev, cur);
   }
   return prev[b.size()];
@@ -40,7 +41,8 @@ double parse_double(const std::string& what, const std::string& text) {
   return v;
 }
 
-long long parse_integer(const std::string& what, const std::string& text, long long lo, long long hi) {
+long long parse_integer(const std::string& what, const std::string& text, long long lo,
+                        long long hi) {
   long long v = 0;
   const char* b = text.data();
   const char* e = b + text.size();
@@ -50,8 +52,8 @@ long long parse_integer(const std::string& what, const std::string& text, long l
     // 1e3 and 100.0 are integers written as floating point: accept them when exact.
     double d = 0;
     const auto rd = std::from_chars(b, e, d);
-    if (!text.empty() && rd.ec == std::errc() && rd.ptr == e && std::isfinite(d) && d == std::floor(d) &&
-        std::fabs(d) < 9e15) {
+    if (!text.empty() && rd.ec == std::errc() && rd.ptr == e && std::isfinite(d) &&
+        d == std::floor(d) && std::fabs(d) < 9e15) {
       v = static_cast<long long>(d);
     } else {
       throw UsageError(what + ": " + quoted(text) + " is not an integer");
@@ -61,13 +63,15 @@ long long parse_integer(const std::string& what, const std::string& text, long l
                      std::to_string(hi));
   }
   if (v < lo || v > hi)
-    throw UsageError(what + " = " + std::to_string(v) + " is out of range: need " + std::to_string(lo) +
-                     " <= value <= " + std::to_string(hi));
+    throw UsageError(what + " = " + std::to_string(v) + " is out of range: need " +
+                     std::to_string(lo) + " <= value <= " + std::to_string(hi));
   return v;
 }
 
 Args::Args(std::string command, std::string synopsis, std::string description)
-    : command_(std::move(command)), synopsis_(std::move(synopsis)), description_(std::move(description)) {}
+    : command_(std::move(command)),
+      synopsis_(std::move(synopsis)),
+      description_(std::move(description)) {}
 
 Args& Args::option(const std::string& name, const std::string& metavar, const std::string& help,
                    const std::string& default_text) {
@@ -127,7 +131,8 @@ bool Args::parse(const std::vector<std::string>& argv) {
   }
   for (std::size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
-    if (a.size() > 1 && a[0] == '-' && !(a.size() > 1 && (std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.'))) {
+    if (a.size() > 1 && a[0] == '-' &&
+        !(a.size() > 1 && (std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.'))) {
       std::string name = a, value;
       bool inline_value = false;
       const std::size_t eq = a.find('=');

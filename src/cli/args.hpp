@@ -37,7 +37,7 @@ class Args {
   bool parse(const std::vector<std::string>& argv);
   std::string help() const;
 
-  bool has(const std::string& name) const;  // option given, flag set, or positional present
+  bool has(const std::string& name) const;         // option given, flag set, or positional present
   std::string str(const std::string& name) const;  // required
   std::string str(const std::string& name, const std::string& def) const;
   double number(const std::string& name) const;  // required, finite
@@ -74,6 +74,7 @@ class Args {
 
 // Strict parsing used by the above, exposed for tests: throws UsageError("<what>: ...").
 double parse_double(const std::string& what, const std::string& text);
-long long parse_integer(const std::string& what, const std::string& text, long long lo, long long hi);
+long long parse_integer(const std::string& what, const std::string& text, long long lo,
+                        long long hi);
 
 }  // namespace rodperc::cli

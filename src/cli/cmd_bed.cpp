@@ -23,25 +23,30 @@ namespace rodperc::cli {
 
 namespace {
 
-Bed read_any_bed(const std::string& path, const std::string& bed_id) { return store::load_bed_file(path, bed_id); }
+Bed read_any_bed(const std::string& path, const std::string& bed_id) {
+  return store::load_bed_file(path, bed_id);
+}
 
 void report(const Bed& bed, const std::string& out) {
   std::printf("rodperc bed: wrote %s: bed %s, %zu spheres, box %.6g x %.6g x %.6g d_L, phi %.6f\n",
-              out.c_str(), bed.id.c_str(), bed.size(), bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L,
-              bed.packing_fraction());
+              out.c_str(), bed.id.c_str(), bed.size(), bed.box.Lx_d_L, bed.box.Ly_d_L,
+              bed.box.Lz_d_L, bed.packing_fraction());
 }
 
 }  // namespace
 
 int cmd_bed(const std::vector<std::string>& argv) {
-  Args a("bed",
-         "rodperc bed (--seed S [--n-bed N] | --import FILE | --export FILE [--format text|h5]) --out FILE",
-         "Builds the bed of a seed with the paper's protocol (docs/physics.md section 5: random start\n"
-         "at phi 0.1, affine compression to 0.65, decompression to 0.60, relaxation, freeze),\n"
-         "imports a bed made elsewhere, or exports one. Bed files are HDF5 (docs/store_layout.md,\n"
-         "\"Beds\"), with the bed's statistics (phi, g(r), nearest-neighbour gaps, largest overlap).\n"
-         "Text beds: '#' comment lines, a line 'box Lx Ly Lz', then one sphere per line 'x y z [d]'\n"
-         "(units of d_L; whitespace or commas; d defaults to 1).");
+  Args a(
+      "bed",
+      "rodperc bed (--seed S [--n-bed N] | --import FILE | --export FILE [--format text|h5]) --out "
+      "FILE",
+      "Builds the bed of a seed with the paper's protocol (docs/physics.md section 5: random "
+      "start\n"
+      "at phi 0.1, affine compression to 0.65, decompression to 0.60, relaxation, freeze),\n"
+      "imports a bed made elsewhere, or exports one. Bed files are HDF5 (docs/store_layout.md,\n"
+      "\"Beds\"), with the bed's statistics (phi, g(r), nearest-neighbour gaps, largest overlap).\n"
+      "Text beds: '#' comment lines, a line 'box Lx Ly Lz', then one sphere per line 'x y z [d]'\n"
+      "(units of d_L; whitespace or commas; d defaults to 1).");
   a.option("--seed", "S", "build the bed of this seed")
       .option("--n-bed", "N", "spheres of the built bed", "3000")
       .option("--phi-final", "PHI", "final packing fraction of the built bed", "0.60")
@@ -54,7 +59,8 @@ int cmd_bed(const std::vector<std::string>& argv) {
       .flag("--force", "replace an existing --out file (never a campaign store)")
       .flag("--quiet", "no final line");
   if (!a.parse(argv)) return 0;
-  const int modes = (a.has("--seed") ? 1 : 0) + (a.has("--import") ? 1 : 0) + (a.has("--export") ? 1 : 0);
+  const int modes =
+      (a.has("--seed") ? 1 : 0) + (a.has("--import") ? 1 : 0) + (a.has("--export") ? 1 : 0);
   if (modes != 1) a.fail("give exactly one of --seed, --import and --export");
   if (!a.has("--seed")) {
     for (const char* o : {"--n-bed", "--phi-final", "--boundary-only"})
@@ -65,7 +71,8 @@ int cmd_bed(const std::vector<std::string>& argv) {
   const bool quiet = a.has("--quiet");
   const Material mat;
   // Held until the new file is in place (an existing --out replaced with --force).
-  const store::StoreLock out_lock = out == "-" ? store::StoreLock{} : guard_output(out, a.has("--force"), "bed");
+  const store::StoreLock out_lock =
+      out == "-" ? store::StoreLock{} : guard_output(out, a.has("--force"), "bed");
 
   if (a.has("--seed")) {
     BedProtocol p;
@@ -97,7 +104,8 @@ int cmd_bed(const std::vector<std::string>& argv) {
     if (fmt != "text") a.fail("--out - (stdout) is for --format text only");
     const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
     // write_bed_text writes files only: go through a temporary file.
-    const std::string t = (std::filesystem::temp_directory_path() / "rodperc-bed-export.txt").string();
+    const std::string t =
+        (std::filesystem::temp_directory_path() / "rodperc-bed-export.txt").string();
     store::TempPath tmp(t);
     write_bed_text(bed, tmp.path());
     std::ifstream in(tmp.path());

@@ -30,9 +30,10 @@ int resolve_task(const store::StoreInfo& info, const Args& a, const std::string&
   const int n = static_cast<int>(info.tasks.size());
   if (!a.has("--task")) {
     if (n == 1) return 0;
-    throw InputError("export: " + path + " holds " + std::to_string(n) +
-                     " tasks: pass --task ID (a task id or a row of the task table; rodperc summary " + path +
-                     " lists them)");
+    throw InputError(
+        "export: " + path + " holds " + std::to_string(n) +
+        " tasks: pass --task ID (a task id or a row of the task table; rodperc summary " + path +
+        " lists them)");
   }
   const std::string id = a.str("--task");
   const int by_id = info.task_row(id);
@@ -42,9 +43,11 @@ int resolve_task(const store::StoreInfo& info, const Args& a, const std::string&
   if (digits && id.size() < 10) {
     const int row = std::stoi(id);
     if (row < n) return row;
-    throw InputError("export: --task " + id + ": row out of range (the store has rows 0.." + std::to_string(n - 1) + ")");
+    throw InputError("export: --task " + id + ": row out of range (the store has rows 0.." +
+                     std::to_string(n - 1) + ")");
   }
-  throw InputError("export: --task " + id + ": no task with this id in " + path + " (nor a row number)");
+  throw InputError("export: --task " + id + ": no task with this id in " + path +
+                   " (nor a row number)");
 }
 
 // One PolyData file: points with point arrays, cells (verts or polylines) with cell arrays.
@@ -55,24 +58,26 @@ struct PolyFile {
   std::vector<std::int64_t> connectivity, offsets;
   bool lines = false;  // cells are polylines (else vertices)
   double time = NAN;
-  std::string comment;  // written as an XML comment after the header
+  std::string comment;       // written as an XML comment after the header
   double traced_rods = NAN;  // field data: rods drawn exactly (NaN: not written)
 };
 
-void write_array(std::ofstream& os, const std::string& name, const std::vector<double>& v, const char* type,
-                 int components = 1, bool field = false) {
+void write_array(std::ofstream& os, const std::string& name, const std::vector<double>& v,
+                 const char* type, int components = 1, bool field = false) {
   os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\"";
   if (components > 1) os << " NumberOfComponents=\"" << components << "\"";
   // VTK's reader needs the tuple count of field data (else it reads an empty array).
   if (field) os << " NumberOfTuples=\"" << v.size() / static_cast<std::size_t>(components) << "\"";
   os << " format=\"ascii\">\n          ";
-  for (std::size_t i = 0; i < v.size(); ++i) os << g6(v[i]) << ((i + 1) % 12 == 0 ? "\n          " : " ");
+  for (std::size_t i = 0; i < v.size(); ++i)
+    os << g6(v[i]) << ((i + 1) % 12 == 0 ? "\n          " : " ");
   os << "\n        </DataArray>\n";
 }
 
 void write_ints(std::ofstream& os, const std::string& name, const std::vector<std::int64_t>& v) {
   os << "        <DataArray type=\"Int64\" Name=\"" << name << "\" format=\"ascii\">\n          ";
-  for (std::size_t i = 0; i < v.size(); ++i) os << v[i] << ((i + 1) % 20 == 0 ? "\n          " : " ");
+  for (std::size_t i = 0; i < v.size(); ++i)
+    os << v[i] << ((i + 1) % 20 == 0 ? "\n          " : " ");
   os << "\n        </DataArray>\n";
 }
 
@@ -80,18 +85,21 @@ void write_vtp(const std::filesystem::path& file, const PolyFile& p) {
   std::ofstream os(file);
   if (!os) throw RuntimeFailure("export: cannot write " + file.string());
   const std::size_t np = p.xyz.size() / 3, nc = p.offsets.size();
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+        "byte_order=\"LittleEndian\" "
         "header_type=\"UInt64\">\n";
   if (!p.comment.empty()) os << "<!-- " << p.comment << " -->\n";
   os << "  <PolyData>\n";
   if (std::isfinite(p.time)) {
     os << "    <FieldData>\n";
     write_array(os, "TimeValue", {p.time}, "Float64", 1, true);
-    if (std::isfinite(p.traced_rods)) write_array(os, "traced_rods", {p.traced_rods}, "Float64", 1, true);
+    if (std::isfinite(p.traced_rods))
+      write_array(os, "traced_rods", {p.traced_rods}, "Float64", 1, true);
     os << "    </FieldData>\n";
   }
-  os << "    <Piece NumberOfPoints=\"" << np << "\" NumberOfVerts=\"" << (p.lines ? 0 : nc) << "\" NumberOfLines=\""
-     << (p.lines ? nc : 0) << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  os << "    <Piece NumberOfPoints=\"" << np << "\" NumberOfVerts=\"" << (p.lines ? 0 : nc)
+     << "\" NumberOfLines=\"" << (p.lines ? nc : 0)
+     << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
   os << "      <Points>\n";
   write_array(os, "Points", p.xyz, "Float64", 3);
   os << "      </Points>\n      <PointData>\n";
@@ -108,47 +116,70 @@ void write_vtp(const std::filesystem::path& file, const PolyFile& p) {
 }
 
 const char* kReadme =
-    "rodperc export: one task of a store as VTK XML PolyData, lengths in d_L, times in T = sqrt(d_L/g).\n"
+    "rodperc export: one task of a store as VTK XML PolyData, lengths in d_L, times in T = "
+    "sqrt(d_L/g).\n"
     "\n"
-    "bed.vtp            the bed spheres: points at the centres, point array 'diameter' [d_L]; one vertex\n"
-    "                   per sphere (ParaView: Point Gaussian or Glyph 'Sphere' scaled by diameter).\n"
-    "rods_NNNNN.vtp     the rods at sample NNNNN (t = NNNNN * sample interval): every constituent sphere\n"
-    "                   is a point (point arrays 'diameter' [d_L], 'rod', 'exact'); each rod is one polyline\n"
-    "                   cell through its constituents (a vertex for n = 1), cell arrays: rod, exact,\n"
-    "                   trapped (1 from its trap time on), x, y, z [d_L], theta [deg], vz [V], psi [deg],\n"
+    "bed.vtp            the bed spheres: points at the centres, point array 'diameter' [d_L]; one "
+    "vertex\n"
+    "                   per sphere (ParaView: Point Gaussian or Glyph 'Sphere' scaled by "
+    "diameter).\n"
+    "rods_NNNNN.vtp     the rods at sample NNNNN (t = NNNNN * sample interval): every constituent "
+    "sphere\n"
+    "                   is a point (point arrays 'diameter' [d_L], 'rod', 'exact'); each rod is "
+    "one polyline\n"
+    "                   cell through its constituents (a vertex for n = 1), cell arrays: rod, "
+    "exact,\n"
+    "                   trapped (1 from its trap time on), x, y, z [d_L], theta [deg], vz [V], psi "
+    "[deg],\n"
     "                   psi_exact, xy_exact. Field data TimeValue [T], traced_rods.\n"
-    "task.pvd           the bed (part 0) and the rods (part 1) at every exported time: open this one.\n"
+    "task.pvd           the bed (part 0) and the rods (part 1) at every exported time: open this "
+    "one.\n"
     "rods.pvd           the rods alone.\n"
     "\n"
-    "Exact and reconstructed. Traced rods (the first trace_rods rods of the task: rodperc run traces\n"
-    "all by default, campaigns none unless the sweep sets run.trace_rods) have their whole state stored\n"
-    "at every sample (/trace: unwrapped x, y and the axis u, besides z): they are drawn exactly, exact = 1\n"
-    "(f32 positions, ~1e-6 d_L). Other rods (exact = 0) keep the approximation: the store has per sample\n"
-    "only z (unwrapped), theta (folded to [0, 90]) and v_z, plus the azimuth psi at the trap. At t = 0\n"
-    "their whole state is exact (recomputed with rodperc::initial_rod_state from the seed); afterwards z\n"
-    "and theta are exact, x and y are those of t = 0 (xy_exact = 0) and psi is the initial azimuth until\n"
-    "the rod traps, then the stored azimuth at trap (psi_exact = 1 from the trap on); such rods may be\n"
-    "drawn passing through bed spheres. The constituent spheres follow from (x, y, z, axis) and the rod\n"
-    "geometry. x, y and z are unwrapped (a rod that drifted or passed through the periodic bed is outside\n"
+    "Exact and reconstructed. Traced rods (the first trace_rods rods of the task: rodperc run "
+    "traces\n"
+    "all by default, campaigns none unless the sweep sets run.trace_rods) have their whole state "
+    "stored\n"
+    "at every sample (/trace: unwrapped x, y and the axis u, besides z): they are drawn exactly, "
+    "exact = 1\n"
+    "(f32 positions, ~1e-6 d_L). Other rods (exact = 0) keep the approximation: the store has per "
+    "sample\n"
+    "only z (unwrapped), theta (folded to [0, 90]) and v_z, plus the azimuth psi at the trap. At t "
+    "= 0\n"
+    "their whole state is exact (recomputed with rodperc::initial_rod_state from the seed); "
+    "afterwards z\n"
+    "and theta are exact, x and y are those of t = 0 (xy_exact = 0) and psi is the initial azimuth "
+    "until\n"
+    "the rod traps, then the stored azimuth at trap (psi_exact = 1 from the trap on); such rods "
+    "may be\n"
+    "drawn passing through bed spheres. The constituent spheres follow from (x, y, z, axis) and "
+    "the rod\n"
+    "geometry. x, y and z are unwrapped (a rod that drifted or passed through the periodic bed is "
+    "outside\n"
     "its box) unless --wrap-xy / --wrap-z fold the centre into the box.\n";
 
 }  // namespace
 
 int cmd_export(const std::vector<std::string>& argv) {
-  Args a("export", "rodperc export FILE [--task ID] --vtk DIR [--every K | --frames N] [--wrap-z] [--wrap-xy]",
-         "Writes one task's bed and rods at the sampled times as VTK XML PolyData (.vtp) and a\n"
-         "ParaView collection (DIR/task.pvd, a time series). Traced rods (run.trace_rods; rodperc\n"
-         "run traces all) are exact at every frame; for the others only z, theta and v_z are\n"
-         "stored per sample and x, y and the azimuth are reconstructed (cell array 'exact' = 0; see\n"
-         "DIR/README.txt and docs/index.md).");
+  Args a(
+      "export",
+      "rodperc export FILE [--task ID] --vtk DIR [--every K | --frames N] [--wrap-z] [--wrap-xy]",
+      "Writes one task's bed and rods at the sampled times as VTK XML PolyData (.vtp) and a\n"
+      "ParaView collection (DIR/task.pvd, a time series). Traced rods (run.trace_rods; rodperc\n"
+      "run traces all) are exact at every frame; for the others only z, theta and v_z are\n"
+      "stored per sample and x, y and the azimuth are reconstructed (cell array 'exact' = 0; see\n"
+      "DIR/README.txt and docs/index.md).");
   a.positional("FILE", "store written by rodperc run or rodperc sweep")
-      .option("--task", "ID", "task id or row of the task table (not needed for a single-task store)")
+      .option("--task", "ID",
+              "task id or row of the task table (not needed for a single-task store)")
       .option("--vtk", "DIR", "output folder (created)")
       .option("--every", "K", "export every K-th sample")
-      .option("--frames", "N", "at most N evenly spaced samples (default 201; ignored with --every)")
+      .option("--frames", "N",
+              "at most N evenly spaced samples (default 201; ignored with --every)")
       .option("--t-max", "T", "last time exported [T]")
       .flag("--wrap-z", "fold the rods' heights into the bed's periodic box [-Lz, 0)")
-      .flag("--wrap-xy", "fold the rods' centres x, y into the bed's periodic box [0, Lx) x [0, Ly)");
+      .flag("--wrap-xy",
+            "fold the rods' centres x, y into the bed's periodic box [0, Lx) x [0, Ly)");
   if (!a.parse(argv)) return 0;
   const std::string path = a.str("FILE");
   if (!a.has("--vtk")) a.fail("--vtk DIR is required");
@@ -159,10 +190,11 @@ int cmd_export(const std::vector<std::string>& argv) {
   const store::TaskLayout& lay = info.tasks[static_cast<std::size_t>(row)];
   const store::TaskStatus st = rd.verify_task(row);
   if (st.state != store::TaskState::Done && st.state != store::TaskState::Failed)
-    throw InputError("export: task " + lay.id + " (row " + std::to_string(row) + ") is " + store::to_string(st.state) +
-                     ": nothing to export");
+    throw InputError("export: task " + lay.id + " (row " + std::to_string(row) + ") is " +
+                     store::to_string(st.state) + ": nothing to export");
   const TaskResult res = rd.read_task(row);
-  if (res.rods.empty()) throw InputError("export: task " + lay.id + " has no rod results (failed before any rod)");
+  if (res.rods.empty())
+    throw InputError("export: task " + lay.id + " has no rod results (failed before any rod)");
   const Bed bed = rd.read_bed(lay.bed_index);
   const RodGeometry geom = task_geometry(lay.input);
   const int ns = res.n_samples;
@@ -172,7 +204,8 @@ int cmd_export(const std::vector<std::string>& argv) {
     every = static_cast<int>(a.integer("--every", 1, 1000000000));
   } else {
     const long long frames = a.integer("--frames", 201, 1, 1000000000);
-    every = frames <= 1 ? std::max(1, ns) : std::max(1, static_cast<int>(std::ceil((ns - 1) / double(frames - 1))));
+    every = frames <= 1 ? std::max(1, ns)
+                        : std::max(1, static_cast<int>(std::ceil((ns - 1) / double(frames - 1))));
   }
   const double t_max = a.number("--t-max", INFINITY);
   const bool wrap = a.has("--wrap-z");
@@ -199,16 +232,20 @@ int cmd_export(const std::vector<std::string>& argv) {
   const std::size_t nr = res.rods.size();
   std::vector<RodState> init(nr);
   for (std::size_t i = 0; i < nr; ++i)
-    init[i] = initial_rod_state(bed.box, geom, lay.input.seed, static_cast<std::int64_t>(i), lay.input.run.drop_gap_d_L);
+    init[i] = initial_rod_state(bed.box, geom, lay.input.seed, static_cast<std::int64_t>(i),
+                                lay.input.run.drop_gap_d_L);
   const int nc = geom.n;
   const std::size_t n_exact = std::min(nr, static_cast<std::size_t>(res.n_trace));
   const std::string exact_note =
-      n_exact == nr ? "all " + std::to_string(nr) + " rods exact (traced: x, y, z and axis stored per sample)"
-      : n_exact == 0
-          ? "no rod traced: rods 0.." + std::to_string(nr - 1) +
-                " approximate after t = 0 (x, y of t = 0, azimuth reconstructed; cell array exact = 0)"
-          : "rods 0.." + std::to_string(n_exact - 1) + " exact (traced); rods " + std::to_string(n_exact) + ".." +
-                std::to_string(nr - 1) + " approximate after t = 0 (not traced: x, y of t = 0, azimuth reconstructed; exact = 0)";
+      n_exact == nr
+          ? "all " + std::to_string(nr) + " rods exact (traced: x, y, z and axis stored per sample)"
+      : n_exact == 0 ? "no rod traced: rods 0.." + std::to_string(nr - 1) +
+                           " approximate after t = 0 (x, y of t = 0, azimuth reconstructed; cell "
+                           "array exact = 0)"
+                     : "rods 0.." + std::to_string(n_exact - 1) + " exact (traced); rods " +
+                           std::to_string(n_exact) + ".." + std::to_string(nr - 1) +
+                           " approximate after t = 0 (not traced: x, y of t = 0, azimuth "
+                           "reconstructed; exact = 0)";
   std::vector<std::pair<double, std::string>> frames;
   for (int j = 0; j < ns; j += every) {
     const double t = j * iv;
@@ -217,8 +254,8 @@ int cmd_export(const std::vector<std::string>& argv) {
     p.time = t;
     p.lines = nc > 1;
     p.comment = exact_note;
-    std::vector<double> dia, rod_pt, pt_exact, c_rod, c_exact, c_trap, c_x, c_y, c_z, c_th, c_vz, c_psi, c_psi_exact,
-        c_xy_exact;
+    std::vector<double> dia, rod_pt, pt_exact, c_rod, c_exact, c_trap, c_x, c_y, c_z, c_th, c_vz,
+        c_psi, c_psi_exact, c_xy_exact;
     for (std::size_t i = 0; i < nr; ++i) {
       const RodResult& rr = res.rods[i];
       const std::size_t at = i * static_cast<std::size_t>(ns) + static_cast<std::size_t>(j);
@@ -238,7 +275,8 @@ int cmd_export(const std::vector<std::string>& argv) {
         u[0] = res.trace_ux[tr];
         u[1] = res.trace_uy[tr];
         u[2] = res.trace_uz[tr];
-        const double norm = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);  // 1 to f32 rounding
+        const double norm =
+            std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);  // 1 to f32 rounding
         for (double& c : u) c /= norm;
         const double sgn = u[2] < 0 ? -1.0 : 1.0;
         psi = std::atan2(sgn * u[1], sgn * u[0]) / kDeg;
@@ -251,7 +289,8 @@ int cmd_export(const std::vector<std::string>& argv) {
         psi_exact = true;
       } else {
         const double sgn = init[i].u[2] < 0 ? -1.0 : 1.0;
-        psi = trapped_now ? rr.psi_trap_deg : std::atan2(sgn * init[i].u[1], sgn * init[i].u[0]) / kDeg;
+        psi = trapped_now ? rr.psi_trap_deg
+                          : std::atan2(sgn * init[i].u[1], sgn * init[i].u[0]) / kDeg;
         psi_exact = trapped_now;
         u[0] = std::sin(th * kDeg) * std::cos(psi * kDeg);
         u[1] = std::sin(th * kDeg) * std::sin(psi * kDeg);
@@ -283,9 +322,17 @@ int cmd_export(const std::vector<std::string>& argv) {
       c_xy_exact.push_back(exact ? 1 : 0);
     }
     p.point_data = {{"diameter", dia}, {"rod", rod_pt}, {"exact", pt_exact}};
-    p.cell_data = {{"rod", c_rod},   {"exact", c_exact}, {"trapped", c_trap}, {"x", c_x}, {"y", c_y},
-                   {"z", c_z},       {"theta", c_th},    {"vz", c_vz},        {"psi", c_psi},
-                   {"psi_exact", c_psi_exact}, {"xy_exact", c_xy_exact}};
+    p.cell_data = {{"rod", c_rod},
+                   {"exact", c_exact},
+                   {"trapped", c_trap},
+                   {"x", c_x},
+                   {"y", c_y},
+                   {"z", c_z},
+                   {"theta", c_th},
+                   {"vz", c_vz},
+                   {"psi", c_psi},
+                   {"psi_exact", c_psi_exact},
+                   {"xy_exact", c_xy_exact}};
     p.traced_rods = static_cast<double>(n_exact);
     char name[32];
     std::snprintf(name, sizeof name, "rods_%05d.vtp", j);
@@ -295,31 +342,40 @@ int cmd_export(const std::vector<std::string>& argv) {
   for (const char* pvd : {"task.pvd", "rods.pvd"}) {
     std::ofstream os(dir / pvd);
     if (!os) throw RuntimeFailure("export: cannot write " + (dir / pvd).string());
-    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+          "byte_order=\"LittleEndian\">\n"
           "  <Collection>\n";
     const bool with_bed = std::string(pvd) == "task.pvd";
     for (const auto& [t, f] : frames) {
-      if (with_bed) os << "    <DataSet timestep=\"" << g6(t) << "\" group=\"\" part=\"0\" file=\"bed.vtp\"/>\n";
-      os << "    <DataSet timestep=\"" << g6(t) << "\" group=\"\" part=\"" << (with_bed ? 1 : 0) << "\" file=\"" << f
-         << "\"/>\n";
+      if (with_bed)
+        os << "    <DataSet timestep=\"" << g6(t)
+           << "\" group=\"\" part=\"0\" file=\"bed.vtp\"/>\n";
+      os << "    <DataSet timestep=\"" << g6(t) << "\" group=\"\" part=\"" << (with_bed ? 1 : 0)
+         << "\" file=\"" << f << "\"/>\n";
     }
     os << "  </Collection>\n</VTKFile>\n";
   }
   {
     std::ofstream os(dir / "README.txt");
-    os << kReadme << "\nstore: " << path << "\ntask: " << lay.id << " (row " << row << "), R = " << geom.size_ratio
-       << ", L* = " << geom.Lstar << ", A = " << geom.A << ", n = " << geom.n << ", seed = " << lay.input.seed
-       << ", rods = " << nr << ", bed " << bed.id << " (" << bed.size() << " spheres, box " << bed.box.Lx_d_L << " x "
-       << bed.box.Ly_d_L << " x " << bed.box.Lz_d_L << " d_L)\nframes: " << frames.size() << ", every " << every
-       << " samples (" << every * iv << " T)\n" << exact_note << "\n";
+    os << kReadme << "\nstore: " << path << "\ntask: " << lay.id << " (row " << row
+       << "), R = " << geom.size_ratio << ", L* = " << geom.Lstar << ", A = " << geom.A
+       << ", n = " << geom.n << ", seed = " << lay.input.seed << ", rods = " << nr << ", bed "
+       << bed.id << " (" << bed.size() << " spheres, box " << bed.box.Lx_d_L << " x "
+       << bed.box.Ly_d_L << " x " << bed.box.Lz_d_L << " d_L)\nframes: " << frames.size()
+       << ", every " << every << " samples (" << every * iv << " T)\n"
+       << exact_note << "\n";
   }
-  std::printf("export: %s task %s (row %d): bed of %zu spheres, %zu rods x %d constituents, %zu frames (every %d "
-              "samples, %.4g T) in %s; open %s/task.pvd in ParaView. Exactness: %s%s (see %s/README.txt)\n",
-              path.c_str(), lay.id.c_str(), row, bed.size(), nr, nc, frames.size(), every, every * iv,
-              dir.string().c_str(), dir.string().c_str(), exact_note.c_str(),
-              n_exact == nr ? "" : ". Untraced rods: exact z, theta, v_z per sample, the whole state at t = 0 and "
-                                   "psi from the trap on; reconstructed: x, y (from t = 0) and psi before the trap",
-              dir.string().c_str());
+  std::printf(
+      "export: %s task %s (row %d): bed of %zu spheres, %zu rods x %d constituents, %zu frames "
+      "(every %d "
+      "samples, %.4g T) in %s; open %s/task.pvd in ParaView. Exactness: %s%s (see %s/README.txt)\n",
+      path.c_str(), lay.id.c_str(), row, bed.size(), nr, nc, frames.size(), every, every * iv,
+      dir.string().c_str(), dir.string().c_str(), exact_note.c_str(),
+      n_exact == nr
+          ? ""
+          : ". Untraced rods: exact z, theta, v_z per sample, the whole state at t = 0 and "
+            "psi from the trap on; reconstructed: x, y (from t = 0) and psi before the trap",
+      dir.string().c_str());
   return 0;
 }
 

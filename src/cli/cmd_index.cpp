@@ -49,29 +49,37 @@ void print_tables(const index::StoreIndex& idx) {
   const index::Table* g = idx.find("groups");
   const index::Table* c = idx.find("critical");
   auto col = [](const index::Table* t, const char* n) { return t->find(n); };
-  std::printf("per (R, L*), pooled over seeds, at the paper's n when present (lengths d_L, velocities V = sqrt(g d_L)):\n");
-  std::printf("%6s %6s %6s %5s %5s %6s %5s %7s %-9s %15s %15s %15s %14s %15s %6s %6s\n", "R", "L*", "A", "tasks", "rods",
-              "arrest", "caged", "f_arr", "regime", "lambda", "v_p", "v_p/sqrt(R-Rp)", "s_d", "Krot/Ktra", "<Z>", "Z_trap");
+  std::printf(
+      "per (R, L*), pooled over seeds, at the paper's n when present (lengths d_L, velocities V = "
+      "sqrt(g d_L)):\n");
+  std::printf("%6s %6s %6s %5s %5s %6s %5s %7s %-9s %15s %15s %15s %14s %15s %6s %6s\n", "R", "L*",
+              "A", "tasks", "rods", "arrest", "caged", "f_arr", "regime", "lambda", "v_p",
+              "v_p/sqrt(R-Rp)", "s_d", "Krot/Ktra", "<Z>", "Z_trap");
   for (std::size_t i = 0; i < g->rows; ++i) {
     auto F = [&](const char* n) { return col(g, n)->f[i]; };
     auto I = [&](const char* n) { return col(g, n)->i[i]; };
-    std::printf("%6.3g %6.3g %6.3g %5lld %5lld %6lld %5lld %7s %-9s %15s %15s %15s %14s %15s %6s %6s\n", F("R"),
-                F("Lstar"), F("A"), static_cast<long long>(I("tasks")), static_cast<long long>(I("rods")),
-                static_cast<long long>(I("arrested")), static_cast<long long>(I("caged")),
-                f(F("arrested_fraction")).c_str(), col(g, "regime")->s[i].c_str(),
-                pm(F("lambda_d_L"), F("lambda_err_d_L"), "%.2f").c_str(), pm(F("vp_V"), F("vp_err_V"), "%.4f").c_str(),
-                pm(F("vp_collapsed"), F("vp_collapsed_err"), "%.4f").c_str(),
-                pm(F("s_d_d_L"), F("s_d_err_d_L"), "%.2f").c_str(),
-                pm(F("Krot_over_Ktra"), F("Krot_over_Ktra_err"), "%.3f").c_str(), f(F("Z_mean_in_contact"), "%.2f").c_str(),
-                f(F("Z_trap_mean"), "%.2f").c_str());
+    std::printf(
+        "%6.3g %6.3g %6.3g %5lld %5lld %6lld %5lld %7s %-9s %15s %15s %15s %14s %15s %6s %6s\n",
+        F("R"), F("Lstar"), F("A"), static_cast<long long>(I("tasks")),
+        static_cast<long long>(I("rods")), static_cast<long long>(I("arrested")),
+        static_cast<long long>(I("caged")), f(F("arrested_fraction")).c_str(),
+        col(g, "regime")->s[i].c_str(), pm(F("lambda_d_L"), F("lambda_err_d_L"), "%.2f").c_str(),
+        pm(F("vp_V"), F("vp_err_V"), "%.4f").c_str(),
+        pm(F("vp_collapsed"), F("vp_collapsed_err"), "%.4f").c_str(),
+        pm(F("s_d_d_L"), F("s_d_err_d_L"), "%.2f").c_str(),
+        pm(F("Krot_over_Ktra"), F("Krot_over_Ktra_err"), "%.3f").c_str(),
+        f(F("Z_mean_in_contact"), "%.2f").c_str(), f(F("Z_trap_mean"), "%.2f").c_str());
   }
   std::printf("\nper R: lambda/d_L = c / (L* - L*_c) over the trapping (R, L*):\n");
-  std::printf("%6s %6s %15s %15s %9s %9s %9s\n", "R", "points", "L*_c", "c", "chi2/dof", "pass_max", "trap_min");
+  std::printf("%6s %6s %15s %15s %9s %9s %9s\n", "R", "points", "L*_c", "c", "chi2/dof", "pass_max",
+              "trap_min");
   for (std::size_t i = 0; i < c->rows; ++i) {
     auto F = [&](const char* n) { return col(c, n)->f[i]; };
-    std::printf("%6.3g %6lld %15s %15s %9s %9s %9s\n", F("R"), static_cast<long long>(col(c, "points")->i[i]),
-                pm(F("Lstar_c"), F("Lstar_c_err")).c_str(), pm(F("c"), F("c_err")).c_str(), f(F("chi2_dof"), "%.2f").c_str(),
-                f(F("Lstar_pass_max"), "%.3g").c_str(), f(F("Lstar_trap_min"), "%.3g").c_str());
+    std::printf("%6.3g %6lld %15s %15s %9s %9s %9s\n", F("R"),
+                static_cast<long long>(col(c, "points")->i[i]),
+                pm(F("Lstar_c"), F("Lstar_c_err")).c_str(), pm(F("c"), F("c_err")).c_str(),
+                f(F("chi2_dof"), "%.2f").c_str(), f(F("Lstar_pass_max"), "%.3g").c_str(),
+                f(F("Lstar_trap_min"), "%.3g").c_str());
   }
 }
 
@@ -81,7 +89,8 @@ void check_csv_dir(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
-    throw InputError("index: --csv " + dir.string() + ": cannot create the folder" + (ec ? ": " + ec.message() : ""));
+    throw InputError("index: --csv " + dir.string() + ": cannot create the folder" +
+                     (ec ? ": " + ec.message() : ""));
   const std::filesystem::path probe = dir / ".rodperc-write-probe";
   {
     std::ofstream os(probe);
@@ -96,15 +105,18 @@ void check_index_out(const std::string& out, const std::string& store_path) {
   std::error_code ec;
   if (std::filesystem::exists(out, ec)) {
     if (std::filesystem::equivalent(out, store_path, ec))
-      throw InputError("index: --out " + out + " is the store itself (leave --out out to write into the store)");
-    if (std::filesystem::is_directory(out)) throw InputError("index: --out " + out + " is a directory");
+      throw InputError("index: --out " + out +
+                       " is the store itself (leave --out out to write into the store)");
+    if (std::filesystem::is_directory(out))
+      throw InputError("index: --out " + out + " is a directory");
     bool is_store = false;
     try {
       store::StoreReader r(out);
       is_store = true;
     } catch (const std::exception&) {
     }
-    if (is_store) throw InputError("index: --out " + out + " is a rodperc store: refusing to replace it");
+    if (is_store)
+      throw InputError("index: --out " + out + " is a rodperc store: refusing to replace it");
   }
   const auto parent = std::filesystem::absolute(out).parent_path();
   if (::access(parent.c_str(), W_OK) != 0)
@@ -114,31 +126,47 @@ void check_index_out(const std::string& out, const std::string& store_path) {
 }  // namespace
 
 int cmd_index(const std::vector<std::string>& argv) {
-  Args a("index", "rodperc index FILE [--out INDEX.h5] [--csv DIR] [--partial] [--R-p R] [--vp-* ...] [--regime-multiple M] [--stop-* ...] [--quiet]",
-         "Computes the derived results of a store (docs/physics.md section 8; definitions and layout in\n"
-         "docs/index.md) and writes them into its /index group, replacing a previous index:\n"
-         "per task, per (R, L*, n) and per (R, L*) pooled over seeds: trapped, arrested (trapped or\n"
-         "caged) and unpaused counts, penetration length lambda (GLS fit of N_trap/N = 1 - exp(z/lambda)\n"
-         "with arrested rods at their arrest depth) with its error, the regime (passing, trapping or\n"
-         "undecided: lambda's exact 95% interval against M times the depth percolated), percolation\n"
-         "velocity v_p (V = sqrt(g d_L); each rod until its arrest) with a jackknife error,\n"
-         "v_p/sqrt(R - R_p), <Z> and K_rot/K_tra of percolating rods, Z and distinct bed spheres of\n"
-         "arrested rods, orientation and contact distributions, the stopping distance s_d (speed of the\n"
-         "mean trajectory aligned at the arrest; a model fit as s_d_model); per R: L*_c and c of\n"
-         "lambda/d_L = c/(L* - L*_c) over the trapping L*. A quantity that cannot be computed is NaN\n"
-         "with its reason (listed at the end). Only /index is written, serially; run it after the sweep.\n"
-         "While a sweep writes the store (it holds FILE.lock) the store is refused; --out writes the\n"
-         "index into a file of its own instead and only reads the store (with --partial: during a sweep).");
+  Args a(
+      "index",
+      "rodperc index FILE [--out INDEX.h5] [--csv DIR] [--partial] [--R-p R] [--vp-* ...] "
+      "[--regime-multiple M] [--stop-* ...] [--quiet]",
+      "Computes the derived results of a store (docs/physics.md section 8; definitions and layout "
+      "in\n"
+      "docs/index.md) and writes them into its /index group, replacing a previous index:\n"
+      "per task, per (R, L*, n) and per (R, L*) pooled over seeds: trapped, arrested (trapped or\n"
+      "caged) and unpaused counts, penetration length lambda (GLS fit of N_trap/N = 1 - "
+      "exp(z/lambda)\n"
+      "with arrested rods at their arrest depth) with its error, the regime (passing, trapping or\n"
+      "undecided: lambda's exact 95% interval against M times the depth percolated), percolation\n"
+      "velocity v_p (V = sqrt(g d_L); each rod until its arrest) with a jackknife error,\n"
+      "v_p/sqrt(R - R_p), <Z> and K_rot/K_tra of percolating rods, Z and distinct bed spheres of\n"
+      "arrested rods, orientation and contact distributions, the stopping distance s_d (speed of "
+      "the\n"
+      "mean trajectory aligned at the arrest; a model fit as s_d_model); per R: L*_c and c of\n"
+      "lambda/d_L = c/(L* - L*_c) over the trapping L*. A quantity that cannot be computed is NaN\n"
+      "with its reason (listed at the end). Only /index is written, serially; run it after the "
+      "sweep.\n"
+      "While a sweep writes the store (it holds FILE.lock) the store is refused; --out writes the\n"
+      "index into a file of its own instead and only reads the store (with --partial: during a "
+      "sweep).");
   a.positional("FILE", "store written by rodperc sweep or rodperc run")
       .option("--csv", "DIR", "also write every table as CSV into DIR (created)")
-      .option("--out", "FILE", "write the /index group into FILE (a new HDF5 file) instead of the store")
+      .option("--out", "FILE",
+              "write the /index group into FILE (a new HDF5 file) instead of the store")
       .flag("--partial", "index the finished tasks of a store that has pending or corrupt ones")
       .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
       .option("--vp-skip-entry", "T", "v_p: the entry transient left out of the fit [T]", "2")
-      .option("--vp-min-rod-fraction", "F", "z_bar(tau) bins holding fewer than F x entered rods are not fitted", "0.1")
-      .option("--regime-multiple", "M", "passing/trapping: lambda's 95% interval against M x the depth percolated", "10")
-      .option("--stop-eps", "D", "stopping: alignment at the sample from which z stays within D of its last value [d_L]", "0.02")
-      .option("--stop-speed-fraction", "F", "stopping: s_d where the aligned mean speed falls below F x the approach speed", "0.85")
+      .option("--vp-min-rod-fraction", "F",
+              "z_bar(tau) bins holding fewer than F x entered rods are not fitted", "0.1")
+      .option("--regime-multiple", "M",
+              "passing/trapping: lambda's 95% interval against M x the depth percolated", "10")
+      .option(
+          "--stop-eps", "D",
+          "stopping: alignment at the sample from which z stays within D of its last value [d_L]",
+          "0.02")
+      .option("--stop-speed-fraction", "F",
+              "stopping: s_d where the aligned mean speed falls below F x the approach speed",
+              "0.85")
       .flag("--quiet", "print only the summary line");
   if (!a.parse(argv)) return 0;
   const std::string path = a.str("FILE");
@@ -146,24 +174,30 @@ int cmd_index(const std::vector<std::string>& argv) {
   prm.R_p = a.number("--R-p", 4.5);
   prm.vp.min_rod_fraction = a.number("--vp-min-rod-fraction", prm.vp.min_rod_fraction);
   prm.vp.skip_after_entry_T = a.number("--vp-skip-entry", prm.vp.skip_after_entry_T);
-  if (!(prm.vp.skip_after_entry_T >= 0)) a.fail("--vp-skip-entry = " + a.str("--vp-skip-entry") + " is invalid: need T >= 0");
+  if (!(prm.vp.skip_after_entry_T >= 0))
+    a.fail("--vp-skip-entry = " + a.str("--vp-skip-entry") + " is invalid: need T >= 0");
   prm.regime.depth_multiple = a.number("--regime-multiple", prm.regime.depth_multiple);
   prm.stop_speed.stop_eps_d_L = a.number("--stop-eps", prm.stop_speed.stop_eps_d_L);
   prm.stop_speed.speed_fraction = a.number("--stop-speed-fraction", prm.stop_speed.speed_fraction);
   if (!(prm.vp.min_rod_fraction >= 0 && prm.vp.min_rod_fraction < 1))
-    a.fail("--vp-min-rod-fraction = " + a.str("--vp-min-rod-fraction") + " is invalid: need 0 <= F < 1");
-  if (!(prm.regime.depth_multiple > 0)) a.fail("--regime-multiple = " + a.str("--regime-multiple") + " is invalid: need M > 0");
-  if (!(prm.stop_speed.stop_eps_d_L > 0)) a.fail("--stop-eps = " + a.str("--stop-eps") + " is invalid: need D > 0");
+    a.fail("--vp-min-rod-fraction = " + a.str("--vp-min-rod-fraction") +
+           " is invalid: need 0 <= F < 1");
+  if (!(prm.regime.depth_multiple > 0))
+    a.fail("--regime-multiple = " + a.str("--regime-multiple") + " is invalid: need M > 0");
+  if (!(prm.stop_speed.stop_eps_d_L > 0))
+    a.fail("--stop-eps = " + a.str("--stop-eps") + " is invalid: need D > 0");
   if (!(prm.stop_speed.speed_fraction > 0 && prm.stop_speed.speed_fraction < 1))
-    a.fail("--stop-speed-fraction = " + a.str("--stop-speed-fraction") + " is invalid: need 0 < F < 1");
+    a.fail("--stop-speed-fraction = " + a.str("--stop-speed-fraction") +
+           " is invalid: need 0 < F < 1");
   const bool to_file = a.has("--out");
   // Every output is checked before anything is computed or written.
   if (to_file) check_index_out(a.str("--out"), path);
   if (!to_file) {
     const std::string who = store::StoreLock::holder(path);
     if (!who.empty())
-      throw RuntimeFailure("index: store '" + path + "' is being written by " + who +
-                           ": index it after that ends, or into its own file with --partial --out FILE");
+      throw RuntimeFailure(
+          "index: store '" + path + "' is being written by " + who +
+          ": index it after that ends, or into its own file with --partial --out FILE");
   }
   if (a.has("--csv")) check_csv_dir(a.str("--csv"));
   std::vector<index::IndexTask> tasks;
@@ -190,10 +224,13 @@ int cmd_index(const std::vector<std::string>& argv) {
       tasks.push_back(it);
     }
     if ((pending || corrupt) && !a.has("--partial"))
-      throw InputError("index: " + path + " has " + std::to_string(pending + corrupt) + " unfinished tasks (" +
-                       std::to_string(pending) + " pending, " + std::to_string(corrupt) +
-                       " corrupt): a sweep may still be writing it. Index it after the sweep has ended (rodperc status " +
-                       path + "), or pass --partial to index the finished tasks (with --out FILE while a sweep runs)");
+      throw InputError(
+          "index: " + path + " has " + std::to_string(pending + corrupt) + " unfinished tasks (" +
+          std::to_string(pending) + " pending, " + std::to_string(corrupt) +
+          " corrupt): a sweep may still be writing it. Index it after the sweep has ended (rodperc "
+          "status " +
+          path +
+          "), or pass --partial to index the finished tasks (with --out FILE while a sweep runs)");
     idx = index::build_index(
         tasks,
         [&](const index::IndexTask& t) {
@@ -205,8 +242,9 @@ int cmd_index(const std::vector<std::string>& argv) {
         },
         prm);
     if (idx.tasks_used == 0)
-      throw InputError("index: " + path + " has no finished task to index (" + std::to_string(failed) + " failed, " +
-                       std::to_string(pending) + " pending, " + std::to_string(corrupt) + " corrupt)");
+      throw InputError("index: " + path + " has no finished task to index (" +
+                       std::to_string(failed) + " failed, " + std::to_string(pending) +
+                       " pending, " + std::to_string(corrupt) + " corrupt)");
     attrs.text["store_code_version"] = info.code_version;
     attrs.text["store_kind"] = info.kind;
   }
@@ -269,19 +307,26 @@ int cmd_index(const std::vector<std::string>& argv) {
     print_tables(idx);
     std::size_t main_misses = 0;
     for (const auto& u : idx.unfitted) main_misses += u.table == "groups" || u.table == "critical";
-    std::printf("\nnot computed (NaN; the reason is in the table's <quantity>_reason column and in /index/unfitted):\n");
+    std::printf(
+        "\nnot computed (NaN; the reason is in the table's <quantity>_reason column and in "
+        "/index/unfitted):\n");
     for (const auto& u : idx.unfitted)
       if (u.table == "groups" || u.table == "critical")
-        std::printf("  %s %s: %s: %s\n", u.table.c_str(), u.key.c_str(), u.quantity.c_str(), u.reason.c_str());
+        std::printf("  %s %s: %s: %s\n", u.table.c_str(), u.key.c_str(), u.quantity.c_str(),
+                    u.reason.c_str());
     if (idx.unfitted.size() > main_misses)
-      std::printf("  and %zu in the groups_n and tasks tables (/index/unfitted)\n", idx.unfitted.size() - main_misses);
+      std::printf("  and %zu in the groups_n and tasks tables (/index/unfitted)\n",
+                  idx.unfitted.size() - main_misses);
   }
-  std::printf("index: %s: %d tasks indexed, %d left out (%d failed, %d pending, %d corrupt), %zu groups, %zu quantities "
-              "not computed%s\n",
-              path.c_str(), idx.tasks_used, idx.tasks_excluded, failed, pending, corrupt, idx.find("groups")->rows,
-              idx.unfitted.size(),
-              ((to_file ? ", written to " + a.str("--out") : std::string()) +
-               (a.has("--csv") ? ", CSV in " + a.str("--csv") : std::string())).c_str());
+  std::printf(
+      "index: %s: %d tasks indexed, %d left out (%d failed, %d pending, %d corrupt), %zu groups, "
+      "%zu quantities "
+      "not computed%s\n",
+      path.c_str(), idx.tasks_used, idx.tasks_excluded, failed, pending, corrupt,
+      idx.find("groups")->rows, idx.unfitted.size(),
+      ((to_file ? ", written to " + a.str("--out") : std::string()) +
+       (a.has("--csv") ? ", CSV in " + a.str("--csv") : std::string()))
+          .c_str());
   return 0;
 }
 

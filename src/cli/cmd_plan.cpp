@@ -48,15 +48,18 @@ double measure_ns_per_rod_step(const TaskTable& table, double seconds) {
 }  // namespace
 
 int cmd_plan(const std::vector<std::string>& argv) {
-  Args a("plan", "rodperc plan SWEEP [--json] [--store FILE] [--ranks-per-node N] [--manifest FILE] [--rate NS]",
-         "Validates a sweep file, expands it into its task table and prints the task count, the\n"
-         "beds to build, the cost (rod-steps, an upper bound: trapped rods are frozen, and\n"
-         "core-hours at a rate measured here in about a second), the store's size (traces of\n"
-         "trace_rods included), the peak\n"
-         "memory of one worker and the free space where the store goes. Refuses what rodperc\n"
-         "sweep would refuse (a store larger than the free space: exit 1; a worker larger than the\n"
-         "memory here: exit 2). Runs nothing, writes nothing; --manifest FILE writes the expanded\n"
-         "task manifest (docs/sweep_format.md) instead.");
+  Args a(
+      "plan",
+      "rodperc plan SWEEP [--json] [--store FILE] [--ranks-per-node N] [--manifest FILE] [--rate "
+      "NS]",
+      "Validates a sweep file, expands it into its task table and prints the task count, the\n"
+      "beds to build, the cost (rod-steps, an upper bound: trapped rods are frozen, and\n"
+      "core-hours at a rate measured here in about a second), the store's size (traces of\n"
+      "trace_rods included), the peak\n"
+      "memory of one worker and the free space where the store goes. Refuses what rodperc\n"
+      "sweep would refuse (a store larger than the free space: exit 1; a worker larger than the\n"
+      "memory here: exit 2). Runs nothing, writes nothing; --manifest FILE writes the expanded\n"
+      "task manifest (docs/sweep_format.md) instead.");
   a.positional("SWEEP", "sweep file (JSON)")
       .flag("--json", "print one JSON object instead of text")
       .option("--store", "FILE", "where the store will be (its free space is checked)", ".")
@@ -78,7 +81,8 @@ int cmd_plan(const std::vector<std::string>& argv) {
   const campaign::Resources res = campaign::estimate_resources(campaign::layout_of(spec, table));
   const store::SpaceAt space = store::space_at(dest);
   const campaign::MemoryLimit mem = campaign::memory_limit();
-  campaign::check_resources(spec, table, "", dest, per_node, std::filesystem::is_regular_file(dest), "plan");
+  campaign::check_resources(spec, table, "", dest, per_node, std::filesystem::is_regular_file(dest),
+                            "plan");
   const bool measured = !a.has("--rate");
   const double ns = measured ? measure_ns_per_rod_step(table, 1.0) : a.number("--rate");
   if (!(ns > 0)) a.fail("--rate must be > 0 ns");
@@ -96,7 +100,8 @@ int cmd_plan(const std::vector<std::string>& argv) {
     j["tasks"] = table.tasks.size();
     j["skipped"] = table.skipped;
     j["beds"] = nlohmann::json::array();
-    for (const BedKey& b : beds) j["beds"].push_back({{"id", b.id}, {"seed", b.protocol.seed}, {"n_bed", b.protocol.n_bed}});
+    for (const BedKey& b : beds)
+      j["beds"].push_back({{"id", b.id}, {"seed", b.protocol.seed}, {"n_bed", b.protocol.n_bed}});
     j["rod_steps"] = rod_steps;
     j["ns_per_rod_step"] = ns;
     j["rate_measured"] = measured;
@@ -116,24 +121,31 @@ int cmd_plan(const std::vector<std::string>& argv) {
     return 0;
   }
   std::printf("sweep %s: %zu tasks", a.str("SWEEP").c_str(), table.tasks.size());
-  if (!table.skipped.empty()) std::printf(" (%zu invalid combinations skipped)", table.skipped.size());
+  if (!table.skipped.empty())
+    std::printf(" (%zu invalid combinations skipped)", table.skipped.size());
   std::printf("\n  per R:");
   for (const auto& [R, n] : per_R) std::printf(" R=%g: %d", R, n);
   std::printf("\n  beds to build: %zu\n", beds.size());
   for (const BedKey& b : beds)
-    std::printf("    %s  seed %llu, %d spheres\n", b.id.c_str(), static_cast<unsigned long long>(b.protocol.seed), b.protocol.n_bed);
+    std::printf("    %s  seed %llu, %d spheres\n", b.id.c_str(),
+                static_cast<unsigned long long>(b.protocol.seed), b.protocol.n_bed);
   std::printf("  cost: %.3g rod-steps (upper bound), %.1f ns per rod-step (%s)\n", rod_steps, ns,
               measured ? "measured now" : "given");
-  std::printf("  estimate: %.3g core-hours, %.3g hours on 64 workers\n", core_hours, core_hours / 64.0);
-  std::printf("  store: %s (trajectories %s); %s free at %s\n", store::human_bytes(res.store.total_bytes).c_str(),
-              store::human_bytes(res.store.traj_bytes).c_str(), store::human_bytes(space.free_bytes).c_str(),
-              space.dir.c_str());
+  std::printf("  estimate: %.3g core-hours, %.3g hours on 64 workers\n", core_hours,
+              core_hours / 64.0);
+  std::printf("  store: %s (trajectories %s); %s free at %s\n",
+              store::human_bytes(res.store.total_bytes).c_str(),
+              store::human_bytes(res.store.traj_bytes).c_str(),
+              store::human_bytes(space.free_bytes).c_str(), space.dir.c_str());
   std::printf("  memory: %s peak per worker (%s); %s available here (%s)\n",
               store::human_bytes(res.worker_peak_bytes).c_str(), res.largest_task.c_str(),
               store::human_bytes(mem.bytes).c_str(), mem.source.c_str());
   if (layout.n_trace_total > 0)
-    std::printf("  traces: %lld traced rods, %s of full trajectories (20 B per sample; in the store's size)\n",
-                static_cast<long long>(layout.n_trace_total), store::human_bytes(static_cast<std::uint64_t>(trace_bytes)).c_str());
+    std::printf(
+        "  traces: %lld traced rods, %s of full trajectories (20 B per sample; in the store's "
+        "size)\n",
+        static_cast<long long>(layout.n_trace_total),
+        store::human_bytes(static_cast<std::uint64_t>(trace_bytes)).c_str());
   return 0;
 }
 

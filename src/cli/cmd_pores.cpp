@@ -5,11 +5,10 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "bed/bed_stats.hpp"
 #include "cli/args.hpp"
@@ -42,17 +41,20 @@ std::vector<double> parse_R_list(const Args& a, const std::string& text) {
     std::string item;
     while (std::getline(ss, item, ':')) p.push_back(parse_double("--trap-R", item));
     if (p.size() != 3 || !(p[2] > 0) || p[1] < p[0])
-      a.fail("--trap-R range must be FROM:TO:STEP with STEP > 0 and TO >= FROM, got '" + text + "'");
+      a.fail("--trap-R range must be FROM:TO:STEP with STEP > 0 and TO >= FROM, got '" + text +
+             "'");
     const long n = std::lround(std::floor((p[1] - p[0]) / p[2] + 1e-9));
     if (n > 1000) a.fail("--trap-R gives more than 1000 values");
-    for (long k = 0; k <= n; ++k) out.push_back(std::round((p[0] + double(k) * p[2]) * 1e12) / 1e12);
+    for (long k = 0; k <= n; ++k)
+      out.push_back(std::round((p[0] + double(k) * p[2]) * 1e12) / 1e12);
   } else {
     std::stringstream ss(text);
     std::string item;
     while (std::getline(ss, item, ',')) out.push_back(parse_double("--trap-R", item));
   }
   for (double R : out)
-    if (!(R > 1)) a.fail("--trap-R values must be > 1 (size ratios d_L / d_S), got " + std::to_string(R));
+    if (!(R > 1))
+      a.fail("--trap-R values must be > 1 (size ratios d_L / d_S), got " + std::to_string(R));
   return out;
 }
 
@@ -95,8 +97,10 @@ json analyse(const Bed& bed, const std::string& input, const Options& o, store::
     char buf[400];
     std::snprintf(buf, sizeof buf,
                   "pores: bed '%s' (%s): spheres overlap by up to %.4g d_L (%ld pairs), beyond the "
-                  "tolerance --overlap-tol %.4g d_L; throats are not defined between interpenetrating spheres",
-                  input.c_str(), bed.id.c_str(), st.max_overlap, st.overlapping_pairs, o.overlap_tol_d_L);
+                  "tolerance --overlap-tol %.4g d_L; throats are not defined between "
+                  "interpenetrating spheres",
+                  input.c_str(), bed.id.c_str(), st.max_overlap, st.overlapping_pairs,
+                  o.overlap_tol_d_L);
     throw InputError(buf);
   }
   net = pores::build_pore_network(bed);
@@ -108,7 +112,8 @@ json analyse(const Bed& bed, const std::string& input, const Options& o, store::
   rec.walk_seed = o.seed;
   rec.trapping.clear();
   for (std::size_t k = 0; k < o.trap_R.size(); ++k)
-    rec.trapping.push_back(pores::predict_trap_depths(net, o.trap_R[k], o.walkers, o.seed + k, o.depth_cap_d_L));
+    rec.trapping.push_back(
+        pores::predict_trap_depths(net, o.trap_R[k], o.walkers, o.seed + k, o.depth_cap_d_L));
 
   const pores::PoreSummary& s = rec.summary;
   json j;
@@ -156,34 +161,47 @@ void print_text(const json& j) {
   auto q = [](const json& d, int k) { return d["quantiles_d_L"][k].get<double>(); };
   std::printf("bed %s (%s): %zu spheres, phi %.4f, %s, %zu pores, %zu throats\n",
               j["bed_id"].get<std::string>().c_str(), j["input"].get<std::string>().c_str(),
-              j["spheres"].get<std::size_t>(), j["phi"].get<double>(), j["construction"].get<std::string>().c_str(),
-              j["pores"].get<std::size_t>(), j["throats"].get<std::size_t>());
+              j["spheres"].get<std::size_t>(), j["phi"].get<double>(),
+              j["construction"].get<std::string>().c_str(), j["pores"].get<std::size_t>(),
+              j["throats"].get<std::size_t>());
   for (const char* what : {"throat", "pore"}) {
     const json& d = j[what];
-    std::printf("  %-6s d/d_L: mean %.4f  q05 %.4f  q25 %.4f  median %.4f  q75 %.4f  q95 %.4f  (min %.4f, max %.4f)\n",
-                what, d["mean_d_L"].get<double>(), q(d, 0), q(d, 1), q(d, 2), q(d, 3), q(d, 4),
-                d["min_d_L"].get<double>(), d["max_d_L"].get<double>());
+    std::printf(
+        "  %-6s d/d_L: mean %.4f  q05 %.4f  q25 %.4f  median %.4f  q75 %.4f  q95 %.4f  (min %.4f, "
+        "max %.4f)\n",
+        what, d["mean_d_L"].get<double>(), q(d, 0), q(d, 1), q(d, 2), q(d, 3), q(d, 4),
+        d["min_d_L"].get<double>(), d["max_d_L"].get<double>());
   }
-  std::printf("  throats narrower than three touching spheres (R_t = %.3f): %zu (%.3g; largest overlap %.3g d_L)\n",
-              j["R_t"].get<double>(), j["narrow_throats"].get<std::size_t>(), j["narrow_throat_fraction"].get<double>(),
-              j["max_overlap_d_L"].get<double>());
+  std::printf(
+      "  throats narrower than three touching spheres (R_t = %.3f): %zu (%.3g; largest overlap "
+      "%.3g d_L)\n",
+      j["R_t"].get<double>(), j["narrow_throats"].get<std::size_t>(),
+      j["narrow_throat_fraction"].get<double>(), j["max_overlap_d_L"].get<double>());
   if (j["pores_not_empty"].get<std::size_t>() > 0 || j["construction"] == "regular")
-    std::printf("  pores whose tangent sphere overlaps a neighbour (power vs additively weighted construction): %zu\n",
-                j["pores_not_empty"].get<std::size_t>());
-  std::printf("  size ratios: median throat %.3f, mean pore %.3f (paper's R_p = %.1f), median pore %.3f\n",
-              j["median_throat_size_ratio"].get<double>(), j["mean_pore_size_ratio"].get<double>(),
-              j["R_p"].get<double>(), j["median_pore_size_ratio"].get<double>());
+    std::printf(
+        "  pores whose tangent sphere overlaps a neighbour (power vs additively weighted "
+        "construction): %zu\n",
+        j["pores_not_empty"].get<std::size_t>());
+  std::printf(
+      "  size ratios: median throat %.3f, mean pore %.3f (paper's R_p = %.1f), median pore %.3f\n",
+      j["median_throat_size_ratio"].get<double>(), j["mean_pore_size_ratio"].get<double>(),
+      j["R_p"].get<double>(), j["median_pore_size_ratio"].get<double>());
   if (j["percolates"].get<bool>())
-    std::printf("  bottleneck throat d_max = %.4f d_L: R_perc = %.3f (spheres with R > R_perc can pass for ever)\n",
-                j["d_max_d_L"].get<double>(), j["R_perc"].get<double>());
+    std::printf(
+        "  bottleneck throat d_max = %.4f d_L: R_perc = %.3f (spheres with R > R_perc can pass for "
+        "ever)\n",
+        j["d_max_d_L"].get<double>(), j["R_perc"].get<double>());
   else
     std::printf("  the network never winds in z: no sphere percolates\n");
   const json& t = j["trapping"]["by_R"];
   if (!t.empty()) {
-    std::printf("  downward walk (%d walkers per R, cap %.3g d_L): R, stopped fraction, mean stop depth, lambda_ml [d_L]\n",
-                t[0]["walkers"].get<int>(), j["trapping"]["depth_cap_d_L"].get<double>());
+    std::printf(
+        "  downward walk (%d walkers per R, cap %.3g d_L): R, stopped fraction, mean stop depth, "
+        "lambda_ml [d_L]\n",
+        t[0]["walkers"].get<int>(), j["trapping"]["depth_cap_d_L"].get<double>());
     for (const json& e : t)
-      std::printf("    %6.3f  %6.4f  %8.3f  %8.3f\n", e["R"].get<double>(), e["stopped_fraction"].get<double>(),
+      std::printf("    %6.3f  %6.4f  %8.3f  %8.3f\n", e["R"].get<double>(),
+                  e["stopped_fraction"].get<double>(),
                   e["mean_stop_depth_d_L"].is_null() ? NAN : e["mean_stop_depth_d_L"].get<double>(),
                   e["lambda_ml_d_L"].is_null() ? INFINITY : e["lambda_ml_d_L"].get<double>());
   }
@@ -192,22 +210,27 @@ void print_text(const json& j) {
 }  // namespace
 
 int cmd_pores(const std::vector<std::string>& argv) {
-  Args a("pores", "rodperc pores BED [--bed-id ID] [--out FILE] [--write] [--json] [options]",
-         "The pore network of a bed (docs/PORES.md): the periodic Delaunay tetrahedralisation of\n"
-         "the sphere centres (the regular, power-weighted one for polydisperse beds), every\n"
-         "tetrahedron a pore and every face a throat. Prints the throat and pore size distributions\n"
-         "(in d_L and as size ratios d_L / size), the throats narrower than three touching spheres\n"
-         "(R_t = 6.464), the mean-pore size ratio (paper: R_p = 4.5), the percolation threshold\n"
-         "R_perc = d_L / d_max of the bottleneck (maximin) path down through the periodic bed, and\n"
-         "the trap depths of spheres walking down from random top pores. BED is a text bed, a bed\n"
-         "file or a store (every bed of it, or --bed-id).");
+  Args a(
+      "pores", "rodperc pores BED [--bed-id ID] [--out FILE] [--write] [--json] [options]",
+      "The pore network of a bed (docs/PORES.md): the periodic Delaunay tetrahedralisation of\n"
+      "the sphere centres (the regular, power-weighted one for polydisperse beds), every\n"
+      "tetrahedron a pore and every face a throat. Prints the throat and pore size distributions\n"
+      "(in d_L and as size ratios d_L / size), the throats narrower than three touching spheres\n"
+      "(R_t = 6.464), the mean-pore size ratio (paper: R_p = 4.5), the percolation threshold\n"
+      "R_perc = d_L / d_max of the bottleneck (maximin) path down through the periodic bed, and\n"
+      "the trap depths of spheres walking down from random top pores. BED is a text bed, a bed\n"
+      "file or a store (every bed of it, or --bed-id).");
   a.positional("BED", "text bed, bed file (.h5) or campaign store")
       .option("--bed-id", "ID", "only this bed of a store")
-      .option("--out", "FILE", "write a bed file holding the bed and its pore network (/beds/<id>/pores)")
-      .flag("--write", "add /beds/<id>/pores to the HDF5 input itself (bed file, or a store no sweep has open)")
+      .option("--out", "FILE",
+              "write a bed file holding the bed and its pore network (/beds/<id>/pores)")
+      .flag(
+          "--write",
+          "add /beds/<id>/pores to the HDF5 input itself (bed file, or a store no sweep has open)")
       .flag("--json", "print JSON (one object per bed, in an array) instead of the text summary")
       .option("--overlap-tol", "D", "largest sphere overlap accepted [d_L]", "0.01")
-      .option("--trap-R", "FROM:TO:STEP|R1,R2,...", "size ratios of the downward-walk prediction", "5:7:0.1")
+      .option("--trap-R", "FROM:TO:STEP|R1,R2,...", "size ratios of the downward-walk prediction",
+              "5:7:0.1")
       .option("--walkers", "N", "walkers per R", "2000")
       .option("--depth-cap", "D", "depth at which a walker counts as passing [d_L]", "50")
       .option("--seed", "S", "seed of the walks", "1");
@@ -223,14 +246,18 @@ int cmd_pores(const std::vector<std::string>& argv) {
   o.seed = a.u64("--seed", 1);
 
   const bool h5in = h5::is_hdf5_file(in);
-  if (a.has("--write") && !h5in) a.fail("--write needs an HDF5 bed file or store; '" + in + "' is a text bed");
+  if (a.has("--write") && !h5in)
+    a.fail("--write needs an HDF5 bed file or store; '" + in + "' is a text bed");
   std::vector<std::string> ids{a.str("--bed-id", "")};
   if (h5in && !a.has("--bed-id")) ids = store::bed_ids_h5(in);
-  if (!h5in && a.has("--bed-id")) a.fail("--bed-id applies to HDF5 files; '" + in + "' is a text bed");
+  if (!h5in && a.has("--bed-id"))
+    a.fail("--bed-id applies to HDF5 files; '" + in + "' is a text bed");
   if (a.has("--out") && ids.size() != 1)
-    a.fail("--out writes one bed; '" + in + "' holds " + std::to_string(ids.size()) + " (choose one with --bed-id)");
+    a.fail("--out writes one bed; '" + in + "' holds " + std::to_string(ids.size()) +
+           " (choose one with --bed-id)");
   std::unique_ptr<store::TempPath> probe;
-  if (a.has("--out")) probe = std::make_unique<store::TempPath>(a.str("--out"));  // refuse an unwritable --out early
+  if (a.has("--out"))
+    probe = std::make_unique<store::TempPath>(a.str("--out"));  // refuse an unwritable --out early
 
   json all = json::array();
   for (const std::string& id : ids) {

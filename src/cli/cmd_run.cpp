@@ -3,17 +3,17 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
-#include "cli/args.hpp"
 #include "campaign/campaign.hpp"
 #include "campaign/execute_task.hpp"
 #include "campaign/resources.hpp"
+#include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/output_guard.hpp"
 #include "core/error.hpp"
@@ -43,13 +43,15 @@ Args run_args() {
   a.option("--R", "R", "size ratio d_L / d_S (> 1)")
       .option("--Lstar", "L", "scaled length l / d_L (give --Lstar or --A)")
       .option("--A", "A", "aspect ratio l / d_S, 1 <= A <= n (a sphere: --A 1 --n 1)")
-      .option("--n", "N|auto", "constituent spheres, 1..64, or auto (1 for A = 1, 5 below A = 5, else 11)", "auto")
+      .option("--n", "N|auto",
+              "constituent spheres, 1..64, or auto (1 for A = 1, 5 below A = 5, else 11)", "auto")
       .option("--seed", "S", "seed of the rods' initial conditions and of the default bed", "1")
       .option("--rods", "N", "rods in the task", "1000")
       .option("--t-end", "T", "end of the run [T]", "200")
       .option("--sample-dt", "T", "trajectory sample interval [T]", "0.05")
       .flag("--clip-attractive", "clip the spring-dashpot force at zero (default: unclipped)")
-      .option("--bed", "FILE", "bed to use: a bed or store .h5 file, or a text bed (box line, x y z [d])")
+      .option("--bed", "FILE",
+              "bed to use: a bed or store .h5 file, or a text bed (box line, x y z [d])")
       .option("--bed-id", "ID", "which bed of a --bed file holding several (a campaign store)")
       .option("--n-bed", "N", "spheres of the bed built when --bed is not given", "3000")
       .option("--dt-fraction", "F", "time step as a fraction of the contact time t_c", "0.02")
@@ -57,16 +59,26 @@ Args run_args() {
       .option("--trap-threshold", "V", "|v_z| trap threshold [V]", "2.2e-4")
       .option("--confirm-window", "T", "whole-motion confirmation before freezing a rod [T]", "5")
       .option("--contact-samples", "N", "contact points sampled per rod", "8")
-      .option("--trace-rods", "N|all", "rods (the first N) that also store x, y and the axis per sample, "
-              "for rodperc export (20 B per rod and sample; campaigns default to 0)", "all")
+      .option("--trace-rods", "N|all",
+              "rods (the first N) that also store x, y and the axis per sample, "
+              "for rodperc export (20 B per rod and sample; campaigns default to 0)",
+              "all")
       .option("--drop-gap", "D", "initial centre height z = D + l/2 [d_L]", "1")
-      .option("--eps-arrest", "D", "arrest: the centre stays within D of its final position [d_L]", "0.05")
-      .option("--rest-time", "T", "caged: not trapped but at rest this long at the end of the run [T]", "10")
-      .option("--arrest-resolution", "T", "interval of the positions the arrest time is computed from [T], <= 0.01", "0.01")
-      .option("--unpause-descent", "D", "unpaused: descent after a rest of --rest-time [d_L]", "0.5")
-      .option("--mass", "cylinder|spheres", "rod mass: uniform cylinder, or n m_S (MercuryDPM's clump tool)", "cylinder")
-      .option("--inertia", "cylinder|spheres", "rod inertia I_perp: uniform cylinder, or sum of the spheres", "cylinder")
-      .option("--mu", "MU", "sliding friction coefficient; 0 is the frictionless model (docs/physics.md 3.1)", "0")
+      .option("--eps-arrest", "D", "arrest: the centre stays within D of its final position [d_L]",
+              "0.05")
+      .option("--rest-time", "T",
+              "caged: not trapped but at rest this long at the end of the run [T]", "10")
+      .option("--arrest-resolution", "T",
+              "interval of the positions the arrest time is computed from [T], <= 0.01", "0.01")
+      .option("--unpause-descent", "D", "unpaused: descent after a rest of --rest-time [d_L]",
+              "0.5")
+      .option("--mass", "cylinder|spheres",
+              "rod mass: uniform cylinder, or n m_S (MercuryDPM's clump tool)", "cylinder")
+      .option("--inertia", "cylinder|spheres",
+              "rod inertia I_perp: uniform cylinder, or sum of the spheres", "cylinder")
+      .option("--mu", "MU",
+              "sliding friction coefficient; 0 is the frictionless model (docs/physics.md 3.1)",
+              "0")
       .option("--kt-ratio", "K", "tangential stiffness k_t / k_n (with --mu > 0)", "2/7")
       .option("--gammat-ratio", "G", "tangential damping gamma_t / gamma_n (with --mu > 0)", "0.5")
       .option("--k-n", "DYN_CM", "normal spring constant [dyn/cm]", "1e5")
@@ -74,8 +86,11 @@ Args run_args() {
       .option("--out", "FILE", "the store to write (HDF5); an existing file needs --force")
       .flag("--force", "replace an existing --out file (never a campaign store)")
       .flag("--quiet", "no progress or final line")
-      .epilog("exit codes: 0 done, 2 bad input (nothing written), 1 runtime failure (nothing at --out),\n"
-              "4 the task failed numerically (recorded in --out as failed, with its reason and no data)");
+      .epilog(
+          "exit codes: 0 done, 2 bad input (nothing written), 1 runtime failure (nothing at "
+          "--out),\n"
+          "4 the task failed numerically (recorded in --out as failed, with its reason and no "
+          "data)");
   return a;
 }
 
@@ -98,7 +113,8 @@ int cmd_run(const std::vector<std::string>& argv) {
   a.require_one_of("--Lstar", "--A");
   if (a.has("--Lstar")) {
     const double Ls = a.number("--Lstar");
-    if (!(Ls > 0)) a.fail("--Lstar = " + a.str("--Lstar") + " is invalid: L* must be > 0 (and >= 1/R)");
+    if (!(Ls > 0))
+      a.fail("--Lstar = " + a.str("--Lstar") + " is invalid: L* must be > 0 (and >= 1/R)");
     in.A = A_of_Lstar(Ls, in.size_ratio);
   } else {
     in.A = a.number("--A");
@@ -118,8 +134,10 @@ int cmd_run(const std::vector<std::string>& argv) {
   // Traced by default: a single task is what one watches in ParaView. "all" is stored as the
   // rod count, so the task id is the same as with --trace-rods N for N = --rods.
   const std::string trace = a.str("--trace-rods", "all");
-  in.run.trace_rods = trace == "all" ? in.run.n_rods
-                                     : std::min(in.run.n_rods, static_cast<int>(a.integer("--trace-rods", 0, 0, 100000000)));
+  in.run.trace_rods =
+      trace == "all"
+          ? in.run.n_rods
+          : std::min(in.run.n_rods, static_cast<int>(a.integer("--trace-rods", 0, 0, 100000000)));
   in.run.drop_gap_d_L = a.number("--drop-gap", in.run.drop_gap_d_L);
   in.run.eps_arrest_d_L = a.number("--eps-arrest", in.run.eps_arrest_d_L);
   in.run.rest_time_T = a.number("--rest-time", in.run.rest_time_T);
@@ -127,7 +145,8 @@ int cmd_run(const std::vector<std::string>& argv) {
   in.run.unpause_descent_d_L = a.number("--unpause-descent", in.run.unpause_descent_d_L);
   auto model = [&](const char* opt) {
     const std::string v = a.str(opt, "cylinder");
-    if (v != "cylinder" && v != "spheres") a.fail(std::string(opt) + " = " + v + " is invalid: use cylinder or spheres");
+    if (v != "cylinder" && v != "spheres")
+      a.fail(std::string(opt) + " = " + v + " is invalid: use cylinder or spheres");
     return v == "spheres";
   };
   in.run.mass_sum_of_spheres = model("--mass");
@@ -135,11 +154,13 @@ int cmd_run(const std::vector<std::string>& argv) {
   in.run.mu = a.number("--mu", in.run.mu);
   in.run.kt_ratio = a.number("--kt-ratio", in.run.kt_ratio);
   in.run.gammat_ratio = a.number("--gammat-ratio", in.run.gammat_ratio);
-  if (!(in.run.mu >= 0 && in.run.mu <= 100)) a.fail("--mu = " + a.str("--mu") + " is invalid: need 0 <= mu <= 100");
+  if (!(in.run.mu >= 0 && in.run.mu <= 100))
+    a.fail("--mu = " + a.str("--mu") + " is invalid: need 0 <= mu <= 100");
   if (!(in.run.kt_ratio > 0 && in.run.kt_ratio <= 100))
     a.fail("--kt-ratio = " + a.str("--kt-ratio") + " is invalid: need 0 < k_t/k_n <= 100");
   if (!(in.run.gammat_ratio >= 0 && in.run.gammat_ratio <= 100))
-    a.fail("--gammat-ratio = " + a.str("--gammat-ratio") + " is invalid: need 0 <= gamma_t/gamma_n <= 100");
+    a.fail("--gammat-ratio = " + a.str("--gammat-ratio") +
+           " is invalid: need 0 <= gamma_t/gamma_n <= 100");
   a.forbid_together("--bed", "--n-bed");
   if (a.has("--bed-id") && !a.has("--bed")) a.fail("--bed-id needs --bed");
   BedProtocol protocol;
@@ -171,10 +192,12 @@ int cmd_run(const std::vector<std::string>& argv) {
       throw InputError("run: " + std::string(e.what()));
     }
     campaign::require_memory(res.worker_peak_bytes, 1,
-                             "run: --rods " + std::to_string(in.run.n_rods) + " with --t-end " + a.str("--t-end", "200") +
-                                 " (" + std::to_string(res.largest_samples) + " samples per rod)",
+                             "run: --rods " + std::to_string(in.run.n_rods) + " with --t-end " +
+                                 a.str("--t-end", "200") + " (" +
+                                 std::to_string(res.largest_samples) + " samples per rod)",
                              "lower --rods or --t-end, or raise --sample-dt");
-    store::require_space(out, res.store.total_bytes, res.store.total_bytes, "run: the store " + out);
+    store::require_space(out, res.store.total_bytes, res.store.total_bytes,
+                         "run: the store " + out);
   }
   const store::StoreLock out_lock = guard_output(out, a.has("--force"), "run");
   store::TempPath tmp(out);  // InputError when --out cannot be written
@@ -196,7 +219,8 @@ int cmd_run(const std::vector<std::string>& argv) {
 
   // 3. The store: the one-task campaign layout, the bed, the task (campaign::execute_task:
   // a failed task is recorded with its reason and no data, as in a sweep).
-  const store::StoreLayoutSpec spec = campaign::layout_of_tasks("task", in.material, {task}, {store::bed_slot(bed)});
+  const store::StoreLayoutSpec spec =
+      campaign::layout_of_tasks("task", in.material, {task}, {store::bed_slot(bed)});
   store::StoreWriter w = store::StoreWriter::create(tmp.path(), spec);
   // Its blocks are allocated now: a disk too small fails here, not after the run.
   store::reserve_file(tmp.path(), std::filesystem::file_size(tmp.path()), "run: the store " + out);
@@ -219,20 +243,21 @@ int cmd_run(const std::vector<std::string>& argv) {
   const store::TaskStatus st = w.verify_task(0);
   w.close();
   if (st.state != store::TaskState::Done && st.state != store::TaskState::Failed)
-    throw RuntimeFailure("run: the store's task verifies as " + std::string(store::to_string(st.state)) +
+    throw RuntimeFailure("run: the store's task verifies as " +
+                         std::string(store::to_string(st.state)) +
                          (st.detail.empty() ? "" : ": " + st.detail));
   tmp.commit();
   if (!ex.done) {
     // Recorded in the store (status failed, its reason, no data); the exit code of a sweep
     // with a failed task, so that scripts notice.
-    std::fprintf(stderr, "rodperc: run: task %s failed (recorded in %s): %s\n", id.c_str(), out.c_str(),
-                 ex.failure.c_str());
+    std::fprintf(stderr, "rodperc: run: task %s failed (recorded in %s): %s\n", id.c_str(),
+                 out.c_str(), ex.failure.c_str());
     return kExitTaskFailed;
   }
   const TaskResult& res = ex.result;
   if (!quiet)
-    std::printf("rodperc run: wrote %s: task %s, %d rods, %d trapped, %.2f s\n", out.c_str(), id.c_str(),
-                static_cast<int>(res.rods.size()), res.trapped_count(), res.wall_s);
+    std::printf("rodperc run: wrote %s: task %s, %d rods, %d trapped, %.2f s\n", out.c_str(),
+                id.c_str(), static_cast<int>(res.rods.size()), res.trapped_count(), res.wall_s);
   return 0;
 }
 

@@ -14,9 +14,10 @@
 namespace rodperc::cli {
 
 int cmd_status(const std::vector<std::string>& argv) {
-  Args a("status", "rodperc status STORE [--json] [--pending-manifest FILE]",
-         "Verifies every task of a store (checksums of what was written) and prints per (R, L*)\n"
-         "how many are done, pending, failed and corrupt. Safe while a sweep is writing the store.");
+  Args a(
+      "status", "rodperc status STORE [--json] [--pending-manifest FILE]",
+      "Verifies every task of a store (checksums of what was written) and prints per (R, L*)\n"
+      "how many are done, pending, failed and corrupt. Safe while a sweep is writing the store.");
   a.positional("STORE", "campaign or single-task store (HDF5)")
       .flag("--json", "print one JSON object")
       .option("--pending-manifest", "FILE", "write the tasks that are not done as a manifest");
@@ -36,27 +37,39 @@ int cmd_status(const std::vector<std::string>& argv) {
     Count& c = groups[{t.input.size_ratio, Lstar_key(t.input.A, t.input.size_ratio)}];
     for (Count* k : {&c, &all}) {
       switch (st[i].state) {
-        case store::TaskState::Done: ++k->done; break;
-        case store::TaskState::Pending: ++k->pending; break;
-        case store::TaskState::Failed: ++k->failed; break;
-        case store::TaskState::Corrupt: ++k->corrupt; break;
+        case store::TaskState::Done:
+          ++k->done;
+          break;
+        case store::TaskState::Pending:
+          ++k->pending;
+          break;
+        case store::TaskState::Failed:
+          ++k->failed;
+          break;
+        case store::TaskState::Corrupt:
+          ++k->corrupt;
+          break;
       }
     }
   }
   if (a.has("--pending-manifest")) {
     const std::string sweep = r.meta("sweep");
-    if (sweep.empty()) throw InputError("status: " + path + " records no sweep (a single-task store?)");
+    if (sweep.empty())
+      throw InputError("status: " + path + " records no sweep (a single-task store?)");
     const SweepSpec spec = SweepSpec::parse(sweep, path + ":/meta/sweep");
     const TaskTable full = expand(spec);
     TaskTable pending;
     for (std::size_t i = 0; i < info.tasks.size(); ++i) {
       if (st[i].state == store::TaskState::Done) continue;
       const Task* t = full.find(info.tasks[i].id);
-      if (!t) throw RuntimeFailure("status: task " + info.tasks[i].id + " of " + path + " is not in its sweep");
+      if (!t)
+        throw RuntimeFailure("status: task " + info.tasks[i].id + " of " + path +
+                             " is not in its sweep");
       pending.tasks.push_back(*t);
     }
     write_manifest(a.str("--pending-manifest"), spec, pending);
-    std::fprintf(stderr, "wrote %s: %zu tasks not done\n", a.str("--pending-manifest").c_str(), pending.tasks.size());
+    std::fprintf(stderr, "wrote %s: %zu tasks not done\n", a.str("--pending-manifest").c_str(),
+                 pending.tasks.size());
   }
   if (a.has("--json")) {
     nlohmann::json j;
@@ -70,26 +83,38 @@ int cmd_status(const std::vector<std::string>& argv) {
     j["corrupt"] = all.corrupt;
     j["groups"] = nlohmann::json::array();
     for (const auto& [k, c] : groups)
-      j["groups"].push_back({{"R", k.first}, {"Lstar", k.second}, {"done", c.done}, {"pending", c.pending},
-                             {"failed", c.failed}, {"corrupt", c.corrupt}});
+      j["groups"].push_back({{"R", k.first},
+                             {"Lstar", k.second},
+                             {"done", c.done},
+                             {"pending", c.pending},
+                             {"failed", c.failed},
+                             {"corrupt", c.corrupt}});
     j["tasks"] = nlohmann::json::array();
     for (std::size_t i = 0; i < info.tasks.size(); ++i) {
       const auto& t = info.tasks[i];
-      j["tasks"].push_back({{"row", i}, {"id", t.id}, {"R", t.input.size_ratio}, {"Lstar", Lstar_key(t.input.A, t.input.size_ratio)},
-                            {"n", t.input.n}, {"seed", t.input.seed}, {"state", store::to_string(st[i].state)},
-                            {"attempts", attempts.empty() ? 0 : attempts[i]}, {"detail", st[i].detail}});
+      j["tasks"].push_back({{"row", i},
+                            {"id", t.id},
+                            {"R", t.input.size_ratio},
+                            {"Lstar", Lstar_key(t.input.A, t.input.size_ratio)},
+                            {"n", t.input.n},
+                            {"seed", t.input.seed},
+                            {"state", store::to_string(st[i].state)},
+                            {"attempts", attempts.empty() ? 0 : attempts[i]},
+                            {"detail", st[i].detail}});
     }
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("%s: %zu tasks: %d done, %d pending, %d failed, %d corrupt\n", path.c_str(), info.tasks.size(),
-              all.done, all.pending, all.failed, all.corrupt);
+  std::printf("%s: %zu tasks: %d done, %d pending, %d failed, %d corrupt\n", path.c_str(),
+              info.tasks.size(), all.done, all.pending, all.failed, all.corrupt);
   std::printf("%8s %8s %6s %8s %7s %8s\n", "R", "L*", "done", "pending", "failed", "corrupt");
   for (const auto& [k, c] : groups)
-    std::printf("%8g %8g %6d %8d %7d %8d\n", k.first, k.second, c.done, c.pending, c.failed, c.corrupt);
+    std::printf("%8g %8g %6d %8d %7d %8d\n", k.first, k.second, c.done, c.pending, c.failed,
+                c.corrupt);
   for (std::size_t i = 0; i < info.tasks.size(); ++i)
     if (st[i].state == store::TaskState::Failed || st[i].state == store::TaskState::Corrupt)
-      std::printf("  %s %s: %s\n", info.tasks[i].id.c_str(), store::to_string(st[i].state), st[i].detail.c_str());
+      std::printf("  %s %s: %s\n", info.tasks[i].id.c_str(), store::to_string(st[i].state),
+                  st[i].detail.c_str());
   return 0;
 }
 

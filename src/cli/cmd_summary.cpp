@@ -2,10 +2,9 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -55,7 +54,8 @@ nlohmann::json task_summary_json(const store::TaskLayout& t, const store::TaskSt
   j["arrested"] = r->arrested_count();
   j["caged"] = r->caged_count();
   j["unpaused"] = r->unpaused_count();
-  j["trapped_fraction"] = r->rods.empty() ? json(nullptr) : json(double(r->trapped_count()) / double(r->rods.size()));
+  j["trapped_fraction"] =
+      r->rods.empty() ? json(nullptr) : json(double(r->trapped_count()) / double(r->rods.size()));
   std::map<int, int> Z, distinct;
   int false_stops = 0, entered = 0;
   for (const RodResult& rr : r->rods) {
@@ -82,7 +82,8 @@ nlohmann::json task_summary_json(const store::TaskLayout& t, const store::TaskSt
   const double ns = static_cast<double>(r->perc.samples);
   j["percolating_samples"] = r->perc.samples;
   j["Z_mean_percolating"] = num_or_null(ns > 0 ? r->perc.Z_sum / ns : NAN);
-  j["Z_mean_in_contact"] = num_or_null(r->perc.samples_in_contact > 0 ? r->perc.Z_sum / double(r->perc.samples_in_contact) : NAN);
+  j["Z_mean_in_contact"] = num_or_null(
+      r->perc.samples_in_contact > 0 ? r->perc.Z_sum / double(r->perc.samples_in_contact) : NAN);
   j["Krot_over_Ktra"] = num_or_null(r->Krot_over_Ktra());
   j["wall_s"] = r->wall_s;
   return j;
@@ -95,7 +96,8 @@ int cmd_summary(const std::vector<std::string>& argv) {
          "with its standard error, wall time. Every task's data are verified against its\n"
          "checksum first.");
   a.positional("FILE", "a store written by rodperc run or rodperc sweep")
-      .flag("--json", "one JSON object {\"tasks\": [...]} on stdout (NaN and missing values are null)")
+      .flag("--json",
+            "one JSON object {\"tasks\": [...]} on stdout (NaN and missing values are null)")
       .flag("--all", "list pending and corrupt tasks too");
   if (!a.parse(argv)) return 0;
   store::StoreReader rd(a.str("FILE"));
@@ -106,7 +108,8 @@ int cmd_summary(const std::vector<std::string>& argv) {
   for (std::size_t row = 0; row < info.tasks.size(); ++row) {
     const store::TaskStatus st = rd.verify_task(static_cast<int>(row));
     ++counts[store::to_string(st.state)];
-    const bool finished = st.state == store::TaskState::Done || st.state == store::TaskState::Failed;
+    const bool finished =
+        st.state == store::TaskState::Done || st.state == store::TaskState::Failed;
     if (!finished && !all) continue;
     if (finished) {
       const TaskResult r = rd.read_task(static_cast<int>(row));
@@ -121,19 +124,22 @@ int cmd_summary(const std::vector<std::string>& argv) {
     out["kind"] = info.kind;
     out["format_version"] = info.format_version;
     out["code_version"] = info.code_version;
-    out["units"] = {{"length", "d_L"}, {"time", "T = sqrt(d_L/g)"}, {"velocity", "V = sqrt(g d_L)"},
-                    {"d_L_cm", info.material.d_L_cm}, {"T_s", info.material.T_s()},
+    out["units"] = {{"length", "d_L"},
+                    {"time", "T = sqrt(d_L/g)"},
+                    {"velocity", "V = sqrt(g d_L)"},
+                    {"d_L_cm", info.material.d_L_cm},
+                    {"T_s", info.material.T_s()},
                     {"V_cm_s", info.material.V_cm_s()}};
     out["counts"] = counts;
     out["tasks"] = tasks;
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::printf("%s: %zu tasks (%d done, %d failed, %d pending, %d corrupt), code %s\n", a.str("FILE").c_str(),
-              info.tasks.size(), counts["done"], counts["failed"], counts["pending"], counts["corrupt"],
-              info.code_version.c_str());
-  std::printf("%-16s %6s %6s %6s %3s %6s %6s %8s %6s %9s %-16s %8s %s\n", "id", "R", "L*", "A", "n", "seed", "rods",
-              "trapped", "caged", "depth", "vp +- err [V]", "wall_s", "status");
+  std::printf("%s: %zu tasks (%d done, %d failed, %d pending, %d corrupt), code %s\n",
+              a.str("FILE").c_str(), info.tasks.size(), counts["done"], counts["failed"],
+              counts["pending"], counts["corrupt"], info.code_version.c_str());
+  std::printf("%-16s %6s %6s %6s %3s %6s %6s %8s %6s %9s %-16s %8s %s\n", "id", "R", "L*", "A", "n",
+              "seed", "rods", "trapped", "caged", "depth", "vp +- err [V]", "wall_s", "status");
   for (const auto& j : tasks) {
     auto f = [&](const char* k, const char* fmt) {
       char b[64];
@@ -142,11 +148,12 @@ int cmd_summary(const std::vector<std::string>& argv) {
       return std::string(b);
     };
     std::string vp = "-";
-    if (j.contains("vp") && !j["vp"].is_null())
-      vp = f("vp", "%.4f") + " +- " + f("vp_err", "%.4f");
-    std::printf("%-16s %6s %6s %6s %3d %6llu %6d %8s %6s %9s %-16s %8s %s\n", j["id"].get<std::string>().c_str(),
-                f("R", "%.3g").c_str(), f("Lstar", "%.3g").c_str(), f("A", "%.3g").c_str(), j["n"].get<int>(),
-                static_cast<unsigned long long>(j["seed"].get<std::uint64_t>()), j["rods"].get<int>(),
+    if (j.contains("vp") && !j["vp"].is_null()) vp = f("vp", "%.4f") + " +- " + f("vp_err", "%.4f");
+    std::printf("%-16s %6s %6s %6s %3d %6llu %6d %8s %6s %9s %-16s %8s %s\n",
+                j["id"].get<std::string>().c_str(), f("R", "%.3g").c_str(),
+                f("Lstar", "%.3g").c_str(), f("A", "%.3g").c_str(), j["n"].get<int>(),
+                static_cast<unsigned long long>(j["seed"].get<std::uint64_t>()),
+                j["rods"].get<int>(),
                 j.contains("trapped") ? std::to_string(j["trapped"].get<int>()).c_str() : "-",
                 j.contains("caged") ? std::to_string(j["caged"].get<int>()).c_str() : "-",
                 f("trap_depth_mean", "%.2f").c_str(), vp.c_str(), f("wall_s", "%.1f").c_str(),

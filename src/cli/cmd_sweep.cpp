@@ -38,15 +38,19 @@ int run(const std::vector<std::string>& argv, int rank) {
   a.positional("SWEEP", "sweep file (JSON); not with --resume or --manifest", false)
       .option("--store", "FILE", "campaign store (HDF5): created, or resumed when it exists")
       .option("--resume", "FILE", "resume this store with the sweep it records")
-      .option("--manifest", "FILE", "run exactly the tasks of this manifest (rodperc plan --manifest)")
+      .option("--manifest", "FILE",
+              "run exactly the tasks of this manifest (rodperc plan --manifest)")
       .flag("--retry-failed", "also rerun tasks recorded as failed")
       .flag("--allow-version-change", "resume a store written by another rodperc version")
-      .option("--progress-interval", "S", "seconds between progress lines when stderr is not a terminal", "60")
+      .option("--progress-interval", "S",
+              "seconds between progress lines when stderr is not a terminal", "60")
       .flag("--quiet", "no progress output")
-      .epilog("exit codes: 0 every task done, 2 bad input (nothing changed), 1 runtime failure,\n"
-              "3 stopped early (resume to finish), 4 finished but some tasks failed (rodperc status)");
+      .epilog(
+          "exit codes: 0 every task done, 2 bad input (nothing changed), 1 runtime failure,\n"
+          "3 stopped early (resume to finish), 4 finished but some tasks failed (rodperc status)");
   if (!a.parse(argv)) return 0;
-  const int given = (a.has("SWEEP") ? 1 : 0) + (a.has("--resume") ? 1 : 0) + (a.has("--manifest") ? 1 : 0);
+  const int given =
+      (a.has("SWEEP") ? 1 : 0) + (a.has("--resume") ? 1 : 0) + (a.has("--manifest") ? 1 : 0);
   if (given != 1) a.fail("give exactly one of SWEEP, --resume FILE or --manifest FILE");
   if (a.has("--resume") && a.has("--store")) a.fail("--resume FILE names the store: drop --store");
   if (!a.has("--resume") && !a.has("--store")) a.fail("--store FILE is required");
@@ -63,30 +67,37 @@ int run(const std::vector<std::string>& argv, int rank) {
   // The sweep (and manifest) text: from the files, or from the store on --resume. Rank 0
   // reads, everyone parses the same text.
   std::string sweep_text, manifest_text, source;
-  campaign::on_root_agreed(MPI_COMM_WORLD, [&] {
-    if (a.has("--resume")) {
-      store::StoreReader r(opt.store_path);
-      sweep_text = r.meta("sweep");
-      manifest_text = r.meta("manifest");
-      if (sweep_text.empty()) throw InputError("--resume " + opt.store_path + ": the store records no sweep (a single-task store?)");
-      source = opt.store_path + ":/meta/sweep";
-    } else if (a.has("--manifest")) {
-      std::FILE* f = std::fopen(a.str("--manifest").c_str(), "rb");
-      if (!f) throw InputError("--manifest " + a.str("--manifest") + ": cannot be read");
-      char buf[65536];
-      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) manifest_text.append(buf, n);
-      std::fclose(f);
-      source = a.str("--manifest");
-      (void)parse_manifest(manifest_text, source);  // validates every entry
-    } else {
-      (void)SweepSpec::from_file(a.str("SWEEP"));  // validates with JSON paths
-      std::FILE* f = std::fopen(a.str("SWEEP").c_str(), "rb");
-      char buf[65536];
-      for (std::size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;) sweep_text.append(buf, n);
-      if (f) std::fclose(f);
-      source = a.str("SWEEP");
-    }
-  }, "sweep: ");
+  campaign::on_root_agreed(
+      MPI_COMM_WORLD,
+      [&] {
+        if (a.has("--resume")) {
+          store::StoreReader r(opt.store_path);
+          sweep_text = r.meta("sweep");
+          manifest_text = r.meta("manifest");
+          if (sweep_text.empty())
+            throw InputError("--resume " + opt.store_path +
+                             ": the store records no sweep (a single-task store?)");
+          source = opt.store_path + ":/meta/sweep";
+        } else if (a.has("--manifest")) {
+          std::FILE* f = std::fopen(a.str("--manifest").c_str(), "rb");
+          if (!f) throw InputError("--manifest " + a.str("--manifest") + ": cannot be read");
+          char buf[65536];
+          for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;)
+            manifest_text.append(buf, n);
+          std::fclose(f);
+          source = a.str("--manifest");
+          (void)parse_manifest(manifest_text, source);  // validates every entry
+        } else {
+          (void)SweepSpec::from_file(a.str("SWEEP"));  // validates with JSON paths
+          std::FILE* f = std::fopen(a.str("SWEEP").c_str(), "rb");
+          char buf[65536];
+          for (std::size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;)
+            sweep_text.append(buf, n);
+          if (f) std::fclose(f);
+          source = a.str("SWEEP");
+        }
+      },
+      "sweep: ");
   campaign::bcast_string(sweep_text, MPI_COMM_WORLD);
   campaign::bcast_string(manifest_text, MPI_COMM_WORLD);
   campaign::bcast_string(source, MPI_COMM_WORLD);
@@ -105,13 +116,17 @@ int run(const std::vector<std::string>& argv, int rank) {
   const campaign::Outcome o = campaign::run_campaign(spec, table, opt, MPI_COMM_WORLD);
   if (o.pending > 0) {
     if (rank == 0)
-      std::fprintf(stderr, "rodperc sweep: stopped with %d tasks unfinished: resume with rodperc sweep --resume %s\n",
+      std::fprintf(stderr,
+                   "rodperc sweep: stopped with %d tasks unfinished: resume with rodperc sweep "
+                   "--resume %s\n",
                    o.pending, opt.store_path.c_str());
     return kExitInterrupted;
   }
   if (o.failed > 0) {
     if (rank == 0)
-      std::fprintf(stderr, "rodperc sweep: finished; %d tasks failed (rodperc status %s; rerun with --retry-failed)\n",
+      std::fprintf(stderr,
+                   "rodperc sweep: finished; %d tasks failed (rodperc status %s; rerun with "
+                   "--retry-failed)\n",
                    o.failed, opt.store_path.c_str());
     return kExitSomeFailed;
   }

@@ -13,7 +13,7 @@ struct Command {
   const char* name;
   const char* summary;  // one line for `rodperc --help`
   int (*run)(const std::vector<std::string>& args);
-  bool needs_mpi;  // main() initialises MPI (MPI_Init_thread) before running it
+  bool needs_mpi;                  // main() initialises MPI (MPI_Init_thread) before running it
   void (*before_mpi)() = nullptr;  // run first (signal handlers that must precede MPI start-up)
 };
 

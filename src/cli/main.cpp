@@ -23,10 +23,15 @@ std::string one_line(std::string s) {
 }
 
 void top_help(std::FILE* out) {
-  std::fprintf(out, "usage: rodperc COMMAND [options]   (rodperc COMMAND --help for a command's options)\n\n");
-  std::fprintf(out, "Rigid rods falling through a frozen bed of spheres (DEM), one task or whole campaigns.\n\n");
+  std::fprintf(
+      out,
+      "usage: rodperc COMMAND [options]   (rodperc COMMAND --help for a command's options)\n\n");
+  std::fprintf(
+      out,
+      "Rigid rods falling through a frozen bed of spheres (DEM), one task or whole campaigns.\n\n");
   std::fprintf(out, "commands:\n");
-  for (const auto& c : rodperc::cli::commands()) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  for (const auto& c : rodperc::cli::commands())
+    std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
   std::fprintf(out, "\nexit codes: 0 success, 1 runtime failure, 2 bad input or usage\n");
   std::fprintf(out, "version: %s\n", rodperc::kCodeVersion);
 }

@@ -8,10 +8,12 @@
 
 namespace rodperc::cli {
 
-store::StoreLock guard_output(const std::string& out, bool force, const std::string& cmd, const std::string& flag) {
+store::StoreLock guard_output(const std::string& out, bool force, const std::string& cmd,
+                              const std::string& flag) {
   std::error_code ec;
   if (!std::filesystem::exists(out, ec)) return {};
-  if (std::filesystem::is_directory(out, ec)) throw InputError(cmd + ": " + flag + " " + out + " is a directory");
+  if (std::filesystem::is_directory(out, ec))
+    throw InputError(cmd + ": " + flag + " " + out + " is a directory");
   std::string kind;
   if (h5::is_hdf5_file(out)) {
     try {
@@ -25,7 +27,8 @@ store::StoreLock guard_output(const std::string& out, bool force, const std::str
     throw InputError(cmd + ": " + flag + " " + out + " is a campaign store: " + cmd +
                      " never replaces one, not even with --force (choose another " + flag + ")");
   if (!force)
-    throw InputError(cmd + ": " + flag + " " + out + " exists: pass --force to replace it, or choose another " + flag);
+    throw InputError(cmd + ": " + flag + " " + out +
+                     " exists: pass --force to replace it, or choose another " + flag);
   return store::StoreLock::acquire(out, cmd + " --force");
 }
 

@@ -12,6 +12,7 @@ namespace rodperc::cli {
 
 // InputError as above; `flag` names the option ("--out"), `cmd` the command. The returned lock
 // (not held when `out` does not exist) lives until the output has been renamed into place.
-store::StoreLock guard_output(const std::string& out, bool force, const std::string& cmd, const std::string& flag = "--out");
+store::StoreLock guard_output(const std::string& out, bool force, const std::string& cmd,
+                              const std::string& flag = "--out");
 
 }  // namespace rodperc::cli

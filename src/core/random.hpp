@@ -21,8 +21,9 @@ enum class StreamKind : std::uint64_t { Bed = 1, Rod = 2, ContactSample = 3 };
 class RandomStream {
  public:
   RandomStream(std::uint64_t seed, StreamKind kind, std::uint64_t key)
-      : state_(splitmix64_mix(splitmix64_mix(seed ^ 0x9e3779b97f4a7c15ULL) +
-                              splitmix64_mix(static_cast<std::uint64_t>(kind) * 0x632be59bd9b4e019ULL + key))) {}
+      : state_(splitmix64_mix(
+            splitmix64_mix(seed ^ 0x9e3779b97f4a7c15ULL) +
+            splitmix64_mix(static_cast<std::uint64_t>(kind) * 0x632be59bd9b4e019ULL + key))) {}
 
   std::uint64_t next_u64() {
     state_ += 0x9e3779b97f4a7c15ULL;

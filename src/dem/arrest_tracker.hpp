@@ -17,10 +17,10 @@
 namespace rodperc {
 
 struct ArrestResult {
-  double t_arrest_T = 0;   // first tick from which every later position is within eps of the last
-  double z_arrest_d_L = 0; // z at that tick
-  double rest_T = 0;       // t_last - t_arrest: how long the rod has been at rest at the end
-  bool unpaused = false;   // rested >= rest_time somewhere, then descended > unpause_descent
+  double t_arrest_T = 0;    // first tick from which every later position is within eps of the last
+  double z_arrest_d_L = 0;  // z at that tick
+  double rest_T = 0;        // t_last - t_arrest: how long the rod has been at rest at the end
+  bool unpaused = false;    // rested >= rest_time somewhere, then descended > unpause_descent
 };
 
 class ArrestTracker {

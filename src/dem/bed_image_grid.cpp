@@ -13,7 +13,9 @@ BedImageGrid::BedImageGrid(const Bed& bed) : bed_(bed) {
   if (!(b.Lx_d_L > 0 && b.Ly_d_L > 0 && b.Lz_d_L > 0)) throw InputError("bed box must be > 0");
   max_d_ = bed.max_diameter();
   // Cells of about one bed diameter: a rod's query touches ~3^3 cells.
-  auto cells = [&](double L) { return std::max(1, static_cast<int>(std::floor(L / std::max(max_d_, 0.5)))); };
+  auto cells = [&](double L) {
+    return std::max(1, static_cast<int>(std::floor(L / std::max(max_d_, 0.5))));
+  };
   nx_ = cells(b.Lx_d_L);
   ny_ = cells(b.Ly_d_L);
   nz_ = cells(b.Lz_d_L);
@@ -33,7 +35,8 @@ BedImageGrid::BedImageGrid(const Bed& bed) : bed_(bed) {
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_sphere_.resize(bed.size());
   std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < bed.size(); ++i) cell_sphere_[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
+  for (std::size_t i = 0; i < bed.size(); ++i)
+    cell_sphere_[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
 }
 
 namespace {

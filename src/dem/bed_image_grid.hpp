@@ -14,18 +14,23 @@ namespace rodperc {
 // centre has moved more than `skin` since the build (the bed is static): then every sphere
 // not listed is farther than contact.
 struct CandidateList {
-  std::vector<double> x, y, z;        // image centres [d_L], unwrapped coordinates
-  std::vector<double> reach;          // (d_S + d_j) / 2: contact when the distance is below
-  std::vector<double> reach2;         // reach^2
-  std::vector<std::int32_t> sphere;   // index into the bed
-  double r0[3] = {0, 0, 0};           // rod centre at build
-  double u0[3] = {0, 0, 1};           // rod axis at build
+  std::vector<double> x, y, z;       // image centres [d_L], unwrapped coordinates
+  std::vector<double> reach;         // (d_S + d_j) / 2: contact when the distance is below
+  std::vector<double> reach2;        // reach^2
+  std::vector<std::int32_t> sphere;  // index into the bed
+  double r0[3] = {0, 0, 0};          // rod centre at build
+  double u0[3] = {0, 0, 1};          // rod axis at build
   double skin = 0;
   std::int64_t builds = 0;
 
   std::size_t size() const { return x.size(); }
   void clear() {
-    x.clear(); y.clear(); z.clear(); reach.clear(); reach2.clear(); sphere.clear();
+    x.clear();
+    y.clear();
+    z.clear();
+    reach.clear();
+    reach2.clear();
+    sphere.clear();
   }
 };
 

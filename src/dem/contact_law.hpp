@@ -28,9 +28,9 @@ namespace rodperc {
 // LinearViscoelasticFrictionSpecies), docs/physics.md section 3.1. mu = 0 switches it off: the
 // integrator then runs the frictionless code path unchanged.
 //   xi    <- |xi| (xi - (xi.n) n) / |xi - (xi.n) n|   (the spring rotated into the tangent plane)
-//   xi    <- xi + v_t dt                              (v_t: tangential velocity of the contact point)
-//   F_t    = -k_t xi - gamma_t v_t
-//   |F_t| > mu |F_n|:  F_t <- mu |F_n| F_t / |F_t|,  xi <- -(F_t + gamma_t v_t) / k_t
+//   xi    <- xi + v_t dt                              (v_t: tangential velocity of the contact
+//   point) F_t    = -k_t xi - gamma_t v_t |F_t| > mu |F_n|:  F_t <- mu |F_n| F_t / |F_t|,  xi <-
+//   -(F_t + gamma_t v_t) / k_t
 // The last line keeps spring and dashpot consistent at the Coulomb limit (LAMMPS' rescaling of
 // the shear history): sliding leaves the spring at the length that gives the limiting force.
 struct TangentialSpringDashpot {

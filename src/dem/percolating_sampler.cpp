@@ -9,7 +9,8 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 }
 
-void PercolatingSampler::add(double t_T, const RodState& s, double theta_deg, const RodIntegrator& integ) {
+void PercolatingSampler::add(double t_T, const RodState& s, double theta_deg,
+                             const RodIntegrator& integ) {
   Sample smp;
   smp.t_T = t_T;
   smp.theta_bin = histogram_bin(theta_deg, 0, 90, kThetaBins);
@@ -40,10 +41,18 @@ void PercolatingSampler::commit_before(double t_arrest_T, std::uint64_t seed, st
     ps.vz_sum_by_theta_V[smp.theta_bin] += smp.v[2];
     const double vx = smp.v[0], vy = smp.v[1], vz = smp.v[2];
     const double v2 = vx * vx + vy * vy + vz * vz;
-    ps.v_sum[0] += vx; ps.v_sum[1] += vy; ps.v_sum[2] += vz;
-    ps.vv_sum[0] += vx * vx; ps.vv_sum[1] += vy * vy; ps.vv_sum[2] += vz * vz;
-    ps.vv_sum[3] += vx * vy; ps.vv_sum[4] += vx * vz; ps.vv_sum[5] += vy * vz;
-    ps.v2v_sum[0] += v2 * vx; ps.v2v_sum[1] += v2 * vy; ps.v2v_sum[2] += v2 * vz;
+    ps.v_sum[0] += vx;
+    ps.v_sum[1] += vy;
+    ps.v_sum[2] += vz;
+    ps.vv_sum[0] += vx * vx;
+    ps.vv_sum[1] += vy * vy;
+    ps.vv_sum[2] += vz * vz;
+    ps.vv_sum[3] += vx * vy;
+    ps.vv_sum[4] += vx * vz;
+    ps.vv_sum[5] += vy * vz;
+    ps.v2v_sum[0] += v2 * vx;
+    ps.v2v_sum[1] += v2 * vy;
+    ps.v2v_sum[2] += v2 * vz;
     ps.v4_sum += v2 * v2;
     const double erot = smp.erot;
     ps.omega2_sum += smp.w2;
@@ -51,10 +60,13 @@ void PercolatingSampler::commit_before(double t_arrest_T, std::uint64_t seed, st
     for (int c = 0; c < smp.contacts; ++c, ++ci) {
       ++ps.contact_angle_hist[contact_bins_[ci]];
       // Reservoir sampling (Algorithm R), per rod so that the sample is rank-independent.
-      const std::int64_t slot = seen < k ? seen : static_cast<std::int64_t>(rng.uniform() * static_cast<double>(seen + 1));
+      const std::int64_t slot =
+          seen < k ? seen
+                   : static_cast<std::int64_t>(rng.uniform() * static_cast<double>(seen + 1));
       ++seen;
       if (slot < k) {
-        if (static_cast<std::size_t>(3 * slot) >= reservoir_.size()) reservoir_.resize(3 * (slot + 1));
+        if (static_cast<std::size_t>(3 * slot) >= reservoir_.size())
+          reservoir_.resize(3 * (slot + 1));
         for (int a = 0; a < 3; ++a) reservoir_[3 * slot + a] = contact_n_[3 * ci + a];
       }
     }

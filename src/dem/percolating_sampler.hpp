@@ -31,8 +31,8 @@ class PercolatingSampler {
 
   // Adds the samples with t < t_arrest_T to `perc`, and this rod's bounded random sample of
   // contact points (stream (seed, ContactSample, rod)) to `contact_points`.
-  void commit_before(double t_arrest_T, std::uint64_t seed, std::int64_t rod, PercolatingStats& perc,
-                     std::vector<float>& contact_points);
+  void commit_before(double t_arrest_T, std::uint64_t seed, std::int64_t rod,
+                     PercolatingStats& perc, std::vector<float>& contact_points);
 
   std::size_t buffered_samples() const { return samples_.size(); }
 

@@ -9,10 +9,10 @@
 
 #include "core/error.hpp"
 #include "core/random.hpp"
-#include "dem/bed_image_grid.hpp"
-#include "dem/rod_integrator.hpp"
 #include "dem/arrest_tracker.hpp"
+#include "dem/bed_image_grid.hpp"
 #include "dem/percolating_sampler.hpp"
+#include "dem/rod_integrator.hpp"
 #include "dem/trap_detector.hpp"
 
 namespace rodperc {
@@ -34,8 +34,10 @@ void check_run_params(const RunParams& p) {
     throw InputError(os.str());
   };
   if (p.n_rods < 1 || p.n_rods > 100000000) bad("rods", p.n_rods, "need 1 <= rods <= 1e8");
-  if (!(p.t_end_T > 0) || !(p.t_end_T <= 1e7)) bad("t_end", p.t_end_T, "need 0 < t_end <= 1e7 (units of T)");
-  if (!(p.sample_dt_T > 0) || !(p.sample_dt_T <= p.t_end_T)) bad("sample_dt", p.sample_dt_T, "need 0 < sample_dt <= t_end");
+  if (!(p.t_end_T > 0) || !(p.t_end_T <= 1e7))
+    bad("t_end", p.t_end_T, "need 0 < t_end <= 1e7 (units of T)");
+  if (!(p.sample_dt_T > 0) || !(p.sample_dt_T <= p.t_end_T))
+    bad("sample_dt", p.sample_dt_T, "need 0 < sample_dt <= t_end");
   if (!(p.trap_window_T > 0)) bad("trap_window", p.trap_window_T, "need > 0");
   if (!(p.trap_threshold_V > 0)) bad("trap_threshold", p.trap_threshold_V, "need > 0");
   if (!(p.confirm_window_T >= 0)) bad("confirm_window", p.confirm_window_T, "need >= 0");
@@ -43,14 +45,18 @@ void check_run_params(const RunParams& p) {
   if (!(p.skin_d_L > 0) || p.skin_d_L > 1) bad("skin", p.skin_d_L, "need 0 < skin <= 1 d_L");
   if (p.contact_sample_per_rod < 0 || p.contact_sample_per_rod > 1000)
     bad("contact_sample_per_rod", p.contact_sample_per_rod, "need 0..1000");
-  if (!(p.max_overlap_fraction > 0)) bad("max_overlap_fraction", p.max_overlap_fraction, "need > 0");
-  if (!(p.drop_gap_d_L >= 0) || p.drop_gap_d_L > 1000) bad("drop_gap", p.drop_gap_d_L, "need 0 <= drop_gap <= 1000 d_L");
-  if (!(p.eps_arrest_d_L > 0) || p.eps_arrest_d_L > 10) bad("eps_arrest", p.eps_arrest_d_L, "need 0 < eps_arrest <= 10 d_L");
+  if (!(p.max_overlap_fraction > 0))
+    bad("max_overlap_fraction", p.max_overlap_fraction, "need > 0");
+  if (!(p.drop_gap_d_L >= 0) || p.drop_gap_d_L > 1000)
+    bad("drop_gap", p.drop_gap_d_L, "need 0 <= drop_gap <= 1000 d_L");
+  if (!(p.eps_arrest_d_L > 0) || p.eps_arrest_d_L > 10)
+    bad("eps_arrest", p.eps_arrest_d_L, "need 0 < eps_arrest <= 10 d_L");
   if (!(p.rest_time_T > 0)) bad("rest_time", p.rest_time_T, "need rest_time > 0 (units of T)");
   if (!(p.arrest_resolution_T > 0) || p.arrest_resolution_T > 0.01)
     bad("arrest_resolution", p.arrest_resolution_T, "need 0 < arrest_resolution <= 0.01 T");
   if (!(p.unpause_descent_d_L > 0)) bad("unpause_descent", p.unpause_descent_d_L, "need > 0 d_L");
-  if (p.trace_rods < 0 || p.trace_rods > 100000000) bad("trace_rods", p.trace_rods, "need 0 <= trace_rods <= 1e8");
+  if (p.trace_rods < 0 || p.trace_rods > 100000000)
+    bad("trace_rods", p.trace_rods, "need 0 <= trace_rods <= 1e8");
 }
 
 // theta in [0, 90] after folding u and -u; psi in [-180, 180] of the folded axis.
@@ -105,11 +111,13 @@ TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom) {
 
 RodGeometry task_geometry(const TaskInput& in) {
   check_run_params(in.run);
-  return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction, in.run.mass_model());
+  return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
+                             in.run.mass_model());
 }
 
 std::int64_t arrest_tick_steps(const RunParams& run, const RodGeometry& geom) {
-  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(run.arrest_resolution_T / geom.dt_T)));
+  return std::max<std::int64_t>(
+      1, static_cast<std::int64_t>(std::floor(run.arrest_resolution_T / geom.dt_T)));
 }
 
 RodState initial_rod_state(const PeriodicBox& box, const RodGeometry& geom, std::uint64_t seed,
@@ -139,8 +147,9 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
   res.input.n = g.n;
 
   const BedImageGrid grid(bed);
-  const DynamicsParams dyn = make_dynamics(g, in.material, rp.clip_attractive, rp.skin_d_L,
-                                           rp.max_overlap_fraction, rp.mu, rp.kt_ratio, rp.gammat_ratio);
+  const DynamicsParams dyn =
+      make_dynamics(g, in.material, rp.clip_attractive, rp.skin_d_L, rp.max_overlap_fraction, rp.mu,
+                    rp.kt_ratio, rp.gammat_ratio);
   const double dt = g.dt_T;
   const TaskSampling sampling = task_sampling(rp, g);
   const std::int64_t n_steps = sampling.n_steps;
@@ -169,7 +178,8 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     const std::int64_t rod = rod_begin + ir;
     RodResult& rr = res.rods[ir];
     for (double& a : rr.contact_polar_trap_deg) a = kNaN;
-    integ.reset(initial ? initial(rod) : initial_rod_state(bed.box, g, in.seed, rod, rp.drop_gap_d_L));
+    integ.reset(initial ? initial(rod)
+                        : initial_rod_state(bed.box, g, in.seed, rod, rp.drop_gap_d_L));
     TrapDetector td(dt, rp.trap_window_T, rp.confirm_window_T, thr);
     arrest.begin_rod();
     perc.begin_rod();
@@ -181,7 +191,8 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     const std::size_t trace_at = traced ? static_cast<std::size_t>(ir) * n_samples : 0;
     float* tx = traced ? &res.trace_x_d_L[trace_at] : nullptr;
     float* ty = traced ? &res.trace_y_d_L[trace_at] : nullptr;
-    float* tu[3] = {traced ? &res.trace_ux[trace_at] : nullptr, traced ? &res.trace_uy[trace_at] : nullptr,
+    float* tu[3] = {traced ? &res.trace_ux[trace_at] : nullptr,
+                    traced ? &res.trace_uy[trace_at] : nullptr,
                     traced ? &res.trace_uz[trace_at] : nullptr};
     auto sample = [&](int j) {
       const RodState& s = integ.state();
@@ -196,7 +207,8 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
         for (int c = 0; c < 3; ++c) tu[c][j] = static_cast<float>(s.u[c]);
       }
       const double t_s = static_cast<double>(j * sample_steps) * dt;
-      if (rr.entry_time_T >= 0 && rr.inst_trap_time_T < 0 && s.r[2] < 0 && std::fabs(s.v[2]) < thr) {
+      if (rr.entry_time_T >= 0 && rr.inst_trap_time_T < 0 && s.r[2] < 0 &&
+          std::fabs(s.v[2]) < thr) {
         rr.inst_trap_time_T = t_s;
         rr.inst_trap_depth_d_L = -s.r[2];
       }
@@ -208,7 +220,8 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     sample(0);
     arrest.record(0.0, integ.state().r);
     // Elastic energy included: a rod started (or sampled) inside a contact is not a runaway.
-    const double energy0 = integ.kinetic_energy() + g.M_m_L * integ.state().r[2] + integ.elastic_energy();
+    const double energy0 =
+        integ.kinetic_energy() + g.M_m_L * integ.state().r[2] + integ.elastic_energy();
     std::int64_t step = 0;
     std::int64_t to_sample = sample_steps;  // countdowns: no integer division in the step loop
     std::int64_t to_tick = tick_steps;
@@ -258,10 +271,11 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
         if (!finite_state(s) || energy > energy0 + kEnergyGrowthLimit * g.M_m_L) {
           failed = true;
           std::ostringstream os;
-          os << "rod " << rod << " at t = " << static_cast<double>(step) * dt << " T: "
-             << (finite_state(s) ? "mechanical energy grew by " : "non-finite state")
+          os << "rod " << rod << " at t = " << static_cast<double>(step) * dt
+             << " T: " << (finite_state(s) ? "mechanical energy grew by " : "non-finite state")
              << (finite_state(s) ? (energy - energy0) / g.M_m_L : 0.0)
-             << (finite_state(s) ? " M g d_L (runaway: time step too large, dt_fraction = " : " (dt_fraction = ")
+             << (finite_state(s) ? " M g d_L (runaway: time step too large, dt_fraction = "
+                                 : " (dt_fraction = ")
              << rp.dt_fraction << ")";
           why = os.str();
           break;

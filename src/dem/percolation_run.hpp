@@ -14,8 +14,8 @@
 
 namespace rodperc {
 
-// docs/physics.md section 6: centre at z = drop_gap + l/2 (drop_gap = 1 d_L), uniform x, y over the box, isotropic axis,
-// at rest. Draws from the stream (seed, rod) only.
+// docs/physics.md section 6: centre at z = drop_gap + l/2 (drop_gap = 1 d_L), uniform x, y over the
+// box, isotropic axis, at rest. Draws from the stream (seed, rod) only.
 RodState initial_rod_state(const PeriodicBox& box, const RodGeometry& geom, std::uint64_t seed,
                            std::int64_t rod, double drop_gap_d_L = 1.0);
 

@@ -15,7 +15,8 @@ DynamicsParams make_dynamics(const RodGeometry& geom, const Material& mat, bool 
     throw InputError("mu = " + std::to_string(mu) + " is invalid: need a finite mu >= 0");
   if (mu > 0) {
     if (!(kt_ratio > 0) || !std::isfinite(kt_ratio))
-      throw InputError("kt_ratio = " + std::to_string(kt_ratio) + " is invalid: need k_t / k_n > 0");
+      throw InputError("kt_ratio = " + std::to_string(kt_ratio) +
+                       " is invalid: need k_t / k_n > 0");
     if (!(gammat_ratio >= 0) || !std::isfinite(gammat_ratio))
       throw InputError("gammat_ratio = " + std::to_string(gammat_ratio) +
                        " is invalid: need gamma_t / gamma_n >= 0");
@@ -24,7 +25,8 @@ DynamicsParams make_dynamics(const RodGeometry& geom, const Material& mat, bool 
   p.gravity = 1.0;
   p.dt_T = geom.dt_T;
   if (!(skin_d_L > 0) || skin_d_L > 1.0)
-    throw InputError("skin_d_L = " + std::to_string(skin_d_L) + " is invalid: need 0 < skin <= 1 d_L");
+    throw InputError("skin_d_L = " + std::to_string(skin_d_L) +
+                     " is invalid: need 0 < skin <= 1 d_L");
   p.skin_d_L = skin_d_L;
   p.max_overlap_d_L = max_overlap_fraction * geom.d_S_d_L;
   return p;
@@ -94,20 +96,23 @@ void RodIntegrator::plan_free_flight(double min_clearance) {
   // In free flight omega is constant and v changes by gravity only, so after a time tau every
   // constituent has moved at most (|v| + h |omega|) tau + g tau^2 / 2.
   double speed = std::sqrt(s_.v[0] * s_.v[0] + s_.v[1] * s_.v[1] + s_.v[2] * s_.v[2]) +
-                       half_axis_ * std::sqrt(s_.w[0] * s_.w[0] + s_.w[1] * s_.w[1] + s_.w[2] * s_.w[2]);
+                 half_axis_ * std::sqrt(s_.w[0] * s_.w[0] + s_.w[1] * s_.w[1] + s_.w[2] * s_.w[2]);
   const double g = std::fabs(p_.gravity);
   speed += g * p_.dt_T;  // the half-step velocity lags the end-of-step one by g dt / 2
   const double tau = g > 0 ? 2.0 * budget / (speed + std::sqrt(speed * speed + 2.0 * g * budget))
                            : (speed > 0 ? budget / speed : 1e6);
   // One step less than the bound: the position is updated before the next force evaluation.
-  free_steps_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::min(tau / p_.dt_T, 1e6)) - 1);
+  free_steps_ =
+      std::max<std::int64_t>(0, static_cast<std::int64_t>(std::min(tau / p_.dt_T, 1e6)) - 1);
 }
 
 void RodIntegrator::rebuild_if_needed() {
   // A constituent centre moves by at most |dr| + h |du|; the list is exact while that stays
   // below the skin. Testing each half against skin/2 avoids two square roots per step.
-  const double dr0 = s_.r[0] - cand_.r0[0], dr1 = s_.r[1] - cand_.r0[1], dr2 = s_.r[2] - cand_.r0[2];
-  const double du0 = s_.u[0] - cand_.u0[0], du1 = s_.u[1] - cand_.u0[1], du2 = s_.u[2] - cand_.u0[2];
+  const double dr0 = s_.r[0] - cand_.r0[0], dr1 = s_.r[1] - cand_.r0[1],
+               dr2 = s_.r[2] - cand_.r0[2];
+  const double du0 = s_.u[0] - cand_.u0[0], du1 = s_.u[1] - cand_.u0[1],
+               du2 = s_.u[2] - cand_.u0[2];
   const double half = 0.5 * p_.skin_d_L;
   const double lim2 = half * half;
   if (dr0 * dr0 + dr1 * dr1 + dr2 * dr2 > lim2 ||
@@ -174,13 +179,18 @@ void RodIntegrator::compute_forces() {
       max_alpha = std::max(max_alpha, alpha);
     }
   }
-  F_[0] = Fx; F_[1] = Fy; F_[2] = Fz;
-  T_[0] = Tx; T_[1] = Ty; T_[2] = Tz;
+  F_[0] = Fx;
+  F_[1] = Fy;
+  F_[2] = Fz;
+  T_[0] = Tx;
+  T_[1] = Ty;
+  T_[2] = Tz;
   contacts_ = contacts;
   max_alpha_ = max_alpha;
   if (contacts == 0 && p_.skip_free_flight) {
     // Clearance of the nearest candidate: sqrt(d^2) - reach, with d^2 = clear2 + reach^2.
-    const double clearance = nc ? std::sqrt(min_clear2 + reach2[min_i]) - cand_.reach[min_i] : 1e300;
+    const double clearance =
+        nc ? std::sqrt(min_clear2 + reach2[min_i]) - cand_.reach[min_i] : 1e300;
     plan_free_flight(clearance);
   } else {
     free_steps_ = 0;
@@ -276,7 +286,8 @@ void RodIntegrator::gather_keeping_history() {
       const std::size_t idx = i * n_ + k;
       if (stamp_[idx] != eval_) continue;
       const double* xi = &hist_[3 * idx];
-      saved_.push_back({cand_.sphere[i], k, cand_.x[i], cand_.y[i], cand_.z[i], {xi[0], xi[1], xi[2]}});
+      saved_.push_back(
+          {cand_.sphere[i], k, cand_.x[i], cand_.y[i], cand_.z[i], {xi[0], xi[1], xi[2]}});
     }
   grid_.gather(s_.r, s_.u, half_axis_, d_S_, p_.skin_d_L, cand_);
   const std::size_t m = cand_.size();
@@ -286,7 +297,8 @@ void RodIntegrator::gather_keeping_history() {
   for (const SavedSpring& sv : saved_) {
     for (std::size_t i = 0; i < m; ++i) {
       if (cand_.sphere[i] != sv.sphere || std::fabs(cand_.x[i] - sv.x) > kSameImage_d_L ||
-          std::fabs(cand_.y[i] - sv.y) > kSameImage_d_L || std::fabs(cand_.z[i] - sv.z) > kSameImage_d_L)
+          std::fabs(cand_.y[i] - sv.y) > kSameImage_d_L ||
+          std::fabs(cand_.z[i] - sv.z) > kSameImage_d_L)
         continue;
       const std::size_t idx = i * n_ + sv.k;
       for (int c = 0; c < 3; ++c) hist_[3 * idx + c] = sv.xi[c];
@@ -403,14 +415,21 @@ void RodIntegrator::compute_forces_friction(bool update_history) {
       max_alpha = std::max(max_alpha, alpha);
     }
   }
-  F_[0] = Fx; F_[1] = Fy; F_[2] = Fz;
-  T_[0] = Tx; T_[1] = Ty; T_[2] = Tz;
-  Ft_[0] = Ftx; Ft_[1] = Fty; Ft_[2] = Ftz;
+  F_[0] = Fx;
+  F_[1] = Fy;
+  F_[2] = Fz;
+  T_[0] = Tx;
+  T_[1] = Ty;
+  T_[2] = Tz;
+  Ft_[0] = Ftx;
+  Ft_[1] = Fty;
+  Ft_[2] = Ftz;
   contacts_ = contacts;
   sliding_ = sliding;
   max_alpha_ = max_alpha;
   if (contacts == 0 && p_.skip_free_flight) {
-    const double clearance = nc ? std::sqrt(min_clear2 + reach2[min_i]) - cand_.reach[min_i] : 1e300;
+    const double clearance =
+        nc ? std::sqrt(min_clear2 + reach2[min_i]) - cand_.reach[min_i] : 1e300;
     plan_free_flight(clearance);  // |omega| bounds h |omega_perp|, constant in free flight
   } else {
     free_steps_ = 0;

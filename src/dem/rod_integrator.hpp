@@ -1,6 +1,6 @@
 #pragma once
-// One rod against a frozen bed: contact forces and the symplectic step (docs/physics.md sections 3, 4).
-// The hot loop works on plain arrays (the rod's CandidateList) and allocates nothing: the
+// One rod against a frozen bed: contact forces and the symplectic step (docs/physics.md sections 3,
+// 4). The hot loop works on plain arrays (the rod's CandidateList) and allocates nothing: the
 // candidate vectors keep their capacity between rebuilds.
 #include <array>
 #include <cmath>
@@ -19,10 +19,10 @@ struct DynamicsParams {
   // mu = 0 (the default): frictionless, the axis-perpendicular rotation of docs/physics.md
   // section 4. mu > 0: the tangential law and the full rigid-body rotation of sections 3.1, 4.1.
   TangentialSpringDashpot tangential;
-  double gravity = 1.0;   // in units of g (1 in a real run; 0 for isolated collision tests)
+  double gravity = 1.0;  // in units of g (1 in a real run; 0 for isolated collision tests)
   double dt_T = 0;
   double skin_d_L = 0.08;
-  double max_overlap_d_L = 0;  // runaway overlap: the step reports failure beyond it
+  double max_overlap_d_L = 0;    // runaway overlap: the step reports failure beyond it
   bool skip_free_flight = true;  // skip the contact search while no contact can begin
 };
 
@@ -35,10 +35,10 @@ DynamicsParams make_dynamics(const RodGeometry& geom, const Material& mat, bool 
 // A contact of constituent k with a candidate bed-sphere image.
 struct Contact {
   int constituent;
-  int candidate;   // slot in the candidate list (one image of one bed sphere)
-  int sphere;      // bed sphere index
-  double n[3];     // unit normal from the bed sphere centre to the constituent centre
-  double alpha;    // overlap [d_L]
+  int candidate;  // slot in the candidate list (one image of one bed sphere)
+  int sphere;     // bed sphere index
+  double n[3];    // unit normal from the bed sphere centre to the constituent centre
+  double alpha;   // overlap [d_L]
 };
 
 class RodIntegrator {
@@ -210,7 +210,8 @@ void RodIntegrator::for_each_contact(F&& f) const {
       const double d2 = ex * ex + ey * ey + ez * ez;
       if (d2 >= cand_.reach2[i]) continue;
       const double d = std::sqrt(d2);
-      Contact c{k, static_cast<int>(i), cand_.sphere[i], {ex / d, ey / d, ez / d}, cand_.reach[i] - d};
+      Contact c{
+          k, static_cast<int>(i), cand_.sphere[i], {ex / d, ey / d, ez / d}, cand_.reach[i] - d};
       f(c);
     }
   }

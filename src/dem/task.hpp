@@ -15,25 +15,25 @@ struct RunParams {
   int n_rods = 1000;
   double t_end_T = 200.0;
   double sample_dt_T = 0.05;
-  double dt_fraction = 1.0 / 50.0;      // dt = t_c * dt_fraction
-  double trap_window_T = 1.2;           // window of the mean |v_z| criterion
-  double trap_threshold_V = 2.2e-4;     // |v_z| threshold
-  double confirm_window_T = 5.0;        // whole-motion confirmation before freezing
-  double percolating_vz_V = 2.2e-2;     // |v_z| above this (and below z = -d_L) = percolating
-  double percolating_depth_d_L = 1.0;   // centre of mass below z = -this
-  bool clip_attractive = false;         // clip the spring-dashpot force at zero
-  double skin_d_L = 0.08;               // candidate-list skin
-  int contact_sample_per_rod = 8;       // bounded random sample of contact points, per rod
-  double max_overlap_fraction = 0.5;    // overlap / d_S beyond which the task fails (runaway)
-  double drop_gap_d_L = 1.0;            // initial centre height z = drop_gap + l/2
+  double dt_fraction = 1.0 / 50.0;     // dt = t_c * dt_fraction
+  double trap_window_T = 1.2;          // window of the mean |v_z| criterion
+  double trap_threshold_V = 2.2e-4;    // |v_z| threshold
+  double confirm_window_T = 5.0;       // whole-motion confirmation before freezing
+  double percolating_vz_V = 2.2e-2;    // |v_z| above this (and below z = -d_L) = percolating
+  double percolating_depth_d_L = 1.0;  // centre of mass below z = -this
+  bool clip_attractive = false;        // clip the spring-dashpot force at zero
+  double skin_d_L = 0.08;              // candidate-list skin
+  int contact_sample_per_rod = 8;      // bounded random sample of contact points, per rod
+  double max_overlap_fraction = 0.5;   // overlap / d_S beyond which the task fails (runaway)
+  double drop_gap_d_L = 1.0;           // initial centre height z = drop_gap + l/2
   // Arrest (docs/physics.md section 8): the centre stays within eps_arrest of its final
   // position from t_arrest on; positions are checked every arrest_resolution (not the stored
   // sample interval). Caged: not trapped but at rest for rest_time at the end of the run.
   double eps_arrest_d_L = 0.05;
   double rest_time_T = 10.0;
   double arrest_resolution_T = 0.01;
-  double unpause_descent_d_L = 0.5;     // descent after a rest of rest_time that counts as unpaused
-  bool mass_sum_of_spheres = false;     // MassModel: default uniform cylinder
+  double unpause_descent_d_L = 0.5;  // descent after a rest of rest_time that counts as unpaused
+  bool mass_sum_of_spheres = false;  // MassModel: default uniform cylinder
   bool inertia_sum_of_spheres = false;
   // Full trajectories (unwrapped x, y and the axis u per sample) for the rods with index <
   // trace_rods; 0 for none (the campaign default: 20 bytes per traced sample in the store).
@@ -63,20 +63,20 @@ constexpr int kMaxZ = 16;              // contacts at trap above this are counte
 constexpr int kTrapContactSlots = 16;  // contact polar angles stored per trapped rod
 
 struct RodResult {
-  std::uint8_t trapped = 0;       // confirmed (or still stopped at the end of the run)
-  double trap_time_T = -1;        // start of the trap window; -1 if not trapped
-  double trap_depth_d_L = 0;      // -z at the start of the trap window
-  std::int32_t Z_trap = 0;        // constituent-bed-sphere contacts at trap
-  std::int32_t distinct_trap = 0; // distinct bed spheres touched at trap
-  double theta_trap_deg = 0;      // polar angle of the axis, folded to [0, 90]
-  double psi_trap_deg = 0;        // azimuth, [-180, 180]
+  std::uint8_t trapped = 0;        // confirmed (or still stopped at the end of the run)
+  double trap_time_T = -1;         // start of the trap window; -1 if not trapped
+  double trap_depth_d_L = 0;       // -z at the start of the trap window
+  std::int32_t Z_trap = 0;         // constituent-bed-sphere contacts at trap
+  std::int32_t distinct_trap = 0;  // distinct bed spheres touched at trap
+  double theta_trap_deg = 0;       // polar angle of the axis, folded to [0, 90]
+  double psi_trap_deg = 0;         // azimuth, [-180, 180]
   double contact_polar_trap_deg[kTrapContactSlots];  // first Z_trap entries valid, NaN padded
-  double entry_time_T = -1;       // centre of mass first crosses z = 0; -1 if never
-  double inst_trap_time_T = -1;   // paper's instantaneous criterion: first |v_z| < threshold in bed
+  double entry_time_T = -1;      // centre of mass first crosses z = 0; -1 if never
+  double inst_trap_time_T = -1;  // paper's instantaneous criterion: first |v_z| < threshold in bed
   double inst_trap_depth_d_L = 0;
-  std::int32_t false_stops = 0;   // window criterion met, then moved on
+  std::int32_t false_stops = 0;  // window criterion met, then moved on
   double final_z_d_L = 0;
-  std::uint8_t frozen = 0;        // confirmed and no longer integrated
+  std::uint8_t frozen = 0;  // confirmed and no longer integrated
   // Arrest (docs/physics.md section 8), defined for every rod (a rod resting on top of the bed
   // too: its arrest depth is negative).
   double arrest_time_T = -1;      // from then on within eps_arrest of the final position
@@ -102,7 +102,7 @@ struct PercolatingStats {
   // Raw moments of v (units V) and of the rotational energy (units m_L g d_L), so that
   // K_rot/K_tra about the mean velocity follows exactly (docs/physics.md section 8).
   double v_sum[3] = {};
-  double vv_sum[6] = {};  // xx, yy, zz, xy, xz, yz
+  double vv_sum[6] = {};   // xx, yy, zz, xy, xz, yz
   double v2v_sum[3] = {};  // |v|^2 v
   double v4_sum = 0;       // |v|^4
   double omega2_sum = 0;   // |omega|^2, units 1/T^2
@@ -130,8 +130,8 @@ struct TaskResult {
   int n_trace = 0;
   std::vector<float> trace_x_d_L, trace_y_d_L, trace_ux, trace_uy, trace_uz;
 
-  std::int64_t steps = 0;         // time steps taken
-  std::int64_t rod_steps = 0;     // rod-steps integrated (frozen rods excluded)
+  std::int64_t steps = 0;      // time steps taken
+  std::int64_t rod_steps = 0;  // rod-steps integrated (frozen rods excluded)
   double t_reached_T = 0;
   double wall_s = 0;
   std::int64_t kinetic_stats_samples = 0;

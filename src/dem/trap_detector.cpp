@@ -11,7 +11,8 @@ TrapDetector::TrapDetector(double dt_T, double trap_window_T, double confirm_win
                            double threshold_V)
     : dt_(dt_T), threshold_(threshold_V) {
   if (!(dt_T > 0) || !(trap_window_T > 0) || !(confirm_window_T >= 0) || !(threshold_V > 0))
-    throw InputError("trap detector: dt, trap_window_T and threshold must be > 0, confirm_window_T >= 0");
+    throw InputError(
+        "trap detector: dt, trap_window_T and threshold must be > 0, confirm_window_T >= 0");
   bin_steps_ = std::max(1, static_cast<int>(std::lround(trap_window_T / dt_T / kBinsPerWindow)));
   confirm_steps_ = std::max<std::int64_t>(1, std::llround(confirm_window_T / dt_T));
 }

@@ -49,7 +49,9 @@ class TrapDetector {
   double stop_time_T() const { return static_cast<double>(stop_step_ - 1) * dt_; }
   double stop_depth_d_L() const { return -stop_z_; }
   std::int32_t false_stops() const { return false_stops_; }
-  std::int64_t window_steps() const { return static_cast<std::int64_t>(bin_steps_) * kBinsPerWindow; }
+  std::int64_t window_steps() const {
+    return static_cast<std::int64_t>(bin_steps_) * kBinsPerWindow;
+  }
 
  private:
   void close_bin(std::int64_t step, double z_d_L);
@@ -61,7 +63,7 @@ class TrapDetector {
   double bin_sum_ = 0;
   int bin_fill_ = 0;
   std::array<double, kBinsPerWindow> sums_{};
-  std::array<double, kBinsPerWindow> z_start_{};      // z at the start of each bin
+  std::array<double, kBinsPerWindow> z_start_{};  // z at the start of each bin
   std::array<std::int64_t, kBinsPerWindow> step_start_{};
   int bins_seen_ = 0;
   int head_ = 0;  // ring position of the oldest bin once full

@@ -35,8 +35,8 @@ RodGeometry RodGeometry::from_Lstar(double R, double Lstar, int n, const Materia
   return from_A(R, Lstar * R, n, mat, dt_fraction, mass);
 }
 
-RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
-                                double dt_fraction, MassModel mass) {
+RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat, double dt_fraction,
+                                MassModel mass) {
   if (!std::isfinite(R) || !(R > 1.0)) {
     std::ostringstream os;
     os << "size ratio R = " << R << " is invalid: R must be finite and > 1";
@@ -57,8 +57,8 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
   }
   if (n == 1 && std::fabs(A - 1.0) > kATolerance) {
     std::ostringstream os;
-    os << "n = 1 " << describe(R, A, n)
-       << " is a sphere and requires A = 1 (L* = 1/R = " << 1.0 / R << ")";
+    os << "n = 1 " << describe(R, A, n) << " is a sphere and requires A = 1 (L* = 1/R = " << 1.0 / R
+       << ")";
     throw InputError(os.str());
   }
   if (n >= 2 && !(A > 1.0 + kATolerance && A <= n + kATolerance)) {
@@ -69,7 +69,8 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
   }
   if (!std::isfinite(dt_fraction) || !(dt_fraction > 0.0) || dt_fraction > 100.0) {
     std::ostringstream os;
-    os << "dt_fraction = " << dt_fraction << " is invalid: need 0 < dt_fraction <= 100 (t_c/50 = 0.02 is the default)";
+    os << "dt_fraction = " << dt_fraction
+       << " is invalid: need 0 < dt_fraction <= 100 (t_c/50 = 0.02 is the default)";
     throw InputError(os.str());
   }
   if (n >= 2) A = std::fmin(A, static_cast<double>(n));
@@ -93,7 +94,7 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat,
   if (n == 1) {
     g.M_g = m_S;
     g.I_perp_g_cm2 = 0.1 * m_S * d_S_cm * d_S_cm;  // solid sphere; irrelevant (no torque)
-    g.I_par_g_cm2 = g.I_perp_g_cm2;                  // the same about every axis
+    g.I_par_g_cm2 = g.I_perp_g_cm2;                // the same about every axis
   } else {
     const double M_cyl = std::numbers::pi * d_S_cm * d_S_cm * l_cm * mat.rho_g_cm3 / 4.0;
     g.M_g = mass.mass_sum_of_spheres ? n * m_S : M_cyl;

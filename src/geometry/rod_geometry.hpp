@@ -25,16 +25,16 @@ struct RodGeometry {
   double Lstar;       // l / d_L = A / R
   int n;              // constituent spheres
 
-  double d_S_d_L;      // constituent diameter
-  double l_d_L;        // end-to-end length
-  double delta_d_L;    // overlap of neighbouring constituents (0 for n = 1)
-  double half_axis_d_L;  // distance from centre to the outermost constituent centre
+  double d_S_d_L;                   // constituent diameter
+  double l_d_L;                     // end-to-end length
+  double delta_d_L;                 // overlap of neighbouring constituents (0 for n = 1)
+  double half_axis_d_L;             // distance from centre to the outermost constituent centre
   std::vector<double> offsets_d_L;  // s_k along u from the centre of mass
 
   MassModel mass_model;
-  double M_g;            // uniform cylinder (n >= 2, default) or sphere (n = 1)
-  double I_perp_g_cm2;   // about an axis through the centre, perpendicular to u
-  double M_m_L;          // M in units of m_L
+  double M_g;              // uniform cylinder (n >= 2, default) or sphere (n = 1)
+  double I_perp_g_cm2;     // about an axis through the centre, perpendicular to u
+  double M_m_L;            // M in units of m_L
   double I_perp_m_L_d_L2;  // I_perp in m_L d_L^2
   // About the axis u (used only with friction, docs/physics.md section 4.1): M_cyl d_S^2 / 8
   // for the uniform cylinder, n m_S d_S^2 / 10 for the sum of spheres (and the sphere).

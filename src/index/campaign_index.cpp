@@ -41,7 +41,8 @@ std::vector<Group> make_groups(const std::vector<const Item*>& tasks, bool by_n,
   return out;
 }
 
-Table group_table(const std::string& name, const std::string& desc, bool per_task, bool curves, const IndexParams& p) {
+Table group_table(const std::string& name, const std::string& desc, bool per_task, bool curves,
+                  const IndexParams& p) {
   Table t;
   t.name = name;
   t.description = desc;
@@ -51,8 +52,8 @@ Table group_table(const std::string& name, const std::string& desc, bool per_tas
   return t;
 }
 
-void append_groups(Table& t, const std::vector<Group>& groups, bool per_task, bool curves, bool with_n,
-                   const IndexParams& p, std::vector<Unfitted>& unfitted) {
+void append_groups(Table& t, const std::vector<Group>& groups, bool per_task, bool curves,
+                   bool with_n, const IndexParams& p, std::vector<Unfitted>& unfitted) {
   for (const Group& g : groups) {
     std::string key = key_of(g, with_n || per_task);
     if (per_task)
@@ -86,7 +87,8 @@ const Table* StoreIndex::find(const std::string& name) const {
   return nullptr;
 }
 
-StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load, const IndexParams& p) {
+StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load,
+                       const IndexParams& p) {
   StoreIndex idx;
   idx.params = p;
   Table ex;
@@ -127,12 +129,15 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
   });
   Table tasks = group_table("tasks", "per finished task", true, false, p);
   Table gn = group_table("groups_n", "per (R, L*, n), pooled over seeds", false, true, p);
-  Table gr = group_table("groups", "per (R, L*), pooled over seeds, at the paper's n when present", false, true, p);
+  Table gr = group_table("groups", "per (R, L*), pooled over seeds, at the paper's n when present",
+                         false, true, p);
   gr.add("n_series", K::I64, "1", "values of n with tasks at this (R, L*) (rows of groups_n)");
   gr.add("vp_n_chi2_dof", K::F64, "1",
-         "n-independence of v_p: chi2/dof of the groups_n values about their weighted mean (NaN: one n)");
+         "n-independence of v_p: chi2/dof of the groups_n values about their weighted mean (NaN: "
+         "one n)");
   gr.add("lambda_n_chi2_dof", K::F64, "1", "the same for lambda");
-  std::vector<Unfitted> task_unfitted, gn_unfitted;  // per-task misses are expected (few rods): listed last
+  std::vector<Unfitted> task_unfitted,
+      gn_unfitted;  // per-task misses are expected (few rods): listed last
   for (auto& s : supers) {
     std::stable_sort(s.begin(), s.end(), [](const IndexTask* a, const IndexTask* b) {
       return a->n != b->n ? a->n < b->n : a->row < b->row;
@@ -145,10 +150,11 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     // not be pooled into one lambda or v_p (issue 14; grouping by mu is future work).
     for (const TaskResult& r : results)
       if (r.input.run.mu != results.front().input.run.mu)
-        throw InputError("the index groups tasks by (R, L*) only, and R = " + num(r.geometry.size_ratio) +
-                         ", L* = " + num(r.geometry.Lstar) + " has tasks with mu = " +
-                         num(results.front().input.run.mu) + " and mu = " + num(r.input.run.mu) +
-                         ": index one friction coefficient per store");
+        throw InputError(
+            "the index groups tasks by (R, L*) only, and R = " + num(r.geometry.size_ratio) +
+            ", L* = " + num(r.geometry.Lstar) +
+            " has tasks with mu = " + num(results.front().input.run.mu) +
+            " and mu = " + num(r.input.run.mu) + ": index one friction coefficient per store");
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (results[i].rods.empty()) {
         exclude(*s[i], "done (no rods)");
@@ -240,7 +246,8 @@ StoreIndex build_index(const std::vector<TaskResult>& results, const IndexParams
     t.n = results[i].geometry.n;
     tasks.push_back(t);
   }
-  return build_index(tasks, [&](const IndexTask& t) { return results[static_cast<std::size_t>(t.row)]; }, p);
+  return build_index(
+      tasks, [&](const IndexTask& t) { return results[static_cast<std::size_t>(t.row)]; }, p);
 }
 
 }  // namespace rodperc::index

@@ -1,5 +1,6 @@
 #pragma once
-// The index of a campaign (docs/physics.md section 8; the layout and every definition: docs/index.md).
+// The index of a campaign (docs/physics.md section 8; the layout and every definition:
+// docs/index.md).
 //
 //   std::vector<index::IndexTask> tasks = ...;           // every row: its result when finished
 //   index::StoreIndex idx = index::build_index(tasks);   // the tables
@@ -34,7 +35,7 @@ namespace rodperc::index {
 constexpr int kIndexVersion = 2;
 
 struct IndexParams {
-  double R_p = 4.5;          // collapse v_p / sqrt(R - R_p)
+  double R_p = 4.5;  // collapse v_p / sqrt(R - R_p)
   // Pore-throat threshold sqrt(3)/(2 - sqrt(3)): at R <= R_t spheres trap too, every length
   // traps and no critical length bounds a passing regime, so L*_c is fitted only above it.
   double R_t = 1.7320508075688772 / (2 - 1.7320508075688772);
@@ -44,17 +45,18 @@ struct IndexParams {
   PercolationVelocityParams vp;
   StoppingParams stop;             // the model fit (s_d_model)
   StoppingSpeedParams stop_speed;  // the primary s_d
-  int max_curve_points = 400;  // z_bar(tau) and the aligned stopping curve: at most this many points
-  int trapfrac_points = 101;   // N_trap(D)/N on this many depths from 0 to the deepest trap
+  int max_curve_points =
+      400;                    // z_bar(tau) and the aligned stopping curve: at most this many points
+  int trapfrac_points = 101;  // N_trap(D)/N on this many depths from 0 to the deepest trap
 };
 
 // One row of the store's task table, as the index sees it.
 struct IndexTask {
   int row = 0;
   std::string id;
-  std::string state = "done";   // "done", "failed", "pending", "corrupt": only "done" is indexed
-  std::string detail;           // failure / corruption reason
-  double R = 0, Lstar = 0;      // grouping keys (L* rounded as in /tasks/Lstar)
+  std::string state = "done";  // "done", "failed", "pending", "corrupt": only "done" is indexed
+  std::string detail;          // failure / corruption reason
+  double R = 0, Lstar = 0;     // grouping keys (L* rounded as in /tasks/Lstar)
   int n = 0;
 };
 
@@ -74,7 +76,8 @@ struct StoreIndex {
 };
 
 // Loads the tasks of one (R, L*) at a time (memory: one group's trajectories).
-StoreIndex build_index(const std::vector<IndexTask>& tasks, const TaskLoader& load, const IndexParams& p = {});
+StoreIndex build_index(const std::vector<IndexTask>& tasks, const TaskLoader& load,
+                       const IndexParams& p = {});
 // In-memory results (tests): task i is row i, every one done.
 StoreIndex build_index(const std::vector<TaskResult>& results, const IndexParams& p = {});
 
@@ -82,6 +85,7 @@ StoreIndex build_index(const std::vector<TaskResult>& results, const IndexParams
 // fraction of counts in bin k over (cos theta_k - cos theta_{k+1}); 1 for an isotropic axis
 // folded to [0, 90], 1/2 for isotropic points on a sphere over [0, 180] (the paper's
 // normalisation, integral of P over [0, pi] = 1). NaN when the histogram is empty.
-std::vector<double> density_over_sin(const std::vector<std::int64_t>& hist, double lo_deg, double hi_deg);
+std::vector<double> density_over_sin(const std::vector<std::int64_t>& hist, double lo_deg,
+                                     double hi_deg);
 
 }  // namespace rodperc::index

@@ -13,7 +13,8 @@ using K = Column::Kind;
 Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfitted>& unfitted) {
   Table t;
   t.name = "critical";
-  t.description = "per R: critical trapping length L*_c and prefactor c from lambda/d_L = c/(L* - L*_c)";
+  t.description =
+      "per R: critical trapping length L*_c and prefactor c from lambda/d_L = c/(L* - L*_c)";
   t.key_columns = {"R"};
   t.add("R", K::F64, "1", "size ratio");
   t.add("groups", K::I64, "1", "(R, L*) groups at this R");
@@ -60,7 +61,8 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
     if (Rs[k] <= p.R_t) {
       f.points = static_cast<int>(x.size());
       f.reason = "R = " + num(Rs[k]) + " <= R_t = " + num(p.R_t) +
-                 ": spheres trap too, so every length traps and no critical length bounds a passing regime";
+                 ": spheres trap too, so every length traps and no critical length bounds a "
+                 "passing regime";
       f.Lstar_c = f.Lstar_c_err = f.c = f.c_err = kNaN;
     } else {
       f = fit_critical_length(x, y, e, p.critical);

@@ -1,7 +1,7 @@
+#include "index/group_rows.hpp"
+
 #include <algorithm>
 #include <limits>
-
-#include "index/group_rows.hpp"
 
 namespace rodperc::index::detail {
 
@@ -19,7 +19,9 @@ std::string join_ints(const std::set<long long>& v) {
   return s;
 }
 
-std::vector<double> as_double(const std::vector<int>& v) { return std::vector<double>(v.begin(), v.end()); }
+std::vector<double> as_double(const std::vector<int>& v) {
+  return std::vector<double>(v.begin(), v.end());
+}
 
 template <class T>
 std::vector<T> decimate(const std::vector<T>& v, std::size_t every) {
@@ -30,17 +32,19 @@ std::vector<T> decimate(const std::vector<T>& v, std::size_t every) {
 }
 
 struct Trapping {
-  std::vector<double> arrest_d, free_d;  // arrest depths of the arrested rods, final depths of the others
+  std::vector<double> arrest_d,
+      free_d;  // arrest depths of the arrested rods, final depths of the others
   TrapLengthFit lf;
   std::int64_t N = 0;
 };
 
 // Trapping: arrested rods (trapped or caged) at their arrest depth.
-Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskResult*>& res, const IndexParams& p,
-                       const Miss& miss) {
+Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskResult*>& res,
+                       const IndexParams& p, const Miss& miss) {
   std::int64_t N = 0, entered = 0, false_stops = 0, ndet = 0, ncaged = 0, nunpaused = 0;
   std::vector<double> trap_d, free_d;
-  std::vector<std::int64_t> zh(kMaxZ + 1, 0), dh(kMaxZ + 1, 0), th(kThetaBins, 0), ch(kContactAngleBins, 0);
+  std::vector<std::int64_t> zh(kMaxZ + 1, 0), dh(kMaxZ + 1, 0), th(kThetaBins, 0),
+      ch(kContactAngleBins, 0);
   double zsum = 0, dsum = 0;
   for (const TaskResult* r : res) {
     for (const RodResult& rr : r->rods) {
@@ -64,7 +68,8 @@ Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskRe
         if (rr.trapped) {
           for (int k = 0; k < std::min(rr.Z_trap, kTrapContactSlots); ++k) {
             const double a = rr.contact_polar_trap_deg[k];
-            if (std::isfinite(a)) ++ch[std::clamp(static_cast<int>(a / 5.0), 0, kContactAngleBins - 1)];
+            if (std::isfinite(a))
+              ++ch[std::clamp(static_cast<int>(a / 5.0), 0, kContactAngleBins - 1)];
           }
         }
       } else {
@@ -82,7 +87,10 @@ Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskRe
   t.set_int("unpaused", row, nunpaused);
   t.set_int("false_stops", row, false_stops);
   const RegimeCall rc = classify_regime(trap_d, free_d, p.regime);
-  t.set_int("passing", row, rc.regime == Regime::Passing ? 1 : rc.regime == Regime::Trapping ? 0 : -1);
+  t.set_int("passing", row,
+            rc.regime == Regime::Passing    ? 1
+            : rc.regime == Regime::Trapping ? 0
+                                            : -1);
   t.set_str("regime", row, to_string(rc.regime));
   t.set("lambda_lo_d_L", row, rc.lambda_lo_d_L);
   t.set("lambda_hi_d_L", row, rc.lambda_hi_d_L);
@@ -129,8 +137,9 @@ Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskRe
 }
 
 // Percolation velocity and its collapse.
-ZbarCurve fill_velocity(Table& t, std::size_t row, const Group& g, const std::vector<const TaskResult*>& res,
-                        const IndexParams& p, bool curves, const Miss& miss) {
+ZbarCurve fill_velocity(Table& t, std::size_t row, const Group& g,
+                        const std::vector<const TaskResult*>& res, const IndexParams& p,
+                        bool curves, const Miss& miss) {
   ZbarCurve zc;
   const PercolationVelocity vp = percolation_velocity(res, p.vp, curves ? &zc : nullptr);
   t.set("vp_V", row, vp.ok ? vp.vp_V : kNaN);
@@ -144,8 +153,10 @@ ZbarCurve fill_velocity(Table& t, std::size_t row, const Group& g, const std::ve
   t.set_str("vp_reason", row, vp.ok ? "" : vp.reason);
   if (!vp.ok) miss("v_p", vp.reason);
   std::string cr;
-  if (!vp.ok) cr = "no v_p";
-  else if (!(g.R > p.R_p)) cr = "R = " + num(g.R) + " <= R_p = " + num(p.R_p) + ": sqrt(R - R_p) undefined";
+  if (!vp.ok)
+    cr = "no v_p";
+  else if (!(g.R > p.R_p))
+    cr = "R = " + num(g.R) + " <= R_p = " + num(p.R_p) + ": sqrt(R - R_p) undefined";
   if (cr.empty()) {
     const double s = std::sqrt(g.R - p.R_p);
     t.set("vp_collapsed", row, vp.vp_V / s);
@@ -158,7 +169,8 @@ ZbarCurve fill_velocity(Table& t, std::size_t row, const Group& g, const std::ve
 }
 
 // Statistics of percolating samples, from the pooled moments.
-void fill_percolating(Table& t, std::size_t row, const std::vector<const TaskResult*>& res, const Miss& miss) {
+void fill_percolating(Table& t, std::size_t row, const std::vector<const TaskResult*>& res,
+                      const Miss& miss) {
   auto pooled = [&](std::size_t skip) {
     TaskResult acc;
     acc.geometry = res.front()->geometry;
@@ -179,8 +191,10 @@ void fill_percolating(Table& t, std::size_t row, const std::vector<const TaskRes
   t.set("v_rms_V", row, all.v_rms_V());
   t.set("omega_rms_T", row, all.omega_rms_T());
   std::string kreason;
-  if (ps.samples == 0) kreason = "no percolating samples";
-  else if (!std::isfinite(Kr)) kreason = "no translational fluctuation";
+  if (ps.samples == 0)
+    kreason = "no percolating samples";
+  else if (!std::isfinite(Kr))
+    kreason = "no translational fluctuation";
   t.set_str("Krot_reason", row, kreason);
   if (!kreason.empty()) miss("K_rot/K_tra", kreason);
   if (res.size() >= 2 && ps.samples > 0) {
@@ -219,8 +233,9 @@ void fill_percolating(Table& t, std::size_t row, const std::vector<const TaskRes
 }
 
 // Stopping: the speed of the aligned mean (primary) and the model fit (second).
-StoppingSpeedCurve fill_stopping(Table& t, std::size_t row, const std::vector<const TaskResult*>& res,
-                                 const IndexParams& p, bool curves, const Miss& miss) {
+StoppingSpeedCurve fill_stopping(Table& t, std::size_t row,
+                                 const std::vector<const TaskResult*>& res, const IndexParams& p,
+                                 bool curves, const Miss& miss) {
   StoppingSpeedCurve sc;
   const StoppingSpeedFit ss = stopping_distance_speed(res, p.stop_speed, curves ? &sc : nullptr);
   t.set("s_d_d_L", row, ss.ok ? ss.s_d_d_L : kNaN);
@@ -244,7 +259,8 @@ StoppingSpeedCurve fill_stopping(Table& t, std::size_t row, const std::vector<co
 }
 
 // The curves of a group: N_trap(D)/N, z_bar(tau), the aligned stopping trajectory.
-void fill_curves(Table& t, std::size_t row, const Trapping& tr, const ZbarCurve& zc, const StoppingSpeedCurve& sc) {
+void fill_curves(Table& t, std::size_t row, const Trapping& tr, const ZbarCurve& zc,
+                 const StoppingSpeedCurve& sc) {
   const std::vector<double>& trap_d = tr.arrest_d;
   const std::vector<double>& free_d = tr.free_d;
   const TrapLengthFit& lf = tr.lf;
@@ -290,8 +306,8 @@ std::string key_of(const Group& g, bool with_n) {
   return s;
 }
 
-void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bool curves, const IndexParams& p,
-                    const std::string& key, std::vector<Unfitted>& unfitted) {
+void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bool curves,
+                    const IndexParams& p, const std::string& key, std::vector<Unfitted>& unfitted) {
   auto miss = [&](const std::string& what, const std::string& why) {
     unfitted.push_back(Unfitted{t.name, key, what, why});
   };

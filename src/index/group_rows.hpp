@@ -31,7 +31,9 @@ inline std::string num(double x, int digits = 4) {
   return b;
 }
 
-inline bool same(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::fmax(1.0, std::fabs(a) + std::fabs(b)); }
+inline bool same(double a, double b) {
+  return std::fabs(a - b) <= 1e-9 * std::fmax(1.0, std::fabs(a) + std::fabs(b));
+}
 
 std::string key_of(const Group& g, bool with_n);
 
@@ -40,8 +42,8 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
 
 // One row of a group table; the quantities that could not be computed go to `unfitted`
 // (group_rows.cpp).
-void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bool curves, const IndexParams& p,
-                    const std::string& key, std::vector<Unfitted>& unfitted);
+void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bool curves,
+                    const IndexParams& p, const std::string& key, std::vector<Unfitted>& unfitted);
 
 // Per R: L*_c and c over the trapping groups of `groups` (critical_table.cpp).
 Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfitted>& unfitted);

@@ -6,10 +6,9 @@
 // that at the minimum the parameter covariance is (J^T J)^-1 with J = dr/dp. The caller
 // decides whether to scale it by chi2/dof (an unknown overall noise level).
 // Physics-free, no HDF5, no MPI.
+#include <Eigen/Dense>
 #include <functional>
 #include <string>
-
-#include <Eigen/Dense>
 
 namespace rodperc::index {
 
@@ -21,11 +20,11 @@ struct LmOptions {
 
 struct LmResult {
   bool ok = false;
-  std::string reason;        // why it failed (ok == false)
-  Eigen::VectorXd p;         // best parameters
-  Eigen::MatrixXd cov;       // (J^T J)^-1 at p (unscaled)
-  double chi2 = 0;           // |r(p)|^2
-  int residuals = 0;         // length of r
+  std::string reason;   // why it failed (ok == false)
+  Eigen::VectorXd p;    // best parameters
+  Eigen::MatrixXd cov;  // (J^T J)^-1 at p (unscaled)
+  double chi2 = 0;      // |r(p)|^2
+  int residuals = 0;    // length of r
   int iterations = 0;
 };
 

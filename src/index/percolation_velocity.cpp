@@ -18,8 +18,8 @@ struct Line {
 };
 
 // OLS line through the bins holding at least min_count rods.
-Line fit_bins(const std::vector<double>& sum_tau, const std::vector<double>& sum_z, const std::vector<int>& count,
-              int min_count, int min_points) {
+Line fit_bins(const std::vector<double>& sum_tau, const std::vector<double>& sum_z,
+              const std::vector<int>& count, int min_count, int min_points) {
   Line out;
   std::vector<double> xs, ys;
   for (std::size_t k = 0; k < count.size(); ++k) {
@@ -31,7 +31,8 @@ Line fit_bins(const std::vector<double>& sum_tau, const std::vector<double>& sum
   out.points = static_cast<int>(xs.size());
   const int need = std::max(3, min_points);
   if (out.points < need) {
-    out.reason = "too few points of z_bar(t) to fit (" + std::to_string(out.points) + " < " + std::to_string(need) + ")";
+    out.reason = "too few points of z_bar(t) to fit (" + std::to_string(out.points) + " < " +
+                 std::to_string(need) + ")";
     return out;
   }
   const Eigen::Index m = out.points;
@@ -67,11 +68,13 @@ Line fit_bins(const std::vector<double>& sum_tau, const std::vector<double>& sum
 }  // namespace
 
 int min_rods_in_bin(const PercolationVelocityParams& p, int entered) {
-  return std::max({1, p.min_rods_per_point,
-                   static_cast<int>(std::ceil(p.min_rod_fraction * static_cast<double>(entered) - 1e-9))});
+  return std::max(
+      {1, p.min_rods_per_point,
+       static_cast<int>(std::ceil(p.min_rod_fraction * static_cast<double>(entered) - 1e-9))});
 }
 
-PercolationVelocity percolation_velocity(const TaskResult& res, const PercolationVelocityParams& p) {
+PercolationVelocity percolation_velocity(const TaskResult& res,
+                                         const PercolationVelocityParams& p) {
   return percolation_velocity(std::vector<const TaskResult*>{&res}, p, nullptr);
 }
 
@@ -112,7 +115,8 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
   std::vector<std::vector<double>> g_tau(G0, std::vector<double>(nbins, 0.0)), g_z = g_tau;
   std::vector<std::vector<int>> g_cnt(G0, std::vector<int>(nbins, 0));
   std::vector<double> c_sum2(nbins, 0.0);
-  std::vector<int> rod_last_bin;  // per entered rod: its last bin (for the count of rods in the fit)
+  std::vector<int>
+      rod_last_bin;  // per entered rod: its last bin (for the count of rods in the fit)
   std::vector<int> g_entered(G0, 0);
   int entered = 0;
   for (const TaskResult* t : tasks) {
@@ -164,7 +168,8 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
       const double n = s_cnt[k], mu = s_z[k] / n;
       curve->tau_T.push_back(s_tau[k] / n);
       curve->z_mean_d_L.push_back(mu);
-      curve->z_sd_d_L.push_back(n > 1 ? std::sqrt(std::fmax(0.0, (c_sum2[k] - n * mu * mu) / (n - 1))) : 0.0);
+      curve->z_sd_d_L.push_back(
+          n > 1 ? std::sqrt(std::fmax(0.0, (c_sum2[k] - n * mu * mu) / (n - 1))) : 0.0);
       curve->rods.push_back(s_cnt[k]);
     }
   }
@@ -184,8 +189,9 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
   for (int last : rod_last_bin) rods_used += k_start >= 0 && last >= k_start;
   out.rods = rods_used;
   if (k_start < 0 || rods_used == 0) {
-    out.reason = "no percolating rods past the entry transient (mean centre below z = -" + std::to_string(p.min_depth_d_L).substr(0, 4) +
-                 " d_L at least " + std::to_string(p.skip_after_entry_T).substr(0, 4) + " T after entry)";
+    out.reason = "no percolating rods past the entry transient (mean centre below z = -" +
+                 std::to_string(p.min_depth_d_L).substr(0, 4) + " d_L at least " +
+                 std::to_string(p.skip_after_entry_T).substr(0, 4) + " T after entry)";
     return out;
   }
   auto cut = [&](std::vector<double> v) {
@@ -219,7 +225,8 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
         l_z[k] = s_z[k] - g_z[g][k];
         l_cnt[k] = s_cnt[k] - g_cnt[g][k];
       }
-      const Line f = fit_bins(cut(l_tau), cut(l_z), cut_i(l_cnt), min_rods_in_bin(p, entered - g_entered[g]), p.min_points);
+      const Line f = fit_bins(cut(l_tau), cut(l_z), cut_i(l_cnt),
+                              min_rods_in_bin(p, entered - g_entered[g]), p.min_points);
       if (f.ok) loo.push_back(-f.slope);
     }
   }

@@ -44,7 +44,8 @@ void model_grad(double a, double v, double td, double k, double& m, double g[3])
     const double x = a / td, p = std::pow(x, k + 1);
     m = s * p;
     g[0] = td / (k + 1) * p;
-    // d/dtd [v td/(k+1) (a/td)^(k+1)] = v/(k+1) p + v td/(k+1) * (k+1) (a/td)^k * (-a/td^2) = v p/(k+1) - v p
+    // d/dtd [v td/(k+1) (a/td)^(k+1)] = v/(k+1) p + v td/(k+1) * (k+1) (a/td)^k * (-a/td^2) = v
+    // p/(k+1) - v p
     g[1] = v * p / (k + 1) - v * p;
     // d/dk: s' p + s p ln x, s' = -s/(k+1)
     g[2] = -s / (k + 1) * p + (x > 0 ? s * p * std::log(x) : 0.0);
@@ -54,7 +55,8 @@ void model_grad(double a, double v, double td, double k, double& m, double g[3])
 // The fit of the header on one set of bin sums; bin b is at dt = (b - k0) * dts.
 Eval evaluate(const Sums& S, int k0, double dts, int rods, const StoppingParams& p) {
   Eval e;
-  const int need = std::max(std::max(1, p.min_rods_per_point), static_cast<int>(std::ceil(p.fit_min_fraction * rods)));
+  const int need = std::max(std::max(1, p.min_rods_per_point),
+                            static_cast<int>(std::ceil(p.fit_min_fraction * rods)));
   std::vector<double> a, y;
   int first = -1;
   for (int b = 0; b <= k0; ++b) {
@@ -65,15 +67,18 @@ Eval evaluate(const Sums& S, int k0, double dts, int rods, const StoppingParams&
   }
   e.points = static_cast<int>(a.size());
   if (e.points < std::max(4, p.min_fit_points)) {
-    e.reason = "too few points of the aligned mean trajectory with at least " + std::to_string(need) + " rods (" +
-               std::to_string(e.points) + " < " + std::to_string(std::max(4, p.min_fit_points)) + ")";
+    e.reason = "too few points of the aligned mean trajectory with at least " +
+               std::to_string(need) + " rods (" + std::to_string(e.points) + " < " +
+               std::to_string(std::max(4, p.min_fit_points)) + ")";
     return e;
   }
   const double span = a.front();
   e.from = -span;
   // Start: v from the far end, several t_d; keep the best.
-  const int nfar = std::max(2, std::min(e.points / 4, static_cast<int>(std::lround(p.fit_window_T / dts))));
-  double v0 = (y[0] - y[static_cast<std::size_t>(nfar - 1)]) / std::fmax(a[0] - a[static_cast<std::size_t>(nfar - 1)], 1e-12);
+  const int nfar =
+      std::max(2, std::min(e.points / 4, static_cast<int>(std::lround(p.fit_window_T / dts))));
+  double v0 = (y[0] - y[static_cast<std::size_t>(nfar - 1)]) /
+              std::fmax(a[0] - a[static_cast<std::size_t>(nfar - 1)], 1e-12);
   if (!(v0 > 0)) v0 = y[0] / std::fmax(span, 1e-12);
   if (!(v0 > 0)) {
     e.reason = "the aligned mean trajectory does not fall towards the trap point";
@@ -100,7 +105,8 @@ Eval evaluate(const Sums& S, int k0, double dts, int rods, const StoppingParams&
   };
   auto valid = [&](const Eigen::VectorXd& q) {
     // t_d inside the followed range: beyond it v and t_d are not separately determined.
-    return q(0) > 0 && q(1) > 0.1 * dts && q(1) < span && q(2) > -0.9 && q(2) <= 20 && q.allFinite();
+    return q(0) > 0 && q(1) > 0.1 * dts && q(1) < span && q(2) > -0.9 && q(2) <= 20 &&
+           q.allFinite();
   };
   LmResult best, any;
   best.chi2 = any.chi2 = INFINITY;
@@ -134,8 +140,9 @@ Eval evaluate(const Sums& S, int k0, double dts, int rods, const StoppingParams&
     return e;
   }
   if (e.t_d > span - p.fit_window_T) {
-    e.reason = "the deceleration (t_d = " + num(e.t_d) + " T) leaves less than " + num(p.fit_window_T) +
-               " T of linear approach in the followed trajectories (" + num(span) + " T)";
+    e.reason = "the deceleration (t_d = " + num(e.t_d) + " T) leaves less than " +
+               num(p.fit_window_T) + " T of linear approach in the followed trajectories (" +
+               num(span) + " T)";
     return e;
   }
   e.ok = true;
@@ -214,12 +221,14 @@ StoppingFit stopping_distance(const std::vector<const TaskResult*>& tasks, const
       const double n = all.n[b], mu = all.s[b] / n;
       curve->dt_T.push_back((b - k0) * dts);
       curve->dz_mean_d_L.push_back(mu);
-      curve->dz_sd_d_L.push_back(n > 1 ? std::sqrt(std::fmax(0.0, (all.s2[b] - n * mu * mu) / (n - 1))) : 0.0);
+      curve->dz_sd_d_L.push_back(
+          n > 1 ? std::sqrt(std::fmax(0.0, (all.s2[b] - n * mu * mu) / (n - 1))) : 0.0);
       curve->rods.push_back(all.n[b]);
     }
   }
   if (rods < std::max(1, p.min_rods)) {
-    out.reason = "too few arrested rods to align (" + std::to_string(rods) + " < " + std::to_string(p.min_rods) + ")";
+    out.reason = "too few arrested rods to align (" + std::to_string(rods) + " < " +
+                 std::to_string(p.min_rods) + ")";
     return out;
   }
   const Eval e = evaluate(all, k0, dts, rods, p);

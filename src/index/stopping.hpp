@@ -6,9 +6,10 @@
 // grid: sample j of a rod arrested at t_a has dt = (j - round(t_a / dt_s)) dt_s) and
 // dz = z + arrest_depth (rods/arrest_time_T and arrest_depth_d_L), so that every rod passes
 // through (dt, dz) = (0, 0). (Aligned at the detector's trap time instead, the 10-20 T a
-// trapped rod rocks in place before detection would fill the fit window with rest.) Samples before the rod's entry plus skip_after_entry_T are left out (the
-// free fall above the bed and the entry are not the approach). m(dt) is the mean of dz over the
-// rods at dt, sd(dt) their standard deviation, n(dt) their number.
+// trapped rod rocks in place before detection would fill the fit window with rest.) Samples before
+// the rod's entry plus skip_after_entry_T are left out (the free fall above the bed and the entry
+// are not the approach). m(dt) is the mean of dz over the rods at dt, sd(dt) their standard
+// deviation, n(dt) their number.
 //
 // The fit covers dt in [-before_T, 0], bins holding at least max(min_rods_per_point,
 // fit_min_fraction * rods) rods (far from the trap only the rods followed long enough
@@ -31,8 +32,8 @@
 namespace rodperc::index {
 
 struct StoppingParams {
-  double before_T = 30;   // aligned curve from dt = -before_T ...
-  double after_T = 5;     // ... to dt = +after_T (shown, not fitted)
+  double before_T = 30;  // aligned curve from dt = -before_T ...
+  double after_T = 5;    // ... to dt = +after_T (shown, not fitted)
   double skip_after_entry_T = 2.0;
   double fit_window_T = 3;         // linear approach needed before the departure
   double fit_min_fraction = 0.25;  // of the aligned rods, in every fitted bin
@@ -57,7 +58,7 @@ struct StoppingFit {
   double fit_from_T = 0;                // first fitted dt
   double rms_d_L = 0;                   // RMS residual of the fit
   int points = 0;
-  int rods = 0;                         // arrested rods aligned
+  int rods = 0;  // arrested rods aligned
   int jackknife_groups = 0;
 };
 
@@ -65,7 +66,7 @@ struct StoppingFit {
 double stopping_model(double dt_T, double v_V, double t_d_T, double k);
 
 // Pooled over tasks (null pointers skipped). `curve` receives m(dt), sd(dt), n(dt).
-StoppingFit stopping_distance(const std::vector<const TaskResult*>& tasks, const StoppingParams& p = {},
-                              StoppingCurve* curve = nullptr);
+StoppingFit stopping_distance(const std::vector<const TaskResult*>& tasks,
+                              const StoppingParams& p = {}, StoppingCurve* curve = nullptr);
 
 }  // namespace rodperc::index

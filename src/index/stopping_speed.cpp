@@ -47,7 +47,8 @@ double ols_slope(const double* x, const double* y, int n) {
 // Bin b is at dt = (b - k0) dts, b = 0 .. k0.
 Eval evaluate(const Bins& B, int k0, double dts, int rods, const StoppingSpeedParams& p) {
   Eval e;
-  const int need = std::max({1, p.min_rods_per_point, static_cast<int>(std::ceil(p.min_fraction * rods - 1e-9))});
+  const int need = std::max(
+      {1, p.min_rods_per_point, static_cast<int>(std::ceil(p.min_fraction * rods - 1e-9))});
   for (int b = 0; b <= k0; ++b) {
     if (B.n[b] < need) continue;
     e.dt.push_back((b - k0) * dts);
@@ -76,9 +77,11 @@ Eval evaluate(const Bins& B, int k0, double dts, int rods, const StoppingSpeedPa
     if (n >= 3) e.v[i] = -ols_slope(&e.dt[lo], &e.m[lo], n);
   }
   if (e.approach_points < std::max(2, p.min_approach_points)) {
-    e.reason = "too few points of the aligned mean trajectory " + std::to_string(p.approach_lo_d_L).substr(0, 4) + " to " +
+    e.reason = "too few points of the aligned mean trajectory " +
+               std::to_string(p.approach_lo_d_L).substr(0, 4) + " to " +
                std::to_string(p.approach_hi_d_L).substr(0, 4) + " d_L above the arrest point (" +
-               std::to_string(e.approach_points) + " < " + std::to_string(p.min_approach_points) + ")";
+               std::to_string(e.approach_points) + " < " + std::to_string(p.min_approach_points) +
+               ")";
     return e;
   }
   e.v_app = -ols_slope(ax.data(), ay.data(), e.approach_points);
@@ -98,8 +101,8 @@ Eval evaluate(const Bins& B, int k0, double dts, int rods, const StoppingSpeedPa
     e.ok = true;
     return e;
   }
-  e.reason = "the aligned mean speed never fell below " + std::to_string(p.speed_fraction).substr(0, 4) +
-             " of the approach speed";
+  e.reason = "the aligned mean speed never fell below " +
+             std::to_string(p.speed_fraction).substr(0, 4) + " of the approach speed";
   return e;
 }
 
@@ -113,8 +116,8 @@ int arrest_sample(const float* z, int ns, double eps) {
   return 0;
 }
 
-StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& tasks, const StoppingSpeedParams& p,
-                                         StoppingSpeedCurve* curve) {
+StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& tasks,
+                                         const StoppingSpeedParams& p, StoppingSpeedCurve* curve) {
   StoppingSpeedFit out;
   out.s_d_d_L = out.s_d_err_d_L = out.v_approach_V = out.dt_onset_T = kNaN;
   if (curve) *curve = StoppingSpeedCurve{};
@@ -179,7 +182,8 @@ StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& t
     curve->rods = e.rods;
   }
   if (rods < std::max(1, p.min_rods)) {
-    out.reason = "too few arrested rods to align (" + std::to_string(rods) + " < " + std::to_string(p.min_rods) + ")";
+    out.reason = "too few arrested rods to align (" + std::to_string(rods) + " < " +
+                 std::to_string(p.min_rods) + ")";
     return out;
   }
   out.approach_points = e.approach_points;

@@ -51,9 +51,9 @@ struct StoppingSpeedFit {
   std::string reason;
   double s_d_d_L = 0, s_d_err_d_L = 0;  // NaN when !ok
   double v_approach_V = 0;
-  double dt_onset_T = 0;                // dt of the point that defines s_d
+  double dt_onset_T = 0;  // dt of the point that defines s_d
   int approach_points = 0;
-  int rods = 0;                          // arrested rods aligned
+  int rods = 0;  // arrested rods aligned
   int jackknife_groups = 0;
 };
 

@@ -35,9 +35,12 @@ bool in_main_csv(const Column& c) { return c.family.empty() && c.width <= kWideL
 std::string cell(const Column& c, std::size_t row, std::size_t k) {
   const std::size_t at = row * c.width + k;
   switch (c.kind) {
-    case Column::Kind::F64: return fmt(c.f[at]);
-    case Column::Kind::I64: return std::to_string(c.i[at]);
-    case Column::Kind::Str: return quote(c.s[at]);
+    case Column::Kind::F64:
+      return fmt(c.f[at]);
+    case Column::Kind::I64:
+      return std::to_string(c.i[at]);
+    case Column::Kind::Str:
+      return quote(c.s[at]);
   }
   return "";
 }
@@ -77,20 +80,29 @@ void Table::resize(std::size_t r) {
   rows = r;
   for (Column& c : columns) {
     switch (c.kind) {
-      case Column::Kind::F64: c.f.resize(r * c.width, kNaN); break;
-      case Column::Kind::I64: c.i.resize(r * c.width, 0); break;
-      case Column::Kind::Str: c.s.resize(r * c.width); break;
+      case Column::Kind::F64:
+        c.f.resize(r * c.width, kNaN);
+        break;
+      case Column::Kind::I64:
+        c.i.resize(r * c.width, 0);
+        break;
+      case Column::Kind::Str:
+        c.s.resize(r * c.width);
+        break;
     }
   }
 }
 
 static Column& need(Table& t, const std::string& n, Column::Kind k) {
   Column* c = t.find(n);
-  if (!c || c->kind != k) throw std::logic_error("index table " + t.name + ": no column " + n + " of that type");
+  if (!c || c->kind != k)
+    throw std::logic_error("index table " + t.name + ": no column " + n + " of that type");
   return *c;
 }
 
-void Table::set(const std::string& n, std::size_t row, double v) { need(*this, n, Column::Kind::F64).f.at(row) = v; }
+void Table::set(const std::string& n, std::size_t row, double v) {
+  need(*this, n, Column::Kind::F64).f.at(row) = v;
+}
 void Table::set_int(const std::string& n, std::size_t row, std::int64_t v) {
   need(*this, n, Column::Kind::I64).i.at(row) = v;
 }
@@ -101,7 +113,8 @@ void Table::set_array(const std::string& n, std::size_t row, const std::vector<d
   Column& c = need(*this, n, Column::Kind::F64);
   for (std::size_t k = 0; k < c.width; ++k) c.f.at(row * c.width + k) = k < v.size() ? v[k] : kNaN;
 }
-void Table::set_int_array(const std::string& n, std::size_t row, const std::vector<std::int64_t>& v) {
+void Table::set_int_array(const std::string& n, std::size_t row,
+                          const std::vector<std::int64_t>& v) {
   Column& c = need(*this, n, Column::Kind::I64);
   for (std::size_t k = 0; k < c.width; ++k) c.i.at(row * c.width + k) = k < v.size() ? v[k] : 0;
 }

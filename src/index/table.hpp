@@ -17,9 +17,9 @@ struct Column {
   // Curves share a family name: the columns of one family have the same width and are written
   // to CSV together in long form (one line per row and point), not as width columns.
   std::string family;
-  std::vector<double> f;            // Kind::F64, rows * width, row-major
-  std::vector<std::int64_t> i;      // Kind::I64
-  std::vector<std::string> s;       // Kind::Str (width 1)
+  std::vector<double> f;        // Kind::F64, rows * width, row-major
+  std::vector<std::int64_t> i;  // Kind::I64
+  std::vector<std::string> s;   // Kind::Str (width 1)
 };
 
 struct Table {
@@ -30,8 +30,9 @@ struct Table {
   std::vector<std::string> key_columns;
 
   // Add a column (values appended later, row by row, with the set_* helpers).
-  Column& add(const std::string& name, Column::Kind kind, const std::string& units, const std::string& description,
-              std::size_t width = 1, const std::string& family = "");
+  Column& add(const std::string& name, Column::Kind kind, const std::string& units,
+              const std::string& description, std::size_t width = 1,
+              const std::string& family = "");
   Column* find(const std::string& name);
   const Column* find(const std::string& name) const;
   // Sizes every column for `rows` rows (F64: NaN, I64: 0, Str: "").
@@ -39,7 +40,8 @@ struct Table {
   void set(const std::string& name, std::size_t row, double v);
   void set_int(const std::string& name, std::size_t row, std::int64_t v);
   void set_str(const std::string& name, std::size_t row, const std::string& v);
-  void set_array(const std::string& name, std::size_t row, const std::vector<double>& v);  // padded with NaN
+  void set_array(const std::string& name, std::size_t row,
+                 const std::vector<double>& v);  // padded with NaN
   void set_int_array(const std::string& name, std::size_t row, const std::vector<std::int64_t>& v);
 };
 

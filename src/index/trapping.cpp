@@ -20,9 +20,12 @@ std::string num(double x) {
 
 const char* to_string(Regime r) {
   switch (r) {
-    case Regime::Trapping: return "trapping";
-    case Regime::Passing: return "passing";
-    default: return "undecided";
+    case Regime::Trapping:
+      return "trapping";
+    case Regime::Passing:
+      return "passing";
+    default:
+      return "undecided";
   }
 }
 
@@ -82,9 +85,12 @@ RegimeCall classify_regime(const std::vector<double>& arrest, const std::vector<
   out.lambda_lo_d_L = 2 * S / chi2_quantile_even(k + 1, 1 - a);
   out.lambda_hi_d_L = k == 0 ? INFINITY : 2 * S / chi2_quantile_even(k, a);
   const double ref = p.depth_multiple * out.depth_percolated_d_L;
-  if (out.lambda_hi_d_L < ref) out.regime = Regime::Trapping;
-  else if (out.lambda_lo_d_L > ref) out.regime = Regime::Passing;
-  else out.regime = Regime::Undecided;
+  if (out.lambda_hi_d_L < ref)
+    out.regime = Regime::Trapping;
+  else if (out.lambda_lo_d_L > ref)
+    out.regime = Regime::Passing;
+  else
+    out.regime = Regime::Undecided;
   return out;
 }
 
@@ -92,7 +98,8 @@ double trapped_fraction_model(double depth_d_L, double lambda_d_L) {
   return 1.0 - std::exp(-std::fmax(depth_d_L, 0.0) / lambda_d_L);
 }
 
-std::vector<double> trapped_fraction_km(const std::vector<double>& trap, const std::vector<double>& free,
+std::vector<double> trapped_fraction_km(const std::vector<double>& trap,
+                                        const std::vector<double>& free,
                                         const std::vector<double>& grid) {
   // Events sorted by depth; at equal depth traps before censorings (the censored rod was at risk).
   std::vector<std::pair<double, int>> ev;  // (depth, 1 = trap / 0 = censored)
@@ -125,8 +132,8 @@ std::vector<double> trapped_fraction_km(const std::vector<double>& trap, const s
   return out;
 }
 
-TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths, const std::vector<double>& free_depths,
-                              const TrapLengthParams& prm) {
+TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths,
+                              const std::vector<double>& free_depths, const TrapLengthParams& prm) {
   TrapLengthFit out;
   out.lambda_d_L = out.lambda_err_d_L = out.lambda_ml_d_L = out.lambda_ml_err_d_L = kNaN;
   const std::size_t N = trap_depths.size() + free_depths.size();
@@ -164,19 +171,21 @@ TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths, const std:
   out.censored = static_cast<int>(std::upper_bound(c.begin(), c.end(), dmax) - c.begin());
   if (!(dmax > 0)) {
     const bool surface = !c.empty() && c.front() <= 0 && d.back() <= 0;
-    out.reason = surface ? "censored at the surface: no depth range with rods at risk below z = 0"
-                         : "every trapped rod at the surface or too few rods at risk below it (lambda -> 0)";
+    out.reason =
+        surface ? "censored at the surface: no depth range with rods at risk below z = 0"
+                : "every trapped rod at the surface or too few rods at risk below it (lambda -> 0)";
     if (k < prm.min_trapped)
       out.reason = "too few trapped rods in the fitted range (" + std::to_string(k) + " < " +
                    std::to_string(prm.min_trapped) + ")";
     return out;
   }
   if (k < std::max(1, prm.min_trapped)) {
-    out.reason = "too few trapped rods in the fitted range [0, " + num(dmax) + "] d_L (" + std::to_string(k) + " < " +
-                 std::to_string(prm.min_trapped) + ")";
+    out.reason = "too few trapped rods in the fitted range [0, " + num(dmax) + "] d_L (" +
+                 std::to_string(k) + " < " + std::to_string(prm.min_trapped) + ")";
     return out;
   }
-  const int m = std::clamp(k / 2, std::max(2, prm.min_points), std::max(prm.min_points, prm.max_points));
+  const int m =
+      std::clamp(k / 2, std::max(2, prm.min_points), std::max(prm.min_points, prm.max_points));
   const double w = dmax / m;
   // Cells [0, D_1], (D_1, D_2], ...: at risk at the start, trapped and censored inside.
   std::vector<double> nk, dk;
@@ -187,9 +196,10 @@ TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths, const std:
       const auto b1 = std::upper_bound(v.begin(), v.end(), hi * (1 + 1e-15));
       return static_cast<double>(b1 - b0);
     };
-    const double risk = j == 1 ? static_cast<double>(N)
-                               : static_cast<double>((d.end() - std::upper_bound(d.begin(), d.end(), lo)) +
-                                                     (c.end() - std::upper_bound(c.begin(), c.end(), lo)));
+    const double risk =
+        j == 1 ? static_cast<double>(N)
+               : static_cast<double>((d.end() - std::upper_bound(d.begin(), d.end(), lo)) +
+                                     (c.end() - std::upper_bound(c.begin(), c.end(), lo)));
     const double eff = risk - 0.5 * count(c);
     if (eff <= 0) continue;
     nk.push_back(eff);
@@ -245,13 +255,16 @@ TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths, const std:
   return out;
 }
 
-CriticalLengthFit fit_critical_length(const std::vector<double>& Ls, const std::vector<double>& lams,
-                                      const std::vector<double>& errs, const CriticalLengthParams& prm) {
+CriticalLengthFit fit_critical_length(const std::vector<double>& Ls,
+                                      const std::vector<double>& lams,
+                                      const std::vector<double>& errs,
+                                      const CriticalLengthParams& prm) {
   CriticalLengthFit out;
   out.Lstar_c = out.Lstar_c_err = out.c = out.c_err = out.correlation = kNaN;
   std::vector<double> L, y, s;
   for (std::size_t i = 0; i < Ls.size() && i < lams.size() && i < errs.size(); ++i) {
-    if (std::isfinite(Ls[i]) && std::isfinite(lams[i]) && lams[i] > 0 && std::isfinite(errs[i]) && errs[i] > 0) {
+    if (std::isfinite(Ls[i]) && std::isfinite(lams[i]) && lams[i] > 0 && std::isfinite(errs[i]) &&
+        errs[i] > 0) {
       L.push_back(Ls[i]);
       y.push_back(lams[i]);
       s.push_back(errs[i]);
@@ -260,8 +273,8 @@ CriticalLengthFit fit_critical_length(const std::vector<double>& Ls, const std::
   out.points = static_cast<int>(L.size());
   const int need = std::max(2, prm.min_points);
   if (out.points < need) {
-    out.reason = "too few trapping points with a penetration length (" + std::to_string(out.points) + " < " +
-                 std::to_string(need) + ")";
+    out.reason = "too few trapping points with a penetration length (" +
+                 std::to_string(out.points) + " < " + std::to_string(need) + ")";
     return out;
   }
   const double Lmin = *std::min_element(L.begin(), L.end());
@@ -305,7 +318,9 @@ CriticalLengthFit fit_critical_length(const std::vector<double>& Ls, const std::
     }
     return J;
   };
-  auto valid = [&](const Eigen::VectorXd& q) { return q(0) > 0 && q(1) < Lmin && std::isfinite(q(1)); };
+  auto valid = [&](const Eigen::VectorXd& q) {
+    return q(0) > 0 && q(1) < Lmin && std::isfinite(q(1));
+  };
   const LmResult fit = levenberg_marquardt(rf, jf, p0, valid);
   if (!fit.ok) {
     out.reason = "least-squares fit failed: " + fit.reason;

@@ -34,23 +34,23 @@
 namespace rodperc::index {
 
 struct TrapLengthParams {
-  int min_trapped = 5;   // trapped rods in the fitted range needed for a fit
-  int min_points = 4;    // depth cells
+  int min_trapped = 5;  // trapped rods in the fitted range needed for a fit
+  int min_points = 4;   // depth cells
   int max_points = 40;
   int min_at_risk = 10;  // the fitted range ends where fewer rods are still at risk
 };
 
 struct TrapLengthFit {
   bool ok = false;
-  std::string reason;           // why there is no fit (ok == false; lambda is NaN)
-  double lambda_d_L = 0;        // NaN when !ok
-  double lambda_err_d_L = 0;    // standard error (covariance, scaled by chi2/dof if > 1)
+  std::string reason;         // why there is no fit (ok == false; lambda is NaN)
+  double lambda_d_L = 0;      // NaN when !ok
+  double lambda_err_d_L = 0;  // standard error (covariance, scaled by chi2/dof if > 1)
   double chi2 = 0;
   int dof = 0;
-  int points = 0;               // depth cells used
-  int trapped_in_range = 0;     // trapped rods with D <= depth_max
-  int censored = 0;             // free rods censored above depth_max
-  double depth_max_d_L = 0;     // end of the fitted range
+  int points = 0;            // depth cells used
+  int trapped_in_range = 0;  // trapped rods with D <= depth_max
+  int censored = 0;          // free rods censored above depth_max
+  double depth_max_d_L = 0;  // end of the fitted range
   // Maximum-likelihood estimate of the same exponential with every free rod censored at its
   // depth, a check: lambda_ml = (sum of the trap depths + sum of the free rods' depths) /
   // N_trap, error lambda_ml / sqrt(N_trap).

@@ -115,7 +115,8 @@ TrapDepthPrediction predict_trap_depths(const PoreNetwork& net, double R, int wa
     long image = start.image_z;
     for (double steps = 0;; ++steps) {
       if (steps > max_steps)
-        throw RuntimeFailure("pores: a downward walk revisited pores (degenerate facets?) at R = " + std::to_string(R));
+        throw RuntimeFailure("pores: a downward walk revisited pores (degenerate facets?) at R = " +
+                             std::to_string(R));
       const double z = net.pore_centroid_z_d_L[static_cast<std::size_t>(pore)] + double(image) * Lz;
       if (-z >= depth_cap_d_L) break;  // passing
       int next_pore[4];
@@ -137,7 +138,8 @@ TrapDepthPrediction predict_trap_depths(const PoreNetwork& net, double R, int wa
         sum_depth += depth;
         break;
       }
-      const int choice = (m == 1) ? 0 : static_cast<int>(std::uniform_int_distribution<int>(0, m - 1)(rng));
+      const int choice =
+          (m == 1) ? 0 : static_cast<int>(std::uniform_int_distribution<int>(0, m - 1)(rng));
       pore = next_pore[choice];
       image = next_image[choice];
     }
@@ -145,9 +147,9 @@ TrapDepthPrediction predict_trap_depths(const PoreNetwork& net, double R, int wa
   out.stopped = static_cast<int>(out.stop_depths_d_L.size());
   out.stopped_fraction = double(out.stopped) / double(walkers);
   out.mean_stop_depth_d_L = out.stopped ? sum_depth / out.stopped : std::nan("");
-  out.lambda_ml_d_L = out.stopped
-                          ? (sum_depth + double(walkers - out.stopped) * depth_cap_d_L) / out.stopped
-                          : std::numeric_limits<double>::infinity();
+  out.lambda_ml_d_L =
+      out.stopped ? (sum_depth + double(walkers - out.stopped) * depth_cap_d_L) / out.stopped
+                  : std::numeric_limits<double>::infinity();
   return out;
 }
 

@@ -44,7 +44,7 @@ struct TrapDepthPrediction {
   double depth_cap_d_L = 0;
   std::vector<double> stop_depths_d_L;  // of the stopped walkers
   double stopped_fraction = 0;
-  double mean_stop_depth_d_L = 0;       // NaN when none stopped
+  double mean_stop_depth_d_L = 0;  // NaN when none stopped
   // Exponential F(D) = 1 - exp(-D / lambda) with the passing walkers censored at the cap:
   // maximum likelihood lambda = (sum of stop depths + passing * cap) / stopped (infinite when
   // none stopped), the same estimator as rodperc index's lambda_ml.

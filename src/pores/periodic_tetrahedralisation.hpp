@@ -25,17 +25,17 @@ namespace rodperc::pores {
 using Image = std::array<int, 3>;  // periodic image (ix, iy, iz): position + image * (Lx, Ly, Lz)
 
 struct PeriodicCell {
-  std::array<int, 4> sphere{};         // bed indices of the four vertices
-  std::array<Image, 4> image{};        // vertex k sits at centre(sphere[k]) + image[k] * L
-  std::array<int, 4> neighbour{};      // cell across the facet opposite vertex k
+  std::array<int, 4> sphere{};             // bed indices of the four vertices
+  std::array<Image, 4> image{};            // vertex k sits at centre(sphere[k]) + image[k] * L
+  std::array<int, 4> neighbour{};          // cell across the facet opposite vertex k
   std::array<Image, 4> neighbour_shift{};  // that cell's stored vertices, shifted by this image
   std::array<int, 4> neighbour_facet{};    // the same facet's index in the neighbour
 };
 
 struct PeriodicTetrahedralisation {
   std::vector<PeriodicCell> cells;
-  double margin_d_L = 0;    // width of the image shell that was needed
-  int hidden_spheres = 0;   // spheres that are no vertex (possible only with overlaps)
+  double margin_d_L = 0;   // width of the image shell that was needed
+  int hidden_spheres = 0;  // spheres that are no vertex (possible only with overlaps)
 };
 
 // Throws InputError for a bed with fewer than 4 spheres or non-positive box sides, and

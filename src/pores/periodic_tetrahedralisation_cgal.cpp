@@ -127,7 +127,10 @@ bool build(const Bed& bed, double margin, PeriodicTetrahedralisation& out, std::
     const Normalised n = normalise(v);
     if (n.shift != Image{0, 0, 0}) continue;
     const OrthoSphere o = ortho_sphere(ball(v[0]), ball(v[1]), ball(v[2]), ball(v[3]));
-    if (!o.ok) { why = "a flat cell"; return false; }
+    if (!o.ok) {
+      why = "a flat cell";
+      return false;
+    }
     const double reach_ball = std::sqrt(std::max(o.rho, 0.0) + w_max);
     const double oc[3] = {o.x, o.y, o.z};
     for (int a = 0; a < 3; ++a)
@@ -151,7 +154,10 @@ bool build(const Bed& bed, double margin, PeriodicTetrahedralisation& out, std::
     PeriodicCell& cell = out.cells[ci];
     for (int k = 0; k < 4; ++k) {
       const RT::Cell_handle nb = handle[ci]->neighbor(k);
-      if (rt.is_infinite(nb)) { why = "a cell on the hull of the image shell"; return false; }
+      if (rt.is_infinite(nb)) {
+        why = "a cell on the hull of the image shell";
+        return false;
+      }
       const auto v = labels(nb);
       const Normalised n = normalise(v);
       const auto it = index_of.find(n.key);

@@ -81,7 +81,8 @@ bool solve3(const double M[3][3], const double rhs[3], double x[3]) {
       for (int j = 0; j < 3; ++j) A[i][j] = (j == k) ? rhs[i] : M[i][j];
     x[k] = (A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
             A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-            A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0])) / det;
+            A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0])) /
+           det;
   }
   return true;
 }
@@ -118,7 +119,8 @@ Ball tangent_sphere(const Ball& a, const Ball& b, const Ball& c, const Ball& d) 
   const double qb = 2 * (alpha[0] * beta[0] + alpha[1] * beta[1] + alpha[2] * beta[2] - a.r);
   const double qc = alpha[0] * alpha[0] + alpha[1] * alpha[1] + alpha[2] * alpha[2] - a.r * a.r;
   const double r = smallest_tangent_root(qa, qb, qc, std::min({a.r, b.r, c.r, d.r}));
-  return Ball{a.x + alpha[0] + beta[0] * r, a.y + alpha[1] + beta[1] * r, a.z + alpha[2] + beta[2] * r, r};
+  return Ball{a.x + alpha[0] + beta[0] * r, a.y + alpha[1] + beta[1] * r,
+              a.z + alpha[2] + beta[2] * r, r};
 }
 
 double pore_diameter_d_L(const Ball& a, const Ball& b, const Ball& c, const Ball& d) {

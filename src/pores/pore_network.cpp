@@ -45,7 +45,9 @@ PoreNetwork build_pore_network(const Bed& bed) {
       const OrthoSphere o = ortho_sphere(b[0], b[1], b[2], b[3]);
       double r = std::numeric_limits<double>::infinity();
       for (const Ball& v : b)
-        r = std::min(r, std::sqrt((o.x - v.x) * (o.x - v.x) + (o.y - v.y) * (o.y - v.y) + (o.z - v.z) * (o.z - v.z)) - v.r);
+        r = std::min(r, std::sqrt((o.x - v.x) * (o.x - v.x) + (o.y - v.y) * (o.y - v.y) +
+                                  (o.z - v.z) * (o.z - v.z)) -
+                            v.r);
       tangent[c] = Ball{o.x, o.y, o.z, o.ok ? r : 0.0};
       ++net.pores_not_empty;
       no_tangent[c] = 1;
@@ -64,7 +66,8 @@ PoreNetwork build_pore_network(const Bed& bed) {
       // Outward: away from the opposite vertex.
       const double side = nx * (b[k].x - p0.x) + ny * (b[k].y - p0.y) + nz * (b[k].z - p0.z);
       const double out_z = side > 0 ? -nz : nz;
-      net.facet_down[c][k] = out_z < -1e-12 * (ux * ux + uy * uy + uz * uz + vx * vx + vy * vy + vz * vz);
+      net.facet_down[c][k] =
+          out_z < -1e-12 * (ux * ux + uy * uy + uz * uz + vx * vx + vy * vy + vz * vz);
     }
   }
   for (std::size_t c = 0; c < n; ++c) {

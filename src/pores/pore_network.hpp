@@ -15,12 +15,12 @@ namespace rodperc::pores {
 struct Throat {
   int pore_a = 0, pore_b = 0;  // pore_b's stored position, shifted by shift * L, meets pore_a
   Image shift{};
-  double diameter_d_L = 0;     // the largest sphere that passes (negative: closed by overlaps)
+  double diameter_d_L = 0;  // the largest sphere that passes (negative: closed by overlaps)
 };
 
 struct PoreNetwork {
   PeriodicBox box;
-  bool polydisperse = false;        // weights differ: the power (regular) construction
+  bool polydisperse = false;  // weights differ: the power (regular) construction
   int hidden_spheres = 0;
   double margin_d_L = 0;
   // Pores whose tangent sphere overlaps the sphere across one of their faces (by more than
@@ -29,8 +29,8 @@ struct PoreNetwork {
   // construction differs locally from the additively weighted (Apollonius) one, whose pores
   // are exactly the empty tangent spheres: the measured size of the approximation.
   std::size_t pores_not_empty = 0;
-  std::vector<double> pore_diameter_d_L;   // per pore (cell)
-  std::vector<double> pore_centroid_z_d_L; // centroid of the cell's four stored vertices
+  std::vector<double> pore_diameter_d_L;    // per pore (cell)
+  std::vector<double> pore_centroid_z_d_L;  // centroid of the cell's four stored vertices
   std::vector<double> pore_top_z_d_L, pore_bottom_z_d_L;  // highest / lowest vertex
   std::vector<Throat> throats;
   // Per pore, the throat through the facet opposite vertex k, and whether the pore is that

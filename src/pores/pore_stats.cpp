@@ -20,7 +20,8 @@ double quantile_sorted(const std::vector<double>& s, double q) {
 
 }  // namespace
 
-SizeDistribution size_distribution(const std::vector<double>& sizes, double lo, double hi, int bins) {
+SizeDistribution size_distribution(const std::vector<double>& sizes, double lo, double hi,
+                                   int bins) {
   SizeDistribution d;
   d.count = sizes.size();
   d.quantile_levels = {0.05, 0.25, 0.5, 0.75, 0.95};
@@ -48,7 +49,8 @@ SizeDistribution size_distribution(const std::vector<double>& sizes, double lo, 
   for (double x : s) {
     const double ratio = 1.0 / x;
     ratio_sum += ratio;
-    long k = (x > 0) ? static_cast<long>(std::floor((ratio - d.ratio_hist_lo) / d.ratio_hist_width)) : last;
+    long k = (x > 0) ? static_cast<long>(std::floor((ratio - d.ratio_hist_lo) / d.ratio_hist_width))
+                     : last;
     k = std::clamp(k, 0L, last);
     ++d.ratio_hist[static_cast<std::size_t>(k)];
   }

@@ -91,12 +91,14 @@ TempPath::TempPath(std::string final_path) : final_(std::move(final_path)) {
   for (char c : std::string(".tmp-XXXXXX")) templ.push_back(c);
   templ.push_back('\0');
   const int fd = mkstemp(templ.data());
-  if (fd < 0)
-    throw InputError("cannot write output '" + final_ + "': " + std::strerror(errno));
+  if (fd < 0) throw InputError("cannot write output '" + final_ + "': " + std::strerror(errno));
   tmp_ = templ.data();
   // Held while this process lives: the mark by which a later run tells a live temporary file
   // from one left by a killed process (SIGKILL, SIGXFSZ before it was ignored, a node crash).
-  if (lock_whole(fd)) fd_ = fd; else ::close(fd);
+  if (lock_whole(fd))
+    fd_ = fd;
+  else
+    ::close(fd);
 }
 
 TempPath::~TempPath() {
@@ -110,7 +112,8 @@ void TempPath::commit() {
   umask(mask);
   chmod(tmp_.c_str(), 0666 & ~mask);
   if (std::rename(tmp_.c_str(), final_.c_str()) != 0)
-    throw RuntimeFailure("cannot rename '" + tmp_ + "' to '" + final_ + "': " + std::strerror(errno));
+    throw RuntimeFailure("cannot rename '" + tmp_ + "' to '" + final_ +
+                         "': " + std::strerror(errno));
   done_ = true;
 }
 

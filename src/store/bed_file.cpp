@@ -40,7 +40,8 @@ OpenBeds open_beds(const std::string& path, const std::string& bed_id) {
   Hid fapl = h5::file_access(false, MPI_COMM_SELF, path);
   o.file = Hid(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl));
   if (!o.file.valid()) h5::fail("opening", path);
-  const std::string fmt = h5::has_attr(o.file, "format") ? h5::attr_string(o.file, "format", path) : "";
+  const std::string fmt =
+      h5::has_attr(o.file, "format") ? h5::attr_string(o.file, "format", path) : "";
   if (fmt != kBedFormat && fmt != kStoreFormat)
     throw InputError("'" + path + "' is neither a rodperc bed file nor a rodperc store");
   // The /beds part is unchanged since format 2 (3 added /trace to stores): beds of version 2
@@ -48,8 +49,9 @@ OpenBeds open_beds(const std::string& path, const std::string& bed_id) {
   constexpr std::int64_t kOldestBedVersion = 2;
   const std::int64_t ver = h5::attr_int(o.file, "format_version", path);
   if (ver < kOldestBedVersion || ver > kStoreFormatVersion)
-    throw InputError("'" + path + "' has format version " + std::to_string(ver) + "; this rodperc reads beds of " +
-                     std::to_string(kOldestBedVersion) + " to " + std::to_string(kStoreFormatVersion));
+    throw InputError("'" + path + "' has format version " + std::to_string(ver) +
+                     "; this rodperc reads beds of " + std::to_string(kOldestBedVersion) + " to " +
+                     std::to_string(kStoreFormatVersion));
   o.beds = h5::open_group(o.file, "beds", path);
   const auto ids = h5::read_strings(o.beds, "ids", path);
   if (!bed_id.empty()) {
@@ -91,7 +93,8 @@ void write_bed_h5(const Bed& bed, const std::string& path, const Material* mater
     {
       Hid beds = h5::create_group(f, "beds", F);
       Hid st = h5::string_type(kIdWidth);
-      Hid ids = h5::create_dataset(beds, "ids", st, {1}, "", "bed ids; bed b lives in /beds/<ids[b]>", F);
+      Hid ids =
+          h5::create_dataset(beds, "ids", st, {1}, "", "bed ids; bed b lives in /beds/<ids[b]>", F);
       auto buf = h5::pack_strings({slot.id}, kIdWidth, "bed id");
       h5::write_whole(ids, st, buf.data(), F);
       detail::create_bed_group(beds, slot, F);
@@ -123,12 +126,14 @@ Bed load_bed_file(const std::string& path, const std::string& bed_id) {
     // Missing or a directory: bad input (exit 2); there but unreadable: a failure (exit 1).
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw InputError("bed '" + path + "' does not exist");
-    if (std::filesystem::is_directory(path, ec)) throw InputError("bed '" + path + "' is a directory, not a bed file");
+    if (std::filesystem::is_directory(path, ec))
+      throw InputError("bed '" + path + "' is a directory, not a bed file");
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw RuntimeFailure("cannot read bed '" + path + "': " + std::strerror(errno));
   }
   if (h5::is_hdf5_file(path)) return read_bed_h5(path, bed_id);
-  if (!bed_id.empty()) throw InputError("--bed-id applies to HDF5 files; '" + path + "' is a text bed");
+  if (!bed_id.empty())
+    throw InputError("--bed-id applies to HDF5 files; '" + path + "' is a text bed");
   return read_bed_text(path);
 }
 

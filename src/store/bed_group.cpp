@@ -1,3 +1,5 @@
+#include "store/bed_group.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -6,7 +8,6 @@
 #include "bed/bed_stats.hpp"
 #include "core/version.hpp"
 #include "store/atomic_file.hpp"
-#include "store/bed_group.hpp"
 #include "store/hash64.hpp"
 
 namespace rodperc::store {
@@ -53,24 +54,102 @@ std::vector<Item> items(BedBuffers& b) {
   auto vec = [](std::vector<double>& v) { return static_cast<void*>(v.data()); };
   const hid_t D = H5T_NATIVE_DOUBLE, FD = H5T_IEEE_F64LE;
   return {
-      {"positions_d_L", D, FD, vec(b.positions), 8 * b.positions.size(), {n, 3}, "d_L", "sphere centres (x, y, z); x in [0, Lx), y in [0, Ly), z in [-Lz, 0)"},
+      {"positions_d_L",
+       D,
+       FD,
+       vec(b.positions),
+       8 * b.positions.size(),
+       {n, 3},
+       "d_L",
+       "sphere centres (x, y, z); x in [0, Lx), y in [0, Ly), z in [-Lz, 0)"},
       {"diameters_d_L", D, FD, vec(b.diameters), 8 * n, {n}, "d_L", "sphere diameters"},
-      {"box_d_L", D, FD, vec(b.box), 24, {3}, "d_L", "periodic box (Lx, Ly, Lz); z = 0 is the top face"},
+      {"box_d_L",
+       D,
+       FD,
+       vec(b.box),
+       24,
+       {3},
+       "d_L",
+       "periodic box (Lx, Ly, Lz); z = 0 is the top face"},
       {"phi", D, FD, &b.phi, 8, {}, "1", "packing fraction"},
-      {"g_r_max_d_L", D, FD, &b.r_max, 8, {}, "d_L", "range of g(r) (clamped to half the smallest box side)"},
-      {"g_r_centres_d_L", D, FD, vec(b.g_r_centres), 8 * bins, {bins}, "d_L", "bin centres of g(r)"},
-      {"g_r", D, FD, vec(b.g_r), 8 * bins, {bins}, "1", "radial distribution function of the centres"},
+      {"g_r_max_d_L",
+       D,
+       FD,
+       &b.r_max,
+       8,
+       {},
+       "d_L",
+       "range of g(r) (clamped to half the smallest box side)"},
+      {"g_r_centres_d_L",
+       D,
+       FD,
+       vec(b.g_r_centres),
+       8 * bins,
+       {bins},
+       "d_L",
+       "bin centres of g(r)"},
+      {"g_r",
+       D,
+       FD,
+       vec(b.g_r),
+       8 * bins,
+       {bins},
+       "1",
+       "radial distribution function of the centres"},
       {"g_peak_r_d_L", D, FD, &b.g_peak_r, 8, {}, "d_L", "bin centre of the highest g(r)"},
       {"g_peak", D, FD, &b.g_peak, 8, {}, "1", "highest g(r)"},
-      {"nn_gap_d_L", D, FD, vec(b.nn_gap), 8 * n, {n}, "d_L", "per sphere: surface gap to its nearest neighbour |r_ij| - (d_i + d_j)/2 (negative: overlap)"},
-      {"nn_distance_d_L", D, FD, vec(b.nn_distance), 8 * n, {n}, "d_L", "per sphere: nearest centre distance"},
+      {"nn_gap_d_L",
+       D,
+       FD,
+       vec(b.nn_gap),
+       8 * n,
+       {n},
+       "d_L",
+       "per sphere: surface gap to its nearest neighbour |r_ij| - (d_i + d_j)/2 (negative: "
+       "overlap)"},
+      {"nn_distance_d_L",
+       D,
+       FD,
+       vec(b.nn_distance),
+       8 * n,
+       {n},
+       "d_L",
+       "per sphere: nearest centre distance"},
       {"median_nn_gap_d_L", D, FD, &b.median_nn_gap, 8, {}, "d_L", "median of nn_gap"},
-      {"median_nn_distance_d_L", D, FD, &b.median_nn_distance, 8, {}, "d_L", "median of nn_distance"},
-      {"gap_hist", H5T_NATIVE_INT64, H5T_STD_I64LE, b.gap_hist.data(), 8 * bins, {bins}, "1", "histogram of nn_gap: bin k covers gap_hist_lo + [k, k+1) gap_hist_width"},
+      {"median_nn_distance_d_L",
+       D,
+       FD,
+       &b.median_nn_distance,
+       8,
+       {},
+       "d_L",
+       "median of nn_distance"},
+      {"gap_hist",
+       H5T_NATIVE_INT64,
+       H5T_STD_I64LE,
+       b.gap_hist.data(),
+       8 * bins,
+       {bins},
+       "1",
+       "histogram of nn_gap: bin k covers gap_hist_lo + [k, k+1) gap_hist_width"},
       {"gap_hist_lo_d_L", D, FD, &b.gap_hist_lo, 8, {}, "d_L", "lower edge of gap_hist"},
       {"gap_hist_width_d_L", D, FD, &b.gap_hist_width, 8, {}, "d_L", "bin width of gap_hist"},
-      {"max_overlap_d_L", D, FD, &b.max_overlap, 8, {}, "d_L", "largest overlap of any pair (0 if none)"},
-      {"overlapping_pairs", H5T_NATIVE_INT64, H5T_STD_I64LE, &b.overlapping_pairs, 8, {}, "1", "pairs that overlap"},
+      {"max_overlap_d_L",
+       D,
+       FD,
+       &b.max_overlap,
+       8,
+       {},
+       "d_L",
+       "largest overlap of any pair (0 if none)"},
+      {"overlapping_pairs",
+       H5T_NATIVE_INT64,
+       H5T_STD_I64LE,
+       &b.overlapping_pairs,
+       8,
+       {},
+       "1",
+       "pairs that overlap"},
   };
 }
 
@@ -220,9 +299,12 @@ void create_bed_group(hid_t beds, const BedSlot& slot, const std::string& F) {
   protocol_attrs(g, slot.protocol, F);
   BedBuffers b;
   b.size(static_cast<std::size_t>(slot.n_spheres), static_cast<std::size_t>(slot.stats_bins));
-  for (const Item& it : items(b)) h5::create_dataset(g, it.name, it.ftype, it.dims, it.units, it.desc, F);
+  for (const Item& it : items(b))
+    h5::create_dataset(g, it.name, it.ftype, it.dims, it.units, it.desc, F);
   h5::create_dataset(g, "completion", H5T_STD_U64LE, {4}, "1",
-                     "completion record [magic, checksum, state (1 written), bytes hashed]; all 0: not written yet", F);
+                     "completion record [magic, checksum, state (1 written), bytes hashed]; all 0: "
+                     "not written yet",
+                     F);
 }
 
 std::uint64_t bed_group_bytes(const BedSlot& slot) {
@@ -253,15 +335,18 @@ BedSlot read_bed_slot(hid_t beds, const std::string& id, const std::string& F) {
   return s;
 }
 
-void write_bed_group(hid_t beds, const BedSlot& slot, const Bed& bed, const BedStats& st, const std::string& F) {
+void write_bed_group(hid_t beds, const BedSlot& slot, const Bed& bed, const BedStats& st,
+                     const std::string& F) {
   const std::string who = "bed '" + slot.id + "' of '" + F + "'";
   if (bed.id != slot.id) throw RuntimeFailure(who + ": the bed given has id '" + bed.id + "'");
   if (static_cast<std::int64_t>(bed.size()) != slot.n_spheres || bed.y.size() != bed.size() ||
       bed.z.size() != bed.size() || bed.d.size() != bed.size())
-    throw RuntimeFailure(who + ": the layout holds " + std::to_string(slot.n_spheres) + " spheres, the bed has " +
-                         std::to_string(bed.size()) + " (or x, y, z, d differ in length)");
-  if (st.g_r.size() != static_cast<std::size_t>(slot.stats_bins) || st.g_r_centres.size() != st.g_r.size() ||
-      st.gap_hist.size() != st.g_r.size() || st.nn_gap.size() != bed.size() || st.nn_distance.size() != bed.size())
+    throw RuntimeFailure(who + ": the layout holds " + std::to_string(slot.n_spheres) +
+                         " spheres, the bed has " + std::to_string(bed.size()) +
+                         " (or x, y, z, d differ in length)");
+  if (st.g_r.size() != static_cast<std::size_t>(slot.stats_bins) ||
+      st.g_r_centres.size() != st.g_r.size() || st.gap_hist.size() != st.g_r.size() ||
+      st.nn_gap.size() != bed.size() || st.nn_distance.size() != bed.size())
     throw RuntimeFailure(who + ": its statistics do not have " + std::to_string(slot.stats_bins) +
                          " bins and one gap per sphere");
   Hid g = bed_group(beds, slot.id, F);

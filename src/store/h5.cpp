@@ -1,11 +1,11 @@
 #include "store/h5.hpp"
 
-#include "store/test_hooks.hpp"
-
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+
+#include "store/test_hooks.hpp"
 
 namespace rodperc::h5 {
 
@@ -46,7 +46,8 @@ void fail(const std::string& what, const std::string& file) {
   if (const auto p = why.find("error message = '"); p != std::string::npos) {
     const auto b = p + 17, e = why.find('\'', b);
     const auto open = why.find(" (");
-    why = why.substr(0, open) + " (" + why.substr(b, e == std::string::npos ? std::string::npos : e - b) + ")";
+    why = why.substr(0, open) + " (" +
+          why.substr(b, e == std::string::npos ? std::string::npos : e - b) + ")";
   }
   std::string msg = "HDF5: " + what + " failed for '" + file + "'";
   if (!why.empty()) msg += ": " + why;
@@ -108,20 +109,62 @@ Hid string_type(std::size_t size) {
   return t;
 }
 
-template <> hid_t mem_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> hid_t mem_type<float>() { return H5T_NATIVE_FLOAT; }
-template <> hid_t mem_type<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> hid_t mem_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
-template <> hid_t mem_type<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <> hid_t mem_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
-template <> hid_t mem_type<std::int8_t>() { return H5T_NATIVE_INT8; }
-template <> hid_t file_type<double>() { return H5T_IEEE_F64LE; }
-template <> hid_t file_type<float>() { return H5T_IEEE_F32LE; }
-template <> hid_t file_type<std::int64_t>() { return H5T_STD_I64LE; }
-template <> hid_t file_type<std::uint64_t>() { return H5T_STD_U64LE; }
-template <> hid_t file_type<std::int32_t>() { return H5T_STD_I32LE; }
-template <> hid_t file_type<std::uint8_t>() { return H5T_STD_U8LE; }
-template <> hid_t file_type<std::int8_t>() { return H5T_STD_I8LE; }
+template <>
+hid_t mem_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+hid_t mem_type<float>() {
+  return H5T_NATIVE_FLOAT;
+}
+template <>
+hid_t mem_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+hid_t mem_type<std::uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
+template <>
+hid_t mem_type<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+hid_t mem_type<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
+template <>
+hid_t mem_type<std::int8_t>() {
+  return H5T_NATIVE_INT8;
+}
+template <>
+hid_t file_type<double>() {
+  return H5T_IEEE_F64LE;
+}
+template <>
+hid_t file_type<float>() {
+  return H5T_IEEE_F32LE;
+}
+template <>
+hid_t file_type<std::int64_t>() {
+  return H5T_STD_I64LE;
+}
+template <>
+hid_t file_type<std::uint64_t>() {
+  return H5T_STD_U64LE;
+}
+template <>
+hid_t file_type<std::int32_t>() {
+  return H5T_STD_I32LE;
+}
+template <>
+hid_t file_type<std::uint8_t>() {
+  return H5T_STD_U8LE;
+}
+template <>
+hid_t file_type<std::int8_t>() {
+  return H5T_STD_I8LE;
+}
 
 Hid dataset_create_plist(const std::string& file) {
   init();
@@ -167,8 +210,9 @@ bool exists(hid_t loc, const std::string& path) {
 Hid create_dataset(hid_t loc, const std::string& name, hid_t ftype,
                    const std::vector<hsize_t>& dims, const std::string& units,
                    const std::string& description, const std::string& file) {
-  Hid space(check(dims.empty() ? H5Screate(H5S_SCALAR)
-                              : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+  Hid space(check(dims.empty()
+                      ? H5Screate(H5S_SCALAR)
+                      : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                   "creating the dataspace of " + name, file));
   Hid dcpl = dataset_create_plist(file);
   Hid d(check(H5Dcreate2(loc, name.c_str(), ftype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
@@ -198,8 +242,9 @@ void slab_io(bool write, hid_t dset, hid_t mtype, const std::vector<hsize_t>& st
   for (hsize_t c : count) n *= c;
   if (n == 0) return;
   Hid fspace(check(H5Dget_space(dset), "H5Dget_space", file));
-  check_status(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
-               "selecting a hyperslab", file);
+  check_status(
+      H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+      "selecting a hyperslab", file);
   Hid mspace(check(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
                    "H5Screate_simple", file));
   if (write) {
@@ -240,17 +285,23 @@ std::vector<T> read_all(hid_t loc, const std::string& name, const std::string& f
   hsize_t n = 1;
   for (hsize_t x : dims) n *= x;
   std::vector<T> v(n);
-  if (n) check_status(H5Dread(d, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
-                      "reading " + name, file);
+  if (n)
+    check_status(H5Dread(d, mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+                 "reading " + name, file);
   return v;
 }
 template std::vector<double> read_all<double>(hid_t, const std::string&, const std::string&);
 template std::vector<float> read_all<float>(hid_t, const std::string&, const std::string&);
-template std::vector<std::int64_t> read_all<std::int64_t>(hid_t, const std::string&, const std::string&);
-template std::vector<std::uint64_t> read_all<std::uint64_t>(hid_t, const std::string&, const std::string&);
-template std::vector<std::int32_t> read_all<std::int32_t>(hid_t, const std::string&, const std::string&);
-template std::vector<std::uint8_t> read_all<std::uint8_t>(hid_t, const std::string&, const std::string&);
-template std::vector<std::int8_t> read_all<std::int8_t>(hid_t, const std::string&, const std::string&);
+template std::vector<std::int64_t> read_all<std::int64_t>(hid_t, const std::string&,
+                                                          const std::string&);
+template std::vector<std::uint64_t> read_all<std::uint64_t>(hid_t, const std::string&,
+                                                            const std::string&);
+template std::vector<std::int32_t> read_all<std::int32_t>(hid_t, const std::string&,
+                                                          const std::string&);
+template std::vector<std::uint8_t> read_all<std::uint8_t>(hid_t, const std::string&,
+                                                          const std::string&);
+template std::vector<std::int8_t> read_all<std::int8_t>(hid_t, const std::string&,
+                                                        const std::string&);
 
 std::vector<std::string> read_strings(hid_t loc, const std::string& name, const std::string& file) {
   Hid d = open_dataset(loc, name, file);
@@ -263,7 +314,9 @@ std::vector<std::string> read_strings(hid_t loc, const std::string& name, const 
   for (hsize_t x : dims) n *= x;
   std::vector<char> buf(n * w);
   Hid mt = string_type(w);
-  if (n) check_status(H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading " + name, file);
+  if (n)
+    check_status(H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading " + name,
+                 file);
   std::vector<std::string> out(n);
   for (hsize_t i = 0; i < n; ++i) out[i] = unpack_string(buf.data() + i * w, w);
   return out;
@@ -304,7 +357,8 @@ void attr(hid_t obj, const std::string& name, const std::string& v, const std::s
   std::string buf = v.empty() ? std::string(1, '\0') : v;
   write_attr(obj, name, t, t, s, buf.data(), file);
 }
-void attr(hid_t obj, const std::string& name, const std::vector<double>& v, const std::string& file) {
+void attr(hid_t obj, const std::string& name, const std::vector<double>& v,
+          const std::string& file) {
   const hsize_t n = v.size();
   Hid s(check(H5Screate_simple(1, &n, nullptr), "H5Screate_simple", file));
   write_attr(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s, v.data(), file);
@@ -359,7 +413,8 @@ std::vector<double> attr_doubles(hid_t obj, const std::string& name, const std::
   Hid s(check(H5Aget_space(a), "H5Aget_space", file));
   const hssize_t n = H5Sget_simple_extent_npoints(s);
   std::vector<double> v(static_cast<std::size_t>(n < 0 ? 0 : n));
-  if (!v.empty()) check_status(H5Aread(a, H5T_NATIVE_DOUBLE, v.data()), "reading attribute " + name, file);
+  if (!v.empty())
+    check_status(H5Aread(a, H5T_NATIVE_DOUBLE, v.data()), "reading attribute " + name, file);
   return v;
 }
 

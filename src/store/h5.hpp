@@ -64,8 +64,10 @@ Hid file_access(bool parallel, MPI_Comm comm, const std::string& file);
 Hid string_type(std::size_t size);
 
 // Mapping of C++ types to memory and file types.
-template <class T> hid_t mem_type();
-template <class T> hid_t file_type();
+template <class T>
+hid_t mem_type();
+template <class T>
+hid_t file_type();
 
 // The preallocation policy of every dataset: contiguous, space allocated at creation, fill
 // values never written, no object timestamps (a rewritten store is byte-for-byte the same).
@@ -99,7 +101,8 @@ void attr(hid_t obj, const std::string& name, double v, const std::string& file)
 void attr(hid_t obj, const std::string& name, std::int64_t v, const std::string& file);
 void attr_u64(hid_t obj, const std::string& name, std::uint64_t v, const std::string& file);
 void attr(hid_t obj, const std::string& name, const std::string& v, const std::string& file);
-void attr(hid_t obj, const std::string& name, const std::vector<double>& v, const std::string& file);
+void attr(hid_t obj, const std::string& name, const std::vector<double>& v,
+          const std::string& file);
 inline void attr(hid_t obj, const std::string& name, int v, const std::string& file) {
   attr(obj, name, static_cast<std::int64_t>(v), file);
 }

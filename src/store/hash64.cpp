@@ -29,7 +29,9 @@ void Hash64::add_u64(std::uint64_t v) {
 
 std::uint64_t Hash64::digest() const { return XXH64_digest(s_->st); }
 
-std::uint64_t Hash64::of(const void* data, std::size_t n, std::uint64_t seed) { return XXH64(data, n, seed); }
+std::uint64_t Hash64::of(const void* data, std::size_t n, std::uint64_t seed) {
+  return XXH64(data, n, seed);
+}
 
 std::string Hash64::hex(std::uint64_t h) {
   char b[17];

@@ -10,10 +10,10 @@
 #include <limits>
 
 #include "core/version.hpp"
-#include "store/h5.hpp"
 #include "store/atomic_file.hpp"
-#include "store/space.hpp"
+#include "store/h5.hpp"
 #include "store/layout.hpp"
+#include "store/space.hpp"
 #include "store/store_lock.hpp"
 
 namespace rodperc::store {
@@ -53,21 +53,24 @@ std::vector<std::string> split(const std::string& s) {
 Hid open_store(const std::string& path, bool write) {
   h5::init();
   if (!h5::is_hdf5_file(path)) {
-    if (::access(path.c_str(), F_OK) != 0 && errno == ENOENT) throw InputError("store '" + path + "' does not exist");
+    if (::access(path.c_str(), F_OK) != 0 && errno == ENOENT)
+      throw InputError("store '" + path + "' does not exist");
     if (::access(path.c_str(), R_OK) != 0)
       throw RuntimeFailure("cannot open store '" + path + "': " + std::strerror(errno));
     throw InputError("'" + path + "' is not an HDF5 file (not a rodperc store)");
   }
   Hid fapl = h5::file_access(false, MPI_COMM_SELF, path);
   Hid f(H5Fopen(path.c_str(), write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl));
-  if (!f.valid()) h5::fail(std::string("opening the store") + (write ? " for writing its index" : ""), path);
+  if (!f.valid())
+    h5::fail(std::string("opening the store") + (write ? " for writing its index" : ""), path);
   std::string fmt;
   try {
     if (h5::has_attr(f, "format")) fmt = h5::attr_string(f, "format", path);
   } catch (const std::exception&) {
     fmt = "(not a string)";
   }
-  if (fmt != kStoreFormat && fmt != kIndexFileFormat) throw InputError("'" + path + "' is not a rodperc store");
+  if (fmt != kStoreFormat && fmt != kIndexFileFormat)
+    throw InputError("'" + path + "' is not a rodperc store");
   return f;
 }
 
@@ -94,11 +97,13 @@ void write_table(hid_t parent, const Table& t, const std::string& F) {
         h5::write_whole(d, ft, buf.data(), F);
       }
     } else if (c.kind == Column::Kind::I64) {
-      Hid d = h5::create_dataset(g, c.name, h5::file_type<std::int64_t>(), dims, c.units, c.description, F);
+      Hid d = h5::create_dataset(g, c.name, h5::file_type<std::int64_t>(), dims, c.units,
+                                 c.description, F);
       if (!c.family.empty()) h5::attr(d, "family", c.family, F);
       if (t.rows) h5::write_whole(d, h5::mem_type<std::int64_t>(), c.i.data(), F);
     } else {
-      Hid d = h5::create_dataset(g, c.name, h5::file_type<double>(), dims, c.units, c.description, F);
+      Hid d =
+          h5::create_dataset(g, c.name, h5::file_type<double>(), dims, c.units, c.description, F);
       if (!c.family.empty()) h5::attr(d, "family", c.family, F);
       if (t.rows) h5::write_whole(d, h5::mem_type<double>(), c.f.data(), F);
     }
@@ -117,10 +122,13 @@ Table read_table(hid_t parent, const std::string& name, const std::string& F) {
     const auto dims = h5::dataset_dims(d, F);
     Hid ty(h5::check(H5Dget_type(d), "H5Dget_type " + cn, F));
     const H5T_class_t cls = H5Tget_class(ty);
-    Column::Kind kind = cls == H5T_STRING ? Column::Kind::Str : cls == H5T_INTEGER ? Column::Kind::I64 : Column::Kind::F64;
+    Column::Kind kind = cls == H5T_STRING    ? Column::Kind::Str
+                        : cls == H5T_INTEGER ? Column::Kind::I64
+                                             : Column::Kind::F64;
     const std::size_t width = dims.size() > 1 ? static_cast<std::size_t>(dims[1]) : 1;
     const std::string units = h5::has_attr(d, "units") ? h5::attr_string(d, "units", F) : "";
-    const std::string desc = h5::has_attr(d, "description") ? h5::attr_string(d, "description", F) : "";
+    const std::string desc =
+        h5::has_attr(d, "description") ? h5::attr_string(d, "description", F) : "";
     const std::string fam = h5::has_attr(d, "family") ? h5::attr_string(d, "family", F) : "";
     Column& c = t.add(cn, kind, units, desc, width, fam);
     (void)c;
@@ -152,13 +160,14 @@ std::uint64_t index_bytes(const std::vector<Table>& tables) {
       std::size_t w = 8;
       if (c.kind == Column::Kind::Str)
         for (const auto& x : c.s) w = std::max(w, x.size());
-      b += 2048 + static_cast<std::uint64_t>(t.rows) * static_cast<std::uint64_t>(std::max<std::size_t>(c.width, 1)) * w;
+      b += 2048 + static_cast<std::uint64_t>(t.rows) *
+                      static_cast<std::uint64_t>(std::max<std::size_t>(c.width, 1)) * w;
     }
   return 2 * b;
 }
 
-void write_index_group(hid_t f, const std::vector<Table>& tables, const IndexSummary& sum, const IndexAttributes& attrs,
-                       const std::string& F) {
+void write_index_group(hid_t f, const std::vector<Table>& tables, const IndexSummary& sum,
+                       const IndexAttributes& attrs, const std::string& F) {
   if (h5::exists(f, kTmpGroup))
     h5::check_status(H5Ldelete(f, kTmpGroup, H5P_DEFAULT), "removing a leftover /index.tmp", F);
   {
@@ -184,7 +193,8 @@ void write_index_group(hid_t f, const std::vector<Table>& tables, const IndexSum
   h5::check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing the new index", F);
   if (h5::exists(f, kIndexGroup))
     h5::check_status(H5Ldelete(f, kIndexGroup, H5P_DEFAULT), "removing the previous /index", F);
-  h5::check_status(H5Lmove(f, kTmpGroup, f, kIndexGroup, H5P_DEFAULT, H5P_DEFAULT), "renaming /index.tmp to /index", F);
+  h5::check_status(H5Lmove(f, kTmpGroup, f, kIndexGroup, H5P_DEFAULT, H5P_DEFAULT),
+                   "renaming /index.tmp to /index", F);
   h5::check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flushing", F);
 }
 
@@ -196,8 +206,8 @@ void close_file(Hid& f, const std::string& F) {
 
 }  // namespace
 
-void write_index(const std::string& path, const std::vector<Table>& tables, const IndexSummary& summary,
-                 const IndexAttributes& attrs) {
+void write_index(const std::string& path, const std::vector<Table>& tables,
+                 const IndexSummary& summary, const IndexAttributes& attrs) {
   StoreLock lock = StoreLock::acquire(path, "index");
   {
     Hid probe = open_store(path, false);  // InputError for a foreign file, before any reservation
@@ -219,8 +229,9 @@ void write_index(const std::string& path, const std::vector<Table>& tables, cons
   if (!ec) (void)::truncate(path.c_str(), static_cast<off_t>(now));
 }
 
-void write_index_file(const std::string& out, const std::string& store_path, const std::vector<Table>& tables,
-                      const IndexSummary& summary, const IndexAttributes& attrs) {
+void write_index_file(const std::string& out, const std::string& store_path,
+                      const std::vector<Table>& tables, const IndexSummary& summary,
+                      const IndexAttributes& attrs) {
   h5::init();
   TempPath tmp(out);
   {
@@ -244,11 +255,14 @@ bool has_index(const std::string& path) {
 
 std::vector<index::Table> read_index(const std::string& path) {
   Hid f = open_store(path, false);
-  if (!h5::exists(f, kIndexGroup)) throw InputError("store '" + path + "' has no index (run rodperc index " + path + ")");
+  if (!h5::exists(f, kIndexGroup))
+    throw InputError("store '" + path + "' has no index (run rodperc index " + path + ")");
   Hid g = h5::open_group(f, kIndexGroup, path);
-  if (!h5::has_attr(g, "complete")) throw InputError("store '" + path + "': its /index is incomplete");
+  if (!h5::has_attr(g, "complete"))
+    throw InputError("store '" + path + "': its /index is incomplete");
   std::vector<index::Table> out;
-  for (const std::string& n : split(h5::attr_string(g, "tables", path))) out.push_back(read_table(g, n, path));
+  for (const std::string& n : split(h5::attr_string(g, "tables", path)))
+    out.push_back(read_table(g, n, path));
   return out;
 }
 
@@ -263,7 +277,8 @@ double index_attr_number(const std::string& path, const std::string& name) {
   Hid f = open_store(path, false);
   if (!h5::exists(f, kIndexGroup)) return std::numeric_limits<double>::quiet_NaN();
   Hid g = h5::open_group(f, kIndexGroup, path);
-  return h5::has_attr(g, name) ? h5::attr_double(g, name, path) : std::numeric_limits<double>::quiet_NaN();
+  return h5::has_attr(g, name) ? h5::attr_double(g, name, path)
+                               : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace rodperc::store

@@ -9,8 +9,8 @@
 // /index and renames /index.tmp to /index. An interruption before the rename leaves the
 // previous index in place; the task data are never written. write_index_file() writes the
 // same /index group into a file of its own (`rodperc index --out`), leaving the store
-// untouched: the way to index a store a sweep is writing. HDF5 does not reuse the space of a removed
-// group, so every rewrite leaves the size of the previous index unused in the file
+// untouched: the way to index a store a sweep is writing. HDF5 does not reuse the space of a
+// removed group, so every rewrite leaves the size of the previous index unused in the file
 // (`h5repack` reclaims it).
 #include <cstdint>
 #include <map>
@@ -22,8 +22,8 @@
 namespace rodperc::store {
 
 struct IndexAttributes {
-  std::map<std::string, std::string> text;   // string attributes of /index
-  std::map<std::string, double> numbers;     // f64 attributes of /index
+  std::map<std::string, std::string> text;  // string attributes of /index
+  std::map<std::string, double> numbers;    // f64 attributes of /index
 };
 
 // What /index records besides its tables (attributes written before IndexAttributes): the
@@ -36,13 +36,14 @@ struct IndexSummary {
 
 // Replaces /index of the store at `path`. InputError when the file is not a rodperc store;
 // RuntimeFailure (H5Error) when it cannot be written or another process holds the lock.
-void write_index(const std::string& path, const std::vector<index::Table>& tables, const IndexSummary& summary,
-                 const IndexAttributes& attrs = {});
+void write_index(const std::string& path, const std::vector<index::Table>& tables,
+                 const IndexSummary& summary, const IndexAttributes& attrs = {});
 
 // The same /index group into a new file `out` (format "rodperc-index-file", attribute "store"),
 // written under a temporary name and renamed; the store is only read.
-void write_index_file(const std::string& out, const std::string& store_path, const std::vector<index::Table>& tables,
-                      const IndexSummary& summary, const IndexAttributes& attrs = {});
+void write_index_file(const std::string& out, const std::string& store_path,
+                      const std::vector<index::Table>& tables, const IndexSummary& summary,
+                      const IndexAttributes& attrs = {});
 
 // True when the store has a complete /index.
 bool has_index(const std::string& path);

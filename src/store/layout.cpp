@@ -14,10 +14,14 @@ namespace rodperc::store {
 
 const char* to_string(TaskState s) {
   switch (s) {
-    case TaskState::Pending: return "pending";
-    case TaskState::Done: return "done";
-    case TaskState::Failed: return "failed";
-    case TaskState::Corrupt: return "corrupt";
+    case TaskState::Pending:
+      return "pending";
+    case TaskState::Done:
+      return "done";
+    case TaskState::Failed:
+      return "failed";
+    case TaskState::Corrupt:
+      return "corrupt";
   }
   return "?";
 }
@@ -62,9 +66,10 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
   info.beds = spec.beds;
   for (std::size_t b = 0; b < spec.beds.size(); ++b) {
     const BedSlot& s = spec.beds[b];
-    if (s.id.empty() || s.id.size() > kIdWidth || s.id.find('/') != std::string::npos || s.id == "." || s.id == "..")
-      throw InputError("bed " + std::to_string(b) + ": id '" + s.id + "' must be 1 to " + std::to_string(kIdWidth) +
-                       " characters without '/'");
+    if (s.id.empty() || s.id.size() > kIdWidth || s.id.find('/') != std::string::npos ||
+        s.id == "." || s.id == "..")
+      throw InputError("bed " + std::to_string(b) + ": id '" + s.id + "' must be 1 to " +
+                       std::to_string(kIdWidth) + " characters without '/'");
     if (s.n_spheres < 1) throw InputError("bed '" + s.id + "': needs at least one sphere");
     for (std::size_t c = 0; c < b; ++c)
       if (spec.beds[c].id == s.id) throw InputError("bed id '" + s.id + "' appears twice");
@@ -78,8 +83,8 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
     if (s.id.empty() || s.id.size() > kIdWidth)
       throw InputError(who + ": the id must be 1 to " + std::to_string(kIdWidth) + " characters");
     if (s.bed_index < 0 || s.bed_index >= static_cast<int>(spec.beds.size()))
-      throw InputError(who + ": bed_index " + std::to_string(s.bed_index) + " is outside the store's " +
-                       std::to_string(spec.beds.size()) + " beds");
+      throw InputError(who + ": bed_index " + std::to_string(s.bed_index) +
+                       " is outside the store's " + std::to_string(spec.beds.size()) + " beds");
     if (!same_material(s.input.material, spec.material))
       throw InputError(who + ": its material differs from the store's (one material per store)");
     TaskLayout t;
@@ -95,11 +100,14 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
     t.input.n = t.geometry.n;
     const TaskSampling smp = task_sampling(s.input.run, t.geometry);
     // In doubles first: n_samples is an int and overflows before it can be compared.
-    const double approx_samples = s.input.run.t_end_T / std::max(s.input.run.sample_dt_T, t.geometry.dt_T);
+    const double approx_samples =
+        s.input.run.t_end_T / std::max(s.input.run.sample_dt_T, t.geometry.dt_T);
     if (smp.n_samples > 100000000 || smp.n_samples < 1 || approx_samples > 1e8)
-      throw InputError(who + ": t_end_T = " + std::to_string(s.input.run.t_end_T) + " with sample_dt_T = " +
-                       std::to_string(s.input.run.sample_dt_T) + " gives about " +
-                       std::to_string(static_cast<long long>(approx_samples)) + " trajectory samples per rod: at most 100000000 (lower t_end_T or raise sample_dt_T)");
+      throw InputError(
+          who + ": t_end_T = " + std::to_string(s.input.run.t_end_T) +
+          " with sample_dt_T = " + std::to_string(s.input.run.sample_dt_T) + " gives about " +
+          std::to_string(static_cast<long long>(approx_samples)) +
+          " trajectory samples per rod: at most 100000000 (lower t_end_T or raise sample_dt_T)");
     t.n_rods = s.input.run.n_rods;
     t.n_samples = smp.n_samples;
     t.sample_interval_T = smp.interval_T;
@@ -113,7 +121,8 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
     trace_off += t.n_trace;
     max_samples = std::max(max_samples, t.n_samples);
     // A set, not a scan of the rows before: a large task table must not take O(n^2).
-    if (!ids.insert(s.id).second) throw InputError(who + ": the id appears twice in the task table");
+    if (!ids.insert(s.id).second)
+      throw InputError(who + ": the id appears twice in the task table");
     info.tasks.push_back(std::move(t));
   }
   info.n_rods_total = rod_off;

@@ -17,18 +17,18 @@ namespace rodperc::store {
 // The root `format` attribute of a store; bed files and index files have their own.
 inline constexpr const char* kStoreFormat = "rodperc-store";
 
-constexpr std::size_t kIdWidth = 64;        // bytes of /tasks/id, /tasks/bed_id, /beds/ids
-constexpr std::size_t kReasonWidth = 512;   // bytes of /tasks/failure_reason
-constexpr std::size_t kVersionWidth = 64;   // bytes of /tasks/code_version
+constexpr std::size_t kIdWidth = 64;       // bytes of /tasks/id, /tasks/bed_id, /beds/ids
+constexpr std::size_t kReasonWidth = 512;  // bytes of /tasks/failure_reason
+constexpr std::size_t kVersionWidth = 64;  // bytes of /tasks/code_version
 
 enum class TaskState : int { Pending = 0, Done = 1, Failed = 2, Corrupt = 3 };
 const char* to_string(TaskState s);  // "pending", "done", "failed", "corrupt"
 
 // One row of the task table, fixed at creation.
 struct TaskSlot {
-  std::string id;       // stable id (at most kIdWidth bytes)
-  TaskInput input;      // n may be kAutoN: resolved at creation
-  int bed_index = 0;    // into StoreLayoutSpec::beds
+  std::string id;     // stable id (at most kIdWidth bytes)
+  TaskInput input;    // n may be kAutoN: resolved at creation
+  int bed_index = 0;  // into StoreLayoutSpec::beds
 };
 
 // One bed of the store, fixed at creation (its data may be written later: write_bed).
@@ -60,10 +60,10 @@ struct TaskLayout {
   int bed_index = 0;
   std::string bed_id;
   RodGeometry geometry;
-  std::int64_t rod_offset = 0;   // first row of the task in /rods and /traj
+  std::int64_t rod_offset = 0;  // first row of the task in /rods and /traj
   int n_rods = 0;
-  int n_samples = 0;             // trajectory samples per rod
-  double sample_interval_T = 0;  // time between samples
+  int n_samples = 0;                  // trajectory samples per rod
+  double sample_interval_T = 0;       // time between samples
   std::int64_t contact_offset = 0;    // first row in /contacts/points
   std::int64_t contact_capacity = 0;  // rows reserved (n_rods * contact_sample_per_rod)
   std::int64_t trace_offset = 0;      // first row in /trace/*
@@ -84,16 +84,16 @@ struct StoreInfo {
   std::int64_t n_trace_total = 0;  // rows of /trace/*
   std::vector<TaskLayout> tasks;
   std::vector<BedSlot> beds;
-  int task_row(const std::string& id) const;  // -1 if absent
+  int task_row(const std::string& id) const;   // -1 if absent
   int bed_index(const std::string& id) const;  // -1 if absent
 };
 
 // The state of one task as verification found it.
 struct TaskStatus {
   TaskState state = TaskState::Pending;
-  std::string detail;           // why it is corrupt, or the failure reason
-  std::uint64_t checksum = 0;   // XXH64 of the task's deterministic results (0 if none)
-  int attempts = 0;             // begin_task() calls on this row
+  std::string detail;          // why it is corrupt, or the failure reason
+  std::uint64_t checksum = 0;  // XXH64 of the task's deterministic results (0 if none)
+  int attempts = 0;            // begin_task() calls on this row
 };
 
 // Computed layout of a spec (validates every task: InputError naming the task).

@@ -23,15 +23,24 @@ enum class Ty { F64, F32, I64, U64, I32, U8, I8, Str };
 
 std::size_t elem_size(Ty t, std::size_t strw);
 
-template <class T> constexpr Ty ty_of() {
-  if constexpr (std::is_same_v<T, double>) return Ty::F64;
-  else if constexpr (std::is_same_v<T, float>) return Ty::F32;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return Ty::I64;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return Ty::U64;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return Ty::I32;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return Ty::U8;
-  else if constexpr (std::is_same_v<T, std::int8_t>) return Ty::I8;
-  else static_assert(sizeof(T) == 0, "unsupported element type");
+template <class T>
+constexpr Ty ty_of() {
+  if constexpr (std::is_same_v<T, double>)
+    return Ty::F64;
+  else if constexpr (std::is_same_v<T, float>)
+    return Ty::F32;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return Ty::I64;
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return Ty::U64;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return Ty::I32;
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return Ty::U8;
+  else if constexpr (std::is_same_v<T, std::int8_t>)
+    return Ty::I8;
+  else
+    static_assert(sizeof(T) == 0, "unsupported element type");
 }
 
 // Fixed-width, NUL-padded strings in a row buffer.
@@ -74,11 +83,16 @@ template <class R>
 auto& sample_array(R& r, const Field& f) {
   if (f.span == Span::Trace) {
     switch (f.traj) {
-      case 0: return r.trace_x_d_L;
-      case 1: return r.trace_y_d_L;
-      case 2: return r.trace_ux;
-      case 3: return r.trace_uy;
-      default: return r.trace_uz;
+      case 0:
+        return r.trace_x_d_L;
+      case 1:
+        return r.trace_y_d_L;
+      case 2:
+        return r.trace_ux;
+      case 3:
+        return r.trace_uy;
+      default:
+        return r.trace_uz;
     }
   }
   return f.traj == 0 ? r.traj_z_d_L : f.traj == 1 ? r.traj_theta_deg : r.traj_vz_V;

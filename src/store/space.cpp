@@ -19,11 +19,16 @@ namespace rodperc::store {
 std::string human_bytes(std::uint64_t b) {
   char buf[64];
   const double x = static_cast<double>(b);
-  if (x >= 1e12) std::snprintf(buf, sizeof buf, "%.1f TB", x / 1e12);
-  else if (x >= 1e9) std::snprintf(buf, sizeof buf, "%.2f GB", x / 1e9);
-  else if (x >= 1e6) std::snprintf(buf, sizeof buf, "%.1f MB", x / 1e6);
-  else if (x >= 1e3) std::snprintf(buf, sizeof buf, "%.1f kB", x / 1e3);
-  else std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(b));
+  if (x >= 1e12)
+    std::snprintf(buf, sizeof buf, "%.1f TB", x / 1e12);
+  else if (x >= 1e9)
+    std::snprintf(buf, sizeof buf, "%.2f GB", x / 1e9);
+  else if (x >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.1f MB", x / 1e6);
+  else if (x >= 1e3)
+    std::snprintf(buf, sizeof buf, "%.1f kB", x / 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(b));
   return std::string(buf) + " (" + std::to_string(b) + " bytes)";
 }
 
@@ -59,12 +64,13 @@ bool checks_off() {
 }
 }  // namespace
 
-void require_space(const std::string& path, std::uint64_t bytes, std::uint64_t final_size, const std::string& what) {
+void require_space(const std::string& path, std::uint64_t bytes, std::uint64_t final_size,
+                   const std::string& what) {
   if (checks_off()) return;
   const SpaceAt s = space_at(path);
   if (final_size > s.file_limit)
-    throw RuntimeFailure(what + " needs a file of " + human_bytes(final_size) + "; the file size limit (ulimit -f) is " +
-                         human_bytes(s.file_limit));
+    throw RuntimeFailure(what + " needs a file of " + human_bytes(final_size) +
+                         "; the file size limit (ulimit -f) is " + human_bytes(s.file_limit));
   if (s.free_bytes != UINT64_MAX && bytes > s.free_bytes)
     throw RuntimeFailure(what + " needs " + human_bytes(bytes) + " of disk; " + s.dir + " has " +
                          human_bytes(s.free_bytes) + " free");
@@ -73,7 +79,9 @@ void require_space(const std::string& path, std::uint64_t bytes, std::uint64_t f
 bool reserve_file(const std::string& path, std::uint64_t size, const std::string& what) {
   if (checks_off()) return false;
   const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
-  if (fd < 0) throw RuntimeFailure("cannot open '" + path + "' to reserve its space: " + std::strerror(errno));
+  if (fd < 0)
+    throw RuntimeFailure("cannot open '" + path +
+                         "' to reserve its space: " + std::strerror(errno));
   const int e = ::posix_fallocate(fd, 0, static_cast<off_t>(size));
   const int c = ::close(fd);
   if (e == 0 && c == 0) return true;
@@ -100,7 +108,8 @@ bool reserve_past_end(const std::string& path, std::uint64_t bytes, const std::s
   if (e == EOPNOTSUPP || e == ENOSYS || e == EINVAL) return false;
   const SpaceAt s = space_at(path);
   throw RuntimeFailure(what + " needs " + human_bytes(bytes) + " more disk at " + s.dir + " (" +
-                       human_bytes(s.free_bytes) + " free): " + std::strerror(e) + "; the store is unchanged");
+                       human_bytes(s.free_bytes) + " free): " + std::strerror(e) +
+                       "; the store is unchanged");
 }
 
 }  // namespace rodperc::store

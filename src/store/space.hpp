@@ -14,15 +14,16 @@ std::string human_bytes(std::uint64_t bytes);
 // What a file at `path` can still grow by: the free space of its file system for this user
 // (statvfs f_bavail) and the process's file size limit (ulimit -f, RLIMIT_FSIZE).
 struct SpaceAt {
-  std::string dir;                    // the directory that was measured
-  std::uint64_t free_bytes = 0;       // UINT64_MAX when statvfs failed
+  std::string dir;                        // the directory that was measured
+  std::uint64_t free_bytes = 0;           // UINT64_MAX when statvfs failed
   std::uint64_t file_limit = UINT64_MAX;  // RLIMIT_FSIZE (UINT64_MAX: unlimited)
 };
 SpaceAt space_at(const std::string& path);
 
 // RuntimeFailure when `bytes` more (a file that will reach `final_size` bytes) do not fit at
 // `path`: "<what> needs N; <dir> has M free". Used before creating anything.
-void require_space(const std::string& path, std::uint64_t bytes, std::uint64_t final_size, const std::string& what);
+void require_space(const std::string& path, std::uint64_t bytes, std::uint64_t final_size,
+                   const std::string& what);
 
 // Allocates the blocks of [0, size) of an existing file (posix_fallocate: holes get real
 // blocks, contents unchanged). RuntimeFailure naming the size when the disk (or the file size

@@ -20,7 +20,8 @@ StoreWriter::StoreWriter(StoreWriter&&) noexcept = default;
 StoreWriter& StoreWriter::operator=(StoreWriter&&) noexcept = default;
 StoreWriter::~StoreWriter() = default;
 
-StoreWriter StoreWriter::create(const std::string& path, const StoreLayoutSpec& spec, MPI_Comm comm) {
+StoreWriter StoreWriter::create(const std::string& path, const StoreLayoutSpec& spec,
+                                MPI_Comm comm) {
   auto f = std::make_unique<StoreFile>();
   f->create(path, spec, comm);
   return StoreWriter(std::move(f));
@@ -34,8 +35,12 @@ StoreWriter StoreWriter::open(const std::string& path, MPI_Comm comm) {
 
 const StoreInfo& StoreWriter::info() const { return f_->info; }
 void StoreWriter::begin_task(int row) { f_->begin_task(row); }
-void StoreWriter::write_task(int row, const TaskResult& r, int rank) { f_->write_task(row, r, rank); }
-void StoreWriter::mark_failed(int row, const std::string& reason, int rank) { f_->mark_failed(row, reason, rank); }
+void StoreWriter::write_task(int row, const TaskResult& r, int rank) {
+  f_->write_task(row, r, rank);
+}
+void StoreWriter::mark_failed(int row, const std::string& reason, int rank) {
+  f_->mark_failed(row, reason, rank);
+}
 TaskStatus StoreWriter::verify_task(int row) { return f_->verify(row); }
 
 void StoreWriter::write_bed(int b, const Bed& bed, const BedStats& stats) {
@@ -45,7 +50,8 @@ void StoreWriter::write_bed(int b, const Bed& bed, const BedStats& stats) {
   detail::write_bed_group(f_->beds_group, f_->info.beds[b], bed, stats, f_->path);
 }
 TaskStatus StoreWriter::verify_bed(int b) {
-  if (b < 0 || b >= static_cast<int>(f_->info.beds.size())) throw InputError("bed index out of range");
+  if (b < 0 || b >= static_cast<int>(f_->info.beds.size()))
+    throw InputError("bed index out of range");
   return detail::verify_bed_group(f_->beds_group, f_->info.beds[b].id, f_->path);
 }
 
@@ -64,23 +70,31 @@ const StoreInfo& StoreReader::info() const { return f_->info; }
 TaskStatus StoreReader::verify_task(int row) { return f_->verify(row); }
 std::vector<TaskStatus> StoreReader::verify_all() {
   std::vector<TaskStatus> v;
-  for (std::size_t i = 0; i < f_->info.tasks.size(); ++i) v.push_back(f_->verify(static_cast<int>(i)));
+  for (std::size_t i = 0; i < f_->info.tasks.size(); ++i)
+    v.push_back(f_->verify(static_cast<int>(i)));
   return v;
 }
 TaskResult StoreReader::read_task(int row) { return f_->read_task(row); }
-std::vector<std::int32_t> StoreReader::attempts() { return h5::read_all<std::int32_t>(f_->file, "tasks/attempts", f_->path); }
-std::vector<std::int32_t> StoreReader::ranks() { return h5::read_all<std::int32_t>(f_->file, "tasks/rank", f_->path); }
+std::vector<std::int32_t> StoreReader::attempts() {
+  return h5::read_all<std::int32_t>(f_->file, "tasks/attempts", f_->path);
+}
+std::vector<std::int32_t> StoreReader::ranks() {
+  return h5::read_all<std::int32_t>(f_->file, "tasks/rank", f_->path);
+}
 
 TaskStatus StoreReader::verify_bed(int b) {
-  if (b < 0 || b >= static_cast<int>(f_->info.beds.size())) throw InputError("bed index out of range");
+  if (b < 0 || b >= static_cast<int>(f_->info.beds.size()))
+    throw InputError("bed index out of range");
   return detail::verify_bed_group(f_->beds_group, f_->info.beds[b].id, f_->path);
 }
 Bed StoreReader::read_bed(int b) {
-  if (b < 0 || b >= static_cast<int>(f_->info.beds.size())) throw InputError("bed index out of range");
+  if (b < 0 || b >= static_cast<int>(f_->info.beds.size()))
+    throw InputError("bed index out of range");
   return detail::read_bed_group(f_->beds_group, f_->info.beds[b].id, f_->path);
 }
 BedStats StoreReader::read_bed_stats(int b) {
-  if (b < 0 || b >= static_cast<int>(f_->info.beds.size())) throw InputError("bed index out of range");
+  if (b < 0 || b >= static_cast<int>(f_->info.beds.size()))
+    throw InputError("bed index out of range");
   return detail::read_bed_stats_group(f_->beds_group, f_->info.beds[b].id, f_->path);
 }
 std::string StoreReader::meta(const std::string& name) {
@@ -90,7 +104,8 @@ std::string StoreReader::meta(const std::string& name) {
   const std::size_t w = H5Tget_size(t);
   std::vector<char> buf(w, '\0');
   Hid mt = h5::string_type(w);
-  h5::check_status(H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading /meta/" + name, f_->path);
+  h5::check_status(H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+                   "reading /meta/" + name, f_->path);
   return h5::unpack_string(buf.data(), w);
 }
 

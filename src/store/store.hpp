@@ -1,6 +1,6 @@
 #pragma once
-// The rodperc store (docs/store_layout.md), its facades: one HDF5 file holding a task table, its beds and
-// every task's results. The single-task file of `rodperc run` is the 1-task case of the
+// The rodperc store (docs/store_layout.md), its facades: one HDF5 file holding a task table, its
+// beds and every task's results. The single-task file of `rodperc run` is the 1-task case of the
 // campaign store.
 //
 // Life of a store:

@@ -17,13 +17,34 @@ using namespace schema;
 TypePair types_of(Ty t, std::size_t strw) {
   TypePair p;
   switch (t) {
-    case Ty::F64: p.file = H5T_IEEE_F64LE; p.mem = H5T_NATIVE_DOUBLE; break;
-    case Ty::F32: p.file = H5T_IEEE_F32LE; p.mem = H5T_NATIVE_FLOAT; break;
-    case Ty::I64: p.file = H5T_STD_I64LE; p.mem = H5T_NATIVE_INT64; break;
-    case Ty::U64: p.file = H5T_STD_U64LE; p.mem = H5T_NATIVE_UINT64; break;
-    case Ty::I32: p.file = H5T_STD_I32LE; p.mem = H5T_NATIVE_INT32; break;
-    case Ty::U8: p.file = H5T_STD_U8LE; p.mem = H5T_NATIVE_UINT8; break;
-    case Ty::I8: p.file = H5T_STD_I8LE; p.mem = H5T_NATIVE_INT8; break;
+    case Ty::F64:
+      p.file = H5T_IEEE_F64LE;
+      p.mem = H5T_NATIVE_DOUBLE;
+      break;
+    case Ty::F32:
+      p.file = H5T_IEEE_F32LE;
+      p.mem = H5T_NATIVE_FLOAT;
+      break;
+    case Ty::I64:
+      p.file = H5T_STD_I64LE;
+      p.mem = H5T_NATIVE_INT64;
+      break;
+    case Ty::U64:
+      p.file = H5T_STD_U64LE;
+      p.mem = H5T_NATIVE_UINT64;
+      break;
+    case Ty::I32:
+      p.file = H5T_STD_I32LE;
+      p.mem = H5T_NATIVE_INT32;
+      break;
+    case Ty::U8:
+      p.file = H5T_STD_U8LE;
+      p.mem = H5T_NATIVE_UINT8;
+      break;
+    case Ty::I8:
+      p.file = H5T_STD_I8LE;
+      p.mem = H5T_NATIVE_INT8;
+      break;
     case Ty::Str:
       p.owned = h5::string_type(strw);
       p.file = p.mem = p.owned.get();
@@ -61,10 +82,15 @@ void StoreFile::close() {
 
 hsize_t StoreFile::rows(const Field& f, const TaskLayout& t) const {
   switch (f.span) {
-    case Span::Task: return 1;
-    case Span::Rod: case Span::Traj: return static_cast<hsize_t>(t.n_rods);
-    case Span::Contact: return static_cast<hsize_t>(t.contact_capacity);
-    case Span::Trace: return static_cast<hsize_t>(t.n_trace);
+    case Span::Task:
+      return 1;
+    case Span::Rod:
+    case Span::Traj:
+      return static_cast<hsize_t>(t.n_rods);
+    case Span::Contact:
+      return static_cast<hsize_t>(t.contact_capacity);
+    case Span::Trace:
+      return static_cast<hsize_t>(t.n_trace);
   }
   return 0;
 }
@@ -73,14 +99,21 @@ hsize_t StoreFile::width(const Field& f) const {
 }
 hsize_t StoreFile::first(const Field& f, int row, const TaskLayout& t) const {
   switch (f.span) {
-    case Span::Task: return static_cast<hsize_t>(row);
-    case Span::Rod: case Span::Traj: return static_cast<hsize_t>(t.rod_offset);
-    case Span::Contact: return static_cast<hsize_t>(t.contact_offset);
-    case Span::Trace: return static_cast<hsize_t>(t.trace_offset);
+    case Span::Task:
+      return static_cast<hsize_t>(row);
+    case Span::Rod:
+    case Span::Traj:
+      return static_cast<hsize_t>(t.rod_offset);
+    case Span::Contact:
+      return static_cast<hsize_t>(t.contact_offset);
+    case Span::Trace:
+      return static_cast<hsize_t>(t.trace_offset);
   }
   return 0;
 }
-bool StoreFile::two_d(const Field& f) const { return per_sample(f) || f.width > 1 || f.span == Span::Contact; }
+bool StoreFile::two_d(const Field& f) const {
+  return per_sample(f) || f.width > 1 || f.span == Span::Contact;
+}
 
 void StoreFile::slab(bool write, std::size_t fi, int row, void* buf) {
   const Field& f = result_fields()[fi];
@@ -147,7 +180,8 @@ std::vector<std::vector<unsigned char>> StoreFile::pack(int row, const TaskResul
       case Span::Traj:
       case Span::Trace: {
         const std::vector<float>& src = sample_array(r, f);
-        const std::size_t w = static_cast<std::size_t>(info.max_samples), ns = static_cast<std::size_t>(t.n_samples);
+        const std::size_t w = static_cast<std::size_t>(info.max_samples),
+                          ns = static_cast<std::size_t>(t.n_samples);
         for (std::size_t i = 0; i < static_cast<std::size_t>(rows(f, t)); ++i) {
           unsigned char* dst = b.data() + 4 * w * i;
           std::memcpy(dst, src.data() + ns * i, 4 * ns);
@@ -172,20 +206,26 @@ void StoreFile::check_result(int row, const TaskResult& r) const {
     throw RuntimeFailure("store '" + path + "', task row " + std::to_string(row) + " (id " + t.id +
                          "): " + what);
   };
-  if (r.status != "done" && r.status != "failed") bad("result status '" + r.status + "' is neither done nor failed");
-  if (r.input.size_ratio != t.input.size_ratio || r.input.A != t.input.A || r.input.seed != t.input.seed ||
-      r.input.n != t.input.n || r.input.run.n_rods != t.input.run.n_rods)
+  if (r.status != "done" && r.status != "failed")
+    bad("result status '" + r.status + "' is neither done nor failed");
+  if (r.input.size_ratio != t.input.size_ratio || r.input.A != t.input.A ||
+      r.input.seed != t.input.seed || r.input.n != t.input.n ||
+      r.input.run.n_rods != t.input.run.n_rods)
     bad("the result is for another task (R, A, n, seed or rods differ)");
-  if (static_cast<int>(r.rods.size()) > t.n_rods) bad("more rods in the result than the layout holds");
+  if (static_cast<int>(r.rods.size()) > t.n_rods)
+    bad("more rods in the result than the layout holds");
   if (r.n_samples != t.n_samples)
     bad("the result has " + std::to_string(r.n_samples) + " samples per rod, the layout " +
         std::to_string(t.n_samples));
-  const std::size_t want = static_cast<std::size_t>(t.n_rods) * static_cast<std::size_t>(t.n_samples);
+  const std::size_t want =
+      static_cast<std::size_t>(t.n_rods) * static_cast<std::size_t>(t.n_samples);
   if (r.traj_z_d_L.size() != want || r.traj_theta_deg.size() != want || r.traj_vz_V.size() != want)
     bad("trajectory arrays are not rods x samples (a partial rod range cannot be stored)");
   if (r.n_trace != t.n_trace)
-    bad("the result traces " + std::to_string(r.n_trace) + " rods, the layout " + std::to_string(t.n_trace));
-  const std::size_t want_trace = static_cast<std::size_t>(t.n_trace) * static_cast<std::size_t>(t.n_samples);
+    bad("the result traces " + std::to_string(r.n_trace) + " rods, the layout " +
+        std::to_string(t.n_trace));
+  const std::size_t want_trace =
+      static_cast<std::size_t>(t.n_trace) * static_cast<std::size_t>(t.n_samples);
   for (const auto* v : {&r.trace_x_d_L, &r.trace_y_d_L, &r.trace_ux, &r.trace_uy, &r.trace_uz})
     if (v->size() != want_trace) bad("full-trajectory arrays are not traced rods x samples");
   if (r.contact_points.size() % 3 != 0 ||
@@ -193,8 +233,9 @@ void StoreFile::check_result(int row, const TaskResult& r) const {
     bad("contact points exceed the capacity of the row");
 }
 
-std::uint64_t StoreFile::digest(int row, std::uint64_t state, const std::vector<std::vector<unsigned char>>& bufs,
-                                  const std::vector<bool>& use, std::uint64_t& bytes) const {
+std::uint64_t StoreFile::digest(int row, std::uint64_t state,
+                                const std::vector<std::vector<unsigned char>>& bufs,
+                                const std::vector<bool>& use, std::uint64_t& bytes) const {
   Hash64 h;
   h.add(info.tasks[row].id.data(), info.tasks[row].id.size());
   h.add_u64(state);
@@ -206,7 +247,8 @@ std::uint64_t StoreFile::digest(int row, std::uint64_t state, const std::vector<
     if (per_sample(fields[fi])) {
       // The samples of each rod, not the padding up to the store's max_samples: the
       // checksum is then the same in every store holding the task.
-      const std::size_t w = 4 * static_cast<std::size_t>(info.max_samples), k = 4 * static_cast<std::size_t>(t.n_samples);
+      const std::size_t w = 4 * static_cast<std::size_t>(info.max_samples),
+                        k = 4 * static_cast<std::size_t>(t.n_samples);
       const std::size_t nrow = static_cast<std::size_t>(rows(fields[fi], t));
       for (std::size_t i = 0; i < nrow; ++i) h.add(bufs[fi].data() + w * i, k);
       bytes += k * nrow;
@@ -269,7 +311,8 @@ void StoreFile::mark_failed(int row, const std::string& reason, int rk) {
   write_rank(row, rk);
   for (std::size_t fi = 0; fi < fields.size(); ++fi)
     if (use[fi]) slab(true, fi, row, bufs[fi].data());
-  write_record(completion, static_cast<hsize_t>(row), {detail::kRecordMagic, hash, detail::kRecFailedNoData, bytes});
+  write_record(completion, static_cast<hsize_t>(row),
+               {detail::kRecordMagic, hash, detail::kRecFailedNoData, bytes});
 }
 
 void StoreFile::begin_task(int row) {
@@ -291,13 +334,16 @@ TaskStatus StoreFile::verify(int row, std::vector<std::vector<unsigned char>>* o
   }
   const auto rec = read_record(completion, static_cast<hsize_t>(row));
   if (rec[0] == 0 && rec[1] == 0 && rec[2] == 0 && rec[3] == 0) return st;  // pending
-  if (rec[0] != detail::kRecordMagic || rec[2] < detail::kRecDone || rec[2] > detail::kRecFailedNoData) {
+  if (rec[0] != detail::kRecordMagic || rec[2] < detail::kRecDone ||
+      rec[2] > detail::kRecFailedNoData) {
     st.state = TaskState::Corrupt;
     st.detail = "completion record is garbled";
     return st;
   }
   const auto& fields = result_fields();
-  std::vector<bool> use = rec[2] == detail::kRecFailedNoData ? no_data_fields() : std::vector<bool>(fields.size(), true);
+  std::vector<bool> use = rec[2] == detail::kRecFailedNoData
+                              ? no_data_fields()
+                              : std::vector<bool>(fields.size(), true);
   std::vector<std::vector<unsigned char>> bufs(fields.size());
   for (std::size_t fi = 0; fi < fields.size(); ++fi) {
     if (!use[fi]) continue;
@@ -309,7 +355,8 @@ TaskStatus StoreFile::verify(int row, std::vector<std::vector<unsigned char>>* o
   const std::uint64_t hash = digest(row, rec[2], bufs, use, bytes);
   if (hash != rec[1] || bytes != rec[3]) {
     st.state = TaskState::Corrupt;
-    st.detail = "checksum mismatch: the task's data are incomplete or were overwritten after completion";
+    st.detail =
+        "checksum mismatch: the task's data are incomplete or were overwritten after completion";
     return st;
   }
   st.checksum = hash;
@@ -318,7 +365,8 @@ TaskStatus StoreFile::verify(int row, std::vector<std::vector<unsigned char>>* o
   } else {
     st.state = TaskState::Failed;
     for (std::size_t fi = 0; fi < fields.size(); ++fi)
-      if (fields[fi].path == "tasks/failure_reason") st.detail = get_string(bufs[fi].data(), kReasonWidth);
+      if (fields[fi].path == "tasks/failure_reason")
+        st.detail = get_string(bufs[fi].data(), kReasonWidth);
   }
   if (out) *out = std::move(bufs);
   return st;
@@ -329,8 +377,9 @@ TaskResult StoreFile::read_task(int row) {
   const TaskStatus st = verify(row, &bufs);
   const TaskLayout& t = info.tasks[row];
   if (st.state == TaskState::Pending || st.state == TaskState::Corrupt)
-    throw RuntimeFailure("store '" + path + "': task row " + std::to_string(row) + " (id " + t.id + ") is " +
-                         to_string(st.state) + (st.detail.empty() ? "" : ": " + st.detail));
+    throw RuntimeFailure("store '" + path + "': task row " + std::to_string(row) + " (id " + t.id +
+                         ") is " + to_string(st.state) +
+                         (st.detail.empty() ? "" : ": " + st.detail));
   TaskResult r;
   r.input = t.input;
   r.geometry = t.geometry;
@@ -342,7 +391,8 @@ TaskResult StoreFile::read_task(int row) {
     throw std::logic_error(p);
   };
   for (std::size_t fi = 0; fi < fields.size(); ++fi)
-    if (fields[fi].span == Span::Task && fields[fi].set_task && !bufs[fi].empty()) fields[fi].set_task(r, bufs[fi].data());
+    if (fields[fi].span == Span::Task && fields[fi].set_task && !bufs[fi].empty())
+      fields[fi].set_task(r, bufs[fi].data());
   if (bufs[idx("rods/trapped")].empty()) return r;  // failed without data
   std::int32_t rods_done = 0;
   std::memcpy(&rods_done, bufs[idx("tasks/rods_done")].data(), 4);
@@ -351,7 +401,8 @@ TaskResult StoreFile::read_task(int row) {
   r.rods.resize(static_cast<std::size_t>(rods_done));
   r.n_samples = t.n_samples;
   r.n_trace = t.n_trace;
-  const std::size_t ns = static_cast<std::size_t>(t.n_samples), w = static_cast<std::size_t>(info.max_samples);
+  const std::size_t ns = static_cast<std::size_t>(t.n_samples),
+                    w = static_cast<std::size_t>(info.max_samples);
   for (std::size_t fi = 0; fi < fields.size(); ++fi) {
     const Field& f = fields[fi];
     const std::size_t es = elem_size(f.ty, f.strw);

@@ -75,7 +75,8 @@ class StoreFile {
   std::vector<std::vector<unsigned char>> pack(int row, const TaskResult& r) const;
   void check_result(int row, const TaskResult& r) const;
   // XXH64 of the task id, the record state and the hashed buffers in `use`.
-  std::uint64_t digest(int row, std::uint64_t state, const std::vector<std::vector<unsigned char>>& bufs,
+  std::uint64_t digest(int row, std::uint64_t state,
+                       const std::vector<std::vector<unsigned char>>& bufs,
                        const std::vector<bool>& use, std::uint64_t& bytes) const;
   // The fields a failure without data writes (status, reason, code version).
   static std::vector<bool> no_data_fields();

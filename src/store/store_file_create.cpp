@@ -77,7 +77,10 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
   h5::attr(file, "unit_mass", "m_L = rho pi d_L^3 / 6 (attribute m_L_g)", F);
   h5::attr(file, "unit_angle", "deg", F);
   h5::attr(file, "completion_magic", static_cast<std::int64_t>(detail::kRecordMagic), F);
-  h5::attr(file, "checksum", "XXH64 (seed 0) of the task id, the record state (u64 LE) and the bytes of every hashed dataset slice of the task, in the order of docs/store_layout.md", F);
+  h5::attr(file, "checksum",
+           "XXH64 (seed 0) of the task id, the record state (u64 LE) and the bytes of every hashed "
+           "dataset slice of the task, in the order of docs/store_layout.md",
+           F);
   h5::attr(file, "layout_doc", "docs/store_layout.md of rodperc", F);
 
   Hid g_tasks = h5::create_group(file, "tasks", F);
@@ -100,17 +103,29 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
                                 "times a worker started the task (not covered by the checksum)", F);
   rank_dset = h5::create_dataset(g_tasks, "rank", H5T_STD_I32LE, {ntasks}, "1",
                                  "MPI rank that wrote the result (not covered by the checksum)", F);
-  completion = h5::create_dataset(g_tasks, "completion", H5T_STD_U64LE, {ntasks, 4}, "1",
-                                  "completion record [magic, checksum, state (1 done, 2 failed with data, 3 failed without data), bytes hashed]; all 0: pending", F);
+  completion =
+      h5::create_dataset(g_tasks, "completion", H5T_STD_U64LE, {ntasks, 4}, "1",
+                         "completion record [magic, checksum, state (1 done, 2 failed with data, 3 "
+                         "failed without data), bytes hashed]; all 0: pending",
+                         F);
   // Result datasets.
   for (const Field& f : result_fields()) {
     TypePair tp = types_of(f.ty, f.strw);
     std::vector<hsize_t> dims;
     switch (f.span) {
-      case Span::Task: dims = {ntasks}; break;
-      case Span::Rod: case Span::Traj: dims = {static_cast<hsize_t>(info.n_rods_total)}; break;
-      case Span::Contact: dims = {static_cast<hsize_t>(info.contact_capacity_total)}; break;
-      case Span::Trace: dims = {static_cast<hsize_t>(info.n_trace_total)}; break;
+      case Span::Task:
+        dims = {ntasks};
+        break;
+      case Span::Rod:
+      case Span::Traj:
+        dims = {static_cast<hsize_t>(info.n_rods_total)};
+        break;
+      case Span::Contact:
+        dims = {static_cast<hsize_t>(info.contact_capacity_total)};
+        break;
+      case Span::Trace:
+        dims = {static_cast<hsize_t>(info.n_trace_total)};
+        break;
     }
     if (two_d(f)) dims.push_back(width(f));
     Hid d = h5::create_dataset(file, f.path, tp.file, dims, f.units, f.desc, F);
@@ -125,25 +140,30 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
     }
     field_dsets.push_back(std::move(d));
   }
-  Hid rod_task = h5::create_dataset(g_rods, "task_row", H5T_STD_I32LE, {static_cast<hsize_t>(info.n_rods_total)}, "1",
+  Hid rod_task = h5::create_dataset(g_rods, "task_row", H5T_STD_I32LE,
+                                    {static_cast<hsize_t>(info.n_rods_total)}, "1",
                                     "row of /tasks of each rod", F);
-  Hid rod_index = h5::create_dataset(g_rods, "rod", H5T_STD_I32LE, {static_cast<hsize_t>(info.n_rods_total)}, "1",
-                                     "index of the rod within its task (its random stream)", F);
+  Hid rod_index =
+      h5::create_dataset(g_rods, "rod", H5T_STD_I32LE, {static_cast<hsize_t>(info.n_rods_total)},
+                         "1", "index of the rod within its task (its random stream)", F);
   // Beds.
   std::vector<std::string> bed_ids;
   for (const BedSlot& b : info.beds) bed_ids.push_back(b.id);
   Hid ids_type = h5::string_type(kIdWidth);
-  Hid bed_ids_d = h5::create_dataset(beds_group, "ids", ids_type, {static_cast<hsize_t>(bed_ids.size())}, "",
-                                     "bed ids; bed b lives in /beds/<ids[b]>", F);
+  Hid bed_ids_d =
+      h5::create_dataset(beds_group, "ids", ids_type, {static_cast<hsize_t>(bed_ids.size())}, "",
+                         "bed ids; bed b lives in /beds/<ids[b]>", F);
   for (const BedSlot& b : info.beds) detail::create_bed_group(beds_group, b, F);
   // Meta text.
   std::vector<std::pair<Hid, std::string>> metas;
   for (const auto& [name, text] : spec.meta) {
-    if (name.empty() || name.find('/') != std::string::npos) throw InputError("meta name '" + name + "' is invalid");
+    if (name.empty() || name.find('/') != std::string::npos)
+      throw InputError("meta name '" + name + "' is invalid");
     Hid st = h5::string_type(text.size());
     Hid space(h5::check(H5Screate(H5S_SCALAR), "H5Screate", F));
     Hid dcpl = h5::dataset_create_plist(F);
-    Hid d(h5::check(H5Dcreate2(g_meta, name.c_str(), st, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "creating /meta/" + name, F));
+    Hid d(h5::check(H5Dcreate2(g_meta, name.c_str(), st, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                    "creating /meta/" + name, F));
     metas.emplace_back(std::move(d), text);
   }
 
@@ -154,15 +174,23 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
       std::vector<unsigned char> buf(es * nt, 0);
       for (std::size_t i = 0; i < nt; ++i) cols[c].get(info.tasks[i], buf.data() + es * i);
       TypePair tp = types_of(cols[c].ty, cols[c].strw);
-      if (nt) h5::check_status(H5Dwrite(col_dsets[c], tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "writing /tasks/" + cols[c].name, F);
+      if (nt)
+        h5::check_status(H5Dwrite(col_dsets[c], tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+                         "writing /tasks/" + cols[c].name, F);
     }
     if (nt) {
       std::vector<std::int32_t> zeros(nt, 0);
       std::vector<std::uint64_t> rec(4 * nt, 0);
-      h5::check_status(H5Dwrite(attempts, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()), "writing /tasks/attempts", F);
+      h5::check_status(
+          H5Dwrite(attempts, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()),
+          "writing /tasks/attempts", F);
       std::vector<std::int32_t> minus(nt, -1);
-      h5::check_status(H5Dwrite(rank_dset, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, minus.data()), "writing /tasks/rank", F);
-      h5::check_status(H5Dwrite(completion, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, rec.data()), "writing /tasks/completion", F);
+      h5::check_status(
+          H5Dwrite(rank_dset, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, minus.data()),
+          "writing /tasks/rank", F);
+      h5::check_status(
+          H5Dwrite(completion, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, rec.data()),
+          "writing /tasks/completion", F);
       // Per-task result columns start as zeros (status 0 = pending).
       const auto& fields = result_fields();
       for (std::size_t fi = 0; fi < fields.size(); ++fi) {
@@ -170,7 +198,9 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
         const std::size_t es = elem_size(fields[fi].ty, fields[fi].strw);
         std::vector<unsigned char> buf(es * nt * static_cast<std::size_t>(fields[fi].width), 0);
         TypePair tp = types_of(fields[fi].ty, fields[fi].strw);
-        h5::check_status(H5Dwrite(field_dsets[fi], tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "writing /" + fields[fi].path, F);
+        h5::check_status(
+            H5Dwrite(field_dsets[fi], tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+            "writing /" + fields[fi].path, F);
       }
     }
     if (info.n_rods_total > 0) {
@@ -182,12 +212,17 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
           tr.push_back(static_cast<std::int32_t>(i));
           ri.push_back(k);
         }
-      h5::check_status(H5Dwrite(rod_task, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, tr.data()), "writing /rods/task_row", F);
-      h5::check_status(H5Dwrite(rod_index, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, ri.data()), "writing /rods/rod", F);
+      h5::check_status(
+          H5Dwrite(rod_task, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, tr.data()),
+          "writing /rods/task_row", F);
+      h5::check_status(
+          H5Dwrite(rod_index, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, ri.data()),
+          "writing /rods/rod", F);
     }
     if (!bed_ids.empty()) {
       auto buf = h5::pack_strings(bed_ids, kIdWidth, "bed id");
-      h5::check_status(H5Dwrite(bed_ids_d, ids_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "writing /beds/ids", F);
+      h5::check_status(H5Dwrite(bed_ids_d, ids_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+                       "writing /beds/ids", F);
     }
     for (const BedSlot& b : info.beds) {
       Hid g = h5::open_group(beds_group, b.id, F);
@@ -198,7 +233,8 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
     for (auto& [d, text] : metas) {
       Hid st = h5::string_type(text.size());
       std::string buf = text.empty() ? std::string(1, '\0') : text;
-      h5::check_status(H5Dwrite(d, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "writing /meta", F);
+      h5::check_status(H5Dwrite(d, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "writing /meta",
+                       F);
     }
   }
   col_dsets.clear();
@@ -217,16 +253,20 @@ void StoreFile::open(const std::string& p, bool write, MPI_Comm comm) {
     // Refuse anything that is not HDF5 with a clear message before HDF5 tries.
     // A missing store (or a directory) is bad input, exit 2; an unreadable one a failure.
     struct stat sb {};
-    if (::stat(path.c_str(), &sb) != 0 && errno == ENOENT) throw InputError("store '" + path + "' does not exist");
-    if (S_ISDIR(sb.st_mode)) throw InputError("store '" + path + "' is a directory, not a store file");
+    if (::stat(path.c_str(), &sb) != 0 && errno == ENOENT)
+      throw InputError("store '" + path + "' does not exist");
+    if (S_ISDIR(sb.st_mode))
+      throw InputError("store '" + path + "' is a directory, not a store file");
     FILE* fp = std::fopen(path.c_str(), "rb");
     if (!fp) throw RuntimeFailure("cannot open store '" + path + "': " + std::strerror(errno));
     std::fclose(fp);
   }
-  if (!h5::is_hdf5_file(path)) throw InputError("'" + path + "' is not an HDF5 file (not a rodperc store)");
+  if (!h5::is_hdf5_file(path))
+    throw InputError("'" + path + "' is not an HDF5 file (not a rodperc store)");
   Hid fapl = h5::file_access(parallel, comm, path);
   file = Hid(H5Fopen(path.c_str(), write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl));
-  if (!file.valid()) h5::fail(std::string("opening the store") + (write ? " for writing" : ""), path);
+  if (!file.valid())
+    h5::fail(std::string("opening the store") + (write ? " for writing" : ""), path);
   read_info();
   open_datasets();
 }
@@ -243,14 +283,16 @@ void StoreFile::read_info() {
       fmt = "(not a string)";
     }
     if (fmt != kStoreFormat)
-      throw InputError("'" + path + "' is not a rodperc store" + (fmt.empty() ? "" : " (its format attribute is '" + fmt + "')"));
+      throw InputError("'" + path + "' is not a rodperc store" +
+                       (fmt.empty() ? "" : " (its format attribute is '" + fmt + "')"));
   }
   info.format = kStoreFormat;
   info.format_version = static_cast<int>(h5::attr_int(file, "format_version", F));
   info.code_version = h5::attr_string(file, "code_version", F);
   if (info.format_version != kStoreFormatVersion)
-    throw InputError("store '" + path + "' has format version " + std::to_string(info.format_version) +
-                     " (written by rodperc " + info.code_version + "); this rodperc reads version " +
+    throw InputError("store '" + path + "' has format version " +
+                     std::to_string(info.format_version) + " (written by rodperc " +
+                     info.code_version + "); this rodperc reads version " +
                      std::to_string(kStoreFormatVersion));
   info.kind = h5::attr_string(file, "kind", F);
   info.material = detail::read_material_attrs(file, F);
@@ -267,12 +309,17 @@ void StoreFile::read_info() {
     const std::size_t es = elem_size(c.ty, c.strw);
     std::vector<unsigned char> buf(es * static_cast<std::size_t>(nt));
     TypePair tp = types_of(c.ty, c.strw);
-    if (nt) h5::check_status(H5Dread(d, tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading /tasks/" + c.name, F);
-    for (std::size_t i = 0; i < static_cast<std::size_t>(nt); ++i) c.set(info.tasks[i], buf.data() + es * i);
+    if (nt)
+      h5::check_status(H5Dread(d, tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+                       "reading /tasks/" + c.name, F);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(nt); ++i)
+      c.set(info.tasks[i], buf.data() + es * i);
   }
   for (TaskLayout& t : info.tasks) {
     // Scalars as stored; the constituent offsets follow from (R, A, n).
-    const RodGeometry g = RodGeometry::from_A(t.input.size_ratio, t.input.A, t.input.n, info.material, t.input.run.dt_fraction, t.input.run.mass_model());
+    const RodGeometry g =
+        RodGeometry::from_A(t.input.size_ratio, t.input.A, t.input.n, info.material,
+                            t.input.run.dt_fraction, t.input.run.mass_model());
     t.geometry.size_ratio = g.size_ratio;
     t.geometry.A = g.A;
     t.geometry.n = g.n;
@@ -286,7 +333,8 @@ void StoreFile::read_info() {
 }
 
 void StoreFile::open_datasets() {
-  for (const Field& f : result_fields()) field_dsets.push_back(h5::open_dataset(file, f.path, path));
+  for (const Field& f : result_fields())
+    field_dsets.push_back(h5::open_dataset(file, f.path, path));
   completion = h5::open_dataset(file, "tasks/completion", path);
   attempts = h5::open_dataset(file, "tasks/attempts", path);
   rank_dset = h5::open_dataset(file, "tasks/rank", path);

@@ -57,8 +57,8 @@ std::string describe(const std::string& rec, pid_t lock_pid) {
     // The record is being written or unreadable (the kernel reports no pid for OFD locks).
     return lock_pid > 0 ? "rodperc (pid " + std::to_string(lock_pid) + ")" : "another rodperc";
   }
-  return "rodperc " + (f[3].empty() ? std::string("?") : f[3]) + " (host " + f[0] + ", pid " + f[1] + ", since " +
-         f[2] + ")";
+  return "rodperc " + (f[3].empty() ? std::string("?") : f[3]) + " (host " + f[0] + ", pid " +
+         f[1] + ", since " + f[2] + ")";
 }
 
 }  // namespace
@@ -83,8 +83,8 @@ StoreLock StoreLock::acquire(const std::string& store_path, const std::string& c
   const std::string lp = lock_path(store_path);
   const int fd = ::open(lp.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   if (fd < 0)
-    throw RuntimeFailure("cannot create the lock file '" + lp + "' of store '" + store_path + "': " +
-                         std::strerror(errno) + " (a writer needs a writable directory)");
+    throw RuntimeFailure("cannot create the lock file '" + lp + "' of store '" + store_path +
+                         "': " + std::strerror(errno) + " (a writer needs a writable directory)");
   struct flock fl {};
   fl.l_type = F_WRLCK;
   fl.l_whence = SEEK_SET;
@@ -101,15 +101,18 @@ StoreLock StoreLock::acquire(const std::string& store_path, const std::string& c
       const std::string who = describe(read_record(fd), pid);
       ::close(fd);
       throw RuntimeFailure("store '" + store_path + "' is being written by " + who +
-                           ": one writer at a time (wait for it to end; readers such as rodperc status may run now)");
+                           ": one writer at a time (wait for it to end; readers such as rodperc "
+                           "status may run now)");
     }
     ::close(fd);
-    throw RuntimeFailure("cannot lock '" + lp + "': " + std::strerror(e) +
-                         " (the file system must support fcntl locks; on Lustre mount with -o flock)");
+    throw RuntimeFailure(
+        "cannot lock '" + lp + "': " + std::strerror(e) +
+        " (the file system must support fcntl locks; on Lustre mount with -o flock)");
   }
   char host[256] = "?";
   gethostname(host, sizeof host - 1);
-  const std::string rec = std::string(host) + "\n" + std::to_string(::getpid()) + "\n" + now_utc() + "\n" + command + "\n";
+  const std::string rec = std::string(host) + "\n" + std::to_string(::getpid()) + "\n" + now_utc() +
+                          "\n" + command + "\n";
   // Best effort: the lock, not the record, is what excludes other writers.
   if (::ftruncate(fd, 0) == 0) {
     const ssize_t w = ::pwrite(fd, rec.data(), rec.size(), 0);

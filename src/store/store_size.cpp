@@ -22,8 +22,8 @@ StoreSize estimate_store_size(const StoreLayoutSpec& spec) {
     z.data_bytes += nt * elem_size(c.ty, c.strw);
     ++datasets;
   }
-  z.data_bytes += nt * (4 + 4 + 32);   // attempts, rank, completion
-  z.data_bytes += rods * (4 + 4);      // rods/task_row, rods/rod
+  z.data_bytes += nt * (4 + 4 + 32);  // attempts, rank, completion
+  z.data_bytes += rods * (4 + 4);     // rods/task_row, rods/rod
   datasets += 5;
   for (const Field& f : result_fields()) {
     const std::uint64_t es = elem_size(f.ty, f.strw);
@@ -31,11 +31,23 @@ StoreSize estimate_store_size(const StoreLayoutSpec& spec) {
                                           : static_cast<std::uint64_t>(std::max(f.width, 1));
     const auto traced = static_cast<std::uint64_t>(info.n_trace_total);
     switch (f.span) {
-      case Span::Task: z.data_bytes += nt * w * es; break;
-      case Span::Rod: z.data_bytes += rods * w * es; break;
-      case Span::Traj: z.data_bytes += rods * w * es; z.traj_bytes += rods * w * es; break;
-      case Span::Trace: z.data_bytes += traced * w * es; z.traj_bytes += traced * w * es; break;
-      case Span::Contact: z.data_bytes += contacts * w * es; break;
+      case Span::Task:
+        z.data_bytes += nt * w * es;
+        break;
+      case Span::Rod:
+        z.data_bytes += rods * w * es;
+        break;
+      case Span::Traj:
+        z.data_bytes += rods * w * es;
+        z.traj_bytes += rods * w * es;
+        break;
+      case Span::Trace:
+        z.data_bytes += traced * w * es;
+        z.traj_bytes += traced * w * es;
+        break;
+      case Span::Contact:
+        z.data_bytes += contacts * w * es;
+        break;
     }
     ++datasets;
   }
@@ -54,7 +66,8 @@ StoreSize estimate_store_size(const StoreLayoutSpec& spec) {
   z.total_bytes = z.data_bytes + z.metadata_bytes;
   z.max_rods_per_task = 0;
   z.max_samples = info.max_samples;
-  for (const TaskLayout& t : info.tasks) z.max_rods_per_task = std::max<std::int64_t>(z.max_rods_per_task, t.n_rods);
+  for (const TaskLayout& t : info.tasks)
+    z.max_rods_per_task = std::max<std::int64_t>(z.max_rods_per_task, t.n_rods);
   return z;
 }
 

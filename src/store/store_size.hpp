@@ -10,7 +10,7 @@ namespace rodperc::store {
 // data_bytes exactly, metadata_bytes estimated (docs/store_layout.md, "Size").
 struct StoreSize {
   std::uint64_t data_bytes = 0, metadata_bytes = 0, total_bytes = 0;
-  std::uint64_t traj_bytes = 0;         // of which trajectories
+  std::uint64_t traj_bytes = 0;  // of which trajectories
   std::int64_t max_rods_per_task = 0;
   int max_samples = 0;
 };

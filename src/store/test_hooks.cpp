@@ -24,7 +24,8 @@ void before_write(const std::string& file) {
   ++count;
   if (count == abort_at) ::kill(::getpid(), SIGKILL);
   if (fail_at > 0 && count >= fail_at)
-    throw h5::H5Error("HDF5: H5Dwrite failed for '" + file + "': No space left on device (RODPERC_TEST_FAIL_WRITE)");
+    throw h5::H5Error("HDF5: H5Dwrite failed for '" + file +
+                      "': No space left on device (RODPERC_TEST_FAIL_WRITE)");
 }
 
 }  // namespace rodperc::store::test_hooks

@@ -5,7 +5,8 @@
 //   RODPERC_TEST_FAIL_WRITE=k          make the k-th hyperslab write fail as ENOSPC would
 // "Hyperslab writes" are every independent write after creation: a task's slices, its
 // completion record, attempts, a bed. The crash and full-disk tests use them
-// (tests/py/test_store_limits.py, test_campaign_crash.py) to hit exact points that random kills rarely reach.
+// (tests/py/test_store_limits.py, test_campaign_crash.py) to hit exact points that random kills
+// rarely reach.
 #include <string>
 
 namespace rodperc::store::test_hooks {

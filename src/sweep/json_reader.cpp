@@ -244,7 +244,8 @@ json parse_strict(const std::string& text, const std::string& source) {
 
 std::string read_text_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a sweep or manifest file");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a sweep or manifest file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read: " + std::strerror(errno));
   std::ostringstream ss;

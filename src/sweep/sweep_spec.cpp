@@ -15,12 +15,12 @@ namespace rodperc {
 using nlohmann::json;
 namespace ji = json_input;
 
-
 namespace {
 
 // One table per parameter struct: reading, writing and the list of known keys come from the
 // same lines, so a field added to the struct needs one line here and nothing else.
-// (The struct defaults are those of docs/physics.md section 1; the bounds are what the physics allows.)
+// (The struct defaults are those of docs/physics.md section 1; the bounds are what the physics
+// allows.)
 template <class S>
 struct Field {
   const char* name;
@@ -329,9 +329,9 @@ json SweepSpec::to_json() const {
   }
   j["grid"] = grid_list.size() == 1 ? grid_list[0] : grid_list;
   j["tasks"] = json::array();
-  for (const auto& t : tasks)
-  {
-    json tj = {{"R", t.R}, {t.by_Lstar ? "Lstar" : "A", t.value}, {"n", n_to_json(t.n)}, {"seed", t.seed}};
+  for (const auto& t : tasks) {
+    json tj = {
+        {"R", t.R}, {t.by_Lstar ? "Lstar" : "A", t.value}, {"n", n_to_json(t.n)}, {"seed", t.seed}};
     if (!t.run_override.empty()) tj["run"] = t.run_override;
     j["tasks"].push_back(tj);
   }

@@ -59,8 +59,8 @@ Task on_given_bed(const Task& t, const std::string& bed_id) {
 }
 
 Task make_task(const TaskInput& in, const BedProtocol& bed_protocol, int index) {
-  const RodGeometry g =
-      RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction, in.run.mass_model());
+  const RodGeometry g = RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material,
+                                            in.run.dt_fraction, in.run.mass_model());
   Task t;
   t.index = index;
   t.input = in;
@@ -162,7 +162,8 @@ TaskTable expand(const SweepSpec& spec) {
           // The geometry does not depend on the seed: check it once per combination.
           const std::string where = g.path + "/" + key + "/" + std::to_string(j);
           try {
-            RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction, in.run.mass_model());
+            RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
+                                in.run.mass_model());
           } catch (const InputError& e) {
             std::string combo =
                 std::string(g.by_Lstar ? "L* = " : "A = ") + num(g.values[j]) +
@@ -191,7 +192,8 @@ TaskTable expand(const SweepSpec& spec) {
     in.seed = e.seed;
     in.run = apply_run_override(spec.run, e);
     try {  // explicit tasks are never skipped: the user asked for this one
-      RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction, in.run.mass_model());
+      RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
+                          in.run.mass_model());
     } catch (const InputError& err) {
       throw InputError(e.path + ": " + err.what());
     }

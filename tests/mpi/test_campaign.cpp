@@ -3,15 +3,14 @@
 // (tasks pending) is completed by a resume.
 #include <gtest/gtest.h>
 #include <mpi.h>
-
 #include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
 
 #include "bed/bed_protocol.hpp"
-#include "core/error.hpp"
 #include "campaign/campaign.hpp"
+#include "core/error.hpp"
 #include "dem/percolation_run.hpp"
 #include "store/store.hpp"
 #include "sweep/task_table.hpp"
@@ -37,7 +36,10 @@ SweepSpec small_sweep() {
 
 std::string store_path(const std::string& name) {
   std::string p;
-  if (rank_of() == 0) p = (std::filesystem::temp_directory_path() / ("rodperc_mpi_" + name + "_" + std::to_string(getpid()) + ".h5")).string();
+  if (rank_of() == 0)
+    p = (std::filesystem::temp_directory_path() /
+         ("rodperc_mpi_" + name + "_" + std::to_string(getpid()) + ".h5"))
+            .string();
   long long n = static_cast<long long>(p.size());
   MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
   p.resize(static_cast<std::size_t>(n));
@@ -53,8 +55,8 @@ bool same_result(const TaskResult& a, const TaskResult& b) {
          a.traj_vz_V == b.traj_vz_V && a.contact_points == b.contact_points &&
          std::memcmp(&a.perc, &b.perc, sizeof(PercolatingStats)) == 0 && a.steps == b.steps &&
          a.rod_steps == b.rod_steps && a.n_trace == b.n_trace && a.n_trace == 4 &&
-         a.trace_x_d_L == b.trace_x_d_L && a.trace_y_d_L == b.trace_y_d_L && a.trace_ux == b.trace_ux &&
-         a.trace_uy == b.trace_uy && a.trace_uz == b.trace_uz;
+         a.trace_x_d_L == b.trace_x_d_L && a.trace_y_d_L == b.trace_y_d_L &&
+         a.trace_ux == b.trace_ux && a.trace_uy == b.trace_uy && a.trace_uz == b.trace_uz;
 }
 
 }  // namespace
