@@ -18,5 +18,7 @@ mpirun --oversubscribe -n "$ranks" build/rodperc sweep "$SWEEP" --store "$OUT/ca
 build/rodperc status "$OUT/campaign.h5"
 # The derived results into the store's /index (and as CSV), then every figure the store supports.
 build/rodperc index "$OUT/campaign.h5" --csv "$OUT/index"
+# The pore network of each bed (/beds/<id>/pores, docs/PORES.md) for the pore figures.
+build/rodperc pores "$OUT/campaign.h5" --write >/dev/null
 /usr/bin/python3 analysis/figures.py "$OUT/campaign.h5" --out "$OUT/figures" --rodperc build/rodperc
 echo "demo: index tables in $OUT/index, figures in $OUT/figures (list: $OUT/figures/figures.txt), ${SECONDS} s in all"
