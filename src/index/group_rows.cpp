@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "index/jackknife.hpp"
+
 namespace rodperc::index::detail {
 
 namespace {
@@ -204,21 +206,8 @@ void fill_percolating(Table& t, std::size_t row, const std::vector<const TaskRes
       kz.push_back(zic(l.perc));
       kk.push_back(l.Krot_over_Ktra());
     }
-    auto jack = [](const std::vector<double>& v) {
-      std::vector<double> f;
-      for (double x : v)
-        if (std::isfinite(x)) f.push_back(x);
-      if (f.size() < 2) return kNaN;
-      double mu = 0;
-      for (double x : f) mu += x;
-      mu /= static_cast<double>(f.size());
-      double ss = 0;
-      for (double x : f) ss += (x - mu) * (x - mu);
-      const double n = static_cast<double>(f.size());
-      return std::sqrt((n - 1) / n * ss);
-    };
-    t.set("Z_mean_in_contact_err", row, jack(kz));
-    t.set("Krot_over_Ktra_err", row, jack(kk));
+    t.set("Z_mean_in_contact_err", row, jackknife_error(kz));
+    t.set("Krot_over_Ktra_err", row, jackknife_error(kk));
   }
   std::vector<std::int64_t> pth(ps.theta_hist, ps.theta_hist + kThetaBins);
   std::vector<std::int64_t> pch(ps.contact_angle_hist, ps.contact_angle_hist + kContactAngleBins);

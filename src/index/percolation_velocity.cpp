@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "index/jackknife.hpp"
+
 namespace rodperc {
 
 namespace {
@@ -232,13 +234,7 @@ PercolationVelocity percolation_velocity(const std::vector<const TaskResult*>& t
   }
   out.jackknife_groups = static_cast<int>(loo.size());
   if (loo.size() >= 2) {
-    double mean = 0;
-    for (double v : loo) mean += v;
-    mean /= static_cast<double>(loo.size());
-    double ss = 0;
-    for (double v : loo) ss += (v - mean) * (v - mean);
-    const double nl = static_cast<double>(loo.size());
-    out.vp_err_V = std::sqrt((nl - 1) / nl * ss);
+    out.vp_err_V = index::jackknife_error(loo);
   } else {
     out.vp_err_V = out.vp_err_ols_V;
     out.vp_err_is_ols = true;

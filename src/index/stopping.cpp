@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "dem/percolation_run.hpp"
+#include "index/jackknife.hpp"
 #include "index/lsq.hpp"
 
 namespace rodperc::index {
@@ -257,15 +258,7 @@ StoppingFit stopping_distance(const std::vector<const TaskResult*>& tasks, const
     if (f.ok) loo.push_back(f.s_d);
   }
   out.jackknife_groups = static_cast<int>(loo.size());
-  if (loo.size() >= 2) {
-    double mu = 0;
-    for (double v : loo) mu += v;
-    mu /= static_cast<double>(loo.size());
-    double ss = 0;
-    for (double v : loo) ss += (v - mu) * (v - mu);
-    const double nl = static_cast<double>(loo.size());
-    out.s_d_err_d_L = std::sqrt((nl - 1) / nl * ss);
-  }
+  if (loo.size() >= 2) out.s_d_err_d_L = jackknife_error(loo);
   return out;
 }
 
