@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "bed/bed_protocol.hpp"
+#include "cli_runner.hpp"
 #include "core/units.hpp"
 #include "store/bed_file.hpp"
 #include "store/store.hpp"
@@ -38,25 +39,10 @@ fs::path dir() {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using Out = rodperc::testing::CliOut;
+using rodperc::testing::slurp;
 
-struct Out {
-  int code;
-  std::string out, err;
-};
-
-Out cli(const std::string& args) {
-  const fs::path o = dir() / "stdout.txt", e = dir() / "stderr.txt";
-  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " > '" + o.string() + "' 2> '" +
-                          e.string() + "' < /dev/null";
-  const int st = std::system(cmd.c_str());
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
-}
+Out cli(const std::string& args) { return rodperc::testing::run_rodperc(args, dir()); }
 
 std::string p(const std::string& name) { return "'" + (dir() / name).string() + "'"; }
 

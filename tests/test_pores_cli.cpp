@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "pores/pore_geometry.hpp"
 #include "scratch_dir.hpp"
 #include "store/pores_io.hpp"
@@ -24,24 +25,11 @@ fs::path scratch(const std::string& name) {
   return rodperc::testing::scratch_in("pores_cli", name);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct Out {
-  int code;
-  std::string out, err;
-};
+using Out = rodperc::testing::CliOut;
+using rodperc::testing::slurp;
 
 Out cli(const std::string& args) {
-  const fs::path o = scratch("stdout.txt"), e = scratch("stderr.txt");
-  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " > '" + o.string() + "' 2> '" +
-                          e.string() + "' < /dev/null";
-  const int st = std::system(cmd.c_str());
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+  return rodperc::testing::run_rodperc(args, scratch("stdout.txt").parent_path());
 }
 
 // FCC of touching unit spheres (3 conventional cubes a side), squeezed along z by `squeeze`
