@@ -253,3 +253,40 @@ TEST(SweepTasks, FrictionIsARunKeyOfTheSweepAndOfExplicitTasks) {
   EXPECT_EQ(t.tasks[1].input.run.kt_ratio, 0.4);
   EXPECT_NE(t.tasks[0].id, t.tasks[1].id);
 }
+
+TEST(SweepTasks, MuIsAGridAxisBetweenNAndSeed) {
+  const rodperc::TaskTable t = rodperc::table_of(
+      R"({"run": {"mu": 0.7}, "grid": [{"R": [7], "Lstar": [0.43, 1.0], "mu": [0, 0.3],
+      "seeds": [1, 2]}, {"R": [7], "Lstar": [0.43]}]})");
+  ASSERT_EQ(t.tasks.size(), 2u * 2u * 2u + 1u);
+  int k = 0;
+  for (double L : {0.43, 1.0})
+    for (double mu : {0.0, 0.3})
+      for (std::uint64_t seed : {1u, 2u}) {
+        const rodperc::Task& task = t.tasks[static_cast<std::size_t>(k++)];
+        EXPECT_EQ(task.Lstar, L);
+        EXPECT_EQ(task.input.run.mu, mu);
+        EXPECT_EQ(task.input.seed, seed);
+      }
+  EXPECT_EQ(t.tasks.back().input.run.mu, 0.7);  // no axis: the run's mu
+  // The same task with mu from the axis or from the run key is the same task (same id).
+  const rodperc::TaskTable a =
+      rodperc::table_of(R"({"grid": {"R": [7], "Lstar": [0.43], "mu": 0.3}})");
+  const rodperc::TaskTable b =
+      rodperc::table_of(R"({"run": {"mu": 0.3}, "grid": {"R": [7], "Lstar": [0.43]}})");
+  EXPECT_EQ(a.tasks.at(0).id, b.tasks.at(0).id);
+  // Refusals name the path; the canonical form keeps the axis and round-trips.
+  EXPECT_NE(rodperc::refusal(R"({"grid": {"R": [7], "Lstar": [0.43], "mu": [0.1, -1]}})")
+                .find("/grid/mu/1"),
+            std::string::npos);
+  EXPECT_NE(rodperc::refusal(R"({"grid": {"R": [7], "Lstar": [0.43], "mu": [0.1, 0.1]}})")
+                .find("appears twice"),
+            std::string::npos);
+  const rodperc::SweepSpec s =
+      rodperc::SweepSpec::parse(R"({"grid": {"R": [7], "Lstar": [0.43], "mu": [0, 0.5]}})");
+  EXPECT_EQ(s.to_json()["grid"]["mu"], nlohmann::json({0.0, 0.5}));
+  EXPECT_EQ(rodperc::SweepSpec::from_json(s.to_json()).to_json(), s.to_json());
+  EXPECT_FALSE(rodperc::SweepSpec::parse(R"({"grid": {"R": [7], "Lstar": [0.43]}})")
+                   .to_json()["grid"]
+                   .contains("mu"));
+}

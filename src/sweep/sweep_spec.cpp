@@ -39,6 +39,9 @@ const std::vector<Field<Material>>& material_fields() {
   return f;
 }
 
+// Sliding friction: the run key "mu" and the grid axis of the same name.
+const ji::Bounds kMuBounds = ji::closed(0, 100);
+
 const std::vector<Field<RunParams>>& run_fields() {
   static const std::vector<Field<RunParams>> f = {
       {"n_rods", &RunParams::n_rods, ji::closed(1, 10'000'000)},
@@ -63,7 +66,7 @@ const std::vector<Field<RunParams>>& run_fields() {
       {"mass_sum_of_spheres", &RunParams::mass_sum_of_spheres, {}},
       {"inertia_sum_of_spheres", &RunParams::inertia_sum_of_spheres, {}},
       {"trace_rods", &RunParams::trace_rods, ji::closed(0, 10'000'000)},
-      {"mu", &RunParams::mu, ji::closed(0, 100)},
+      {"mu", &RunParams::mu, kMuBounds},
       {"kt_ratio", &RunParams::kt_ratio, ji::open_closed(0, 100)},
       {"gammat_ratio", &RunParams::gammat_ratio, ji::closed(0, 100)},
   };
@@ -238,7 +241,7 @@ bool read_length_key(const ji::Object& o) {
 }
 
 GridSpec read_grid(const json& v, const std::string& path) {
-  const ji::Object o(v, path, {"R", "Lstar", "A", "n", "seeds"});
+  const ji::Object o(v, path, {"R", "Lstar", "A", "n", "mu", "seeds"});
   GridSpec g;
   g.path = path;
   g.R = read_axis(o.required("R"), o.at("R"), "R", kRBounds);
@@ -246,6 +249,7 @@ GridSpec read_grid(const json& v, const std::string& path) {
   g.values = g.by_Lstar ? read_axis(o["Lstar"], o.at("Lstar"), "Lstar", kLstarBounds)
                         : read_axis(o["A"], o.at("A"), "A", kABounds);
   g.n = o.has("n") ? read_n(o["n"], o.at("n")) : std::vector<int>{kAutoN};
+  if (o.has("mu")) g.mu = read_axis(o["mu"], o.at("mu"), "mu", kMuBounds);
   g.seeds = o.has("seeds") ? read_seeds(o["seeds"], o.at("seeds")) : std::vector<std::uint64_t>{1};
   return g;
 }
@@ -324,6 +328,8 @@ json SweepSpec::to_json() const {
       gj["n"] = json::array();
       for (int n : g.n) gj["n"].push_back(n_to_json(n));
     }
+    // Only when given: the canonical form of a sweep without a mu axis stays what it was.
+    if (!g.mu.empty()) gj["mu"] = g.mu;
     gj["seeds"] = g.seeds;
     grid_list.push_back(gj);
   }

@@ -17,12 +17,14 @@ namespace rodperc {
 
 inline constexpr int kSweepFormatVersion = 1;
 
-// One grid: the Cartesian product R x (L* or A) x n x seeds, expanded in that order.
+// One grid: the Cartesian product R x (L* or A) x n x mu x seeds, expanded in that order.
 struct GridSpec {
   std::vector<double> R;
   bool by_Lstar = true;        // values are L* (true) or A (false)
   std::vector<double> values;  // L* or A
   std::vector<int> n;          // kAutoN (0) stands for "auto"
+  // Sliding friction coefficients (docs/physics.md section 3.1); empty: the sweep's run mu.
+  std::vector<double> mu;
   std::vector<std::uint64_t> seeds;
   std::string path;  // JSON path in the source ("/grid" or "/grid/1"), for messages only
 };

@@ -176,9 +176,14 @@ TaskTable expand(const SweepSpec& spec) {
             table.skipped.push_back(where + ": " + combo);
             continue;
           }
-          for (auto seed : g.seeds) {
-            in.seed = seed;
-            add(in, g.path);
+          // mu changes neither the geometry nor the bed: the check above holds for every mu.
+          const std::vector<double> mus = g.mu.empty() ? std::vector<double>{base.run.mu} : g.mu;
+          for (double mu : mus) {
+            in.run.mu = mu;
+            for (auto seed : g.seeds) {
+              in.seed = seed;
+              add(in, g.path);
+            }
           }
         }
       }
