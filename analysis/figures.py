@@ -21,7 +21,9 @@ Figures (file names; the paper's figure in brackets):
   fig12_Krot_Ktra [12], fig13_orientation_percolating [13], fig14_Z_vs_Lstar [14],
   fig15_contact_map [15], fig16_contact_angle_percolating [16], and
   figS1_trapped_Z (the Z = 5 claim: contacts and distinct bed spheres of trapped rods);
-  figP1_throat_sizes and figP2_trapping_predicted (the pore network, analysis/pores_figures.py).
+  figP1_throat_sizes and figP2_trapping_predicted (the pore network, analysis/pores_figures.py);
+  figF1_friction_regime, figF2_friction_lambda, figF3_friction_vp, figF4_friction_orientation
+  (every friction coefficient mu of the index; the others are drawn at one mu, --mu).
 
 A rod's percolation ends at its arrest (docs/physics.md section 8): "trapped" in the captions
 means arrested (trapped by the detector, or caged) at its arrest depth, as in the index

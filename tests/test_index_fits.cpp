@@ -332,12 +332,43 @@ TEST(IndexBuild, PoolsSeedsAndRecoversTheCriticalLength) {
   EXPECT_TRUE(listed);
 }
 
-TEST(IndexBuild, RefusesToPoolTasksOfDifferentFriction) {
-  // Groups are keyed by (R, L*) only: two friction coefficients at one (R, L*) would be pooled
-  // into one lambda and v_p, so the index refuses them (issue 14).
-  std::vector<TaskResult> results = campaign().results;
-  results.back().input.run.mu = 0.3;
-  EXPECT_THROW(build_index(results), InputError);
-  for (TaskResult& r : results) r.input.run.mu = 0.3;  // one mu throughout: indexed as before
-  EXPECT_EQ(build_index(results).tasks_used, 12);
+TEST(IndexBuild, GroupsByFrictionAndNeverPoolsTwoMu) {
+  // The campaign twice: as it is (mu = 0) and the same results labelled mu = 0.3. Each mu gets
+  // its own rows, in mu order, the mu = 0 rows being exactly those of the frictionless index,
+  // and its own L*_c: pooling the two would double every group's tasks.
+  const std::vector<TaskResult>& base = campaign().results;
+  const StoreIndex alone = build_index(base);
+  std::vector<TaskResult> both = base;
+  for (TaskResult r : base) {
+    r.input.run.mu = 0.3;
+    both.push_back(std::move(r));
+  }
+  const StoreIndex idx = build_index(both);
+  const Table* g = idx.find("groups");
+  const Table* g0 = alone.find("groups");
+  const Table* cr = idx.find("critical");
+  ASSERT_TRUE(g && g0 && cr);
+  ASSERT_EQ(g->rows, 2 * g0->rows);
+  EXPECT_EQ(idx.tasks_used, 24);
+  for (std::size_t i = 0; i < g->rows; ++i) {
+    const std::size_t i0 = i % g0->rows;
+    EXPECT_EQ(g->find("mu")->f[i], i < g0->rows ? 0.0 : 0.3);
+    EXPECT_EQ(g->find("Lstar")->f[i], g0->find("Lstar")->f[i0]);
+    EXPECT_EQ(g->find("tasks")->i[i], 2);  // never pooled with the other mu
+    for (const char* q : {"vp_V", "lambda_d_L", "rods", "trapped"}) {
+      const Column* c = g->find(q);
+      const Column* c0 = g0->find(q);
+      if (c->kind == Column::Kind::F64)
+        EXPECT_TRUE(c->f[i] == c0->f[i0] || (std::isnan(c->f[i]) && std::isnan(c0->f[i0]))) << q;
+      else
+        EXPECT_EQ(c->i[i], c0->i[i0]) << q;
+    }
+  }
+  ASSERT_EQ(cr->rows, 2u);
+  EXPECT_EQ(cr->find("mu")->f[0], 0.0);
+  EXPECT_EQ(cr->find("mu")->f[1], 0.3);
+  for (std::size_t k = 0; k < 2; ++k)
+    EXPECT_EQ(cr->find("Lstar_c")->f[k], alone.find("critical")->find("Lstar_c")->f[0]);
+  EXPECT_EQ(idx.find("groups_n")->rows, 2 * alone.find("groups_n")->rows);
+  EXPECT_EQ(idx.find("tasks")->find("mu")->f[12], 0.3);
 }

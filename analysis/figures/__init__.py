@@ -5,12 +5,14 @@
     bed          fig01a-d          trapping     fig02-fig05       stopping     fig06
     velocity     fig07-fig12       orientation  fig13-fig16, figS1
     pores        figP1, figP2 (analysis/pores_figures.py)
+    friction     figF1-figF4 (not in the paper: every mu of the index, docs/FRICTION.md)
     cli          main(argv)
 
 A figure is a function of the context `c` decorated with @figure(id, what) in the module of its
 section; it raises Unsupported(reason) when the store cannot support it and ends with
 c.save(fig, id, task_rows, extra_caption). The sections are imported below in the order of the
-paper, which is the order of the registry.
+paper, which is the order of the registry. The paper's figures are drawn at one friction
+coefficient (Ctx.mu, figures.py --mu); the friction figures compare every mu.
 """
 import os
 import sys
@@ -22,7 +24,7 @@ if _ANALYSIS not in sys.path:
 
 from . import style  # noqa: E402,F401  (first: the Agg backend before any pyplot)
 from .context import FIGURES, Ctx, Unsupported, figure  # noqa: E402
-from . import bed, trapping, stopping, velocity, orientation, pores  # noqa: E402,F401  (registration order)
+from . import bed, trapping, stopping, velocity, orientation, pores, friction  # noqa: E402,F401  (registration order)
 from .cli import main  # noqa: E402
 
 __all__ = ["FIGURES", "Ctx", "Unsupported", "figure", "main"]

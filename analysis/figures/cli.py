@@ -19,6 +19,9 @@ def main(argv=None):
     ap.add_argument("--out", required=True, help="output folder (created)")
     ap.add_argument("--R", type=float, help="size ratio of the single-R figures (default: 7 when present)")
     ap.add_argument("--rodperc", help="rodperc binary for fig01b (default: $RODPERC_BIN, build/rodperc, PATH)")
+    ap.add_argument("--mu", type=float,
+                    help="friction coefficient of the paper's figures (default: 0 when the index has it, "
+                         "else its smallest; the index never pools two mu)")
     ap.add_argument("--only", help="comma-separated figure ids to draw")
     ap.add_argument("--dpi", type=float, default=150, help="resolution of the PNG files [default: 150]")
     a = ap.parse_args(argv)
@@ -28,8 +31,12 @@ def main(argv=None):
     except (OSError, ValueError) as e:
         print("figures: cannot read %s: %s" % (a.store, e), file=sys.stderr)
         return 2
+    try:
+        c = Ctx(store, a.out, a.R, a.rodperc, a.mu)
+    except ValueError as e:
+        print("figures: %s: --mu: %s" % (a.store, e), file=sys.stderr)
+        return 2
     os.makedirs(a.out, exist_ok=True)
-    c = Ctx(store, a.out, a.R, a.rodperc)
     only = set(a.only.split(",")) if a.only else None
     failed = []
     for fid, what, fn in FIGURES:
@@ -51,8 +58,9 @@ def main(argv=None):
     with open(os.path.join(a.out, "unsupported.txt"), "w") as fh:
         for fid, what, why in c.unsupported:
             fh.write("%s\t%s\t%s\n" % (fid, what, why))
-    print("figures: %s -> %s: %d written, %d unsupported%s" % (
-        store.name, a.out, len(c.written), len(c.unsupported), ", %d FAILED" % len(failed) if failed else ""))
+    print("figures: %s -> %s: %d written, %d unsupported%s; the paper's figures at mu = %s" % (
+        store.name, a.out, len(c.written), len(c.unsupported), ", %d FAILED" % len(failed) if failed else "",
+        "%g" % c.mu))
     for fid, paths in c.written:
         print("  wrote %s (%s)" % (fid, ", ".join(os.path.basename(p) for p in paths)))
     for fid, what, why in c.unsupported:

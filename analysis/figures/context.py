@@ -23,17 +23,41 @@ def figure(fid, what):
     return deco
 
 
+def mu_values(table):
+    """The friction coefficients of an index table (index version 3; older ones: mu = 0)."""
+    return sorted(set(float(x) for x in table["mu"])) if "mu" in table else [0.0]
+
+
+def rows_at_mu(table, mu):
+    """The rows of an index table at one mu, every column cut alike."""
+    if "mu" not in table or not len(table["mu"]):
+        return table
+    keep = np.asarray(table["mu"]) == mu
+    return {k: np.asarray(v)[keep] for k, v in table.items()}
+
+
 class Ctx:
-    def __init__(self, store, out, R=None, rodperc=None):
+    """The figures of the paper are drawn at one friction coefficient `mu` (the index never
+    pools two): the one given, else 0 when the index has it, else the smallest. G, GN, TT and CR
+    hold the rows at that mu; ALL_G and ALL_CR every mu, for the friction figures."""
+
+    def __init__(self, store, out, R=None, rodperc=None, mu=None):
         self.s = store
         self.out = out
         self.rodperc = rodperc
         self.written, self.unsupported = [], []
         self.idx = store.index
-        self.G = self.idx.table("groups") if self.idx else {}
-        self.GN = self.idx.table("groups_n") if self.idx else {}
-        self.TT = self.idx.table("tasks") if self.idx else {}
-        self.CR = self.idx.table("critical") if self.idx else {}
+        self.ALL_G = self.idx.table("groups") if self.idx else {}
+        self.ALL_CR = self.idx.table("critical") if self.idx else {}
+        self.mus = mu_values(self.ALL_G) if self.ALL_G else [0.0]
+        if mu is not None and not any(m == mu for m in self.mus):
+            raise ValueError("the index has no group at mu = %s (it has mu = %s)"
+                             % (fmt(mu), ", ".join(fmt(m) for m in self.mus)))
+        self.mu = mu if mu is not None else (0.0 if 0.0 in self.mus else self.mus[0])
+        self.G = rows_at_mu(self.ALL_G, self.mu)
+        self.GN = rows_at_mu(self.idx.table("groups_n"), self.mu) if self.idx else {}
+        self.TT = rows_at_mu(self.idx.table("tasks"), self.mu) if self.idx else {}
+        self.CR = rows_at_mu(self.ALL_CR, self.mu)
         self.R_p = float(self.idx.attrs.get("R_p", 4.5)) if self.idx else 4.5
         self.R_choice = R
 
@@ -81,8 +105,10 @@ class Ctx:
         rods = int(sum(int(t["n_rods"][r]) for r in rows))
         rtxt = ", ".join(fmt(r) for r in Rs)
         ltxt = (fmt(Ls[0]) if len(Ls) == 1 else "%s to %s (%d values)" % (fmt(Ls[0]), fmt(Ls[-1]), len(Ls)))
-        s = "store %s: %d task%s (R = %s; L* = %s; seeds %s), %d rods" % (
-            self.s.name, len(rows), "" if len(rows) == 1 else "s", rtxt, ltxt,
+        mus = sorted(set(float(t["mu"][r]) for r in rows)) if "mu" in t else [0.0]
+        mtxt = "" if mus == [0.0] else "; mu = " + ", ".join(fmt(m) for m in mus)
+        s = "store %s: %d task%s (R = %s; L* = %s%s; seeds %s), %d rods" % (
+            self.s.name, len(rows), "" if len(rows) == 1 else "s", rtxt, ltxt, mtxt,
             ",".join(str(x) for x in seeds), rods)
         return s + ("; " + extra if extra else "")
 

@@ -218,6 +218,7 @@ int cmd_index(const std::vector<std::string>& argv) {
       it.R = t.input.size_ratio;
       it.Lstar = Lstar_key(t.input.A, t.input.size_ratio);
       it.n = t.input.n;
+      it.mu = t.input.run.mu;
       pending += st[row].state == store::TaskState::Pending;
       corrupt += st[row].state == store::TaskState::Corrupt;
       failed += st[row].state == store::TaskState::Failed;

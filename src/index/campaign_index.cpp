@@ -22,18 +22,21 @@ std::vector<Group> make_groups(const std::vector<const Item*>& tasks, bool by_n,
     const TaskResult& r = *it->result;
     const double R = r.geometry.size_ratio, L = r.geometry.Lstar;
     const int n = r.geometry.n;
+    // Callers hand one (R, L*, mu) at a time; mu is part of the test all the same.
+    const double mu = r.input.run.mu;
     Group* g = nullptr;
     if (!by_task)
       for (Group& c : out)
-        if (same(c.R, R) && same(c.Lstar, L) && (!by_n || c.n == n)) g = &c;
+        if (same(c.R, R) && same(c.Lstar, L) && c.mu == mu && (!by_n || c.n == n)) g = &c;
     if (!g) {
-      out.push_back(Group{R, L, r.geometry.A, n, {}});
+      out.push_back(Group{R, L, r.geometry.A, n, mu, {}});
       g = &out.back();
     }
     if (g->n != n) g->n = -1;
     g->tasks.push_back(it);
   }
   std::stable_sort(out.begin(), out.end(), [](const Group& a, const Group& b) {
+    if (a.mu != b.mu) return a.mu < b.mu;
     if (!same(a.R, b.R)) return a.R < b.R;
     if (!same(a.Lstar, b.Lstar)) return a.Lstar < b.Lstar;
     return a.n < b.n;
@@ -46,8 +49,8 @@ Table group_table(const std::string& name, const std::string& desc, bool per_tas
   Table t;
   t.name = name;
   t.description = desc;
-  t.key_columns = per_task ? std::vector<std::string>{"row", "R", "Lstar", "n", "seed"}
-                           : std::vector<std::string>{"R", "Lstar", "n"};
+  t.key_columns = per_task ? std::vector<std::string>{"row", "R", "Lstar", "n", "mu", "seed"}
+                           : std::vector<std::string>{"R", "Lstar", "n", "mu"};
   add_group_columns(t, per_task, curves, p);
   return t;
 }
@@ -107,7 +110,8 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     ex.set_str("state", r, state);
     ex.set_str("reason", r, t.detail);
   };
-  // (R, L*) super-groups of the done tasks, in order of R then L*; within one, n then row.
+  // (mu, R, L*) super-groups of the done tasks, in order of mu, R, then L*; within one, n then
+  // row. mu = 0 first: a frictionless store's tables are those of an index without mu.
   std::vector<std::vector<const IndexTask*>> supers;
   for (const IndexTask& t : all) {
     if (t.state != "done") {
@@ -116,7 +120,8 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     }
     std::vector<const IndexTask*>* s = nullptr;
     for (auto& c : supers)
-      if (same(c.front()->R, t.R) && same(c.front()->Lstar, t.Lstar)) s = &c;
+      if (c.front()->mu == t.mu && same(c.front()->R, t.R) && same(c.front()->Lstar, t.Lstar))
+        s = &c;
     if (!s) {
       supers.emplace_back();
       s = &supers.back();
@@ -124,14 +129,15 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     s->push_back(&t);
   }
   std::sort(supers.begin(), supers.end(), [](const auto& a, const auto& b) {
+    if (a.front()->mu != b.front()->mu) return a.front()->mu < b.front()->mu;
     if (!same(a.front()->R, b.front()->R)) return a.front()->R < b.front()->R;
     return a.front()->Lstar < b.front()->Lstar;
   });
   Table tasks = group_table("tasks", "per finished task", true, false, p);
-  Table gn = group_table("groups_n", "per (R, L*, n), pooled over seeds", false, true, p);
-  Table gr = group_table("groups", "per (R, L*), pooled over seeds, at the paper's n when present",
-                         false, true, p);
-  gr.add("n_series", K::I64, "1", "values of n with tasks at this (R, L*) (rows of groups_n)");
+  Table gn = group_table("groups_n", "per (R, L*, n, mu), pooled over seeds", false, true, p);
+  Table gr = group_table(
+      "groups", "per (R, L*, mu), pooled over seeds, at the paper's n when present", false, true, p);
+  gr.add("n_series", K::I64, "1", "values of n with tasks at this (R, L*, mu) (rows of groups_n)");
   gr.add("vp_n_chi2_dof", K::F64, "1",
          "n-independence of v_p: chi2/dof of the groups_n values about their weighted mean (NaN: "
          "one n)");
@@ -146,15 +152,11 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     results.reserve(s.size());
     std::vector<Item> items;
     for (const IndexTask* t : s) results.push_back(load(*t));
-    // Groups are keyed by (R, L*) (and n) only: tasks of different friction coefficients must
-    // not be pooled into one lambda or v_p (issue 14; grouping by mu is future work).
-    for (const TaskResult& r : results)
-      if (r.input.run.mu != results.front().input.run.mu)
-        throw InputError(
-            "the index groups tasks by (R, L*) only, and R = " + num(r.geometry.size_ratio) +
-            ", L* = " + num(r.geometry.Lstar) +
-            " has tasks with mu = " + num(results.front().input.run.mu) +
-            " and mu = " + num(r.input.run.mu) + ": index one friction coefficient per store");
+    // The loader must give each task the mu it was grouped by (the store's /tasks/mu).
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (results[i].input.run.mu != s[i]->mu)
+        throw InputError("index: task " + s[i]->id + " was grouped at mu = " + num(s[i]->mu) +
+                         " but its result has mu = " + num(results[i].input.run.mu));
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (results[i].rods.empty()) {
         exclude(*s[i], "done (no rods)");
@@ -244,6 +246,7 @@ StoreIndex build_index(const std::vector<TaskResult>& results, const IndexParams
     t.R = results[i].geometry.size_ratio;
     t.Lstar = results[i].geometry.Lstar;
     t.n = results[i].geometry.n;
+    t.mu = results[i].input.run.mu;
     tasks.push_back(t);
   }
   return build_index(

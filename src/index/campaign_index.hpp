@@ -8,11 +8,13 @@
 //
 // Tables (one row each):
 //   tasks      per finished task;
-//   groups_n   per (R, L*, n), pooled over seeds;
-//   groups     per (R, L*), pooled over seeds, at the paper's n (auto_constituents) when the
-//              (R, L*) has tasks at it, else over every n; an n series stays in groups_n, and
-//              n_series, vp_n_chi2_dof, lambda_n_chi2_dof check the paper's n-independence;
-//   critical   per R: L*_c and c from lambda/d_L = c/(L* - L*_c) over the trapping groups;
+//   groups_n   per (R, L*, n, mu), pooled over seeds;
+//   groups     per (R, L*, mu), pooled over seeds, at the paper's n (auto_constituents) when
+//              the (R, L*, mu) has tasks at it, else over every n; an n series stays in
+//              groups_n, and n_series, vp_n_chi2_dof, lambda_n_chi2_dof check the paper's
+//              n-independence;
+//   critical   per (R, mu): L*_c and c from lambda/d_L = c/(L* - L*_c) over the trapping groups;
+// Tasks of different friction coefficients mu are never pooled: mu is a key of every table.
 //   excluded   tasks left out (pending, failed, corrupt) with the reason;
 //   unfitted   every quantity that could not be computed, with the reason.
 // A quantity that cannot be computed is NaN with a reason string in its `<name>_reason`
@@ -32,7 +34,7 @@
 
 namespace rodperc::index {
 
-constexpr int kIndexVersion = 2;
+constexpr int kIndexVersion = 3;  // 3: mu, a key of every table
 
 struct IndexParams {
   double R_p = 4.5;  // collapse v_p / sqrt(R - R_p)
@@ -58,6 +60,7 @@ struct IndexTask {
   std::string detail;          // failure / corruption reason
   double R = 0, Lstar = 0;     // grouping keys (L* rounded as in /tasks/Lstar)
   int n = 0;
+  double mu = 0;  // sliding friction coefficient, a grouping key
 };
 
 // Reads one done task's result (the index needs the rods, /perc and the z trajectories).

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <limits>
+#include <utility>
 
 #include "index/group_rows.hpp"
 
@@ -14,10 +15,11 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
   Table t;
   t.name = "critical";
   t.description =
-      "per R: critical trapping length L*_c and prefactor c from lambda/d_L = c/(L* - L*_c)";
-  t.key_columns = {"R"};
+"per (R, mu): critical trapping length L*_c and prefactor c from lambda/d_L = c/(L* - L*_c)";
+  t.key_columns = {"R", "mu"};
   t.add("R", K::F64, "1", "size ratio");
-  t.add("groups", K::I64, "1", "(R, L*) groups at this R");
+  t.add("mu", K::F64, "1", "sliding friction coefficient (0: frictionless)");
+  t.add("groups", K::I64, "1", "(R, L*) groups at this (R, mu)");
   t.add("points", K::I64, "1", "trapping groups with a lambda, fitted");
   t.add("Lstar_c", K::F64, "1", "critical trapping length L*_c");
   t.add("Lstar_c_err", K::F64, "1", "its standard error");
@@ -29,24 +31,29 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
   t.add("Lstar_trap_min", K::F64, "1", "shortest L* classified trapping at this R");
   t.add("reason", K::Str, "", "why L*_c is NaN");
   const Column* R = groups.find("R");
+  const Column* MU = groups.find("mu");
   const Column* L = groups.find("Lstar");
   const Column* lam = groups.find("lambda_d_L");
   const Column* err = groups.find("lambda_err_d_L");
   const Column* pass = groups.find("passing");
-  std::vector<double> Rs;
+  // (R, mu) keys in order of mu, then R: a frictionless store gives the table per R it had.
+  std::vector<std::pair<double, double>> keys;  // (mu, R)
   for (std::size_t i = 0; i < groups.rows; ++i) {
     bool seen = false;
-    for (double r : Rs) seen = seen || same(r, R->f[i]);
-    if (!seen) Rs.push_back(R->f[i]);
+    for (const auto& [mu, r] : keys) seen = seen || (mu == MU->f[i] && same(r, R->f[i]));
+    if (!seen) keys.emplace_back(MU->f[i], R->f[i]);
   }
-  std::sort(Rs.begin(), Rs.end());
-  t.resize(Rs.size());
-  for (std::size_t k = 0; k < Rs.size(); ++k) {
+  std::sort(keys.begin(), keys.end());
+  t.resize(keys.size());
+  std::vector<double> Rs;
+  for (const auto& key : keys) Rs.push_back(key.second);
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const double mu_k = keys[k].first;
     std::vector<double> x, y, e;
     double pass_max = kNaN, trap_min = kNaN;
     std::int64_t n = 0;
     for (std::size_t i = 0; i < groups.rows; ++i) {
-      if (!same(R->f[i], Rs[k])) continue;
+      if (!same(R->f[i], Rs[k]) || MU->f[i] != mu_k) continue;
       ++n;
       if (pass->i[i] == 1) pass_max = std::isnan(pass_max) ? L->f[i] : std::fmax(pass_max, L->f[i]);
       if (pass->i[i] == 0) trap_min = std::isnan(trap_min) ? L->f[i] : std::fmin(trap_min, L->f[i]);
@@ -68,6 +75,7 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
       f = fit_critical_length(x, y, e, p.critical);
     }
     t.set("R", k, Rs[k]);
+    t.set("mu", k, mu_k);
     t.set_int("groups", k, n);
     t.set_int("points", k, f.points);
     t.set("Lstar_pass_max", k, pass_max);
@@ -81,7 +89,8 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
       t.set("chi2_dof", k, f.dof > 0 ? f.chi2 / f.dof : kNaN);
     } else {
       t.set_str("reason", k, f.reason);
-      unfitted.push_back(Unfitted{"critical", "R=" + num(Rs[k]), "L*_c", f.reason});
+      const std::string key = "R=" + num(Rs[k]) + (mu_k != 0 ? " mu=" + num(mu_k) : "");
+      unfitted.push_back(Unfitted{"critical", key, "L*_c", f.reason});
     }
   }
   return t;

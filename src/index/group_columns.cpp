@@ -15,6 +15,7 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
   t.add("Lstar", K::F64, "1", "L* = l / d_L");
   t.add("A", K::F64, "1", "aspect ratio l / d_S");
   t.add("n", K::I64, "1", "constituent spheres (-1: several n pooled, see n_values)");
+  t.add("mu", K::F64, "1", "sliding friction coefficient (0: frictionless)");
   t.add("n_values", K::Str, "", "the n of the pooled tasks, ';'-separated");
   if (per_task) t.add("seed", K::I64, "1", "seed of the rods' initial conditions");
   t.add("tasks", K::I64, "1", "tasks pooled");

@@ -292,6 +292,7 @@ void fill_curves(Table& t, std::size_t row, const Trapping& tr, const ZbarCurve&
 std::string key_of(const Group& g, bool with_n) {
   std::string s = "R=" + num(g.R) + " L*=" + num(g.Lstar);
   if (with_n && g.n > 0) s += " n=" + std::to_string(g.n);
+  if (g.mu != 0) s += " mu=" + num(g.mu);
   return s;
 }
 
@@ -317,6 +318,7 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
   }
   t.set("R", row, g.R);
   t.set("Lstar", row, g.Lstar);
+  t.set("mu", row, g.mu);
   t.set("A", row, g.A);
   t.set_int("n", row, ns.size() == 1 ? *ns.begin() : -1);
   t.set_str("n_values", row, join_ints(ns));

@@ -22,6 +22,7 @@ struct Item {
 struct Group {
   double R = 0, Lstar = 0, A = 0;
   int n = 0;  // -1: several
+  double mu = 0;  // every task of a group has this mu
   std::vector<const Item*> tasks;
 };
 
@@ -45,7 +46,7 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
 void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bool curves,
                     const IndexParams& p, const std::string& key, std::vector<Unfitted>& unfitted);
 
-// Per R: L*_c and c over the trapping groups of `groups` (critical_table.cpp).
+// Per (R, mu): L*_c and c over the trapping groups of `groups` (critical_table.cpp).
 Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfitted>& unfitted);
 
 }  // namespace rodperc::index::detail

@@ -134,3 +134,68 @@ class FiguresTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+FRICTION_SWEEP = {
+    "rodperc_sweep": 1,
+    "name": "figures-friction-test",
+    "description": "test_figures.py: a friction series, mu = 0 and 0.5 at R = 7, L* = 0.43 and 1",
+    "bed": {"n_bed": 300},
+    "run": {"n_rods": 40, "t_end_T": 16, "sample_dt_T": 0.1},
+    "grid": {"R": [7], "Lstar": [0.43, 1.0], "n": "auto", "mu": [0, 0.5], "seeds": [1]},
+}
+
+
+class FrictionFiguresTest(unittest.TestCase):
+    """A store with two friction coefficients: the index keeps them apart, the friction figures
+    compare them, and --mu picks the one the paper's figures are drawn at."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = cu.tmpdir()
+        sweep = os.path.join(cls.dir, "sweep.json")
+        with open(sweep, "w") as fh:
+            json.dump(FRICTION_SWEEP, fh)
+        cls.store = os.path.join(cls.dir, "campaign.h5")
+        r = cu.sweep(3, sweep, cls.store, timeout=300)
+        assert r.returncode == 0, r.stderr
+        r = cu.run([cu.BIN, "index", cls.store, "--csv", os.path.join(cls.dir, "csv")])
+        assert r.returncode == 0, r.stderr + r.stdout
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def test_index_has_one_row_per_mu(self):
+        lines = read(os.path.join(self.dir, "csv", "groups.csv")).splitlines()
+        header = lines[0].split(",")
+        rows = [l.split(",") for l in lines[1:]]
+        keys = sorted((float(r[header.index("mu")]), float(r[header.index("Lstar")])) for r in rows)
+        self.assertEqual(keys, [(0.0, 0.43), (0.0, 1.0), (0.5, 0.43), (0.5, 1.0)])
+        for r in rows:
+            self.assertEqual(int(r[header.index("tasks")]), 1)  # never pooled across mu
+            self.assertEqual(int(r[header.index("rods")]), 40)
+        crit = read(os.path.join(self.dir, "csv", "critical.csv")).splitlines()
+        self.assertEqual(len(crit) - 1, 2)  # one per (R, mu)
+
+    def test_friction_figures_and_the_mu_choice(self):
+        out = os.path.join(self.dir, "figures")
+        r = run_figures(self.store, out)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        written = [l.split("\t")[0] for l in read(os.path.join(out, "figures.txt")).splitlines() if l]
+        unsup = dict((l.split("\t")[0], l.split("\t")[2]) for l in read(os.path.join(out, "unsupported.txt"))
+                     .splitlines() if l)
+        for fid in ("figF1_friction_regime", "figF2_friction_lambda", "figF3_friction_vp",
+                    "figF4_friction_orientation", "fig03_phase_diagram", "fig10_vp_vs_Lstar"):
+            self.assertIn(fid, written, unsup.get(fid))
+        # The paper's figures at mu = 0.5: drawn, at that mu.
+        out5 = os.path.join(self.dir, "figures_mu05")
+        r = run_figures(self.store, out5, "--mu", "0.5", "--only", "fig03_phase_diagram")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("fig03_phase_diagram", read(os.path.join(out5, "figures.txt")))
+        self.assertIn("at mu = 0.5", r.stdout)
+        # A mu the index does not have: one clear line, exit 2, nothing drawn.
+        r = run_figures(self.store, os.path.join(self.dir, "figures_bad"), "--mu", "0.2")
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("no group at mu = 0.2", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "figures_bad")))
