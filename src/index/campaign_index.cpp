@@ -135,8 +135,9 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
   });
   Table tasks = group_table("tasks", "per finished task", true, false, p);
   Table gn = group_table("groups_n", "per (R, L*, n, mu), pooled over seeds", false, true, p);
-  Table gr = group_table(
-      "groups", "per (R, L*, mu), pooled over seeds, at the paper's n when present", false, true, p);
+  Table gr =
+      group_table("groups", "per (R, L*, mu), pooled over seeds, at the paper's n when present",
+                  false, true, p);
   gr.add("n_series", K::I64, "1", "values of n with tasks at this (R, L*, mu) (rows of groups_n)");
   gr.add("vp_n_chi2_dof", K::F64, "1",
          "n-independence of v_p: chi2/dof of the groups_n values about their weighted mean (NaN: "

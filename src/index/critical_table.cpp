@@ -15,7 +15,7 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
   Table t;
   t.name = "critical";
   t.description =
-"per (R, mu): critical trapping length L*_c and prefactor c from lambda/d_L = c/(L* - L*_c)";
+      "per (R, mu): critical trapping length L*_c and prefactor c from lambda/d_L = c/(L* - L*_c)";
   t.key_columns = {"R", "mu"};
   t.add("R", K::F64, "1", "size ratio");
   t.add("mu", K::F64, "1", "sliding friction coefficient (0: frictionless)");

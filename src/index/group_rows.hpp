@@ -21,7 +21,7 @@ struct Item {
 
 struct Group {
   double R = 0, Lstar = 0, A = 0;
-  int n = 0;  // -1: several
+  int n = 0;      // -1: several
   double mu = 0;  // every task of a group has this mu
   std::vector<const Item*> tasks;
 };
