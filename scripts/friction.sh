@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The first friction study (not part of CI): runs sweeps/friction.json (40 tasks of 1000 rods,
+# 100 T, R = 7, mu = 0, 0.1, 0.3, 0.5; about 0.7 core-hours, most frictional rods arrest early),
+# indexes it (one row per mu), draws the friction figures (figF1-4) and the paper's phase diagram
+# and v_p figures at each mu, and writes docs/FRICTION.md with its figures in
+# docs/figures/friction. The store goes to out/friction (a finished store is reused: the sweep
+# resumes, so rerunning only redraws the report).
+#   scripts/friction.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${RODPERC_BIN:-build/rodperc}
+if [ ! -x "$BIN" ]; then
+  scripts/setup.sh
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j"$(nproc)" --target rodperc
+fi
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
+OUT=out/friction
+mkdir -p "$OUT"
+ranks=$(( $(nproc) + 1 ))
+store="$OUT/campaign.h5"
+if [ -e "$store" ]; then
+  mpirun --oversubscribe -n "$ranks" "$BIN" sweep --resume "$store" --progress-interval 60
+else
+  mpirun --oversubscribe -n "$ranks" "$BIN" sweep sweeps/friction.json --store "$store" --progress-interval 60
+fi
+"$BIN" index "$store" --csv "$OUT/index" --quiet
+FIG=docs/figures/friction
+mkdir -p "$FIG"
+/usr/bin/python3 analysis/figures.py "$store" --out "$OUT/figures" --rodperc "$BIN" \
+  --only figF1_friction_regime,figF2_friction_lambda,figF3_friction_vp,figF4_friction_orientation >/dev/null
+cp "$OUT"/figures/figF*.png "$FIG"/
+# The paper's phase diagram inset and v_p(L*) at each mu (the index never pools two mu).
+for mu in 0 0.1 0.3 0.5; do
+  /usr/bin/python3 analysis/figures.py "$store" --out "$OUT/figures_mu$mu" --mu "$mu" --rodperc "$BIN" \
+    --only fig02_trapped_fraction,fig04_trapped_orientation,fig10_vp_vs_Lstar >/dev/null
+  for f in fig02_trapped_fraction fig04_trapped_orientation fig10_vp_vs_Lstar; do
+    [ -e "$OUT/figures_mu$mu/$f.png" ] && cp "$OUT/figures_mu$mu/$f.png" "$FIG/${f}_mu$mu.png"
+  done
+done
+/usr/bin/python3 analysis/friction_report.py --study "$OUT" --figures "$FIG" --out docs/FRICTION.md
+echo "friction: docs/FRICTION.md and $FIG written (${SECONDS} s)"
