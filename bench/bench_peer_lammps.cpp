@@ -2,7 +2,7 @@
 // same case in LAMMPS, from the same percolating state.
 //
 //   bench_peer_lammps prepare --Lstar 0.43 --n 5 [--R 7] [--rods 1000] [--equil-steps 40000]
-//                             [--bed-cache DIR] --out DIR
+//                             [--bed-cache DIR] [--mu MU] --out DIR
 //     Builds (or loads from DIR/bed-<bed_protocol_id>.bin, writing it there when missing) the
 //     default bed make_bed_for_seed(1, 3000, Material{}); places the rods inside the bed without
 //     overlaps, at rest, exactly as bench_dem does; integrates them with rodperc for --equil-steps
@@ -12,9 +12,11 @@
 //     velocities, molecule IDs), DIR/rigid.txt (fix rigid/small infile: uniform-cylinder mass
 //     and inertia, centre-of-mass velocity, angular momentum, image flags), DIR/in.lmp and
 //     DIR/info.txt (scales and parameters, key = value).
+//     --mu MU > 0: friction (docs/physics.md 3.1) in the equilibration and in the LAMMPS input
+//     (pair gran/hooke/history with the same k_t, gamma_t, mu; full inertia in the infile).
 //
 //   bench_peer_lammps run --state DIR/state.bin --steps N --sample S [--rods K] [--repeat R]
-//                         [--traj PREFIX]
+//                         [--traj PREFIX] [--mu MU]
 //     Runs run_task from that state (rods never frozen, so every rod-step is work, as in
 //     LAMMPS) for N steps, sampling every S steps; prints
 //       rodperc_ns_per_rod_step <wall> rodperc_cpu_ns_per_rod_step <cpu> rod_steps <n> wall_s <s>
@@ -151,6 +153,7 @@ Bed load_or_build_bed(const std::string& cache_dir) {
 struct Case {
   double R = 7, Lstar = 0.43;
   int n = 5;
+  double mu = 0;  // friction: from --mu, not stored in the state file
 };
 
 TaskInput task_input(const Case& c, int rods) {
@@ -160,6 +163,7 @@ TaskInput task_input(const Case& c, int rods) {
   in.n = c.n;
   in.run.n_rods = rods;
   in.run.confirm_window_T = 1e9;  // never freeze: every rod-step is work, as in LAMMPS
+  in.run.mu = c.mu;
   return in;
 }
 
@@ -171,13 +175,13 @@ std::string g17(double x) {
 
 // ---- LAMMPS input (CGS) ----
 void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, const Material& mat,
-                  const std::vector<RodState>& rods, double skin_d_L) {
+                  const std::vector<RodState>& rods, double skin_d_L, const RunParams& run) {
   const double dL = mat.d_L_cm, T = mat.T_s(), V = mat.V_cm_s();
   const double Lx = bed.box.Lx_d_L * dL, Ly = bed.box.Ly_d_L * dL, Lz = bed.box.Lz_d_L * dL;
   const double d_S = g.d_S_d_L * dL;
   const double M = g.M_g, Ip = g.I_perp_g_cm2;
-  const double I_ax = M * d_S * d_S / 8.0;  // uniform cylinder about its axis (never excited)
-  const double m_atom = M / g.n;            // constituent masses sum to M: gravity per atom = M g
+  const double I_ax = g.I_par_g_cm2;  // M d_S^2 / 8 of the cylinder (excited with friction only)
+  const double m_atom = M / g.n;      // constituent masses sum to M: gravity per atom = M g
   const double rho_atom = m_atom / (std::numbers::pi * d_S * d_S * d_S / 6.0);
   const std::size_t nb = bed.size();
   const std::size_t natoms = nb + rods.size() * static_cast<std::size_t>(g.n);
@@ -246,7 +250,7 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
   }
   {
     // fix rigid/small infile: ID masstotal xcm ycm zcm ixx iyy izz ixy ixz iyz vxcm vycm vzcm
-    // lx ly lz ixcm iycm izcm; inertia in the space frame: I_perp (1 - u u) + I_ax u u.
+    // lx ly lz ixcm iycm izcm; inertia in the space frame: I_perp (1 - u u) + I_ax u u, L = I w.
     std::ofstream f(dir + "/rigid.txt");
     f << "# rodperc peer: uniform-cylinder mass and inertia of RodGeometry (cgs)\n"
       << rods.size() << "\n";
@@ -263,8 +267,9 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
         << g17(I(0, 0)) << " " << g17(I(1, 1)) << " " << g17(I(2, 2)) << " " << g17(I(0, 1)) << " "
         << g17(I(0, 2)) << " " << g17(I(1, 2));
       for (int c = 0; c < 3; ++c) f << " " << g17(s.v[c] * V);
-      // omega is perpendicular to u (no axial spin): L = I_perp omega.
-      for (int c = 0; c < 3; ++c) f << " " << g17(Ip * s.w[c] / T);
+      // L = I omega: I_perp omega without friction (omega normal to u), + I_ax spin with it.
+      for (int c = 0; c < 3; ++c)
+        f << " " << g17((I(c, 0) * s.w[0] + I(c, 1) * s.w[1] + I(c, 2) * s.w[2]) / T);
       f << " " << ix << " " << iy << " " << iz << "\n";
     }
   }
@@ -286,13 +291,16 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
       << "read_data       data.lmp fix prop NULL Molecules\n"
       << "group           bed type 1\n"
       << "group           rods type 2\n"
-      << "# normal-only linear spring-dashpot: Kt = 0, gamma_t = 0, xmu = 0. gran/hooke's damping "
-         "is\n"
-      << "# meff * gamma_n * v_n with meff = the rod's body mass (bed frozen), so gamma_n / M "
-         "here.\n"
-      << "pair_style      gran/hooke " << g17(mat.k_n_dyn_cm) << " 0.0 " << g17(mat.gamma_n_g_s / M)
-      << " 0.0 0.0 0\n"
-      << "pair_coeff      * *\n"
+      << "# linear spring-dashpot; gran/hooke(/history) damps with meff * gamma * v and meff =\n"
+      << "# the rod's body mass (bed frozen), so gamma_n / M and gamma_t / M here.\n";
+    if (run.mu > 0)  // Cundall-Strack: Kt = k_t, gamma_t, xmu = mu, dampflag 1 (section 3.1)
+      f << "pair_style      gran/hooke/history " << g17(mat.k_n_dyn_cm) << " "
+        << g17(run.kt_ratio * mat.k_n_dyn_cm) << " " << g17(mat.gamma_n_g_s / M) << " "
+        << g17(run.gammat_ratio * mat.gamma_n_g_s / M) << " " << g17(run.mu) << " 1\n";
+    else  // normal only: Kt = 0, gamma_t = 0, xmu = 0
+      f << "pair_style      gran/hooke " << g17(mat.k_n_dyn_cm) << " 0.0 "
+        << g17(mat.gamma_n_g_s / M) << " 0.0 0.0 0\n";
+    f << "pair_coeff      * *\n"
       << "neighbor        " << g17(skin) << " bin\n"
       << "neigh_modify    every 1 delay 0 check yes exclude type 1 1 exclude type 2 2\n"
       << "timestep        " << g17(g.dt_s) << "\n"
@@ -316,7 +324,8 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
       << "\nI_perp_g_cm2 = " << Ip << "\nI_axial_g_cm2 = " << I_ax << "\nl_d_L = " << g.l_d_L
       << "\nd_S_d_L = " << g.d_S_d_L
       << "\nsample_steps = " << std::max<long long>(1, std::llround(0.05 / g.dt_T))
-      << "\nskin_d_L = " << skin_d_L << "\ngamma_n_lammps_per_s = " << mat.gamma_n_g_s / M << "\n";
+      << "\nskin_d_L = " << skin_d_L << "\ngamma_n_lammps_per_s = " << mat.gamma_n_g_s / M
+      << "\nmu = " << run.mu << "\n";
   }
 }
 
@@ -357,6 +366,7 @@ int cmd_prepare(const Args& args) {
   c.R = std::atof(args.get("--R", "7").c_str());
   c.Lstar = std::atof(args.get("--Lstar", "0.43").c_str());
   c.n = std::atoi(args.get("--n", "5").c_str());
+  c.mu = std::atof(args.get("--mu", "0").c_str());
   const int rods = std::atoi(args.get("--rods", "1000").c_str());
   const long equil = std::atol(args.get("--equil-steps", "40000").c_str());
   const std::string out = args.get("--out");
@@ -366,8 +376,9 @@ int cmd_prepare(const Args& args) {
   const TaskInput in = task_input(c, rods);
   const RodGeometry g = task_geometry(in);
   const BedImageGrid grid(bed);
-  const DynamicsParams dyn = make_dynamics(g, in.material, in.run.clip_attractive, in.run.skin_d_L,
-                                           in.run.max_overlap_fraction);
+  const DynamicsParams dyn =
+      make_dynamics(g, in.material, in.run.clip_attractive, in.run.skin_d_L,
+                    in.run.max_overlap_fraction, in.run.mu, in.run.kt_ratio, in.run.gammat_ratio);
   RodIntegrator integ(grid, g, dyn);
   std::vector<RodState> states;
   states.reserve(static_cast<std::size_t>(rods));
@@ -390,7 +401,7 @@ int cmd_prepare(const Args& args) {
   write_state(out + "/state.bin", bed, c, states);
   // LAMMPS's neighbour skin: 0.1 d_L (tuned on this machine: 0.05 and 0.2 d_L are slower).
   write_lammps(out, bed, g, in.material, states,
-               std::atof(args.get("--lammps-skin", "0.1").c_str()));
+               std::atof(args.get("--lammps-skin", "0.1").c_str()), in.run);
   std::printf(
       "prepared R=%g L*=%g n=%d: %d rods, %ld equilibration steps (%.3f T, + at most %ld to end "
       "outside a collision), dt = %.6g s, sample every %lld steps\n",
@@ -404,6 +415,7 @@ int cmd_run(const Args& args) {
   Case c;
   std::vector<RodState> states;
   read_state(args.get("--state"), bed, c, states);
+  c.mu = std::atof(args.get("--mu", "0").c_str());
   const long steps = std::atol(args.get("--steps", "0").c_str());
   const long sample = std::atol(args.get("--sample", "0").c_str());
   if (steps <= 0 || sample <= 0 || steps % sample != 0)

@@ -2,13 +2,15 @@
 # rodperc against LAMMPS on the same rods, the same bed and the same percolating state, one core.
 #
 #   bench/peers/lammps/run.sh [--rods N] [--samples M] [--repeats K] [--equil-steps E]
-#                             [--build DIR] [--work DIR] [--jobs J] [--clock cpu|wall]
+#                             [--build DIR] [--work DIR] [--jobs J] [--clock cpu|wall] [--mu MU]
 #
 # Defaults: 1000 rods, M = 20 samples of 1006 steps (20120 steps = 1.0 T), K = 3 repeats,
 # E = 40240 equilibration steps (2 T), build dir <repo>/build-peer, work dir <build>/peer-lammps.
 # --clock: the ratio on the last line is of CPU times (default; LAMMPS: Loop time x its "% CPU
 # use") or of wall times (LAMMPS: Loop time). Both are printed; on a shared machine the wall
 # time also counts the time slices other processes take.
+# --mu MU > 0: friction in both codes (pair gran/hooke/history, bench/peers/lammps/friction.sh);
+# work dir <build>/peer-lammps-mu<MU> by default.
 # Not part of CI. Installs Debian's lammps with apt when `lmp` is missing, builds
 # bench_peer_lammps (cmake Release), then for (R = 7, L* = 0.43, n = 5) and (R = 7, L* = 1,
 # n = 11):
@@ -36,6 +38,7 @@ BUILD="$ROOT/build-peer"
 WORK=""
 JOBS=2
 CLOCK=cpu
+MU=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --rods) RODS=$2; shift 2 ;;
@@ -46,11 +49,12 @@ while [ $# -gt 0 ]; do
     --work) WORK=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
     --clock) CLOCK=$2; shift 2 ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    --mu) MU=$2; shift 2 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
-WORK=${WORK:-$BUILD/peer-lammps}
+WORK=${WORK:-$BUILD/peer-lammps$([ "$MU" = 0 ] || echo "-mu$MU")}
 export OMP_NUM_THREADS=1
 log() { echo "[peer-lammps $(date +%H:%M:%S)] $*" >&2; }
 
@@ -77,7 +81,7 @@ for c in n5 n11; do
   rm -rf "${WORK:?}/$c"
   log "prepare $c (R = 7, L* = ${LSTAR[$c]}, n = ${NCON[$c]}, $RODS rods)"
   "$DRV" prepare --R 7 --Lstar "${LSTAR[$c]}" --n "${NCON[$c]}" --rods "$RODS" --equil-steps "$EQUIL" \
-    --bed-cache "$BUILD/peer-beds" --out "$WORK/$c" >&2
+    --bed-cache "$BUILD/peer-beds" --mu "$MU" --out "$WORK/$c" >&2
 done
 
 for rep in $(seq 1 "$REPEATS"); do
@@ -93,7 +97,7 @@ for rep in $(seq 1 "$REPEATS"); do
     run_rp() {
       local traj=()
       [ "$rep" -eq 1 ] && traj=(--traj "$d/rp")
-      "$DRV" run --state "$d/state.bin" --steps "$N" --sample "$S" --repeat 3 "${traj[@]}" > "$d/rp_$rep.out"
+      "$DRV" run --state "$d/state.bin" --steps "$N" --sample "$S" --repeat 3 --mu "$MU" "${traj[@]}" > "$d/rp_$rep.out"
       log "$c repeat $rep: rodperc $(cat "$d/rp_$rep.out")"
     }
     if [ $((rep % 2)) -eq 1 ]; then run_lmp; run_rp; else run_rp; run_lmp; fi
