@@ -27,12 +27,18 @@ int main(int argc, char** argv) {
   long steps = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--geom") geom = v;
-    else if (k == "--mu") mu = std::atof(v.c_str());
-    else if (k == "--steps") steps = std::atol(v.c_str());
-    else if (k == "--R") R = std::atof(v.c_str());
-    else if (k == "--A") A = std::atof(v.c_str());
-    else if (k == "--n") n = std::atoi(v.c_str());
+    if (k == "--geom")
+      geom = v;
+    else if (k == "--mu")
+      mu = std::atof(v.c_str());
+    else if (k == "--steps")
+      steps = std::atol(v.c_str());
+    else if (k == "--R")
+      R = std::atof(v.c_str());
+    else if (k == "--A")
+      A = std::atof(v.c_str());
+    else if (k == "--n")
+      n = std::atoi(v.c_str());
   }
   std::ifstream f(geom);
   if (!f || steps <= 0) {

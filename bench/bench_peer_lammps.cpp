@@ -12,8 +12,9 @@
 //     velocities, molecule IDs), DIR/rigid.txt (fix rigid/small infile: uniform-cylinder mass
 //     and inertia, centre-of-mass velocity, angular momentum, image flags), DIR/in.lmp and
 //     DIR/info.txt (scales and parameters, key = value).
-//     --mu MU > 0: friction (docs/physics.md 3.1) in the equilibration and in the LAMMPS input
-//     (pair gran/hooke/history with the same k_t, gamma_t, mu; full inertia in the infile).
+//     --mu MU > 0: the LAMMPS input has friction (docs/physics.md 3.1: pair gran/hooke/history
+//     with the same k_t, gamma_t, mu; the full inertia in the infile); the equilibration stays
+//     frictionless, so the state is the frictionless case's.
 //
 //   bench_peer_lammps run --state DIR/state.bin --steps N --sample S [--rods K] [--repeat R]
 //                         [--traj PREFIX] [--mu MU]
@@ -376,9 +377,11 @@ int cmd_prepare(const Args& args) {
   const TaskInput in = task_input(c, rods);
   const RodGeometry g = task_geometry(in);
   const BedImageGrid grid(bed);
-  const DynamicsParams dyn =
-      make_dynamics(g, in.material, in.run.clip_attractive, in.run.skin_d_L,
-                    in.run.max_overlap_fraction, in.run.mu, in.run.kt_ratio, in.run.gammat_ratio);
+  // The equilibration is frictionless whatever --mu: the state is that of the frictionless
+  // case, and it holds no loaded tangential spring that the empty history at the window start
+  // would drop (with friction a rod can stay wedged, its springs loaded, for good).
+  const DynamicsParams dyn = make_dynamics(g, in.material, in.run.clip_attractive, in.run.skin_d_L,
+                                           in.run.max_overlap_fraction);
   RodIntegrator integ(grid, g, dyn);
   std::vector<RodState> states;
   states.reserve(static_cast<std::size_t>(rods));

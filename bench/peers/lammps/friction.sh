@@ -9,10 +9,10 @@
 #    rod must stick at 1.1 mu_c, slide at 0.9 mu_c, slide further at mu = 0, and the two codes'
 #    slides agree to 1e-4 d_L. Stops here (exit 1) when LAMMPS does not apply friction.
 # 2. run.sh --mu MU for each MU (default 0.5): the two cases (R = 7, L* = 0.43, n = 5 and L* = 1,
-#    n = 11), equilibrated 2 T with rodperc's friction, then both codes with friction from that
-#    state (positions, velocities, angular velocities with the axial spin; the contact history
-#    starts empty in both at the window start) for 1 T; compare.py's table (mean v_z, stalled
-#    fraction, depth gained, ns/rod-step of both). Work dirs <build>/peer-lammps-mu<MU>.
+#    n = 11), equilibrated 2 T by rodperc without friction (the frictionless case's state),
+#    then both codes with friction from that state for 1 T (the contact history starts empty in
+#    both at the window start); compare.py's table (mean v_z, stalled fraction, depth gained,
+#    ns/rod-step of both). Work dirs <build>/peer-lammps-mu<MU>.
 # Other options go to run.sh (--repeats, --rods, --samples, --clock, ...; not --mu, --work).
 # Exit status 1 when the check fails or the physics of a run disagree. Not part of CI.
 set -euo pipefail
@@ -37,13 +37,9 @@ log "building bench_peer_groove in $BUILD (Release)"
 mkdir -p "$BUILD"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release > "$BUILD.cmake.log" 2>&1 || { cat "$BUILD.cmake.log" >&2; exit 1; }
 cmake --build "$BUILD" --target bench_peer_groove -j 2 > "$BUILD.build.log" 2>&1 || { tail -40 "$BUILD.build.log" >&2; exit 1; }
-if ! command -v lmp > /dev/null 2>&1; then
-  log "lmp missing: installing Debian's lammps"
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO=sudo
-  $SUDO apt-get update -q > /dev/null
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q lammps > /dev/null
-fi
+SUDO=$([ "$(id -u)" -eq 0 ] || echo sudo)
+command -v lmp > /dev/null 2>&1 || { log "lmp missing: installing Debian's lammps (apt)"; $SUDO apt-get update -q > /dev/null &&
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q lammps > /dev/null; }
 log "one rod in two grooves: does LAMMPS apply friction, as rodperc does?"
 OMP_NUM_THREADS=1 /usr/bin/python3 "$HERE/friction_check.py" "$BUILD/peer-lammps-friction-check" \
   --rodperc "$BUILD/bench/bench_peer_groove"

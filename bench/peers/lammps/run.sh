@@ -9,8 +9,8 @@
 # --clock: the ratio on the last line is of CPU times (default; LAMMPS: Loop time x its "% CPU
 # use") or of wall times (LAMMPS: Loop time). Both are printed; on a shared machine the wall
 # time also counts the time slices other processes take.
-# --mu MU > 0: friction in both codes (pair gran/hooke/history, bench/peers/lammps/friction.sh);
-# work dir <build>/peer-lammps-mu<MU> by default.
+# --mu MU > 0: friction in both codes over the window, from the same frictionless equilibration
+# (bench/peers/lammps/friction.sh); work dir <build>/peer-lammps-mu<MU> by default.
 # Not part of CI. Installs Debian's lammps with apt when `lmp` is missing, builds
 # bench_peer_lammps (cmake Release), then for (R = 7, L* = 0.43, n = 5) and (R = 7, L* = 1,
 # n = 11):
