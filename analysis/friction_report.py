@@ -61,7 +61,7 @@ def study_section(sdir, figdir_rel):
     mus = sorted(set(num(r, "mu") for r in G))
     out = []
     out.append("Store: `%s` (%d tasks, %d rods each; bed of %d spheres, box %.2f x %.2f x %.2f d_L, phi = %.4f; "
-               "rodperc %s). Compute: %.2f core-hours of DEM (sum of the tasks' wall times), %.2e rod-steps." % (
+               "rodperc %s). Compute: %.2f core-hours of DEM (sum of the tasks' wall times; this run shared 2 cores with other work at a load of 4 to 6), %.2e rod-steps." % (
                    store, len(wall), int(n_rods[0]) if len(n_rods) else 0, 3000, *bed["box"], bed["phi"],
                    bed["code_version"], float(np.sum(wall)) / 3600, float(np.sum(rod_steps))))
     out.append("")
@@ -114,6 +114,10 @@ def study_section(sdir, figdir_rel):
                       ("figF3_friction_vp", "v_p against L* per mu"),
                       ("figF4_friction_orientation", "axis orientation and contacts of the arrested rods per mu")):
         out.append("**%s**: %s.\n\n![%s](%s/%s.png)\n" % (fid, what, fid, figdir_rel, fid))
+    out.append("The paper's Fig. 2 at each mu (trapped fraction against depth with its exponential fits; "
+               "lambda(L*) with the divergence fit):\n")
+    for mu in mus:
+        out.append("![fig02 at mu = %g](%s/fig02_trapped_fraction_mu%g.png)\n" % (mu, figdir_rel, mu))
     return "\n".join(out)
 
 
