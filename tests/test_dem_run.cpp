@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "bed/bed_protocol.hpp"
 #include "core/error.hpp"
@@ -32,6 +33,40 @@ bool same_rod(const RodResult& a, const RodResult& b) {
   return std::memcmp(&a, &b, sizeof(RodResult)) == 0;
 }
 }  // namespace
+
+// Tasks in blocks (docs/store_layout.md): blocks of rods run apart and concatenated give, through
+// combine_rods, the whole run's per-task sums bit for bit (the rods' partials added in rod order
+// in both), although summing the blocks' own totals would not in general.
+TEST(PercolationRun, BlocksCombineToTheWholeTaskBitForBit) {
+  TaskInput in = task(60, 6);
+  in.run.trace_rods = 5;
+  const TaskResult whole = run_task(small_bed(), in);
+  ASSERT_GT(whole.perc.samples, 0) << "no percolating sample: the test would prove nothing";
+  ASSERT_GT(whole.contact_points.size(), 0u);
+  TaskResult cat;
+  for (auto [b, e] : {std::pair{0, 3}, std::pair{3, 17}, std::pair{17, 41}, std::pair{41, 60}}) {
+    const TaskResult blk = run_task(small_bed(), in, b, e);
+    cat.rods.insert(cat.rods.end(), blk.rods.begin(), blk.rods.end());
+    cat.traj_z_d_L.insert(cat.traj_z_d_L.end(), blk.traj_z_d_L.begin(), blk.traj_z_d_L.end());
+    cat.trace_x_d_L.insert(cat.trace_x_d_L.end(), blk.trace_x_d_L.begin(), blk.trace_x_d_L.end());
+    cat.contact_points.insert(cat.contact_points.end(), blk.contact_points.begin(),
+                              blk.contact_points.end());
+  }
+  combine_rods(cat, whole.geometry.dt_T);
+  ASSERT_EQ(cat.rods.size(), whole.rods.size());
+  for (std::size_t i = 0; i < cat.rods.size(); ++i)
+    EXPECT_TRUE(same_rod(cat.rods[i], whole.rods[i]));
+  EXPECT_EQ(std::memcmp(&cat.perc, &whole.perc, sizeof(PercolatingStats)), 0);
+  EXPECT_EQ(cat.steps, whole.steps);
+  EXPECT_EQ(cat.rod_steps, whole.rod_steps);
+  EXPECT_EQ(std::memcmp(&cat.t_reached_T, &whole.t_reached_T, sizeof(double)), 0);
+  EXPECT_EQ(cat.traj_z_d_L, whole.traj_z_d_L);
+  EXPECT_EQ(cat.trace_x_d_L, whole.trace_x_d_L);
+  EXPECT_EQ(cat.contact_points, whole.contact_points);
+  std::int64_t points = 0;
+  for (const RodResult& r : whole.rods) points += r.contact_count;
+  EXPECT_EQ(3 * points, static_cast<std::int64_t>(whole.contact_points.size()));
+}
 
 TEST(PercolationRun, BitIdenticalAcrossTwoRuns) {
   const TaskResult a = run_task(small_bed(), task(40, 6));

@@ -2,10 +2,12 @@
 // The statistics of percolating rods (docs/physics.md sections 7-8), kept apart from the
 // integrator as an analyzer. A percolating sample must come before the rod's arrest, which is
 // known only when the rod's integration ends; so each rod's samples are buffered (plain data,
-// reused from rod to rod) and `commit_before` adds those taken before t_arrest to the task's
-// sums, in sample order. The additions, and the draws of the contact-point reservoir, happen
-// in the same order as if each sample had been added at once: a rod with no sample after its
-// arrest contributes bitwise what it would have without the buffer.
+// reused from rod to rod) and `commit_before` adds those taken before t_arrest to the rod's
+// own sums (RodResult::perc, from zero), in sample order; a task's sums are those of its rods
+// added in rod order (combine_rods), so that a task run in blocks of rods sums the same. The
+// additions, and the draws of the contact-point reservoir, happen in the same order as if each
+// sample had been added at once: a rod with no sample after its arrest contributes bitwise what it
+// would have without the buffer.
 #include <cstdint>
 #include <vector>
 

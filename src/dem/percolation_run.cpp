@@ -173,7 +173,6 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
   RodIntegrator integ(grid, g, dyn);
   ArrestTracker arrest(rp.eps_arrest_d_L, rp.rest_time_T, rp.unpause_descent_d_L);
   PercolatingSampler perc(g.I_perp_m_L_d_L2, rp.contact_sample_per_rod);
-  std::int64_t max_steps = 0;
   for (int ir = 0; ir < n_rods; ++ir) {
     const std::int64_t rod = rod_begin + ir;
     RodResult& rr = res.rods[ir];
@@ -291,8 +290,7 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
       break;
     }
     const std::int64_t last = std::min(step, n_steps);
-    max_steps = std::max(max_steps, last);
-    res.rod_steps += last;
+    rr.steps = last;
     const RodState& s = integ.state();
     const double t_last = static_cast<double>(last) * dt;
     if (arrest.last_time_T() < t_last) arrest.record(t_last, s.r);
@@ -335,11 +333,12 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     rr.unpaused = ar.unpaused ? 1 : 0;
     rr.caged = !rr.trapped && ar.rest_T >= rp.rest_time_T * (1 - 1e-12) ? 1 : 0;
     rr.arrested = rr.trapped || rr.caged ? 1 : 0;
-    perc.commit_before(ar.t_arrest_T, in.seed, rod, res.perc, res.contact_points);
+    const std::size_t points_before = res.contact_points.size();
+    perc.commit_before(ar.t_arrest_T, in.seed, rod, rr.perc, res.contact_points);
+    rr.contact_count = static_cast<std::int32_t>((res.contact_points.size() - points_before) / 3);
     if (progress) progress(ir + 1);
   }
-  res.steps = max_steps;
-  res.t_reached_T = static_cast<double>(max_steps) * dt;
+  combine_rods(res, dt);  // the task's sums from the rods' own, in rod order
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

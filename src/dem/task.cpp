@@ -1,5 +1,6 @@
 #include "dem/task.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -22,6 +23,18 @@ void PercolatingStats::add(const PercolatingStats& o) {
   v4_sum += o.v4_sum;
   omega2_sum += o.omega2_sum;
   Erot2_sum += o.Erot2_sum;
+}
+
+void combine_rods(TaskResult& r, double dt_T) {
+  r.perc = PercolatingStats{};
+  r.steps = 0;
+  r.rod_steps = 0;
+  for (const RodResult& rod : r.rods) {
+    r.perc.add(rod.perc);
+    r.steps = std::max(r.steps, rod.steps);
+    r.rod_steps += rod.steps;
+  }
+  r.t_reached_T = static_cast<double>(r.steps) * dt_T;
 }
 
 int TaskResult::trapped_count() const {

@@ -62,6 +62,27 @@ constexpr int kContactAngleBins = 36;  // contact polar angle on the bed sphere,
 constexpr int kMaxZ = 16;              // contacts at trap above this are counted in the last bin
 constexpr int kTrapContactSlots = 16;  // contact polar angles stored per trapped rod
 
+struct PercolatingStats {
+  // Over percolating samples (taken every sample_dt).
+  std::int64_t samples = 0;
+  std::int64_t theta_hist[kThetaBins] = {};
+  double vz_sum_by_theta_V[kThetaBins] = {};
+  std::int64_t contact_angle_hist[kContactAngleBins] = {};
+  double Z_sum = 0;  // sum of Z over samples: <Z> = Z_sum / samples
+  // Samples with at least one contact: the paper's <Z> (1 to 2) is Z_sum / samples_in_contact;
+  // rods are in free flight most of the time, so Z_sum / samples is ~0.05.
+  std::int64_t samples_in_contact = 0;
+  // Raw moments of v (units V) and of the rotational energy (units m_L g d_L), so that
+  // K_rot/K_tra about the mean velocity follows exactly (docs/physics.md section 8).
+  double v_sum[3] = {};
+  double vv_sum[6] = {};   // xx, yy, zz, xy, xz, yz
+  double v2v_sum[3] = {};  // |v|^2 v
+  double v4_sum = 0;       // |v|^4
+  double omega2_sum = 0;   // |omega|^2, units 1/T^2
+  double Erot2_sum = 0;    // (I omega^2 / 2)^2
+  void add(const PercolatingStats& o);
+};
+
 struct RodResult {
   std::uint8_t trapped = 0;        // confirmed (or still stopped at the end of the run)
   double trap_time_T = -1;         // start of the trap window; -1 if not trapped
@@ -87,27 +108,13 @@ struct RodResult {
   std::int32_t Z_end = 0;         // contacts at the end of integration (run end or freeze)
   std::int32_t distinct_end = 0;  // distinct bed spheres touched then
   double theta_end_deg = 0;       // axis polar angle then, folded to [0, 90]
-};
-
-struct PercolatingStats {
-  // Over percolating samples (taken every sample_dt).
-  std::int64_t samples = 0;
-  std::int64_t theta_hist[kThetaBins] = {};
-  double vz_sum_by_theta_V[kThetaBins] = {};
-  std::int64_t contact_angle_hist[kContactAngleBins] = {};
-  double Z_sum = 0;  // sum of Z over samples: <Z> = Z_sum / samples
-  // Samples with at least one contact: the paper's <Z> (1 to 2) is Z_sum / samples_in_contact;
-  // rods are in free flight most of the time, so Z_sum / samples is ~0.05.
-  std::int64_t samples_in_contact = 0;
-  // Raw moments of v (units V) and of the rotational energy (units m_L g d_L), so that
-  // K_rot/K_tra about the mean velocity follows exactly (docs/physics.md section 8).
-  double v_sum[3] = {};
-  double vv_sum[6] = {};   // xx, yy, zz, xy, xz, yz
-  double v2v_sum[3] = {};  // |v|^2 v
-  double v4_sum = 0;       // |v|^4
-  double omega2_sum = 0;   // |omega|^2, units 1/T^2
-  double Erot2_sum = 0;    // (I omega^2 / 2)^2
-  void add(const PercolatingStats& o);
+  // What the rod adds to its task's aggregates (combine_rods): its own percolating statistics
+  // (summed from zero over its samples), the steps it was integrated, its sampled contact
+  // points (entries of TaskResult::contact_points, in rod order). A block of rods carries
+  // them so that its task can be summed in rod order whatever the blocks were.
+  PercolatingStats perc;
+  std::int64_t steps = 0;
+  std::int32_t contact_count = 0;
 };
 
 struct TaskResult {
@@ -147,5 +154,13 @@ struct TaskResult {
   double v_rms_V() const;
   double omega_rms_T() const;
 };
+
+// The per-task aggregates of a result from its rods, in rod order: perc = 0 + rods[0].perc +
+// rods[1].perc + ... (each PercolatingStats::add in that order), steps = the longest rod's,
+// rod_steps = the sum, t_reached_T = steps * dt_T. run_task ends with it, and a task run in
+// blocks is combined with it over the concatenated rods, so both give the same bytes: the
+// per-rod partials do not depend on which block computed them, and the order of the sum is
+// the rods' order in both.
+void combine_rods(TaskResult& r, double dt_T);
 
 }  // namespace rodperc
