@@ -154,6 +154,9 @@ void expect_same_result(const TaskResult& a, const TaskResult& b) {
     EXPECT_EQ(r.false_stops, s.false_stops);
     EXPECT_SAME(r.final_z_d_L, s.final_z_d_L);
     EXPECT_EQ(r.frozen, s.frozen);
+    EXPECT_EQ(r.steps, s.steps);
+    EXPECT_EQ(r.contact_count, s.contact_count);
+    EXPECT_EQ(std::memcmp(&r.perc, &s.perc, sizeof(PercolatingStats)), 0);
   }
   const PercolatingStats &p = a.perc, &q = b.perc;
   EXPECT_EQ(p.samples, q.samples);
@@ -373,6 +376,44 @@ TEST(StoreLayout, ChecksumIsAFingerprintOfTheResultsNotOfTheRow) {
   ASSERT_EQ(sb.state, TaskState::Done);
   EXPECT_EQ(sa.checksum, sb.checksum);
   EXPECT_NE(sa.checksum, ra.verify_task(1).checksum);
+}
+
+// Tasks in blocks (docs/store_layout.md): blocks of rods written apart, then combined, give the
+// task's checksum (every hashed byte) of the unsplit write; the rods' own checksums show which
+// blocks are stored.
+TEST(StoreBlocks, BlocksThenCombineStoreTheUnsplitTask) {
+  const std::string a = write_campaign("blocks_whole.h5");
+  const std::string b = scratch("blocks_split.h5").string();
+  const TaskInput& in = runs().rod.input;  // 8 rods, rods 0..4 traced
+  {
+    StoreWriter w = StoreWriter::create(b, campaign_spec());
+    EXPECT_EQ(w.verify_rods(0), std::vector<char>(8, 0));
+    w.write_rods(0, 3, run_task(small_bed(), in, 3, 6), 2);  // traced rods 3, 4
+    EXPECT_EQ(w.verify_rods(0), (std::vector<char>{0, 0, 0, 1, 1, 1, 0, 0}));
+    EXPECT_THROW(w.read_rods(0), RuntimeFailure);  // not every rod is stored
+    w.write_rods(0, 0, run_task(small_bed(), in, 0, 3), 1);
+    w.write_rods(0, 6, run_task(small_bed(), in, 6, 8), 1);
+    EXPECT_EQ(w.verify_rods(0), std::vector<char>(8, 1));
+    EXPECT_EQ(w.verify_task(0).state, TaskState::Pending);  // not combined yet
+    TaskResult r = w.read_rods(0);
+    combine_rods(r, r.geometry.dt_T);
+    w.write_task_rows(0, r, 3);
+    // A failure without data leaves no rod counted as stored.
+    w.write_rods(3, 0, run_task(small_bed(), input(7, 2, 5, 9, 2, 3), 0, 1), 1);
+    EXPECT_EQ(w.verify_rods(3), (std::vector<char>{1, 0}));
+    w.mark_failed(3, "refused by the test", 1);
+    EXPECT_EQ(w.verify_rods(3), std::vector<char>(2, 0));
+    w.close();
+  }
+  StoreReader ra(a), rb(b);
+  const TaskStatus sa = ra.verify_task(0), sb = rb.verify_task(0);
+  ASSERT_EQ(sb.state, TaskState::Done);
+  EXPECT_EQ(sa.checksum, sb.checksum);
+  TaskResult whole = ra.read_task(0), split = rb.read_task(0);
+  whole.wall_s = split.wall_s = 0;
+  expect_same_result(whole, split);
+  EXPECT_EQ(rb.verify_rods(0), std::vector<char>(8, 1));
+  EXPECT_EQ(ra.verify_rods(0), std::vector<char>(8, 1));  // an unsplit write stores them too
 }
 
 TEST(StoreVerify, DetectsDataOverwrittenAfterTheRecord) {

@@ -58,8 +58,16 @@ class Store:
         return self.f["perc"][name][row]
 
     def contacts(self, row):
-        o, n = int(self.tasks["contact_offset"][row]), int(self.tasks["contact_count"][row])
-        return self.f["contacts/points"][o:o + n]
+        # Rod k owns rows o + k*cs .. o + k*cs + rods/contact_count[k] (store format 5), in rod order.
+        o, cap = int(self.tasks["contact_offset"][row]), int(self.tasks["contact_capacity"][row])
+        ro, nr = int(self.tasks["rod_offset"][row]), int(self.tasks["n_rods"][row])
+        if cap == 0 or nr == 0:
+            return np.zeros((0, 3), np.float32)
+        cs = cap // nr
+        pts = self.f["contacts/points"][o:o + cap].reshape(nr, cs, 3)
+        used = self.f["rods/contact_count"][ro:ro + nr]
+        keep = np.arange(cs)[None, :] < used[:, None]
+        return pts[keep]
 
     def bed(self, bed_id):
         return self.f["beds"][bed_id]

@@ -447,6 +447,36 @@ const std::vector<Field>& result_fields() {
     f.push_back(RP_ROD(double, "rods/theta_end_deg", 1, "deg",
                        "axis polar angle at the end of integration, folded to [0, 90]",
                        theta_end_deg));
+    // The rod's share of the task's aggregates (combine_rods: the task's are these summed in
+    // rod order), so that a task run in blocks combines to the bytes of the unsplit run.
+    f.push_back(
+        RP_ROD(std::int64_t, "rods/steps", 1, "1", "time steps the rod was integrated", steps));
+    f.push_back(RP_ROD(std::int32_t, "rods/contact_count", 1, "1",
+                       "rows of the rod's slot in /contacts/points in use", contact_count));
+    f.push_back(RP_ROD(std::int64_t, "rods/perc_samples", 1, "1", "the rod's percolating samples",
+                       perc.samples));
+    f.push_back(RP_ROD(std::int64_t, "rods/perc_samples_in_contact", 1, "1",
+                       "the rod's percolating samples with a contact", perc.samples_in_contact));
+    f.push_back(RP_ROD(std::int64_t, "rods/perc_theta_hist", kThetaBins, "1",
+                       "the rod's share of /perc/theta_hist", perc.theta_hist));
+    f.push_back(RP_ROD(double, "rods/perc_vz_sum_by_theta_V", kThetaBins, "V",
+                       "the rod's share of /perc/vz_sum_by_theta_V", perc.vz_sum_by_theta_V));
+    f.push_back(RP_ROD(std::int64_t, "rods/perc_contact_angle_hist", kContactAngleBins, "1",
+                       "the rod's share of /perc/contact_angle_hist", perc.contact_angle_hist));
+    f.push_back(
+        RP_ROD(double, "rods/perc_Z_sum", 1, "1", "the rod's share of /perc/Z_sum", perc.Z_sum));
+    f.push_back(RP_ROD(double, "rods/perc_v_sum_V", 3, "V", "the rod's share of /perc/v_sum_V",
+                       perc.v_sum));
+    f.push_back(RP_ROD(double, "rods/perc_vv_sum_V2", 6, "V^2",
+                       "the rod's share of /perc/vv_sum_V2", perc.vv_sum));
+    f.push_back(RP_ROD(double, "rods/perc_v2v_sum_V3", 3, "V^3",
+                       "the rod's share of /perc/v2v_sum_V3", perc.v2v_sum));
+    f.push_back(RP_ROD(double, "rods/perc_v4_sum_V4", 1, "V^4",
+                       "the rod's share of /perc/v4_sum_V4", perc.v4_sum));
+    f.push_back(RP_ROD(double, "rods/perc_omega2_sum_T2", 1, "1/T^2",
+                       "the rod's share of /perc/omega2_sum_T2", perc.omega2_sum));
+    f.push_back(RP_ROD(double, "rods/perc_Erot2_sum", 1, "(m_L g d_L)^2",
+                       "the rod's share of /perc/Erot2_sum", perc.Erot2_sum));
     // Trajectories and contact points.
     Field tz{"traj/z_d_L",
              Span::Traj,
@@ -486,7 +516,9 @@ const std::vector<Field>& result_fields() {
              0,
              "1",
              "contact points of percolating samples: unit vectors from the bed sphere centre (x, "
-             "y, z); NaN past contact_count",
+             "y, z); rod k of the task owns the slot of contact_sample_per_rod rows from "
+             "contact_offset + k * contact_sample_per_rod, its first /rods/contact_count used, "
+             "NaN after",
              true,
              {},
              {},

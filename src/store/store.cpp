@@ -1,5 +1,6 @@
 #include "store/store.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,28 @@ void StoreWriter::mark_failed(int row, const std::string& reason, int rank) {
   f_->mark_failed(row, reason, rank);
 }
 TaskStatus StoreWriter::verify_task(int row) { return f_->verify(row); }
+void StoreWriter::write_rods(int row, int rod_begin, const TaskResult& block, int rank) {
+  f_->write_rods(row, rod_begin, block, rank);
+}
+std::vector<char> StoreWriter::verify_rods(int row) { return f_->verify_rods(row); }
+TaskResult StoreWriter::read_rods(int row) {
+  TaskResult r;
+  const std::vector<char> ok = f_->verify_rods(row, &r);
+  const auto missing = std::count(ok.begin(), ok.end(), 0);
+  const TaskLayout& t = f_->info.tasks[static_cast<std::size_t>(row)];
+  if (missing > 0)
+    throw RuntimeFailure("store '" + f_->path + "', task row " + std::to_string(row) + " (id " +
+                         t.id + "): " + std::to_string(missing) + " of its " +
+                         std::to_string(t.n_rods) +
+                         " rods are not written (or do not match their checksum)");
+  r.input = t.input;
+  r.geometry = t.geometry;
+  r.bed_id = t.bed_id;
+  return r;
+}
+void StoreWriter::write_task_rows(int row, const TaskResult& r, int rank) {
+  f_->write_task(row, r, rank, false);
+}
 
 void StoreWriter::write_bed(int b, const Bed& bed, const BedStats& stats) {
   f_->require_writable();
@@ -75,6 +98,7 @@ std::vector<TaskStatus> StoreReader::verify_all() {
   return v;
 }
 TaskResult StoreReader::read_task(int row) { return f_->read_task(row); }
+std::vector<char> StoreReader::verify_rods(int row) { return f_->verify_rods(row); }
 std::vector<std::int32_t> StoreReader::attempts() {
   return h5::read_all<std::int32_t>(f_->file, "tasks/attempts", f_->path);
 }

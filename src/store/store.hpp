@@ -59,6 +59,17 @@ class StoreWriter {
   void mark_failed(int row, const std::string& reason, int rank = 0);
   TaskStatus verify_task(int row);
 
+  // A task in blocks of rods (docs/store_layout.md, "Tasks in blocks"). write_rods: the rows
+  // of rods [rod_begin, rod_begin + block.rods.size()) from a done run_task over that range,
+  // then each rod's /rods/checksum; nothing per task, no record. verify_rods: per rod of the
+  // row, 1 when its checksum matches its rows. read_rods: every rod of the row as stored
+  // (RuntimeFailure unless all verify), the per-task values left for combine_rods.
+  // write_task_rows: write_task without the per-rod rows (they are stored with these bytes).
+  void write_rods(int row, int rod_begin, const TaskResult& block, int rank = 0);
+  std::vector<char> verify_rods(int row);
+  TaskResult read_rods(int row);
+  void write_task_rows(int row, const TaskResult& result, int rank = 0);
+
   // Independent: the bed's data, stats and completion record.
   void write_bed(int bed_index, const Bed& bed, const BedStats& stats);
   TaskStatus verify_bed(int bed_index);
@@ -85,6 +96,7 @@ class StoreReader {
   // A done or failed task's result, bit-exact as written. RuntimeFailure when the row is
   // pending or corrupt.
   TaskResult read_task(int row);
+  std::vector<char> verify_rods(int row);  // per rod: 1 when written and verified
   std::vector<std::int32_t> attempts();
   std::vector<std::int32_t> ranks();
 

@@ -73,41 +73,54 @@ void StoreFile::close() {
   if (writable && !parallel) note(H5Fflush(file, H5F_SCOPE_LOCAL), "flushing");
   for (Hid& d : field_dsets) note(H5Dclose(d.release()), "closing a dataset");
   field_dsets.clear();
-  for (Hid* d : {&completion, &attempts, &rank_dset})
+  for (Hid* d : {&completion, &attempts, &rank_dset, &rod_checksum})
     if (d->valid()) note(H5Dclose(d->release()), "closing a dataset");
   if (beds_group.valid()) note(H5Gclose(beds_group.release()), "closing /beds");
   note(H5Fclose(file.release()), "closing the file");
   if (bad < 0) h5::fail(first, path);
 }
 
-hsize_t StoreFile::rows(const Field& f, const TaskLayout& t) const {
+namespace {
+std::int64_t contact_slot(const TaskLayout& t) {
+  return t.n_rods > 0 ? t.contact_capacity / t.n_rods : 0;
+}
+// Traced rods among rods [rb, re) of the task: those with index < n_trace.
+hsize_t traced_in(const TaskLayout& t, int rb, int re) {
+  return static_cast<hsize_t>(std::clamp(std::min(t.n_trace, re) - rb, 0, re - rb));
+}
+}  // namespace
+
+hsize_t StoreFile::rows_in(const Field& f, const TaskLayout& t, int rb, int re) const {
   switch (f.span) {
     case Span::Task:
       return 1;
     case Span::Rod:
     case Span::Traj:
-      return static_cast<hsize_t>(t.n_rods);
+      return static_cast<hsize_t>(re - rb);
     case Span::Contact:
-      return static_cast<hsize_t>(t.contact_capacity);
+      return static_cast<hsize_t>(static_cast<std::int64_t>(re - rb) * contact_slot(t));
     case Span::Trace:
-      return static_cast<hsize_t>(t.n_trace);
+      return traced_in(t, rb, re);
   }
   return 0;
+}
+hsize_t StoreFile::rows(const Field& f, const TaskLayout& t) const {
+  return rows_in(f, t, 0, t.n_rods);
 }
 hsize_t StoreFile::width(const Field& f) const {
   return per_sample(f) ? static_cast<hsize_t>(info.max_samples) : static_cast<hsize_t>(f.width);
 }
-hsize_t StoreFile::first(const Field& f, int row, const TaskLayout& t) const {
+hsize_t StoreFile::first_in(const Field& f, int row, const TaskLayout& t, int rb) const {
   switch (f.span) {
     case Span::Task:
       return static_cast<hsize_t>(row);
     case Span::Rod:
     case Span::Traj:
-      return static_cast<hsize_t>(t.rod_offset);
+      return static_cast<hsize_t>(t.rod_offset + rb);
     case Span::Contact:
-      return static_cast<hsize_t>(t.contact_offset);
+      return static_cast<hsize_t>(t.contact_offset + rb * contact_slot(t));
     case Span::Trace:
-      return static_cast<hsize_t>(t.trace_offset);
+      return static_cast<hsize_t>(t.trace_offset + rb);
   }
   return 0;
 }
@@ -115,11 +128,11 @@ bool StoreFile::two_d(const Field& f) const {
   return per_sample(f) || f.width > 1 || f.span == Span::Contact;
 }
 
-void StoreFile::slab(bool write, std::size_t fi, int row, void* buf) {
+void StoreFile::slab_in(bool write, std::size_t fi, int row, int rb, int re, void* buf) {
   const Field& f = result_fields()[fi];
   const TaskLayout& t = info.tasks[row];
   const TypePair tp = types_of(f.ty, f.strw);
-  std::vector<hsize_t> start{first(f, row, t)}, count{rows(f, t)};
+  std::vector<hsize_t> start{first_in(f, row, t, rb)}, count{rows_in(f, t, rb, re)};
   if (two_d(f)) {
     start.push_back(0);
     count.push_back(width(f));
@@ -129,10 +142,16 @@ void StoreFile::slab(bool write, std::size_t fi, int row, void* buf) {
   else
     h5::read_slab(field_dsets[fi], tp.mem, start, count, buf, path);
 }
+void StoreFile::slab(bool write, std::size_t fi, int row, void* buf) {
+  slab_in(write, fi, row, 0, info.tasks[row].n_rods, buf);
+}
 
-std::size_t StoreFile::buffer_bytes(std::size_t fi, const TaskLayout& t) const {
+std::size_t StoreFile::buffer_bytes_in(std::size_t fi, const TaskLayout& t, int rb, int re) const {
   const Field& f = result_fields()[fi];
-  return static_cast<std::size_t>(rows(f, t) * width(f)) * elem_size(f.ty, f.strw);
+  return static_cast<std::size_t>(rows_in(f, t, rb, re) * width(f)) * elem_size(f.ty, f.strw);
+}
+std::size_t StoreFile::buffer_bytes(std::size_t fi, const TaskLayout& t) const {
+  return buffer_bytes_in(fi, t, 0, t.n_rods);
 }
 
 std::array<std::uint64_t, 4> StoreFile::read_record(hid_t dset, hsize_t row) {
@@ -153,23 +172,25 @@ void StoreFile::require_writable() const {
   if (!writable) throw RuntimeFailure("store '" + path + "' is open read-only");
 }
 
-std::vector<std::vector<unsigned char>> StoreFile::pack(int row, const TaskResult& r) const {
+void StoreFile::pack_rods(int row, int rb, int re, const TaskResult& r,
+                          std::vector<std::vector<unsigned char>>& bufs) const {
   const TaskLayout& t = info.tasks[row];
   const auto& fields = result_fields();
-  std::vector<std::vector<unsigned char>> bufs(fields.size());
+  const int n = re - rb;
   const int rods_done = static_cast<int>(r.rods.size());
+  const std::size_t cs = static_cast<std::size_t>(contact_slot(t));
   for (std::size_t fi = 0; fi < fields.size(); ++fi) {
     const Field& f = fields[fi];
+    if (f.span == Span::Task) continue;
     auto& b = bufs[fi];
-    b.assign(buffer_bytes(fi, t), 0);
+    b.assign(buffer_bytes_in(fi, t, rb, re), 0);
     const std::size_t es = elem_size(f.ty, f.strw);
     switch (f.span) {
       case Span::Task:
-        f.get_task(r, b.data());
         break;
       case Span::Rod: {
         const std::size_t rowb = es * static_cast<std::size_t>(f.width);
-        for (int i = 0; i < t.n_rods; ++i) {
+        for (int i = 0; i < n; ++i) {
           if (i < rods_done)
             f.get_rod(r.rods[i], b.data() + rowb * i);
           else
@@ -182,7 +203,7 @@ std::vector<std::vector<unsigned char>> StoreFile::pack(int row, const TaskResul
         const std::vector<float>& src = sample_array(r, f);
         const std::size_t w = static_cast<std::size_t>(info.max_samples),
                           ns = static_cast<std::size_t>(t.n_samples);
-        for (std::size_t i = 0; i < static_cast<std::size_t>(rows(f, t)); ++i) {
+        for (std::size_t i = 0; i < static_cast<std::size_t>(rows_in(f, t, rb, re)); ++i) {
           unsigned char* dst = b.data() + 4 * w * i;
           std::memcpy(dst, src.data() + ns * i, 4 * ns);
           pad(dst + 4 * ns, w - ns, Ty::F32);
@@ -190,18 +211,75 @@ std::vector<std::vector<unsigned char>> StoreFile::pack(int row, const TaskResul
         break;
       }
       case Span::Contact: {
-        const std::size_t n = r.contact_points.size();
-        std::memcpy(b.data(), r.contact_points.data(), 4 * n);
-        pad(b.data() + 4 * n, static_cast<std::size_t>(t.contact_capacity) * 3 - n, Ty::F32);
+        // Rod i's points fill the first rows of its slot of cs rows; NaN after.
+        pad(b.data(), cs * 3 * static_cast<std::size_t>(n), Ty::F32);
+        std::size_t at = 0;  // into r.contact_points (rod order)
+        for (int i = 0; i < n && i < rods_done; ++i) {
+          const std::size_t k = static_cast<std::size_t>(r.rods[i].contact_count) * 3;
+          std::memcpy(b.data() + 4 * 3 * cs * static_cast<std::size_t>(i),
+                      r.contact_points.data() + at, 4 * k);
+          at += k;
+        }
         break;
       }
     }
   }
+}
+
+std::vector<std::vector<unsigned char>> StoreFile::pack(int row, const TaskResult& r) const {
+  const TaskLayout& t = info.tasks[row];
+  const auto& fields = result_fields();
+  std::vector<std::vector<unsigned char>> bufs(fields.size());
+  for (std::size_t fi = 0; fi < fields.size(); ++fi) {
+    if (fields[fi].span != Span::Task) continue;
+    bufs[fi].assign(buffer_bytes(fi, t), 0);
+    fields[fi].get_task(r, bufs[fi].data());
+  }
+  pack_rods(row, 0, t.n_rods, r, bufs);
   return bufs;
 }
 
-void StoreFile::check_result(int row, const TaskResult& r) const {
+std::vector<std::uint64_t> StoreFile::rod_digests(
+    int row, int rb, int re, const std::vector<std::vector<unsigned char>>& bufs) const {
   const TaskLayout& t = info.tasks[row];
+  const auto& fields = result_fields();
+  const std::size_t w = 4 * static_cast<std::size_t>(info.max_samples),
+                    k = 4 * static_cast<std::size_t>(t.n_samples);
+  const std::size_t cs = static_cast<std::size_t>(contact_slot(t));
+  std::vector<std::uint64_t> out;
+  for (int rod = rb; rod < re; ++rod) {
+    const std::size_t i = static_cast<std::size_t>(rod - rb);
+    Hash64 h;
+    h.add(t.id.data(), t.id.size());
+    h.add_u64(static_cast<std::uint64_t>(rod));
+    for (std::size_t fi = 0; fi < fields.size(); ++fi) {
+      const Field& f = fields[fi];
+      if (!f.hashed || f.span == Span::Task) continue;
+      const std::size_t es = elem_size(f.ty, f.strw);
+      if (f.span == Span::Rod) {
+        const std::size_t rowb = es * static_cast<std::size_t>(f.width);
+        h.add(bufs[fi].data() + rowb * i, rowb);
+      } else if (f.span == Span::Traj || (f.span == Span::Trace && rod < t.n_trace)) {
+        h.add(bufs[fi].data() + w * i, k);
+      } else if (f.span == Span::Contact) {
+        h.add(bufs[fi].data() + 12 * cs * i, 12 * cs);
+      }
+    }
+    const std::uint64_t d = h.digest();
+    out.push_back(d == 0 ? 1 : d);  // 0 means "not written"
+  }
+  return out;
+}
+
+void StoreFile::write_rod_checksums(int row, int rb, const std::vector<std::uint64_t>& sums) {
+  const hsize_t at = static_cast<hsize_t>(info.tasks[row].rod_offset + rb);
+  h5::write_slab(rod_checksum, H5T_NATIVE_UINT64, {at}, {static_cast<hsize_t>(sums.size())},
+                 sums.data(), path);
+}
+
+void StoreFile::check_result(int row, const TaskResult& r, int rb, int re) const {
+  const TaskLayout& t = info.tasks[row];
+  if (re < 0) re = t.n_rods;
   auto bad = [&](const std::string& what) {
     throw RuntimeFailure("store '" + path + "', task row " + std::to_string(row) + " (id " + t.id +
                          "): " + what);
@@ -212,25 +290,35 @@ void StoreFile::check_result(int row, const TaskResult& r) const {
       r.input.seed != t.input.seed || r.input.n != t.input.n ||
       r.input.run.n_rods != t.input.run.n_rods)
     bad("the result is for another task (R, A, n, seed or rods differ)");
-  if (static_cast<int>(r.rods.size()) > t.n_rods)
+  if (rb < 0 || rb >= re || re > t.n_rods)
+    bad("rod range [" + std::to_string(rb) + ", " + std::to_string(re) + ") is outside [0, " +
+        std::to_string(t.n_rods) + ")");
+  if (static_cast<int>(r.rods.size()) > re - rb)
     bad("more rods in the result than the layout holds");
   if (r.n_samples != t.n_samples)
     bad("the result has " + std::to_string(r.n_samples) + " samples per rod, the layout " +
         std::to_string(t.n_samples));
   const std::size_t want =
-      static_cast<std::size_t>(t.n_rods) * static_cast<std::size_t>(t.n_samples);
+      static_cast<std::size_t>(re - rb) * static_cast<std::size_t>(t.n_samples);
   if (r.traj_z_d_L.size() != want || r.traj_theta_deg.size() != want || r.traj_vz_V.size() != want)
-    bad("trajectory arrays are not rods x samples (a partial rod range cannot be stored)");
-  if (r.n_trace != t.n_trace)
+    bad("trajectory arrays are not rods x samples of the rod range");
+  const int traced = static_cast<int>(traced_in(t, rb, re));
+  if (r.n_trace != traced)
     bad("the result traces " + std::to_string(r.n_trace) + " rods, the layout " +
-        std::to_string(t.n_trace));
+        std::to_string(traced));
   const std::size_t want_trace =
-      static_cast<std::size_t>(t.n_trace) * static_cast<std::size_t>(t.n_samples);
+      static_cast<std::size_t>(traced) * static_cast<std::size_t>(t.n_samples);
   for (const auto* v : {&r.trace_x_d_L, &r.trace_y_d_L, &r.trace_ux, &r.trace_uy, &r.trace_uz})
     if (v->size() != want_trace) bad("full-trajectory arrays are not traced rods x samples");
-  if (r.contact_points.size() % 3 != 0 ||
-      r.contact_points.size() / 3 > static_cast<std::size_t>(t.contact_capacity))
-    bad("contact points exceed the capacity of the row");
+  std::size_t points = 0;
+  for (const RodResult& rod : r.rods) {
+    if (rod.contact_count < 0 || rod.contact_count > contact_slot(t))
+      bad("a rod has " + std::to_string(rod.contact_count) + " contact points, its slot " +
+          std::to_string(contact_slot(t)));
+    points += static_cast<std::size_t>(rod.contact_count);
+  }
+  if (r.contact_points.size() != 3 * points)
+    bad("contact points do not add up to the rods' contact_count");
 }
 
 std::uint64_t StoreFile::digest(int row, std::uint64_t state,
@@ -275,7 +363,7 @@ void StoreFile::write_rank(int row, int r) {
   h5::write_slab(rank_dset, H5T_NATIVE_INT32, {static_cast<hsize_t>(row)}, {1}, &v, path);
 }
 
-void StoreFile::write_task(int row, const TaskResult& r, int rk) {
+void StoreFile::write_task(int row, const TaskResult& r, int rk, bool write_rod_rows) {
   require_writable();
   require_row(row);
   check_result(row, r);
@@ -284,11 +372,58 @@ void StoreFile::write_task(int row, const TaskResult& r, int rk) {
   const std::vector<bool> all(bufs.size(), true);
   std::uint64_t bytes = 0;
   const std::uint64_t hash = digest(row, state, bufs, all, bytes);
-  // 1. invalidate, 2. data, 3. record.
+  const TaskLayout& t = info.tasks[row];
+  std::vector<std::uint64_t> sums = rod_digests(row, 0, t.n_rods, bufs);
+  for (std::size_t i = r.rods.size(); i < sums.size(); ++i) sums[i] = 0;  // padding: no rod
+  // 1. invalidate, 2. data (the rods' checksums last), 3. record.
   write_record(completion, static_cast<hsize_t>(row), {0, 0, 0, 0});
   write_rank(row, rk);
-  for (std::size_t fi = 0; fi < bufs.size(); ++fi) slab(true, fi, row, bufs[fi].data());
+  for (std::size_t fi = 0; fi < bufs.size(); ++fi)
+    if (write_rod_rows || result_fields()[fi].span == Span::Task)
+      slab(true, fi, row, bufs[fi].data());
+  if (write_rod_rows) write_rod_checksums(row, 0, sums);
   write_record(completion, static_cast<hsize_t>(row), {detail::kRecordMagic, hash, state, bytes});
+}
+
+void StoreFile::write_rods(int row, int rb, const TaskResult& r, int rk) {
+  require_writable();
+  require_row(row);
+  const int re = rb + static_cast<int>(r.rods.size());
+  check_result(row, r, rb, re);
+  if (r.status != "done")
+    throw RuntimeFailure("store '" + path + "': a failed block is not stored");
+  const auto& fields = result_fields();
+  std::vector<std::vector<unsigned char>> bufs(fields.size());
+  pack_rods(row, rb, re, r, bufs);
+  const std::vector<std::uint64_t> sums = rod_digests(row, rb, re, bufs);
+  // 1. invalidate the rods, 2. their rows, 3. their checksums.
+  write_rod_checksums(row, rb, std::vector<std::uint64_t>(sums.size(), 0));
+  write_rank(row, rk);
+  for (std::size_t fi = 0; fi < fields.size(); ++fi)
+    if (fields[fi].span != Span::Task) slab_in(true, fi, row, rb, re, bufs[fi].data());
+  write_rod_checksums(row, rb, sums);
+}
+
+std::vector<char> StoreFile::verify_rods(int row, TaskResult* out) {
+  require_row(row);
+  const TaskLayout& t = info.tasks[row];
+  std::vector<char> done(static_cast<std::size_t>(t.n_rods), 0);
+  std::vector<std::uint64_t> sums(done.size(), 0);
+  h5::read_slab(rod_checksum, H5T_NATIVE_UINT64, {static_cast<hsize_t>(t.rod_offset)},
+                {static_cast<hsize_t>(t.n_rods)}, sums.data(), path);
+  if (!out && std::all_of(sums.begin(), sums.end(), [](std::uint64_t v) { return v == 0; }))
+    return done;
+  const auto& fields = result_fields();
+  std::vector<std::vector<unsigned char>> bufs(fields.size());
+  for (std::size_t fi = 0; fi < fields.size(); ++fi) {
+    if (fields[fi].span == Span::Task) continue;
+    bufs[fi].assign(buffer_bytes(fi, t), 0);
+    slab(false, fi, row, bufs[fi].data());
+  }
+  const std::vector<std::uint64_t> want = rod_digests(row, 0, t.n_rods, bufs);
+  for (std::size_t i = 0; i < done.size(); ++i) done[i] = sums[i] != 0 && sums[i] == want[i];
+  if (out) unpack_rods(row, bufs, t.n_rods, *out);
+  return done;
 }
 
 void StoreFile::mark_failed(int row, const std::string& reason, int rk) {
@@ -311,6 +446,9 @@ void StoreFile::mark_failed(int row, const std::string& reason, int rk) {
   write_rank(row, rk);
   for (std::size_t fi = 0; fi < fields.size(); ++fi)
     if (use[fi]) slab(true, fi, row, bufs[fi].data());
+  // No rod of a task failed without data counts as written (blocks may have been stored).
+  write_rod_checksums(row, 0,
+                      std::vector<std::uint64_t>(static_cast<std::size_t>(info.tasks[row].n_rods)));
   write_record(completion, static_cast<hsize_t>(row),
                {detail::kRecordMagic, hash, detail::kRecFailedNoData, bytes});
 }
@@ -396,13 +534,20 @@ TaskResult StoreFile::read_task(int row) {
   if (bufs[idx("rods/trapped")].empty()) return r;  // failed without data
   std::int32_t rods_done = 0;
   std::memcpy(&rods_done, bufs[idx("tasks/rods_done")].data(), 4);
-  std::int64_t ncp = 0;
-  std::memcpy(&ncp, bufs[idx("tasks/contact_count")].data(), 8);
+  unpack_rods(row, bufs, rods_done, r);
+  return r;
+}
+
+void StoreFile::unpack_rods(int row, const std::vector<std::vector<unsigned char>>& bufs,
+                            int rods_done, TaskResult& r) const {
+  const TaskLayout& t = info.tasks[row];
+  const auto& fields = result_fields();
   r.rods.resize(static_cast<std::size_t>(rods_done));
   r.n_samples = t.n_samples;
   r.n_trace = t.n_trace;
   const std::size_t ns = static_cast<std::size_t>(t.n_samples),
                     w = static_cast<std::size_t>(info.max_samples);
+  std::size_t ci = fields.size();
   for (std::size_t fi = 0; fi < fields.size(); ++fi) {
     const Field& f = fields[fi];
     const std::size_t es = elem_size(f.ty, f.strw);
@@ -415,10 +560,18 @@ TaskResult StoreFile::read_task(int row) {
       for (std::size_t i = 0; i < nrow; ++i)
         std::memcpy(dst.data() + ns * i, bufs[fi].data() + 4 * w * i, 4 * ns);
     } else if (f.span == Span::Contact) {
-      r.contact_points.resize(static_cast<std::size_t>(ncp) * 3);
-      std::memcpy(r.contact_points.data(), bufs[fi].data(), 4 * r.contact_points.size());
+      ci = fi;
     }
   }
-  return r;
+  // Contact points in rod order: the used rows of each rod's slot (the rods are read first).
+  r.contact_points.clear();
+  if (ci == fields.size()) return;
+  const std::size_t cs = static_cast<std::size_t>(contact_slot(t));
+  for (int i = 0; i < rods_done; ++i) {
+    const float* p = reinterpret_cast<const float*>(bufs[ci].data()) + 3 * cs * i;
+    const std::size_t k = 3 * static_cast<std::size_t>(std::clamp<std::int32_t>(
+                                  r.rods[i].contact_count, 0, static_cast<std::int32_t>(cs)));
+    r.contact_points.insert(r.contact_points.end(), p, p + k);
+  }
 }
 }  // namespace rodperc::store

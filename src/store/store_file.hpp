@@ -31,7 +31,7 @@ class StoreFile {
   bool writable = false;
   StoreInfo info;
   std::vector<h5::Hid> field_dsets;  // parallel to schema::result_fields()
-  h5::Hid completion, attempts, rank_dset, beds_group;
+  h5::Hid completion, attempts, rank_dset, rod_checksum, beds_group;
 
   ~StoreFile();
 
@@ -46,7 +46,15 @@ class StoreFile {
 
   // ---- one task's rows (store_file.cpp) ----
   void begin_task(int row);  // attempts += 1
-  void write_task(int row, const TaskResult& r, int rk);
+  // write_rod_rows false: the per-task rows and the record only (a combine, whose rods are
+  // in the store already with the same bytes).
+  void write_task(int row, const TaskResult& r, int rk, bool write_rod_rows = true);
+  // Rods [rb, rb + r.rods.size()) of the task (a block: r.rods[0] is rod rb, the arrays hold
+  // those rods only): their rows, then their /rods/checksum. No per-task row, no record.
+  void write_rods(int row, int rb, const TaskResult& r, int rk);
+  // Per rod of the task: 1 when its /rods/checksum matches its rows. With `out`: every rod's
+  // rows unpacked into it (rods, trajectories, traces, contact points; no per-task values).
+  std::vector<char> verify_rods(int row, TaskResult* out = nullptr);
   void mark_failed(int row, const std::string& reason, int rk);
   // Reads the buffers a record covers (into *out when given); returns the verified status.
   TaskStatus verify(int row, std::vector<std::vector<unsigned char>>* out = nullptr);
@@ -60,12 +68,16 @@ class StoreFile {
   void open_datasets();
 
   // Row geometry of a field's span for the task `row`.
+  // Row geometry of a field's span for the task `row` (the whole task) or its rods [rb, re).
   hsize_t rows(const schema::Field& f, const TaskLayout& t) const;
+  hsize_t rows_in(const schema::Field& f, const TaskLayout& t, int rb, int re) const;
   hsize_t width(const schema::Field& f) const;
-  hsize_t first(const schema::Field& f, int row, const TaskLayout& t) const;
+  hsize_t first_in(const schema::Field& f, int row, const TaskLayout& t, int rb) const;
   bool two_d(const schema::Field& f) const;
   void slab(bool write, std::size_t fi, int row, void* buf);
+  void slab_in(bool write, std::size_t fi, int row, int rb, int re, void* buf);
   std::size_t buffer_bytes(std::size_t fi, const TaskLayout& t) const;
+  std::size_t buffer_bytes_in(std::size_t fi, const TaskLayout& t, int rb, int re) const;
 
   std::array<std::uint64_t, 4> read_record(hid_t dset, hsize_t row);
   void write_record(hid_t dset, hsize_t row, const std::array<std::uint64_t, 4>& r);
@@ -73,7 +85,18 @@ class StoreFile {
 
   // One buffer per result field; the result must fit the row's layout (RuntimeFailure).
   std::vector<std::vector<unsigned char>> pack(int row, const TaskResult& r) const;
-  void check_result(int row, const TaskResult& r) const;
+  // The per-rod buffers (Rod, Traj, Trace, Contact spans) of rods [rb, re) from `r`, whose
+  // rods[0] is rod rb.
+  void pack_rods(int row, int rb, int re, const TaskResult& r,
+                 std::vector<std::vector<unsigned char>>& bufs) const;
+  void unpack_rods(int row, const std::vector<std::vector<unsigned char>>& bufs, int rods_done,
+                   TaskResult& r) const;
+  // XXH64 per rod of rods [rb, re) (task id, rod index, the rod's rows of every hashed per-rod
+  // field in schema order; never 0) from buffers packed for that range.
+  std::vector<std::uint64_t> rod_digests(int row, int rb, int re,
+                                         const std::vector<std::vector<unsigned char>>& bufs) const;
+  void write_rod_checksums(int row, int rb, const std::vector<std::uint64_t>& sums);
+  void check_result(int row, const TaskResult& r, int rb = 0, int re = -1) const;
   // XXH64 of the task id, the record state and the hashed buffers in `use`.
   std::uint64_t digest(int row, std::uint64_t state,
                        const std::vector<std::vector<unsigned char>>& bufs,

@@ -146,6 +146,11 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
   Hid rod_index =
       h5::create_dataset(g_rods, "rod", H5T_STD_I32LE, {static_cast<hsize_t>(info.n_rods_total)},
                          "1", "index of the rod within its task (its random stream)", F);
+  rod_checksum = h5::create_dataset(
+      g_rods, "checksum", H5T_STD_U64LE, {static_cast<hsize_t>(info.n_rods_total)}, "1",
+      "XXH64 of the rod's results (its rows of every per-rod dataset, the task id and the rod "
+      "index; never 0); 0: not written. Not covered by the task checksum",
+      F);
   // Beds.
   std::vector<std::string> bed_ids;
   for (const BedSlot& b : info.beds) bed_ids.push_back(b.id);
@@ -218,6 +223,10 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
       h5::check_status(
           H5Dwrite(rod_index, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, ri.data()),
           "writing /rods/rod", F);
+      const std::vector<std::uint64_t> none(static_cast<std::size_t>(info.n_rods_total), 0);
+      h5::check_status(
+          H5Dwrite(rod_checksum, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, none.data()),
+          "writing /rods/checksum", F);
     }
     if (!bed_ids.empty()) {
       auto buf = h5::pack_strings(bed_ids, kIdWidth, "bed id");
@@ -338,6 +347,7 @@ void StoreFile::open_datasets() {
   completion = h5::open_dataset(file, "tasks/completion", path);
   attempts = h5::open_dataset(file, "tasks/attempts", path);
   rank_dset = h5::open_dataset(file, "tasks/rank", path);
+  rod_checksum = h5::open_dataset(file, "rods/checksum", path);
 }
 
 }  // namespace rodperc::store
