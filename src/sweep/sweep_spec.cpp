@@ -312,6 +312,7 @@ json SweepSpec::to_json() const {
   j["material"] = material_to_json(material);
   j["bed"] = bed_to_json(bed);
   j["run"] = run_to_json(run);
+  j["run"]["rods_per_block"] = rods_per_block;
   j["skip_invalid"] = skip_invalid;
   json grid_list = json::array();
   for (const auto& g : grids) {
@@ -363,7 +364,18 @@ SweepSpec SweepSpec::from_json_at(const json& j, const std::string& source,
       s.skip_invalid = ji::read_bool(o["skip_invalid"], o.at("skip_invalid"));
     if (o.has("material"))
       fields_from_json(s.material, o["material"], o.at("material"), material_fields());
-    if (o.has("run")) fields_from_json(s.run, o["run"], o.at("run"), run_fields());
+    if (o.has("run")) {
+      // rods_per_block is read here, not from the field table: it is dispatch, not a run
+      // parameter of the tasks (no task id, no RunParams member).
+      json run = o["run"];
+      if (run.is_object() && run.contains("rods_per_block")) {
+        s.rods_per_block = static_cast<int>(
+            ji::read_integer(run["rods_per_block"], ji::join(o.at("run"), "rods_per_block"),
+                             "rods_per_block", 0, 100'000'000));
+        run.erase("rods_per_block");
+      }
+      fields_from_json(s.run, run, o.at("run"), run_fields());
+    }
     if (o.has("bed")) {
       if (o["bed"].is_object() && o["bed"].contains("seed"))
         ji::fail(ji::join(o.at("bed"), "seed"),

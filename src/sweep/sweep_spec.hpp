@@ -49,6 +49,9 @@ struct SweepSpec {
   Material material;
   BedProtocol bed;  // bed.seed is unused: every task's bed is built with the task's seed
   RunParams run;
+  // Dispatch, not physics (kept out of RunParams and every task id): rods per block when a
+  // task is split across workers; 0 = automatic (docs/sweep_format.md, "rods_per_block").
+  int rods_per_block = 0;
   std::vector<GridSpec> grids;
   std::vector<ExplicitTask> tasks;
   bool skip_invalid = false;  // skip geometry-invalid grid combinations instead of refusing
