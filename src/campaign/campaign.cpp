@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -113,7 +114,9 @@ void check_existing_store(const std::string& path, const SweepSpec& spec, const 
   }
   std::vector<std::string> diffs;
   for (const std::string& d : diff_json(a, b))
-    if (d.rfind("/description", 0) != 0 && d.rfind("/name", 0) != 0) diffs.push_back(d);
+    if (d.rfind("/description", 0) != 0 && d.rfind("/name", 0) != 0 &&
+        d.rfind("/run/rods_per_block", 0) != 0)  // dispatch only: may change on resume
+      diffs.push_back(d);
   if (!diffs.empty()) {
     std::ostringstream os;
     os << "store " << path << " holds another sweep (store vs file): ";
@@ -134,23 +137,51 @@ void check_existing_store(const std::string& path, const SweepSpec& spec, const 
         ": mixing versions breaks reproducibility (pass --allow-version-change to resume anyway)");
 }
 
+// One unit of work (protocol.hpp): a whole task, a block of its rods, or its combine.
+struct WorkUnit {
+  int row = 0;
+  Unit unit = Unit::Whole;
+  int rod_begin = 0, rod_end = 0;
+  std::int64_t cost = 0;  // estimated rod-steps
+};
+
 struct Plan {
-  std::vector<int> rows;           // to run, in dispatch order (store rows)
+  std::vector<WorkUnit> units;     // to run, in dispatch order (largest first)
+  std::vector<int> rows;           // tasks to finish (store rows), in dispatch order
   std::vector<std::int64_t> cost;  // by store row
   std::vector<int> bed_of_row;
-  std::vector<char> bed_written;  // by bed index
+  std::vector<char> bed_written;   // by bed index
+  std::vector<int> blocks_of_row;  // blocks still to store, by row (0: whole or combine)
   int total = 0, done = 0, failed = 0;
+  int split_tasks = 0, rods_done_before = 0;  // tasks in blocks; rods found stored
   std::int64_t total_cost = 0, done_cost = 0;
 };
 
-Plan make_plan(store::StoreWriter& w, const TaskTable& table, const Options& opt) {
+// Rods per block of a task: the sweep's run.rods_per_block when set; otherwise automatic:
+// only when the workers outnumber the tasks to run, as many blocks as give every worker about
+// kAutoBlocksPerWorker of them, none below kMinAutoRodsPerBlock rods (docs/sweep_format.md).
+// 0: the task is not split. Dispatch only: the stored results do not depend on it.
+constexpr int kAutoBlocksPerWorker = 3;
+constexpr int kMinAutoRodsPerBlock = 4;
+int rods_per_block_of(int n_rods, int explicit_rpb, int workers, int tasks_to_run) {
+  if (explicit_rpb > 0) return explicit_rpb < n_rods ? explicit_rpb : 0;
+  if (workers <= tasks_to_run || tasks_to_run == 0) return 0;
+  const int blocks = (kAutoBlocksPerWorker * workers + tasks_to_run - 1) / tasks_to_run;
+  const int rpb = std::max(kMinAutoRodsPerBlock, (n_rods + blocks - 1) / blocks);
+  return rpb < n_rods ? rpb : 0;
+}
+
+Plan make_plan(store::StoreWriter& w, const TaskTable& table, const Options& opt, int workers,
+               int rods_per_block) {
   Plan p;
   const auto& info = w.info();
   p.cost.assign(info.tasks.size(), 0);
   p.bed_of_row.assign(info.tasks.size(), 0);
+  p.blocks_of_row.assign(info.tasks.size(), 0);
   for (std::size_t i = 0; i < info.tasks.size(); ++i) p.bed_of_row[i] = info.tasks[i].bed_index;
   for (std::size_t b = 0; b < info.beds.size(); ++b)
     p.bed_written.push_back(w.verify_bed(static_cast<int>(b)).state == store::TaskState::Done);
+  std::vector<std::vector<char>> rods_done;
   for (int pos : table.dispatch_order()) {
     const Task& t = table.tasks[static_cast<std::size_t>(pos)];
     const int row = info.task_row(t.id);
@@ -166,28 +197,85 @@ Plan make_plan(store::StoreWriter& w, const TaskTable& table, const Options& opt
       p.done_cost += t.est_rod_steps;
     } else {
       p.rows.push_back(row);
+      // A failed task reruns from scratch; any other keeps the rods it has stored.
+      rods_done.push_back(st.state == store::TaskState::Failed
+                              ? std::vector<char>(static_cast<std::size_t>(t.input.run.n_rods), 0)
+                              : w.verify_rods(row));
     }
   }
+  const int to_run = static_cast<int>(p.rows.size());
+  for (std::size_t k = 0; k < p.rows.size(); ++k) {
+    const int row = p.rows[k];
+    const std::vector<char>& ok = rods_done[k];
+    const int n = static_cast<int>(ok.size());
+    const std::int64_t cost = p.cost[static_cast<std::size_t>(row)];
+    const auto stored = static_cast<int>(std::count(ok.begin(), ok.end(), 1));
+    p.rods_done_before += stored;
+    int rpb = rods_per_block_of(n, rods_per_block, workers, to_run);
+    if (stored == n) {  // every block stored, the task not yet combined
+      p.units.push_back({row, Unit::Combine, 0, n, 0});
+      continue;
+    }
+    if (rpb == 0 && stored == 0) {
+      p.units.push_back({row, Unit::Whole, 0, n, cost});
+      continue;
+    }
+    if (rpb == 0) rpb = n;  // some rods stored: the rest in blocks, then the combine
+    ++p.split_tasks;
+    // Blocks on the grid of rpb rods, each cut to its rods not yet stored.
+    for (int b0 = 0; b0 < n; b0 += rpb) {
+      const int b1 = std::min(n, b0 + rpb);
+      for (int i = b0; i < b1;) {
+        if (ok[static_cast<std::size_t>(i)]) {
+          ++i;
+          continue;
+        }
+        int j = i;
+        while (j < b1 && !ok[static_cast<std::size_t>(j)]) ++j;
+        p.units.push_back({row, Unit::Block, i, j, cost * (j - i) / std::max(n, 1)});
+        ++p.blocks_of_row[static_cast<std::size_t>(row)];
+        i = j;
+      }
+    }
+  }
+  // Largest first at unit granularity (stable: equal costs keep the table's order).
+  std::stable_sort(p.units.begin(), p.units.end(),
+                   [](const WorkUnit& a, const WorkUnit& b) { return a.cost > b.cost; });
   return p;
 }
 
-// The worker's side of one task: bed (built once per worker), run, write.
+// The worker's side of one unit: bed (built once per worker), run, write.
 class TaskRunner {
  public:
   TaskRunner(store::StoreWriter& w, const TaskTable& table, int rank) : w_(w), rank_(rank) {
     for (const Task& t : table.tasks) by_id_[t.id] = &t;
   }
   // Returns the report for the master.
-  Report run(int row, bool write_bed) {
+  Report run(const Assignment& a) {
+    const int row = static_cast<int>(a.row);
     const store::TaskLayout& lay = w_.info().tasks[static_cast<std::size_t>(row)];
     const Task& task = *by_id_.at(lay.id);
-    const Bed& bed = bed_for(lay.bed_index, task);
-    if (write_bed) w_.write_bed(lay.bed_index, bed, compute_bed_stats(bed));
-    const Execution ex = execute_task(w_, row, bed, task.input, rank_);
     Report rep;
     rep.row = row;
+    rep.unit = a.unit;
+    rep.rod_begin = a.rod_begin;
+    Execution ex;
+    if (static_cast<Unit>(a.unit) == Unit::Combine) {
+      ex = combine_task(w_, row, rank_);
+    } else {
+      const Bed& bed = bed_for(lay.bed_index, task);
+      if (a.write_bed) w_.write_bed(lay.bed_index, bed, compute_bed_stats(bed));
+      if (static_cast<Unit>(a.unit) == Unit::Block) {
+        ex = execute_block(w_, row, bed, task.input, static_cast<int>(a.rod_begin),
+                           static_cast<int>(a.rod_end), rank_);
+        if (!ex.done) rep.unit = static_cast<std::int64_t>(Unit::Whole);  // the unsplit failure
+      }
+      if (static_cast<Unit>(rep.unit) == Unit::Whole)
+        ex = execute_task(w_, row, bed, task.input, rank_);
+    }
     rep.kind = static_cast<std::int64_t>(ex.done ? ReportKind::Done : ReportKind::Failed);
     if (ex.done) rep.trapped = ex.result.trapped_count();
+    rep.rods = static_cast<std::int64_t>(ex.result.rods.size());
     return rep;
   }
   const std::set<int>& beds_held() const { return held_; }
@@ -216,45 +304,110 @@ class TaskRunner {
 
 struct Dispatcher {
   Plan& plan;
-  // Rows still to hand out, stored smallest first so that the head of the queue (the largest)
-  // is at the back: taking it, or a task a few places behind it, is O(1) instead of moving the
+  Progress& progress;
+  Outcome& out;
+  // Units still to hand out, stored smallest first so that the head of the queue (the largest)
+  // is at the back: taking it, or a unit a few places behind it, is O(1) instead of moving the
   // whole queue (16 us per assignment at 10^5 pending rows; bench/master_ceiling.sh).
-  std::vector<int> pending;
+  std::vector<WorkUnit> pending;
+  std::vector<WorkUnit> combines;  // tasks whose blocks are all stored: handed out first
   std::vector<std::set<int>> beds_of_worker;
   std::vector<char> bed_claimed;
+  std::vector<int> blocks_left;  // by row
+  std::vector<char> started, finished;
+  std::vector<std::int64_t> trapped;                  // by row, summed over its blocks
+  std::vector<std::int64_t> units_of_worker;          // assignments per worker (not kStop)
+  std::int64_t blocks = 0, combined = 0, wholes = 0;  // units handed out, by kind
 
-  Dispatcher(Plan& p, int ranks)
+  Dispatcher(Plan& p, int ranks, Progress& pr, Outcome& o)
       : plan(p),
-        pending(p.rows.rbegin(), p.rows.rend()),
+        progress(pr),
+        out(o),
+        pending(p.units.rbegin(), p.units.rend()),
         beds_of_worker(static_cast<std::size_t>(ranks)),
-        bed_claimed(p.bed_written) {}
+        bed_claimed(p.bed_written),
+        blocks_left(p.blocks_of_row),
+        started(p.cost.size(), 0),
+        finished(p.cost.size(), 0),
+        trapped(p.cost.size(), 0),
+        units_of_worker(static_cast<std::size_t>(ranks), 0) {}
 
-  // Largest-first, but a task whose bed the worker already holds is preferred when it costs at
-  // least half as much as the head of the queue (a bed costs seconds to build).
+  // Combines first (cheap, and they finish tasks); then largest-first, but a unit whose bed
+  // the worker already holds is preferred when it costs at least half as much as the head of
+  // the queue (a bed costs seconds to build). Units of a task that has finished otherwise (a
+  // failed block ran it whole) are dropped.
   Assignment next(int worker) {
     Assignment a;
-    if (pending.empty()) return a;
-    const std::size_t n = pending.size();
-    std::size_t pick = n - 1;  // the head
-    const std::int64_t head = plan.cost[static_cast<std::size_t>(pending[n - 1])];
-    auto& held = beds_of_worker[static_cast<std::size_t>(worker)];
-    for (std::size_t k = 0; k < n; ++k) {  // k places behind the head
-      const int row = pending[n - 1 - k];
-      if (2 * plan.cost[static_cast<std::size_t>(row)] < head) break;
-      if (held.count(plan.bed_of_row[static_cast<std::size_t>(row)])) {
-        pick = n - 1 - k;
-        break;
+    WorkUnit u;
+    if (!combines.empty()) {
+      u = combines.back();
+      combines.pop_back();
+    } else {
+      while (!pending.empty() && finished[static_cast<std::size_t>(pending.back().row)])
+        pending.pop_back();
+      if (pending.empty()) return a;
+      const std::size_t n = pending.size();
+      std::size_t pick = n - 1;  // the head
+      const std::int64_t head = pending[n - 1].cost;
+      auto& held = beds_of_worker[static_cast<std::size_t>(worker)];
+      for (std::size_t k = 0; k < n; ++k) {  // k places behind the head
+        const WorkUnit& c = pending[n - 1 - k];
+        if (2 * c.cost < head) break;
+        if (held.count(plan.bed_of_row[static_cast<std::size_t>(c.row)]) &&
+            !finished[static_cast<std::size_t>(c.row)]) {
+          pick = n - 1 - k;
+          break;
+        }
+      }
+      u = pending[pick];
+      pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(pick));
+      const int bed = plan.bed_of_row[static_cast<std::size_t>(u.row)];
+      held.insert(bed);
+      if (!bed_claimed[static_cast<std::size_t>(bed)]) {
+        bed_claimed[static_cast<std::size_t>(bed)] = 1;
+        a.write_bed = 1;
       }
     }
-    a.row = pending[pick];
-    pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(pick));
-    const int bed = plan.bed_of_row[static_cast<std::size_t>(a.row)];
-    held.insert(bed);
-    if (!bed_claimed[static_cast<std::size_t>(bed)]) {
-      bed_claimed[static_cast<std::size_t>(bed)] = 1;
-      a.write_bed = 1;
+    a.row = u.row;
+    a.unit = static_cast<std::int64_t>(u.unit);
+    a.rod_begin = u.rod_begin;
+    a.rod_end = u.rod_end;
+    ++units_of_worker[static_cast<std::size_t>(worker)];
+    (u.unit == Unit::Block ? blocks : u.unit == Unit::Combine ? combined : wholes)++;
+    if (!started[static_cast<std::size_t>(u.row)]) {
+      started[static_cast<std::size_t>(u.row)] = 1;
+      progress.started();
     }
     return a;
+  }
+
+  // A unit's report: a task finishes with its whole run or its combine; its last block queues
+  // the combine.
+  void report(const Report& rep) {
+    const auto row = static_cast<std::size_t>(rep.row);
+    const bool failed = static_cast<ReportKind>(rep.kind) == ReportKind::Failed;
+    if (finished[row]) return;  // a block of a task that a failed block ran whole
+    if (static_cast<Unit>(rep.unit) == Unit::Block) {
+      trapped[row] += rep.trapped;
+      if (--blocks_left[row] == 0)
+        combines.push_back({static_cast<int>(rep.row), Unit::Combine, 0, 0, 0});
+      return;
+    }
+    finished[row] = 1;
+    progress.finished(failed, plan.cost[row], rep.trapped);
+    (failed ? out.failed : out.done)++;
+    ++out.ran;
+  }
+
+  int unfinished() const {
+    int n = 0;
+    for (int row : plan.rows) n += finished[static_cast<std::size_t>(row)] ? 0 : 1;
+    return n;
+  }
+  bool empty() {
+    while (!pending.empty() && finished[static_cast<std::size_t>(pending.back().row)])
+      pending.pop_back();
+    return pending.empty() && combines.empty();
   }
 };
 
@@ -267,63 +420,70 @@ double process_cpu_s() {
 // What the master's dispatch cost (bench/master_ceiling.sh reads it): assignments handed out,
 // the loop's wall time and the master process's CPU time in it (Open MPI's threads included).
 // The second half of the assignments is timed apart: by then every worker holds its bed, so
-// that rate is the steady one.
+// that rate is the steady one. Then the units by kind and how many workers got any.
 struct DispatchStats {
   std::int64_t assignments = 0, messages = 0;
   double wall_s = 0, cpu_s = 0;
   std::int64_t half_assignments = 0;
   double half_wall_s = 0, half_cpu_s = 0;
+  std::int64_t wholes = 0, blocks = 0, combines = 0;
+  int workers = 0, busy_workers = 0;
+  std::int64_t min_units = 0, max_units = 0;
 };
 
 void master_loop(MPI_Comm comm, int size, Plan& plan, Progress& progress, Outcome& out,
                  DispatchStats& ds) {
   const auto w0 = std::chrono::steady_clock::now();
   const double c0 = process_cpu_s();
-  Dispatcher d(plan, size);
-  const std::int64_t half = static_cast<std::int64_t>(plan.rows.size() / 2);
+  Dispatcher d(plan, size, progress, out);
+  const std::int64_t half = static_cast<std::int64_t>(plan.units.size() / 2);
   auto wh = w0;
   double ch = c0;
   int active = size - 1;
-  int lost = 0;               // rows whose write failed: still pending
   bool store_failed = false;  // a worker could not write: stop as on a stop signal
   while (active > 0) {
     Report rep;
     MPI_Request req;
     MPI_Status st;
-    MPI_Irecv(&rep, 4, MPI_INT64_T, MPI_ANY_SOURCE, kTagReport, comm, &req);
+    MPI_Irecv(&rep, kReportInts, MPI_INT64_T, MPI_ANY_SOURCE, kTagReport, comm, &req);
     wait_sleeping(&req, &st, [&] { progress.tick(); });
     const int worker = st.MPI_SOURCE;
     const auto kind = static_cast<ReportKind>(rep.kind);
     if (kind == ReportKind::StoreFailed) {
       store_failed = true;
-      ++lost;
     } else if (kind != ReportKind::Ready) {
-      const bool failed = kind == ReportKind::Failed;
-      progress.finished(failed, plan.cost[static_cast<std::size_t>(rep.row)], rep.trapped);
-      (failed ? out.failed : out.done)++;
-      ++out.ran;
+      d.report(rep);
     }
     Assignment a = g_stop_requested.load() || store_failed ? Assignment{} : d.next(worker);
     if (a.row == kStop) {
       --active;
     } else {
-      progress.started();
       if (++ds.assignments == half) {
         wh = std::chrono::steady_clock::now();
         ch = process_cpu_s();
       }
     }
-    MPI_Send(&a, 2, MPI_INT64_T, worker, kTagAssign, comm);
+    MPI_Send(&a, kAssignInts, MPI_INT64_T, worker, kTagAssign, comm);
     ds.messages += 2;
     progress.tick();
   }
-  out.pending = static_cast<int>(d.pending.size()) + lost;
+  out.pending = d.unfinished();
   ds.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   ds.cpu_s = process_cpu_s() - c0;
   if (half > 0 && ds.assignments >= half) {
     ds.half_assignments = ds.assignments - half;
     ds.half_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wh).count();
     ds.half_cpu_s = process_cpu_s() - ch;
+  }
+  ds.wholes = d.wholes;
+  ds.blocks = d.blocks;
+  ds.combines = d.combined;
+  ds.workers = size - 1;
+  ds.min_units = ds.max_units = d.units_of_worker.size() > 1 ? d.units_of_worker[1] : 0;
+  for (std::size_t k = 1; k < d.units_of_worker.size(); ++k) {
+    ds.busy_workers += d.units_of_worker[k] > 0 ? 1 : 0;
+    ds.min_units = std::min(ds.min_units, d.units_of_worker[k]);
+    ds.max_units = std::max(ds.max_units, d.units_of_worker[k]);
   }
 }
 
@@ -332,14 +492,14 @@ std::string worker_loop(MPI_Comm comm, TaskRunner& runner) {
   Report rep;  // Ready
   std::string failure;
   for (;;) {
-    MPI_Send(&rep, 4, MPI_INT64_T, 0, kTagReport, comm);
+    MPI_Send(&rep, kReportInts, MPI_INT64_T, 0, kTagReport, comm);
     Assignment a;
     MPI_Request req;
-    MPI_Irecv(&a, 2, MPI_INT64_T, 0, kTagAssign, comm, &req);
+    MPI_Irecv(&a, kAssignInts, MPI_INT64_T, 0, kTagAssign, comm, &req);
     wait_sleeping(&req, MPI_STATUS_IGNORE);
     if (a.row == kStop) return failure;
     try {
-      rep = runner.run(static_cast<int>(a.row), a.write_bed != 0);
+      rep = runner.run(a);
     } catch (const std::exception& e) {
       // The store (or the bed) could not be written: tell the master, which sends kStop.
       failure = e.what();
@@ -351,27 +511,19 @@ std::string worker_loop(MPI_Comm comm, TaskRunner& runner) {
 }
 
 std::string serial_loop(TaskRunner& runner, Plan& plan, Progress& progress, Outcome& out) {
-  Dispatcher d(plan, 1);
+  Dispatcher d(plan, 1, progress, out);
   std::string failure;
-  int lost = 0;
-  while (!d.pending.empty() && !g_stop_requested.load()) {
+  while (!d.empty() && !g_stop_requested.load()) {
     const Assignment a = d.next(0);
-    progress.started();
-    Report rep;
     try {
-      rep = runner.run(static_cast<int>(a.row), a.write_bed != 0);
+      d.report(runner.run(a));
     } catch (const std::exception& e) {
       failure = e.what();
-      lost = 1;
       break;
     }
-    const bool failed = static_cast<ReportKind>(rep.kind) == ReportKind::Failed;
-    progress.finished(failed, plan.cost[static_cast<std::size_t>(a.row)], rep.trapped);
-    (failed ? out.failed : out.done)++;
-    ++out.ran;
     progress.tick();
   }
-  out.pending = static_cast<int>(d.pending.size()) + lost;
+  out.pending = d.unfinished();
   return failure;
 }
 
@@ -405,10 +557,14 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
   store::StoreLock lock;
   on_root_agreed(comm, [&] {
     if (table.tasks.empty()) throw InputError("the sweep has no tasks");
-    if (size > 1 && size - 1 > static_cast<int>(table.tasks.size()))
-      throw InputError(std::to_string(size) + " ranks for " + std::to_string(table.tasks.size()) +
-                       " tasks: use at most " + std::to_string(table.tasks.size() + 1) +
-                       " ranks (one master + one worker per task)");
+    // More workers than tasks is fine (tasks are split into blocks of rods), more than rods
+    // is not: a worker would never get any.
+    std::int64_t rods = 0;
+    for (const Task& t : table.tasks) rods += t.input.run.n_rods;
+    if (size > 1 && size - 1 > rods)
+      throw InputError(std::to_string(size) + " ranks for " + std::to_string(rods) +
+                       " rods: use at most " + std::to_string(rods + 1) +
+                       " ranks (one master + at most one worker per rod)");
     exists = std::filesystem::exists(path) ? 1 : 0;
     if (!exists && opt.must_exist) throw InputError("--resume " + path + ": no such store");
     if (std::filesystem::is_directory(path))
@@ -474,7 +630,7 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     std::string err;
     if (rank == 0) {
       try {
-        plan = make_plan(*w, table, opt);
+        plan = make_plan(*w, table, opt, size > 1 ? size - 1 : 1, spec.rods_per_block);
       } catch (const std::exception& e) {
         err = std::string("store ") + path + ": " + e.what();
       }
@@ -493,6 +649,10 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
       std::fprintf(stderr, "rodperc sweep: %s: %d tasks, %d done, %d failed, %zu to run on %d %s\n",
                    path.c_str(), plan.total, plan.done, plan.failed, plan.rows.size(),
                    size > 1 ? size - 1 : 1, size > 1 ? "workers" : "rank");
+    if (!opt.quiet && plan.split_tasks > 0)
+      std::fprintf(stderr,
+                   "rodperc sweep: %d tasks in blocks of rods (%zu units; %d rods stored before)\n",
+                   plan.split_tasks, plan.units.size(), plan.rods_done_before);
   }
   TaskRunner runner(*w, table, rank);
   std::string failure;  // this rank's store failure
@@ -521,6 +681,13 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
           static_cast<long long>(ds.assignments), static_cast<long long>(ds.messages), ds.wall_s,
           static_cast<double>(ds.assignments) / ds.wall_s, ds.cpu_s,
           ds.cpu_s / static_cast<double>(ds.assignments) * 1e6);
+    if (size > 1 && ds.assignments > 0)
+      std::fprintf(stderr,
+                   "rodperc sweep: master: units %lld whole, %lld blocks, %lld combines; workers "
+                   "busy %d of %d (units per worker %lld to %lld)\n",
+                   static_cast<long long>(ds.wholes), static_cast<long long>(ds.blocks),
+                   static_cast<long long>(ds.combines), ds.busy_workers, ds.workers,
+                   static_cast<long long>(ds.min_units), static_cast<long long>(ds.max_units));
     if (ds.half_assignments > 0)
       std::fprintf(
           stderr,

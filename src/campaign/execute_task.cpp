@@ -1,5 +1,6 @@
 #include "campaign/execute_task.hpp"
 
+#include <chrono>
 #include <exception>
 
 namespace rodperc::campaign {
@@ -23,6 +24,37 @@ Execution execute_task(store::StoreWriter& w, int row, const Bed& bed, const Tas
   } else {
     w.mark_failed(row, ex.failure, rank);
   }
+  return ex;
+}
+
+Execution execute_block(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input,
+                        int rod_begin, int rod_end, int rank) {
+  Execution ex;
+  try {
+    ex.result = run_task(bed, input, rod_begin, rod_end);
+    if (ex.result.status != "done")
+      ex.failure = ex.result.failure_reason.empty() ? "failed" : ex.result.failure_reason;
+  } catch (const std::exception& e) {
+    ex.failure = e.what();
+  }
+  if (ex.failure.empty()) {
+    w.write_rods(row, rod_begin, ex.result, rank);
+    ex.done = true;
+  }
+  return ex;
+}
+
+Execution combine_task(store::StoreWriter& w, int row, int rank) {
+  const auto t0 = std::chrono::steady_clock::now();
+  w.begin_task(row);
+  Execution ex;
+  ex.result = w.read_rods(row);
+  combine_rods(ex.result, ex.result.geometry.dt_T);
+  ex.result.status = "done";
+  // Not hashed: the combine's own time (each block's is not kept).
+  ex.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  w.write_task_rows(row, ex.result, rank);
+  ex.done = true;
   return ex;
 }
 

@@ -23,4 +23,15 @@ struct Execution {
 Execution execute_task(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input,
                        int rank = 0, const RodProgress& progress = {});
 
+// A block of the task of row `row`: rods [rod_begin, rod_end) run and stored with their rods'
+// checksums (StoreWriter::write_rods). done false (nothing written) when the run failed: the
+// caller runs the task whole (execute_task), which records the failure the unsplit run has.
+Execution execute_block(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input,
+                        int rod_begin, int rod_end, int rank = 0);
+
+// The task of row `row`, all of whose rods are stored: read back, combined in rod order
+// (combine_rods) and its per-task rows and completion record written: the bytes of the
+// unsplit run. RuntimeFailure when a rod is missing or does not verify.
+Execution combine_task(store::StoreWriter& w, int row, int rank = 0);
+
 }  // namespace rodperc::campaign

@@ -1,8 +1,10 @@
 #pragma once
-// Master/worker messages: fixed arrays of int64, one message each way per task.
-//   worker -> master (kTagReport): {kind, row, trapped rods, status}
-//   master -> worker (kTagAssign): {row or kStop, write_bed flag}
-// The master never touches physics or the store's data; workers never talk to each other.
+// Master/worker messages: fixed arrays of int64, one message each way per unit of work.
+//   worker -> master (kTagReport): {kind, row, trapped rods, rods, unit, rod_begin}
+//   master -> worker (kTagAssign): {row or kStop, write_bed flag, unit, rod_begin, rod_end}
+// A unit is a whole task, a block of its rods, or the combine of a task whose blocks are all
+// stored (docs/store_layout.md, "Tasks in blocks"). The master never touches physics or the
+// store's data; workers never talk to each other.
 #include <cstdint>
 
 namespace rodperc::campaign {
@@ -15,16 +17,27 @@ constexpr std::int64_t kStop = -1;
 // handing out tasks; the row stays pending.
 enum class ReportKind : std::int64_t { Ready = 0, Done = 1, Failed = 2, StoreFailed = 3 };
 
+// Whole: run_task over every rod, write_task. Block: rods [rod_begin, rod_end), write_rods
+// (a block that fails runs its task Whole on the same worker, so the failure recorded is the
+// unsplit one). Combine: read the task's rods back, sum them in rod order, write the task's
+// rows and record.
+enum class Unit : std::int64_t { Whole = 0, Block = 1, Combine = 2 };
+
 struct Report {
   std::int64_t kind = 0, row = -1, trapped = 0, rods = 0;
+  std::int64_t unit = 0, rod_begin = 0;  // what was done (a failed block reports Whole)
 };
 
 struct Assignment {
   std::int64_t row = kStop;
   std::int64_t write_bed = 0;  // 1: this worker also writes the task's bed into the store
+  std::int64_t unit = 0;       // Unit
+  std::int64_t rod_begin = 0, rod_end = 0;
 };
 
-static_assert(sizeof(Report) == 4 * sizeof(std::int64_t));
-static_assert(sizeof(Assignment) == 2 * sizeof(std::int64_t));
+constexpr int kReportInts = 6;
+constexpr int kAssignInts = 5;
+static_assert(sizeof(Report) == kReportInts * sizeof(std::int64_t));
+static_assert(sizeof(Assignment) == kAssignInts * sizeof(std::int64_t));
 
 }  // namespace rodperc::campaign

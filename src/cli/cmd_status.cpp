@@ -1,5 +1,6 @@
 // rodperc status: per (R, L*) done / pending / failed / corrupt of a store, also while a sweep
 // writes it; --pending-manifest writes the unfinished tasks as a manifest for resubmission.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -32,6 +33,23 @@ int cmd_status(const std::vector<std::string>& argv) {
   };
   std::map<std::pair<double, double>, Count> groups;
   Count all;
+  // Tasks in blocks (docs/store_layout.md): the rods an unfinished task has stored already.
+  std::vector<int> rods_stored(info.tasks.size(), 0);
+  int partial = 0;
+  std::int64_t partial_rods = 0, partial_stored = 0;
+  for (std::size_t i = 0; i < info.tasks.size(); ++i) {
+    if (st[i].state == store::TaskState::Done || st[i].state == store::TaskState::Failed) {
+      rods_stored[i] = st[i].state == store::TaskState::Done ? info.tasks[i].n_rods : 0;
+      continue;
+    }
+    const std::vector<char> ok = r.verify_rods(static_cast<int>(i));
+    rods_stored[i] = static_cast<int>(std::count(ok.begin(), ok.end(), 1));
+    if (rods_stored[i] > 0) {
+      ++partial;
+      partial_rods += info.tasks[i].n_rods;
+      partial_stored += rods_stored[i];
+    }
+  }
   for (std::size_t i = 0; i < info.tasks.size(); ++i) {
     const auto& t = info.tasks[i];
     Count& c = groups[{t.input.size_ratio, Lstar_key(t.input.A, t.input.size_ratio)}];
@@ -81,6 +99,9 @@ int cmd_status(const std::vector<std::string>& argv) {
     j["pending"] = all.pending;
     j["failed"] = all.failed;
     j["corrupt"] = all.corrupt;
+    j["partial"] = partial;  // unfinished tasks with some rods stored (blocks)
+    j["partial_rods_stored"] = partial_stored;
+    j["partial_rods"] = partial_rods;
     j["groups"] = nlohmann::json::array();
     for (const auto& [k, c] : groups)
       j["groups"].push_back({{"R", k.first},
@@ -100,6 +121,8 @@ int cmd_status(const std::vector<std::string>& argv) {
                             {"seed", t.input.seed},
                             {"state", store::to_string(st[i].state)},
                             {"attempts", attempts.empty() ? 0 : attempts[i]},
+                            {"rods", t.n_rods},
+                            {"rods_stored", rods_stored[i]},
                             {"detail", st[i].detail}});
     }
     std::printf("%s\n", j.dump(2).c_str());
@@ -107,6 +130,10 @@ int cmd_status(const std::vector<std::string>& argv) {
   }
   std::printf("%s: %zu tasks: %d done, %d pending, %d failed, %d corrupt\n", path.c_str(),
               info.tasks.size(), all.done, all.pending, all.failed, all.corrupt);
+  if (partial > 0)
+    std::printf(
+        "%d unfinished tasks have %lld of their %lld rods stored (blocks; resume keeps them)\n",
+        partial, static_cast<long long>(partial_stored), static_cast<long long>(partial_rods));
   std::printf("%8s %8s %6s %8s %7s %8s\n", "R", "L*", "done", "pending", "failed", "corrupt");
   for (const auto& [k, c] : groups)
     std::printf("%8g %8g %6d %8d %7d %8d\n", k.first, k.second, c.done, c.pending, c.failed,

@@ -6,6 +6,7 @@ the final resume the results equal those of an uninterrupted run, every task don
 Open MPI 4.1's mpirun puts each rank in a process group of its own, so killing mpirun's group
 leaves the ranks writing for a while: the job is started as a session (start_new_session) and
 every process of the session is killed."""
+import json
 import os
 import random
 import signal
@@ -178,6 +179,74 @@ class CrashConsistency(unittest.TestCase):
         kill_group(p)
         self.check_consistent(store, 0)
         self.finish_and_compare(store)
+
+
+class BlocksCrashConsistency(unittest.TestCase):
+    """The same kills on a sweep whose tasks run in blocks of rods (run.rods_per_block): a kill
+    loses no stored block (the rods stored never decrease), and the final store equals the
+    unsplit clean run (every dataset but the run-time ones and the sweep text, which names
+    rods_per_block)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = cu.tmpdir()
+        with open(SWEEP) as fh:
+            s = json.load(fh)
+        s["run"]["rods_per_block"] = 8
+        cls.sweep = os.path.join(cls.dir, "tiny_blocks.json")
+        with open(cls.sweep, "w") as fh:
+            json.dump(s, fh)
+        cls.ref = os.path.join(cls.dir, "unsplit.h5")
+        r = cu.sweep(3, SWEEP, cls.ref)
+        assert r.returncode == 0, r.stderr
+        t0 = time.time()
+        r = cu.sweep(3, cls.sweep, os.path.join(cls.dir, "clean_blocks.h5"))
+        assert r.returncode == 0, r.stderr
+        cls.duration = time.time() - t0
+        cls.ref_data = {k: v for k, v in cu.datasets(cls.ref).items() if k != "/meta/sweep"}
+
+    def rods_stored(self, store):
+        st = cu.status(store)
+        self.assertEqual(st["done"] + st["pending"] + st["failed"] + st["corrupt"], st["total"])
+        self.assertEqual(st["failed"], 0)
+        return st, sum(t["rods_stored"] for t in st["tasks"])
+
+    def test_kill_split_sweep_at_random_moments(self):
+        rng = random.Random(20261215)
+        store = os.path.join(self.dir, "killed_blocks.h5")
+        stored = 0
+        kills = tries = 0
+        while kills < 4 and tries < 30:
+            tries += 1
+            p = subprocess.Popen(cu.mpirun_cmd(3, "sweep", self.sweep, "--store", store, "--quiet"),
+                                 env=cu.ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                 start_new_session=True)
+            if not wait_for_file(store, p):
+                kill_group(p)
+                continue
+            time.sleep(rng.uniform(0.1, 0.8 * self.duration))
+            finished = p.poll() is not None
+            kill_group(p)
+            st, now = self.rods_stored(store)
+            print("blocks kill %d: done %d partial %d rods stored %d" % (tries, st["done"], st["partial"], now),
+                  file=sys.stderr)
+            self.assertGreaterEqual(now, stored, "a stored block was lost")
+            stored = now
+            if not finished:
+                kills += 1
+            if st["done"] == st["total"]:
+                os.remove(store)
+                stored = 0
+        self.assertGreaterEqual(kills, 3, "too few kills landed mid-run")
+        r = cu.sweep(3, self.sweep, store)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        st, now = self.rods_stored(store)
+        self.assertEqual((st["done"], st["partial"]), (st["total"], 0))
+        self.assertEqual(now, sum(t["rods"] for t in st["tasks"]))  # every rod stored, once
+        data = {k: v for k, v in cu.datasets(store).items() if k != "/meta/sweep"}
+        self.assertEqual(sorted(data), sorted(self.ref_data))
+        for name, value in self.ref_data.items():
+            self.assertEqual(data[name], value, name + " differs from the unsplit clean run")
 
 
 if __name__ == "__main__":
