@@ -80,7 +80,10 @@ TEST(SweepSpec, PhaseDiagramCoversThePaperGrid) {
 
 TEST(SweepSpec, DefaultsAreTheStructDefaults) {
   const SweepSpec s = SweepSpec::parse(with(""));
-  EXPECT_EQ(s.to_json()["run"], run_to_json(RunParams{}));
+  nlohmann::json run = s.to_json()["run"];
+  EXPECT_EQ(run["rods_per_block"], 0);  // dispatch (automatic), not a RunParams member
+  run.erase("rods_per_block");
+  EXPECT_EQ(run, run_to_json(RunParams{}));
   EXPECT_EQ(s.to_json()["bed"], bed_to_json(BedProtocol{}));
   EXPECT_EQ(s.to_json()["material"], material_to_json(Material{}));
   EXPECT_FALSE(s.skip_invalid);
@@ -88,6 +91,25 @@ TEST(SweepSpec, DefaultsAreTheStructDefaults) {
   EXPECT_EQ(s.grids[0].n, std::vector<int>{kAutoN});
   EXPECT_EQ(s.grids[0].seeds, std::vector<std::uint64_t>{1});
   EXPECT_EQ(s.to_json()["grid"]["n"], "auto");
+}
+
+// run.rods_per_block splits tasks into blocks for dispatch: it is read, range-checked and kept
+// in the canonical form, but no task's inputs or id depend on it, and explicit tasks may not set
+// it (it is not a run parameter of a task).
+TEST(SweepSpec, RodsPerBlockIsDispatchNotATaskInput) {
+  const SweepSpec a = SweepSpec::parse(with(R"("run": {"n_rods": 50})"));
+  const SweepSpec b = SweepSpec::parse(with(R"("run": {"n_rods": 50, "rods_per_block": 7})"));
+  EXPECT_EQ(a.rods_per_block, 0);
+  EXPECT_EQ(b.rods_per_block, 7);
+  EXPECT_EQ(SweepSpec::from_json(b.to_json()).rods_per_block, 7);
+  const TaskTable ta = expand(a), tb = expand(b);
+  ASSERT_EQ(ta.tasks.size(), tb.tasks.size());
+  for (std::size_t i = 0; i < ta.tasks.size(); ++i) EXPECT_EQ(ta.tasks[i].id, tb.tasks[i].id);
+  EXPECT_EQ(diff_specs(a, b), std::vector<std::string>{"/run/rods_per_block: 0 vs 7"});
+  refused(with(R"("run": {"rods_per_block": -1})"), "/run/rods_per_block");
+  refused(with(R"("run": {"rods_per_block": 1.5})"), "/run/rods_per_block");
+  refused(R"({"tasks": [{"R": 7, "Lstar": 0.43, "run": {"rods_per_block": 3}}]})",
+          "/tasks/0/run/rods_per_block");
 }
 
 TEST(SweepSpec, CanonicalFormIsIdempotent) {

@@ -107,10 +107,17 @@ class BadInput(unittest.TestCase):
         self.assertIn(p, r.stderr)
         self.assertEqual(cu.file_digest(p), before)
 
-    def test_more_ranks_than_tasks(self):
+    def test_more_ranks_than_rods(self):
+        # More workers than tasks splits the tasks into blocks of rods (test_campaign_blocks.py);
+        # more workers than rods would leave one idle for ever.
+        spec = dict(self.tiny, run=dict(self.tiny["run"], n_rods=1, trace_rods=0))
+        spec.pop("grid")  # the 2 explicit tasks: 2 rods in all
+        sweep = os.path.join(self.dir, "two_rods.json")
+        with open(sweep, "w") as f:
+            json.dump(spec, f)
         path = os.path.join(self.dir, "ranks.h5")
-        r = cu.sweep(9, TINY, path)  # 6 tasks: at most 7 ranks
-        self.expect_refused(r, "9 ranks", "6 tasks")
+        r = cu.sweep(4, sweep, path)  # 3 workers, 2 rods: at most 3 ranks
+        self.expect_refused(r, "4 ranks", "2 rods", "at most 3 ranks")
         self.assertFalse(os.path.exists(path))
 
     def test_single_rank_runs_everything(self):
