@@ -7,10 +7,13 @@
 // while it waits, and reports progress. Ranks 1.. are workers: each builds the beds it needs
 // (deterministic, so every replica is identical), runs the task, and writes the result into
 // the store itself (independent parallel-HDF5 writes into space allocated at creation). With
-// one rank, that rank does everything in order.
+// one rank, that rank does everything in order. A task may be handed out in blocks of rods
+// (run.rods_per_block, or automatically when workers outnumber tasks) and is then finished by
+// a combine; its stored bytes are those of the unsplit task (docs/store_layout.md).
 //
 // Resume is the same call on an existing store: finished tasks (verified by checksum) are
-// kept, everything else runs. Nothing finished is lost, recomputed or duplicated.
+// kept, and so are the stored rods of unfinished ones (per-rod checksums); everything else
+// runs. Nothing finished is lost, recomputed or duplicated.
 #include <mpi.h>
 
 #include <atomic>
@@ -56,7 +59,7 @@ void check_resources(const SweepSpec& spec, const TaskTable& table, const std::s
                      const std::string& who = "sweep");
 
 // Collective over `comm`. `rows_selected`: only these task ids run (empty: all of `table`).
-// Bad input (a store of another sweep or version, a foreign file, more ranks than tasks + 1)
+// Bad input (a store of another sweep or version, a foreign file, more ranks than rods + 1)
 // throws InputError on every rank before anything is written. Rank 0 holds the store's lock
 // (store_lock.hpp) from before the store is checked until it is closed: a second writer gets
 // AgreedFailure naming the holder. A disk too small for the store fails before creation (or

@@ -216,7 +216,7 @@ class BlocksCrashConsistency(unittest.TestCase):
         store = os.path.join(self.dir, "killed_blocks.h5")
         stored = 0
         kills = tries = 0
-        while kills < 4 and tries < 30:
+        while kills < 5 and tries < 30:
             tries += 1
             p = subprocess.Popen(cu.mpirun_cmd(3, "sweep", self.sweep, "--store", store, "--quiet"),
                                  env=cu.ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -224,7 +224,7 @@ class BlocksCrashConsistency(unittest.TestCase):
             if not wait_for_file(store, p):
                 kill_group(p)
                 continue
-            time.sleep(rng.uniform(0.1, 0.8 * self.duration))
+            time.sleep(rng.uniform(0.1, 1.0 * self.duration))
             finished = p.poll() is not None
             kill_group(p)
             st, now = self.rods_stored(store)
@@ -237,7 +237,7 @@ class BlocksCrashConsistency(unittest.TestCase):
             if st["done"] == st["total"]:
                 os.remove(store)
                 stored = 0
-        self.assertGreaterEqual(kills, 3, "too few kills landed mid-run")
+        self.assertGreaterEqual(kills, 4, "too few kills landed mid-run")
         r = cu.sweep(3, self.sweep, store)
         self.assertEqual(r.returncode, 0, r.stderr)
         st, now = self.rods_stored(store)
