@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -261,7 +262,7 @@ class TaskRunner {
     rep.rod_begin = a.rod_begin;
     Execution ex;
     if (static_cast<Unit>(a.unit) == Unit::Combine) {
-      ex = combine_task(w_, row, rank_);
+      ex = combine_task(w_, row, rank_, 1e-6 * static_cast<double>(a.wall_us));
     } else {
       const Bed& bed = bed_for(lay.bed_index, task);
       if (a.write_bed) w_.write_bed(lay.bed_index, bed, compute_bed_stats(bed));
@@ -276,6 +277,7 @@ class TaskRunner {
     rep.kind = static_cast<std::int64_t>(ex.done ? ReportKind::Done : ReportKind::Failed);
     if (ex.done) rep.trapped = ex.result.trapped_count();
     rep.rods = static_cast<std::int64_t>(ex.result.rods.size());
+    rep.wall_us = std::llround(1e6 * ex.result.wall_s);
     return rep;
   }
   const std::set<int>& beds_held() const { return held_; }
@@ -316,6 +318,7 @@ struct Dispatcher {
   std::vector<int> blocks_left;  // by row
   std::vector<char> started, finished;
   std::vector<std::int64_t> trapped;                  // by row, summed over its blocks
+  std::vector<std::int64_t> wall_us;                  // by row, summed over its blocks
   std::vector<std::int64_t> units_of_worker;          // assignments per worker (not kStop)
   std::int64_t blocks = 0, combined = 0, wholes = 0;  // units handed out, by kind
 
@@ -330,6 +333,7 @@ struct Dispatcher {
         started(p.cost.size(), 0),
         finished(p.cost.size(), 0),
         trapped(p.cost.size(), 0),
+        wall_us(p.cost.size(), 0),
         units_of_worker(static_cast<std::size_t>(ranks), 0) {}
 
   // Combines first (cheap, and they finish tasks); then largest-first, but a unit whose bed
@@ -372,6 +376,7 @@ struct Dispatcher {
     a.unit = static_cast<std::int64_t>(u.unit);
     a.rod_begin = u.rod_begin;
     a.rod_end = u.rod_end;
+    if (u.unit == Unit::Combine) a.wall_us = wall_us[static_cast<std::size_t>(u.row)];
     ++units_of_worker[static_cast<std::size_t>(worker)];
     (u.unit == Unit::Block ? blocks : u.unit == Unit::Combine ? combined : wholes)++;
     if (!started[static_cast<std::size_t>(u.row)]) {
@@ -389,6 +394,7 @@ struct Dispatcher {
     if (finished[row]) return;  // a block of a task that a failed block ran whole
     if (static_cast<Unit>(rep.unit) == Unit::Block) {
       trapped[row] += rep.trapped;
+      wall_us[row] += rep.wall_us;
       if (--blocks_left[row] == 0)
         combines.push_back({static_cast<int>(rep.row), Unit::Combine, 0, 0, 0});
       return;

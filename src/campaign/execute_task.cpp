@@ -44,15 +44,16 @@ Execution execute_block(store::StoreWriter& w, int row, const Bed& bed, const Ta
   return ex;
 }
 
-Execution combine_task(store::StoreWriter& w, int row, int rank) {
+Execution combine_task(store::StoreWriter& w, int row, int rank, double blocks_wall_s) {
   const auto t0 = std::chrono::steady_clock::now();
   w.begin_task(row);
   Execution ex;
   ex.result = w.read_rods(row);
   combine_rods(ex.result, ex.result.geometry.dt_T);
   ex.result.status = "done";
-  // Not hashed: the combine's own time (each block's is not kept).
-  ex.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Not hashed: the blocks' time the master summed, and the combine's.
+  ex.result.wall_s =
+      blocks_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   w.write_task_rows(row, ex.result, rank);
   ex.done = true;
   return ex;

@@ -32,6 +32,8 @@ Execution execute_block(store::StoreWriter& w, int row, const Bed& bed, const Ta
 // The task of row `row`, all of whose rods are stored: read back, combined in rod order
 // (combine_rods) and its per-task rows and completion record written: the bytes of the
 // unsplit run. RuntimeFailure when a rod is missing or does not verify.
-Execution combine_task(store::StoreWriter& w, int row, int rank = 0);
+// The stored wall_s is blocks_wall_s (the blocks' time, as the caller knows it) plus the
+// combine's own.
+Execution combine_task(store::StoreWriter& w, int row, int rank = 0, double blocks_wall_s = 0);
 
 }  // namespace rodperc::campaign

@@ -1,7 +1,8 @@
 #pragma once
 // Master/worker messages: fixed arrays of int64, one message each way per unit of work.
-//   worker -> master (kTagReport): {kind, row, trapped rods, rods, unit, rod_begin}
-//   master -> worker (kTagAssign): {row or kStop, write_bed flag, unit, rod_begin, rod_end}
+//   worker -> master (kTagReport): {kind, row, trapped rods, rods, unit, rod_begin, wall_us}
+//   master -> worker (kTagAssign): {row or kStop, write_bed flag, unit, rod_begin, rod_end,
+//                                   wall_us}
 // A unit is a whole task, a block of its rods, or the combine of a task whose blocks are all
 // stored (docs/store_layout.md, "Tasks in blocks"). The master never touches physics or the
 // store's data; workers never talk to each other.
@@ -26,6 +27,7 @@ enum class Unit : std::int64_t { Whole = 0, Block = 1, Combine = 2 };
 struct Report {
   std::int64_t kind = 0, row = -1, trapped = 0, rods = 0;
   std::int64_t unit = 0, rod_begin = 0;  // what was done (a failed block reports Whole)
+  std::int64_t wall_us = 0;              // the unit's run time [us]
 };
 
 struct Assignment {
@@ -33,10 +35,11 @@ struct Assignment {
   std::int64_t write_bed = 0;  // 1: this worker also writes the task's bed into the store
   std::int64_t unit = 0;       // Unit
   std::int64_t rod_begin = 0, rod_end = 0;
+  std::int64_t wall_us = 0;  // Combine: the task's blocks' run time in this campaign [us]
 };
 
-constexpr int kReportInts = 6;
-constexpr int kAssignInts = 5;
+constexpr int kReportInts = 7;
+constexpr int kAssignInts = 6;
 static_assert(sizeof(Report) == kReportInts * sizeof(std::int64_t));
 static_assert(sizeof(Assignment) == kAssignInts * sizeof(std::int64_t));
 
