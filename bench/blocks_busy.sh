@@ -8,9 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${1:-build/rodperc}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
-d=$(mktemp -d)
-trap 'rm -rf "$d"' EXIT
+. bench/campaign_env.sh
 cat >"$d/four.json" <<'JSON'
 {"rodperc_sweep": 1, "name": "four", "bed": {"n_bed": 400},
  "run": {"n_rods": 32, "t_end_T": 4, "trace_rods": 2},

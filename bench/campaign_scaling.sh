@@ -7,9 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${1:-build/rodperc}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
-d=$(mktemp -d)
-trap 'rm -rf "$d"' EXIT
+. bench/campaign_env.sh
 # 16 tasks of nearly equal cost (about a second each) on one small bed: R = 7, L* 0.30..0.45
 # (passing rods, never frozen, so each task costs about the same number of rod-steps). The
 # fixed costs (mpirun start, store creation, each worker building its bed replica) are paid

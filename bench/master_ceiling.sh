@@ -11,9 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${1:-build/rodperc}
 TASKS=${2:-2000}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
-d=$(mktemp -d)
-trap 'rm -rf "$d"' EXIT
+. bench/campaign_env.sh
 /usr/bin/python3 - "$d/tiny.json" "$TASKS" <<'PY'
 import json, sys
 n = int(sys.argv[2])

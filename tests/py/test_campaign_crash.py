@@ -23,8 +23,8 @@ import campaign_util as cu  # noqa: E402
 SWEEP = cu.sweep_file("tiny.json")
 
 
-def start(store, n=3):
-    return subprocess.Popen(cu.mpirun_cmd(n, "sweep", SWEEP, "--store", store, "--quiet"),
+def start(store, n=3, sweep=SWEEP):
+    return subprocess.Popen(cu.mpirun_cmd(n, "sweep", sweep, "--store", store, "--quiet"),
                             env=cu.ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
 
@@ -58,6 +58,20 @@ def kill_group(proc):
         time.sleep(0.05)
     proc.wait()
     assert not session_pids(proc.pid), "a process of the job survived the kill"
+
+
+def run_and_kill(store, rng, duration, lo=0.0, hi=0.8, sweep=SWEEP):
+    """Starts the sweep, kills the whole job at a random moment between lo and hi of a run's
+    duration once the store exists. None when the store never appeared; else whether the run
+    had finished before the kill."""
+    p = start(store, sweep=sweep)
+    if not wait_for_file(store, p):
+        kill_group(p)
+        return None
+    time.sleep(rng.uniform(lo * duration, hi * duration))
+    finished = p.poll() is not None
+    kill_group(p)
+    return finished
 
 
 class CrashConsistency(unittest.TestCase):
@@ -104,17 +118,13 @@ class CrashConsistency(unittest.TestCase):
         tries = 0
         while kills < 6 and tries < 40:
             tries += 1
-            p = start(store)
-            if not wait_for_file(store, p):
-                kill_group(p)
-                continue
             # A random moment of the run (the store exists: the kill hits the end of creation,
             # bed building, tasks in flight or the final close).
             # (Up to 0.8 of a run: now that the ranks really die with mpirun, earlier kills all
             # land in the bed builds.)
-            time.sleep(rng.uniform(0.0, 0.8 * self.duration))
-            finished = p.poll() is not None
-            kill_group(p)
+            finished = run_and_kill(store, rng, self.duration)
+            if finished is None:
+                continue
             st = self.check_consistent(store, done)
             print("kill %d: done %d pending %d corrupt %d attempts %s" % (
                 tries, st["done"], st["pending"], st["corrupt"],
@@ -218,15 +228,9 @@ class BlocksCrashConsistency(unittest.TestCase):
         kills = tries = 0
         while kills < 5 and tries < 30:
             tries += 1
-            p = subprocess.Popen(cu.mpirun_cmd(3, "sweep", self.sweep, "--store", store, "--quiet"),
-                                 env=cu.ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                 start_new_session=True)
-            if not wait_for_file(store, p):
-                kill_group(p)
+            finished = run_and_kill(store, rng, self.duration, 0.1, 1.0, self.sweep)
+            if finished is None:
                 continue
-            time.sleep(rng.uniform(0.1, 1.0 * self.duration))
-            finished = p.poll() is not None
-            kill_group(p)
             st, now = self.rods_stored(store)
             print("blocks kill %d: done %d partial %d rods stored %d" % (tries, st["done"], st["partial"], now),
                   file=sys.stderr)
