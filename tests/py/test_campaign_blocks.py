@@ -93,14 +93,34 @@ class Blocks(unittest.TestCase):
         # The automatic split changes the dispatch, not one stored byte (the sweep text too).
         self.assert_same(store, cu.datasets(ref), meta=True)
 
-    def test_resume_keeps_stored_blocks_and_status_counts_them(self):
-        sweep = with_blocks(TINY, os.path.join(self.dir, "blocks5.json"), 5)
-        store = os.path.join(self.dir, "blocks5.h5")
-        # Die before the 700th store write of a rank: some blocks are stored, no task combined.
+    def killed_split_run(self, name):
+        """A sweep in blocks of 5 rods that dies before a rank's 700th store write: some blocks
+        are stored, no task combined. Returns the store and the rods it holds."""
+        sweep = with_blocks(TINY, os.path.join(self.dir, name + ".json"), 5)
+        store = os.path.join(self.dir, name + ".h5")
         env = dict(cu.ENV, RODPERC_TEST_ABORT_BEFORE_WRITE="700")
         p = subprocess.run(cu.mpirun_cmd(2, "sweep", sweep, "--store", store, "--quiet"), env=env,
                            capture_output=True, text=True, timeout=300)
         self.assertNotEqual(p.returncode, 0)
+        st = cu.status(store)
+        stored = sum(t["rods_stored"] for t in st["tasks"] if t["state"] != "done")
+        self.assertGreater(stored, 0)
+        return store, stored
+
+    def test_pending_manifest_resumes_per_block(self):
+        store, stored = self.killed_split_run("manifest5")
+        manifest = os.path.join(self.dir, "pending.json")
+        r = cu.run([cu.BIN, "status", store, "--pending-manifest", manifest])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = cu.run(cu.mpirun_cmd(3, "sweep", "--manifest", manifest, "--store", store))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("%d rods stored before)" % stored, r.stderr)
+        st = cu.status(store)
+        self.assertEqual((st["done"], st["partial"]), (6, 0))
+        self.assert_same(store)
+
+    def test_resume_keeps_stored_blocks_and_status_counts_them(self):
+        store, _ = self.killed_split_run("blocks5")
         st = cu.status(store)
         self.assertLess(st["done"], 6)
         self.assertGreaterEqual(st["partial"], 1, "no block was kept")
