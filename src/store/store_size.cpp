@@ -22,9 +22,9 @@ StoreSize estimate_store_size(const StoreLayoutSpec& spec) {
     z.data_bytes += nt * elem_size(c.ty, c.strw);
     ++datasets;
   }
-  z.data_bytes += nt * (4 + 4 + 32);  // attempts, rank, completion
-  z.data_bytes += rods * (4 + 4);     // rods/task_row, rods/rod
-  datasets += 5;
+  z.data_bytes += nt * (4 + 4 + 32);   // attempts, rank, completion
+  z.data_bytes += rods * (4 + 4 + 8);  // rods/task_row, rods/rod, rods/checksum
+  datasets += 6;
   for (const Field& f : result_fields()) {
     const std::uint64_t es = elem_size(f.ty, f.strw);
     const std::uint64_t w = per_sample(f) ? static_cast<std::uint64_t>(info.max_samples)
