@@ -326,7 +326,7 @@ struct Dispatcher {
       : plan(p),
         progress(pr),
         out(o),
-        pending(p.units.rbegin(), p.units.rend()),
+        pending(),
         beds_of_worker(static_cast<std::size_t>(ranks)),
         bed_claimed(p.bed_written),
         blocks_left(p.blocks_of_row),
@@ -334,7 +334,11 @@ struct Dispatcher {
         finished(p.cost.size(), 0),
         trapped(p.cost.size(), 0),
         wall_us(p.cost.size(), 0),
-        units_of_worker(static_cast<std::size_t>(ranks), 0) {}
+        units_of_worker(static_cast<std::size_t>(ranks), 0) {
+    // Combines left by an interrupted run go first, like those that become ready.
+    for (auto it = p.units.rbegin(); it != p.units.rend(); ++it)
+      (it->unit == Unit::Combine ? combines : pending).push_back(*it);
+  }
 
   // Combines first (cheap, and they finish tasks); then largest-first, but a unit whose bed
   // the worker already holds is preferred when it costs at least half as much as the head of
