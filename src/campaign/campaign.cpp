@@ -266,12 +266,10 @@ class TaskRunner {
     } else {
       const Bed& bed = bed_for(lay.bed_index, task);
       if (a.write_bed) w_.write_bed(lay.bed_index, bed, compute_bed_stats(bed));
-      if (static_cast<Unit>(a.unit) == Unit::Block) {
+      if (static_cast<Unit>(a.unit) == Unit::Block)
         ex = execute_block(w_, row, bed, task.input, static_cast<int>(a.rod_begin),
                            static_cast<int>(a.rod_end), rank_);
-        if (!ex.done) rep.unit = static_cast<std::int64_t>(Unit::Whole);  // the unsplit failure
-      }
-      if (static_cast<Unit>(rep.unit) == Unit::Whole)
+      else
         ex = execute_task(w_, row, bed, task.input, rank_);
     }
     rep.kind = static_cast<std::int64_t>(ex.done ? ReportKind::Done : ReportKind::Failed);
@@ -312,11 +310,16 @@ struct Dispatcher {
   // is at the back: taking it, or a unit a few places behind it, is O(1) instead of moving the
   // whole queue (16 us per assignment at 10^5 pending rows; bench/master_ceiling.sh).
   std::vector<WorkUnit> pending;
-  std::vector<WorkUnit> combines;  // tasks whose blocks are all stored: handed out first
+  // Handed out first: combines of tasks whose blocks are all stored, and the whole run of a
+  // task one of whose blocks failed (once none of its blocks is in flight).
+  std::vector<WorkUnit> urgent;
   std::vector<std::set<int>> beds_of_worker;
   std::vector<char> bed_claimed;
   std::vector<int> blocks_left;  // by row
   std::vector<char> started, finished;
+  // 1: a block failed, the task runs whole once in_flight is 0; 2: that whole run is queued.
+  std::vector<char> failing;
+  std::vector<int> in_flight;                         // blocks handed out and not reported, by row
   std::vector<std::int64_t> trapped;                  // by row, summed over its blocks
   std::vector<std::int64_t> wall_us;                  // by row, summed over its blocks
   std::vector<std::int64_t> units_of_worker;          // assignments per worker (not kStop)
@@ -332,43 +335,48 @@ struct Dispatcher {
         blocks_left(p.blocks_of_row),
         started(p.cost.size(), 0),
         finished(p.cost.size(), 0),
+        failing(p.cost.size(), 0),
+        in_flight(p.cost.size(), 0),
         trapped(p.cost.size(), 0),
         wall_us(p.cost.size(), 0),
         units_of_worker(static_cast<std::size_t>(ranks), 0) {
     // Combines left by an interrupted run go first, like those that become ready.
     for (auto it = p.units.rbegin(); it != p.units.rend(); ++it)
-      (it->unit == Unit::Combine ? combines : pending).push_back(*it);
+      (it->unit == Unit::Combine ? urgent : pending).push_back(*it);
+  }
+  bool dropped(int row) const {
+    return finished[static_cast<std::size_t>(row)] || failing[static_cast<std::size_t>(row)];
   }
 
-  // Combines first (cheap, and they finish tasks); then largest-first, but a unit whose bed
-  // the worker already holds is preferred when it costs at least half as much as the head of
-  // the queue (a bed costs seconds to build). Units of a task that has finished otherwise (a
-  // failed block ran it whole) are dropped.
+  // Urgent units first (combines are cheap and finish tasks); then largest-first, but a unit
+  // whose bed the worker already holds is preferred when it costs at least half as much as the
+  // head of the queue (a bed costs seconds to build). The blocks still pending of a task one
+  // of whose blocks failed are dropped.
   Assignment next(int worker) {
     Assignment a;
     WorkUnit u;
-    if (!combines.empty()) {
-      u = combines.back();
-      combines.pop_back();
+    auto& held = beds_of_worker[static_cast<std::size_t>(worker)];
+    if (!urgent.empty()) {
+      u = urgent.back();
+      urgent.pop_back();
     } else {
-      while (!pending.empty() && finished[static_cast<std::size_t>(pending.back().row)])
-        pending.pop_back();
+      while (!pending.empty() && dropped(pending.back().row)) pending.pop_back();
       if (pending.empty()) return a;
       const std::size_t n = pending.size();
       std::size_t pick = n - 1;  // the head
       const std::int64_t head = pending[n - 1].cost;
-      auto& held = beds_of_worker[static_cast<std::size_t>(worker)];
       for (std::size_t k = 0; k < n; ++k) {  // k places behind the head
         const WorkUnit& c = pending[n - 1 - k];
         if (2 * c.cost < head) break;
-        if (held.count(plan.bed_of_row[static_cast<std::size_t>(c.row)]) &&
-            !finished[static_cast<std::size_t>(c.row)]) {
+        if (held.count(plan.bed_of_row[static_cast<std::size_t>(c.row)]) && !dropped(c.row)) {
           pick = n - 1 - k;
           break;
         }
       }
       u = pending[pick];
       pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(pick));
+    }
+    if (u.unit != Unit::Combine) {  // a combine needs no bed
       const int bed = plan.bed_of_row[static_cast<std::size_t>(u.row)];
       held.insert(bed);
       if (!bed_claimed[static_cast<std::size_t>(bed)]) {
@@ -376,6 +384,7 @@ struct Dispatcher {
         a.write_bed = 1;
       }
     }
+    if (u.unit == Unit::Block) ++in_flight[static_cast<std::size_t>(u.row)];
     a.row = u.row;
     a.unit = static_cast<std::int64_t>(u.unit);
     a.rod_begin = u.rod_begin;
@@ -391,16 +400,27 @@ struct Dispatcher {
   }
 
   // A unit's report: a task finishes with its whole run or its combine; its last block queues
-  // the combine.
+  // the combine. A failed block stores nothing: once no other block of its task is in flight
+  // (none may write after the failure is recorded), the task runs whole, which records the
+  // failure exactly as the unsplit run does.
   void report(const Report& rep) {
     const auto row = static_cast<std::size_t>(rep.row);
     const bool failed = static_cast<ReportKind>(rep.kind) == ReportKind::Failed;
-    if (finished[row]) return;  // a block of a task that a failed block ran whole
+    if (finished[row]) return;
     if (static_cast<Unit>(rep.unit) == Unit::Block) {
+      --in_flight[row];
+      if (failed) failing[row] = 1;
+      if (failing[row]) {
+        if (failing[row] == 1 && in_flight[row] == 0) {
+          urgent.push_back({static_cast<int>(rep.row), Unit::Whole, 0, 0, plan.cost[row]});
+          failing[row] = 2;  // the whole run is queued
+        }
+        return;
+      }
       trapped[row] += rep.trapped;
       wall_us[row] += rep.wall_us;
       if (--blocks_left[row] == 0)
-        combines.push_back({static_cast<int>(rep.row), Unit::Combine, 0, 0, 0});
+        urgent.push_back({static_cast<int>(rep.row), Unit::Combine, 0, 0, 0});
       return;
     }
     finished[row] = 1;
@@ -415,9 +435,8 @@ struct Dispatcher {
     return n;
   }
   bool empty() {
-    while (!pending.empty() && finished[static_cast<std::size_t>(pending.back().row)])
-      pending.pop_back();
-    return pending.empty() && combines.empty();
+    while (!pending.empty() && dropped(pending.back().row)) pending.pop_back();
+    return pending.empty() && urgent.empty();
   }
 };
 

@@ -25,7 +25,7 @@ Execution execute_task(store::StoreWriter& w, int row, const Bed& bed, const Tas
 
 // A block of the task of row `row`: rods [rod_begin, rod_end) run and stored with their rods'
 // checksums (StoreWriter::write_rods). done false (nothing written) when the run failed: the
-// caller runs the task whole (execute_task), which records the failure the unsplit run has.
+// task is then run whole (execute_task), which records the failure the unsplit run has.
 Execution execute_block(store::StoreWriter& w, int row, const Bed& bed, const TaskInput& input,
                         int rod_begin, int rod_end, int rank = 0);
 

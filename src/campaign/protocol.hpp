@@ -18,15 +18,15 @@ constexpr std::int64_t kStop = -1;
 // handing out tasks; the row stays pending.
 enum class ReportKind : std::int64_t { Ready = 0, Done = 1, Failed = 2, StoreFailed = 3 };
 
-// Whole: run_task over every rod, write_task. Block: rods [rod_begin, rod_end), write_rods
-// (a block that fails runs its task Whole on the same worker, so the failure recorded is the
-// unsplit one). Combine: read the task's rods back, sum them in rod order, write the task's
-// rows and record.
+// Whole: run_task over every rod, write_task. Block: rods [rod_begin, rod_end), write_rods (a
+// block that fails stores nothing; the master then has its task run Whole, so the failure
+// recorded is the unsplit one). Combine: read the task's rods back, sum them in rod order,
+// write the task's rows and record.
 enum class Unit : std::int64_t { Whole = 0, Block = 1, Combine = 2 };
 
 struct Report {
   std::int64_t kind = 0, row = -1, trapped = 0, rods = 0;
-  std::int64_t unit = 0, rod_begin = 0;  // what was done (a failed block reports Whole)
+  std::int64_t unit = 0, rod_begin = 0;  // the unit done
   std::int64_t wall_us = 0;              // the unit's run time [us]
 };
 

@@ -446,7 +446,14 @@ void StoreFile::mark_failed(int row, const std::string& reason, int rk) {
   write_rank(row, rk);
   for (std::size_t fi = 0; fi < fields.size(); ++fi)
     if (use[fi]) slab(true, fi, row, bufs[fi].data());
-  // No rod of a task failed without data counts as written (blocks may have been stored).
+  // No rod of a task failed without data counts as written, and its per-rod rows are padding
+  // (NaN, 0), whether blocks of it were stored or not: the same bytes either way.
+  for (std::size_t fi = 0; fi < fields.size(); ++fi) {
+    if (fields[fi].span == Span::Task) continue;
+    std::vector<unsigned char> b(buffer_bytes(fi, info.tasks[row]));
+    pad(b.data(), b.size() / elem_size(fields[fi].ty, fields[fi].strw), fields[fi].ty);
+    slab(true, fi, row, b.data());
+  }
   write_rod_checksums(row, 0,
                       std::vector<std::uint64_t>(static_cast<std::size_t>(info.tasks[row].n_rods)));
   write_record(completion, static_cast<hsize_t>(row),

@@ -138,6 +138,31 @@ class Blocks(unittest.TestCase):
         self.assertEqual((st["done"], st["partial"]), (6, 0))
         self.assert_same(store)
 
+    def test_a_failed_block_records_the_unsplit_failure(self):
+        # dt_fraction = 3 is unstable: the task fails numerically. Its blocks fail (the first
+        # one at least), the rest are dropped, and the task runs whole: the failure recorded,
+        # the reason and every row are those of the unsplit run; the other task is unaffected.
+        s = {"rodperc_sweep": 1, "name": "fails", "bed": {"n_bed": 400},
+             "run": {"n_rods": 12, "t_end_T": 6, "trace_rods": 2},
+             "tasks": [{"R": 7, "Lstar": 0.43, "n": 5, "seed": 1},
+                       {"R": 7, "Lstar": 0.43, "n": 5, "seed": 2, "run": {"dt_fraction": 3}}]}
+        plain = os.path.join(self.dir, "fails.json")
+        with open(plain, "w") as fh:
+            json.dump(s, fh)
+        split = with_blocks(plain, os.path.join(self.dir, "fails_blocks.json"), 3)
+        ref, store = os.path.join(self.dir, "fails_ref.h5"), os.path.join(self.dir, "fails_blocks.h5")
+        r = cu.sweep(2, plain, ref)
+        self.assertEqual(r.returncode, 4, r.stderr)  # finished, a task failed numerically
+        r = cu.run(cu.mpirun_cmd(4, "sweep", split, "--store", store))
+        self.assertEqual(r.returncode, 4, r.stderr)
+        self.assertRegex(r.stderr, r"units 1 whole, \d+ blocks, 1 combines")
+        st = cu.status(store)
+        self.assertEqual((st["done"], st["failed"], st["partial"]), (1, 1, 0))
+        for t, u in zip(cu.status(ref)["tasks"], st["tasks"]):
+            self.assertEqual((t["id"], t["state"], t["detail"]), (u["id"], u["state"], u["detail"]))
+        self.assertIn("runaway", st["tasks"][1]["detail"] + st["tasks"][0]["detail"])
+        self.assert_same(store, cu.datasets(ref))
+
     def test_rods_per_block_is_checked(self):
         # (Not part of any task id: the split stores above hold the unsplit /tasks/id.)
         for bad in (-1, 2.5, "auto"):
