@@ -70,6 +70,13 @@ class Blocks(unittest.TestCase):
         st = cu.status(store)
         self.assertEqual(st["done"], 6)
         self.assertEqual(st["partial"], 0)
+        # One rank (no master: the same units in order, POSIX driver) and other blocks.
+        sweep9 = with_blocks(TINY, os.path.join(self.dir, "blocks9.json"), 9)
+        store9 = os.path.join(self.dir, "blocks9.h5")
+        r = cu.run(cu.mpirun_cmd(1, "sweep", sweep9, "--store", store9))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertRegex(r.stderr, r"6 tasks in blocks of rods \(48 units")
+        self.assert_same(store9)
 
     def test_more_workers_than_tasks_splits_automatically_and_every_worker_works(self):
         sweep = four_tasks(os.path.join(self.dir, "four.json"))
