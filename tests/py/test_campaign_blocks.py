@@ -59,24 +59,21 @@ class Blocks(unittest.TestCase):
         for name in want:
             self.assertEqual(got[name], want[name], name + " differs from the unsplit run")
 
-    def test_split_task_equals_unsplit_byte_for_byte(self):
-        # Blocks of 2 rods: the traced rods 0..2 and the contact slots straddle blocks.
-        sweep = with_blocks(TINY, os.path.join(self.dir, "blocks2.json"), 2)
-        store = os.path.join(self.dir, "blocks2.h5")
-        r = cu.run(cu.mpirun_cmd(3, "sweep", sweep, "--store", store))
+    def split_run_equals_unsplit(self, ranks, rods_per_block, units):
+        sweep = with_blocks(TINY, os.path.join(self.dir, "blocks%d.json" % rods_per_block), rods_per_block)
+        store = os.path.join(self.dir, "blocks%d.h5" % rods_per_block)
+        r = cu.run(cu.mpirun_cmd(ranks, "sweep", sweep, "--store", store))
         self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertRegex(r.stderr, r"6 tasks in blocks of rods \(192 units")
+        self.assertRegex(r.stderr, r"6 tasks in blocks of rods \(%d units" % units)
         self.assert_same(store)
         st = cu.status(store)
-        self.assertEqual(st["done"], 6)
-        self.assertEqual(st["partial"], 0)
+        self.assertEqual((st["done"], st["partial"]), (6, 0))
+
+    def test_split_task_equals_unsplit_byte_for_byte(self):
+        # Blocks of 2 rods: the traced rods 0..2 and the contact slots straddle blocks.
+        self.split_run_equals_unsplit(3, 2, 192)
         # One rank (no master: the same units in order, POSIX driver) and other blocks.
-        sweep9 = with_blocks(TINY, os.path.join(self.dir, "blocks9.json"), 9)
-        store9 = os.path.join(self.dir, "blocks9.h5")
-        r = cu.run(cu.mpirun_cmd(1, "sweep", sweep9, "--store", store9))
-        self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertRegex(r.stderr, r"6 tasks in blocks of rods \(48 units")
-        self.assert_same(store9)
+        self.split_run_equals_unsplit(1, 9, 48)
 
     def test_more_workers_than_tasks_splits_automatically_and_every_worker_works(self):
         sweep = four_tasks(os.path.join(self.dir, "four.json"))
