@@ -76,6 +76,16 @@ add_library(rodperc_physics STATIC ${RODPERC_PHYSICS_SRC})
 target_include_directories(rodperc_physics PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rodperc_physics PUBLIC Eigen3::Eigen)
 rodperc_warnings(rodperc_physics)
+# SIMD across rods (src/dem/rod_block*): xsimd (Debian libxsimd-dev, header-only), one kernel
+# file per instruction set, chosen at run time (rod_block.cpp), so the default build runs on any
+# x86-64. -ffp-contract=off: no fused multiply-add, every lane rounds as the scalar code does.
+# Its headers only: the exported target also links xtl, which the headers used here do not need.
+find_package(xsimd REQUIRED)
+get_target_property(RODPERC_XSIMD_INCLUDE xsimd INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(rodperc_physics PRIVATE ${RODPERC_XSIMD_INCLUDE})
+set_source_files_properties(src/dem/rod_block_sse2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/dem/rod_block_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+set_source_files_properties(src/dem/rod_block_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off;-Wno-maybe-uninitialized")
 
 # Pore networks of beds (issue 13): physics + CGAL, no MPI, HDF5 or JSON. CGAL is linked
 # privately: only src/pores/periodic_tetrahedralisation_cgal.cpp includes its headers.

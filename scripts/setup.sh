@@ -3,7 +3,7 @@
 # apt-get install -y of only the absent ones). Safe to re-run; a no-op when all are present.
 set -euo pipefail
 pkgs=(build-essential cmake git libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools
-      libeigen3-dev nlohmann-json3-dev libgtest-dev googletest libxxhash-dev libcgal-dev clang-format
+      libeigen3-dev nlohmann-json3-dev libgtest-dev googletest libxxhash-dev libcgal-dev libxsimd-dev clang-format
       python3 python3-numpy python3-scipy python3-matplotlib python3-h5py
       python3-pandas python3-vtk9)
 missing=()

@@ -112,6 +112,7 @@ class RodIntegrator {
   void for_each_contact(F&& f) const;
 
  private:
+  friend class RodBlock;  // the SIMD path keeps this state per lane (src/dem/rod_block.hpp)
   bool full_step();
   // A step without contact forces: bitwise what full_step does when no contact exists (v_x,
   // v_y and omega are untouched, v_z feels gravity, u turns with the cached coefficients).

@@ -47,6 +47,13 @@ struct RunParams {
   MassModel mass_model() const { return {mass_sum_of_spheres, inertia_sum_of_spheres}; }
 };
 
+// How run_task integrates the rods (issue 12). Scalar: one RodIntegrator, rod after rod (the
+// reference). Simd: blocks of rods, one per lane of a vector register (src/dem/rod_block.hpp),
+// with bitwise the same results (each lane does the scalar code's operations, in its order, no
+// fused multiply-add), so the path is not a physics input and stays out of the task id; the store
+// records which one ran (TaskResult::dem_lanes). Friction (mu > 0) always runs scalar.
+enum class DemPath : std::uint8_t { Scalar, Simd };
+
 struct TaskInput {
   double size_ratio = 7.0;  // R
   double A = 3.01;          // aspect ratio; Lstar = A / R
@@ -54,6 +61,7 @@ struct TaskInput {
   std::uint64_t seed = 1;   // rod initial conditions (and the default bed)
   Material material;
   RunParams run;
+  DemPath dem_path = DemPath::Simd;
 };
 
 // Histogram layout shared by the task result and the index.
@@ -130,6 +138,9 @@ struct TaskResult {
   int n_trace = 0;
   std::vector<float> trace_x_d_L, trace_y_d_L, trace_ux, trace_uy, trace_uz;
 
+  // Rods per vector register of the SIMD path that ran the task (2 SSE2, 4 AVX2, 8 AVX-512);
+  // 0: the scalar path. Either gives bitwise the same results.
+  std::int32_t dem_lanes = 0;
   std::int64_t steps = 0;      // time steps taken
   std::int64_t rod_steps = 0;  // rod-steps integrated (frozen rods excluded)
   double t_reached_T = 0;

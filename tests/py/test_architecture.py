@@ -30,6 +30,7 @@ LIBRARIES = {
     "Eigen": re.compile(r"^(Eigen|unsupported/Eigen)/"),
     "CGAL": re.compile(r"^CGAL/"),
     "libxxhash": re.compile(r"^xxhash\.h$"),
+    "xsimd": re.compile(r"^xsimd/"),
 }
 SYSTEM = "std"
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)

@@ -1,0 +1,278 @@
+#pragma once
+// The SIMD step of a block of rods (RodLanes), written once for any xsimd architecture and
+// compiled once per instruction set by rod_block_<isa>.cpp (-ffp-contract=off: no fused
+// multiply-add, so every lane rounds exactly as RodIntegrator does). Each section names the
+// RodIntegrator function it mirrors; lanes that would not execute a branch there keep their
+// values through select(), so a lane's bits never depend on the lanes beside it. Everything here
+// has internal linkage (anonymous namespace): each translation unit keeps its own copy, built
+// for its own instruction set.
+#include <xsimd/xsimd.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+#include "dem/rod_lanes.hpp"
+
+namespace rodperc {
+namespace {
+
+template <class Arch>
+struct LaneStep {
+  using B = xsimd::batch<double, Arch>;
+  using M = xsimd::batch_bool<double, Arch>;
+  static constexpr int W = static_cast<int>(B::size);
+  static_assert(W <= kMaxLanes);
+
+  static B ld(const double* p) { return B::load_aligned(p); }
+  static void st(double* p, const B& x) { x.store_aligned(p); }
+
+  // RodIntegrator::rotation_coefficients for the lanes of m (w2 > 0 there).
+  static void rotation_coefficients(RodLanes& L, const LaneParams& P, const M& m) {
+    const B dt(P.dt);
+    const B w2 = ld(L.rot_w2);
+    const B a2 = w2 * dt * dt;
+    const B one(1.0);
+    const B c = one - a2 * (B(0.5) - a2 * (B(1.0 / 24.0) - a2 * B(1.0 / 720.0)));
+    const B s =
+        dt * (one - a2 * (B(1.0 / 6.0) - a2 * (B(1.0 / 120.0) - a2 * B(1.0 / 5040.0))));
+    st(L.rot_c, xsimd::select(m, c, ld(L.rot_c)));
+    st(L.rot_s, xsimd::select(m, s, ld(L.rot_s)));
+    const M big = m & !(a2 < B(1e-4));
+    if (xsimd::any(big)) {
+      alignas(64) double b[kMaxLanes];
+      st(b, xsimd::select(big, one, B(0.0)));
+      for (int l = 0; l < W; ++l) {
+        if (b[l] == 0.0) continue;
+        const double wn = std::sqrt(L.rot_w2[l]);
+        L.rot_c[l] = std::cos(wn * P.dt);
+        L.rot_s[l] = std::sin(wn * P.dt) / wn;
+      }
+    }
+  }
+
+  // v += hm F, w += hi T on the lanes of m, then omega's rotation coefficients (full_step).
+  static void kick(RodLanes& L, const LaneParams& P, const M& m) {
+    const B hm(P.hm), hi(P.hi);
+    for (int c = 0; c < 3; ++c) {
+      st(L.v[c], xsimd::select(m, ld(L.v[c]) + hm * ld(L.F[c]), ld(L.v[c])));
+      st(L.w[c], xsimd::select(m, ld(L.w[c]) + hi * ld(L.T[c]), ld(L.w[c])));
+    }
+  }
+
+  static void update_rotation(RodLanes& L, const LaneParams& P, const M& m) {
+    const B wx = ld(L.w[0]), wy = ld(L.w[1]), wz = ld(L.w[2]);
+    const B w2 = xsimd::select(m, wx * wx + wy * wy + wz * wz, ld(L.rot_w2));
+    st(L.rot_w2, w2);
+    rotation_coefficients(L, P, m & (w2 > B(0.0)));
+  }
+
+  // RodIntegrator::rotate_axis on the lanes with rot_w2 > 0.
+  static void rotate_axis(RodLanes& L) {
+    const M m = ld(L.rot_w2) > B(0.0);
+    if (!xsimd::any(m)) return;
+    const B ux = ld(L.u[0]), uy = ld(L.u[1]), uz = ld(L.u[2]);
+    const B wx = ld(L.w[0]), wy = ld(L.w[1]), wz = ld(L.w[2]);
+    const B rc = ld(L.rot_c), rs = ld(L.rot_s);
+    const B cx = wy * uz - wz * uy;
+    const B cy = wz * ux - wx * uz;
+    const B cz = wx * uy - wy * ux;
+    const B nx = ux * rc + cx * rs;
+    const B ny = uy * rc + cy * rs;
+    const B nz = uz * rc + cz * rs;
+    const B q = B(0.5) * (B(3.0) - (nx * nx + ny * ny + nz * nz));
+    st(L.u[0], xsimd::select(m, nx * q, ux));
+    st(L.u[1], xsimd::select(m, ny * q, uy));
+    st(L.u[2], xsimd::select(m, nz * q, uz));
+  }
+
+  // RodIntegrator::rebuild_if_needed for the lanes of e.
+  static void rebuild_if_needed(RodLanes& L, const LaneParams& P, const M& e) {
+    const B dr0 = ld(L.r[0]) - ld(L.r0[0]), dr1 = ld(L.r[1]) - ld(L.r0[1]),
+            dr2 = ld(L.r[2]) - ld(L.r0[2]);
+    const B du0 = ld(L.u[0]) - ld(L.u0[0]), du1 = ld(L.u[1]) - ld(L.u0[1]),
+            du2 = ld(L.u[2]) - ld(L.u0[2]);
+    const double half = 0.5 * P.skin;
+    const B lim2(half * half);
+    const B h(P.half_axis);
+    const M need =
+        e & ((dr0 * dr0 + dr1 * dr1 + dr2 * dr2 > lim2) |
+             (h * h * (du0 * du0 + du1 * du1 + du2 * du2) > lim2));
+    if (!xsimd::any(need)) return;
+    alignas(64) double b[kMaxLanes];
+    st(b, xsimd::select(need, B(1.0), B(0.0)));
+    for (int l = 0; l < W; ++l)
+      if (b[l] != 0.0) P.rebuild(P.ctx, l);
+  }
+
+  // RodIntegrator::plan_free_flight for one lane (scalar: a few lanes per evaluation need it).
+  static double plan_free_flight(const RodLanes& L, const LaneParams& P, int l,
+                                 double min_clearance) {
+    auto sq = [](double x) { return x * x; };
+    const double dr = std::sqrt(sq(L.r[0][l] - L.r0[0][l]) + sq(L.r[1][l] - L.r0[1][l]) +
+                                sq(L.r[2][l] - L.r0[2][l]));
+    const double du = std::sqrt(sq(L.u[0][l] - L.u0[0][l]) + sq(L.u[1][l] - L.u0[1][l]) +
+                                sq(L.u[2][l] - L.u0[2][l]));
+    const double room = P.skin - dr - P.half_axis * du;
+    const double budget = 0.9 * (room < min_clearance ? room : min_clearance);
+    if (!(budget > 0)) return 0.0;
+    double speed =
+        std::sqrt(L.v[0][l] * L.v[0][l] + L.v[1][l] * L.v[1][l] + L.v[2][l] * L.v[2][l]) +
+        P.half_axis *
+            std::sqrt(L.w[0][l] * L.w[0][l] + L.w[1][l] * L.w[1][l] + L.w[2][l] * L.w[2][l]);
+    const double g = P.gravity_abs;
+    speed += g * P.dt;
+    const double tau = g > 0 ? 2.0 * budget / (speed + std::sqrt(speed * speed + 2.0 * g * budget))
+                             : (speed > 0 ? budget / speed : 1e6);
+    const double q = tau / P.dt;
+    const std::int64_t steps = static_cast<std::int64_t>(1e6 < q ? 1e6 : q) - 1;
+    return steps > 0 ? static_cast<double>(steps) : 0.0;
+  }
+
+  // RodIntegrator::compute_forces for the lanes of e, then the rest of full_step after it.
+  static void evaluate(RodLanes& L, const LaneParams& P, const M& e) {
+    const B zero(0.0);
+    B Fx = zero, Fy = zero, Fz = zero, Tx = zero, Ty = zero, Tz = zero;
+    B cnt = zero, max_alpha = zero;
+    const B rx = ld(L.r[0]), ry = ld(L.r[1]), rz = ld(L.r[2]);
+    const B ux = ld(L.u[0]), uy = ld(L.u[1]), uz = ld(L.u[2]);
+    const B vx = ld(L.v[0]), vy = ld(L.v[1]), vz = ld(L.v[2]);
+    const B wx = ld(L.w[0]), wy = ld(L.w[1]), wz = ld(L.w[2]);
+    const B h(P.half_axis), mh(-P.half_axis);
+    const B k_n(P.k_n), gamma_n(P.gamma_n);
+    B min_clear2(1e300), min_reach2 = zero, min_reach = zero;
+    for (int i = 0; i < L.slots; ++i) {
+      const std::size_t o = static_cast<std::size_t>(i) * kMaxLanes;
+      const B dx = ld(L.cx + o) - rx, dy = ld(L.cy + o) - ry, dz = ld(L.cz + o) - rz;
+      const B reach2 = ld(L.reach2 + o);
+      B t = dx * ux + dy * uy + dz * uz;
+      t = xsimd::select(t < mh, mh, xsimd::select(h < t, h, t));  // std::clamp(t, -h, h)
+      const B px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
+      const B clear2 = px * px + py * py + pz * pz - reach2;
+      const M nearer = clear2 < min_clear2;
+      min_clear2 = xsimd::select(nearer, clear2, min_clear2);
+      min_reach2 = xsimd::select(nearer, reach2, min_reach2);
+      const B reach = ld(L.reach + o);
+      min_reach = xsimd::select(nearer, reach, min_reach);
+      const M touch = e & !(clear2 >= zero);  // compute_forces: `continue` when >= 0
+      if (!xsimd::any(touch)) continue;
+      for (int k = 0; k < P.n; ++k) {
+        const B s(P.s_k[k]);
+        const B ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
+        const B d2 = ex * ex + ey * ey + ez * ez;
+        const M m = touch & !(d2 >= reach2);
+        if (!xsimd::any(m)) continue;
+        const B d = xsimd::sqrt(d2);
+        const B inv_d = B(1.0) / d;
+        const B nx = ex * inv_d, ny = ey * inv_d, nz = ez * inv_d;
+        const B alpha = reach - d;
+        const B ax = s * ux, ay = s * uy, az = s * uz;
+        const B vkx = vx + (wy * az - wz * ay);
+        const B vky = vy + (wz * ax - wx * az);
+        const B vkz = vz + (wx * ay - wy * ax);
+        const B alpha_dot = -(vkx * nx + vky * ny + vkz * nz);
+        B f = k_n * alpha + gamma_n * alpha_dot;  // LinearSpringDashpot::force
+        if (P.clip_attractive) f = xsimd::select(f < zero, zero, f);
+        const B fx = f * nx, fy = f * ny, fz = f * nz;
+        Fx = xsimd::select(m, Fx + fx, Fx);
+        Fy = xsimd::select(m, Fy + fy, Fy);
+        Fz = xsimd::select(m, Fz + fz, Fz);
+        Tx = xsimd::select(m, Tx + (ay * fz - az * fy), Tx);
+        Ty = xsimd::select(m, Ty + (az * fx - ax * fz), Ty);
+        Tz = xsimd::select(m, Tz + (ax * fy - ay * fx), Tz);
+        cnt = xsimd::select(m, cnt + B(1.0), cnt);
+        max_alpha = xsimd::select(m & (max_alpha < alpha), alpha, max_alpha);
+      }
+    }
+    st(L.F[0], xsimd::select(e, Fx, ld(L.F[0])));
+    st(L.F[1], xsimd::select(e, Fy, ld(L.F[1])));
+    st(L.F[2], xsimd::select(e, Fz, ld(L.F[2])));
+    st(L.T[0], xsimd::select(e, Tx, ld(L.T[0])));
+    st(L.T[1], xsimd::select(e, Ty, ld(L.T[1])));
+    st(L.T[2], xsimd::select(e, Tz, ld(L.T[2])));
+    st(L.contacts, xsimd::select(e, cnt, ld(L.contacts)));
+    st(L.max_alpha, xsimd::select(e, max_alpha, ld(L.max_alpha)));
+    const M contact = e & (cnt > zero);
+    const M free = e & !(cnt > zero);
+    if (P.skip_free_flight && xsimd::any(free)) {
+      alignas(64) double fr[kMaxLanes], clearance[kMaxLanes];
+      st(fr, xsimd::select(free, B(1.0), zero));
+      st(clearance, xsimd::sqrt(min_clear2 + min_reach2) - min_reach);
+      for (int l = 0; l < W; ++l)
+        if (fr[l] != 0.0)
+          L.free_steps[l] =
+              plan_free_flight(L, P, l, L.n_cand[l] > 0 ? clearance[l] : 1e300);
+    }
+    if (xsimd::any(contact)) {
+      kick(L, P, contact);
+      // Keep omega perpendicular to u (full_step).
+      const B nwx = ld(L.w[0]), nwy = ld(L.w[1]), nwz = ld(L.w[2]);
+      const B wu = nwx * ux + nwy * uy + nwz * uz;
+      st(L.w[0], xsimd::select(contact, nwx - wu * ux, nwx));
+      st(L.w[1], xsimd::select(contact, nwy - wu * uy, nwy));
+      st(L.w[2], xsimd::select(contact, nwz - wu * uz, nwz));
+      update_rotation(L, P, contact);
+    }
+    // full_step's return value: max_alpha <= max_overlap.
+    const M runaway = e & !(max_alpha <= B(P.max_overlap));
+    if (xsimd::any(runaway)) {
+      alignas(64) double b[kMaxLanes];
+      st(b, xsimd::select(runaway, B(1.0), zero));
+      for (int l = 0; l < W; ++l)
+        if (b[l] != 0.0) L.failed |= 1u << l;
+    }
+  }
+
+  static std::int64_t run(RodLanes& L, const LaneParams& P, std::int64_t k, bool plain) {
+    const B zero(0.0), one(1.0), dt(P.dt), hg(P.half_g_dt);
+    L.failed = 0;
+    for (std::int64_t it = 1; it <= k; ++it) {
+      // full_step: the first half kick, only where the last evaluation had contacts.
+      const M kicked = ld(L.contacts) > zero;
+      if (xsimd::any(kicked)) {
+        kick(L, P, kicked);
+        update_rotation(L, P, kicked);
+      }
+      // Both steps: drift and rotation.
+      st(L.v[2], ld(L.v[2]) - hg);
+      for (int c = 0; c < 3; ++c) st(L.r[c], ld(L.r[c]) + dt * ld(L.v[c]));
+      rotate_axis(L);
+      // step(): a lane in free flight takes free_step, the others full_step's evaluation.
+      const B fs = ld(L.free_steps);
+      const M eval = (ld(L.active) != zero) & (fs == zero);
+      st(L.free_steps, xsimd::select(fs > zero, fs - one, fs));
+      if (xsimd::any(eval)) {
+        rebuild_if_needed(L, P, eval);
+        evaluate(L, P, eval);
+      }
+      const B vz = ld(L.v[2]) - hg;
+      st(L.v[2], vz);
+      if (L.failed) return it;
+      if (!plain) continue;
+      // The bookkeeping of a step without event: TrapDetector::feed_vz within a bin, entry.
+      const M act = ld(L.active) != zero;
+      st(L.bin_sum, xsimd::select(act, ld(L.bin_sum) + xsimd::abs(vz), ld(L.bin_sum)));
+      const M entry = act & (ld(L.entered) == zero) & (ld(L.r[2]) < zero);
+      if (xsimd::any(entry)) {
+        alignas(64) double b[kMaxLanes];
+        st(b, xsimd::select(entry, one, zero));
+        for (int l = 0; l < W; ++l)
+          if (b[l] != 0.0) {
+            L.entered[l] = 1.0;
+            L.entry_iter[l] = it;
+          }
+      }
+    }
+    return k;
+  }
+};
+
+}  // namespace
+}  // namespace rodperc
+
+// The entry point of one instruction set: rod_block_<isa>.cpp is this line.
+#define RODPERC_LANE_KERNEL(isa, arch)                                                   \
+  namespace rodperc {                                                                     \
+  LaneKernel lane_kernel_##isa() {                                                        \
+    return {LaneStep<xsimd::arch>::W, &LaneStep<xsimd::arch>::run, #isa};                 \
+  }                                                                                       \
+  }

@@ -1,0 +1,72 @@
+#pragma once
+// A block of rods integrated together, one rod per lane of a vector register (issue 12): the
+// plain structure-of-arrays state the SIMD step kernels work on (src/dem/rod_block_kernel.hpp)
+// and the kernels' entry points. Plain data only: this header is included by the kernels'
+// translation units, which are compiled for specific instruction sets, so it must not bring
+// inline code that the linker could pick for the baseline build (no std containers here).
+//
+// Every lane does exactly the operations RodIntegrator does for its rod, in the same order and
+// without fused multiply-adds (the kernels' files are compiled with -ffp-contract=off): a rod's
+// result is bitwise the same in either path and does not depend on the rods beside it.
+#include <cstdint>
+
+#include "geometry/rod_geometry.hpp"
+
+namespace rodperc {
+
+constexpr int kMaxLanes = 8;  // AVX-512: 8 doubles
+
+// Lane l of every array is one rod; what RodIntegrator keeps per rod, plus the two pieces of the
+// per-step bookkeeping a run of plain steps needs (the trap window's running |v_z| sum and the
+// first entry below z = 0). Lanes past the block's width, and empty lanes, never evaluate forces.
+struct alignas(64) RodLanes {
+  double r[3][kMaxLanes], u[3][kMaxLanes], v[3][kMaxLanes], w[3][kMaxLanes];
+  double F[3][kMaxLanes], T[3][kMaxLanes];  // contact force and torque of the last evaluation
+  double rot_w2[kMaxLanes], rot_c[kMaxLanes], rot_s[kMaxLanes];
+  double contacts[kMaxLanes];    // pairs in contact at the last evaluation (exact integers)
+  double max_alpha[kMaxLanes];   // largest overlap then [d_L]
+  double free_steps[kMaxLanes];  // steps left of provable free flight (exact integers)
+  double r0[3][kMaxLanes], u0[3][kMaxLanes];  // rod centre and axis at the candidate build
+  double n_cand[kMaxLanes];                   // candidates of the lane (slots past it: padding)
+  double active[kMaxLanes];                   // 1: the lane holds a rod
+  double bin_sum[kMaxLanes];                  // TrapDetector::bin_sum of the lane's rod
+  double entered[kMaxLanes];                  // 1: the centre has been below z = 0
+  std::int64_t entry_iter[kMaxLanes];  // plain run: its step (1..k) of the entry, 0 if none
+  std::uint32_t failed = 0;            // lanes with a runaway overlap in the last step
+  // Candidates, slot-major: slot i of lane l at [i * kMaxLanes + l]; `slots` slots in use (the
+  // largest list of the block), padding far away (never in reach, never the nearest).
+  double *cx = nullptr, *cy = nullptr, *cz = nullptr, *reach = nullptr, *reach2 = nullptr;
+  int slots = 0;
+};
+
+// What every lane shares (one task): RodIntegrator's constants.
+struct LaneParams {
+  double dt = 0, hm = 0, hi = 0, half_g_dt = 0, gravity_abs = 0;
+  double half_axis = 0, skin = 0, max_overlap = 0;
+  double k_n = 0, gamma_n = 0;
+  bool clip_attractive = false, skip_free_flight = true;
+  int n = 0;
+  double s_k[kMaxConstituents] = {};
+  // Rebuilds lane l's candidate list at its current r, u (RodLanes may be reallocated).
+  void (*rebuild)(void* ctx, int lane) = nullptr;
+  void* ctx = nullptr;
+};
+
+// k steps of every active lane. plain: also the bookkeeping of a step with no event (adds
+// |v_z| to bin_sum, records the entry below z = 0); otherwise the caller does the bookkeeping.
+// Returns the steps done: fewer than k when a lane had a runaway overlap (RodLanes::failed).
+using LaneStepFn = std::int64_t (*)(RodLanes& lanes, const LaneParams& p, std::int64_t k,
+                                    bool plain);
+
+struct LaneKernel {
+  int width = 0;  // lanes (doubles per register); 0: none
+  LaneStepFn step = nullptr;
+  const char* isa = "";
+};
+
+// The kernels compiled into this build, one per instruction set (rod_block_<isa>.cpp).
+LaneKernel lane_kernel_sse2();
+LaneKernel lane_kernel_avx2();
+LaneKernel lane_kernel_avx512();
+
+}  // namespace rodperc
