@@ -14,13 +14,14 @@
 //     DIR/info.txt (scales and parameters, key = value).
 //
 //   bench_peer_lammps run --state DIR/state.bin --steps N --sample S [--rods K] [--repeat R]
-//                         [--traj PREFIX]
+//                         [--traj PREFIX] [--dem-path simd|scalar]
 //     Runs run_task from that state (rods never frozen, so every rod-step is work, as in
 //     LAMMPS) for N steps, sampling every S steps; prints
 //       rodperc_ns_per_rod_step <wall> rodperc_cpu_ns_per_rod_step <cpu> rod_steps <n> wall_s <s>
 //     and, with --traj, writes PREFIX_vz.txt and PREFIX_z.txt (one row per rod, samples 0..N/S,
 //     units V and d_L). --rods K runs only the first K rods (the instruction count uses this);
-//     --repeat R runs it R times back to back and reports the median.
+//     --repeat R runs it R times back to back and reports the median; --dem-path: run_task's
+//     path (default simd, as campaigns; the results are bitwise the same).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -414,6 +415,9 @@ int cmd_run(const Args& args) {
   const RodGeometry g0 = task_geometry(in);
   in.run.t_end_T = static_cast<double>(steps) * g0.dt_T;
   in.run.sample_dt_T = static_cast<double>(sample) * g0.dt_T;
+  const std::string path = args.get("--dem-path", "simd");
+  if (path != "simd" && path != "scalar") die("--dem-path must be simd or scalar");
+  in.dem_path = path == "simd" ? DemPath::Simd : DemPath::Scalar;
   auto start = [&](std::int64_t rod) { return states[static_cast<std::size_t>(rod)]; };
   // --repeat k: k back-to-back runs (identical results), the median wall time is reported.
   const int repeat = std::max(1, std::atoi(args.get("--repeat", "1").c_str()));
@@ -440,6 +444,7 @@ int cmd_run(const Args& args) {
       "rodperc_ns_per_rod_step %.4f rodperc_cpu_ns_per_rod_step %.4f rod_steps %lld wall_s %.4f",
       s / static_cast<double>(r.rod_steps) * 1e9, cs / static_cast<double>(r.rod_steps) * 1e9,
       static_cast<long long>(r.rod_steps), s);
+  std::printf(" dem_lanes %d", r.dem_lanes);
   if (repeat > 1) {
     std::printf(" (median of %d:", repeat);
     for (double w : walls) std::printf(" %.2f", w / static_cast<double>(r.rod_steps) * 1e9);

@@ -4,6 +4,7 @@
 # collection toggled on inside run_task only (bed load and file I/O excluded):
 #
 #   bench/peers/callgrind.sh [--rods N] [--steps S] [--build DIR] [--jobs J]
+#                            [--dem-path simd|scalar]
 #
 # Defaults: 1000 rods, 2012 steps (0.1 T), build dir <repo>/build-peer. For (R = 7, L* = 0.43,
 # n = 5) and (R = 7, L* = 1, n = 11): the rods of bench/peers/lammps (placed inside the default
@@ -20,13 +21,15 @@ RODS=1000
 STEPS=2012
 BUILD="$ROOT/build-peer"
 JOBS=2
+DEM_PATH=simd
 while [ $# -gt 0 ]; do
   case "$1" in
     --rods) RODS=$2; shift 2 ;;
     --steps) STEPS=$2; shift 2 ;;
     --build) BUILD=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    --dem-path) DEM_PATH=$2; shift 2 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "callgrind.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -48,11 +51,12 @@ for c in n5 n11; do
     --bed-cache "$BUILD/peer-beds" --out "$d" > /dev/null
   S=$(awk '$1 == "sample_steps" {print $3}' "$d/info.txt")
   valgrind --tool=callgrind --toggle-collect='*run_task*' --callgrind-out-file="$d/callgrind.out" \
-    "$DRV" run --state "$d/state.bin" --steps "$STEPS" --sample "$S" --rods "$RODS" > "$d/run.out" 2> "$d/valgrind.log"
+    "$DRV" run --state "$d/state.bin" --steps "$STEPS" --sample "$S" --rods "$RODS" --dem-path "$DEM_PATH" > "$d/run.out" 2> "$d/valgrind.log"
   ir=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$d/valgrind.log" | tail -1)
   rs=$(sed -n 's/.* rod_steps \([0-9]*\).*/\1/p' "$d/run.out")
   [ -n "$ir" ] && [ -n "$rs" ] || { cat "$d/valgrind.log" >&2; exit 1; }
   RESULT[$c]=$(awk -v a="$ir" -v b="$rs" 'BEGIN {printf "%.1f", a / b}')
   echo "R = 7, L* = ${LSTAR[$c]}, n = ${NCON[$c]}: $ir instructions in run_task for $rs rod-steps: ${RESULT[$c]} per rod-step"
 done
+echo "dem path $DEM_PATH ($(sed -n 's/.* dem_lanes \([0-9]*\).*/\1/p' "$WORK/n5/run.out") lanes under valgrind)"
 echo "instructions per rod-step: n=5 ${RESULT[n5]}, n=11 ${RESULT[n11]}"

@@ -14,6 +14,8 @@ namespace {
 // and never the nearest.
 constexpr double kFar_d_L = 1e160;
 constexpr double kNeverFree = 1e18;  // free_steps of an empty lane: it never evaluates forces
+// Below this many constituents a candidate in reach of the axis usually reaches them all.
+constexpr int kMinConstituentsToSkip = 7;
 }  // namespace
 
 LaneKernel best_lane_kernel() {
@@ -48,6 +50,13 @@ RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const Dyna
   p.skip_free_flight = ri.p_.skip_free_flight;
   p.n = ri.n_;
   for (int k = 0; k < ri.n_; ++k) p.s_k[k] = ri.s_k_[k];
+  if (ri.n_ >= kMinConstituentsToSkip) {
+    const double pitch = (p.s_k[p.n - 1] - p.s_k[0]) / (p.n - 1);
+    bool uniform = pitch > 0;
+    for (int k = 1; k < p.n; ++k)
+      uniform = uniform && std::fabs(p.s_k[k] - p.s_k[k - 1] - pitch) < 1e-9 * pitch;
+    p.pitch = uniform ? pitch : 0.0;
+  }
   p.rebuild = &RodBlock::rebuild;
   p.ctx = this;
   reserve_slots(32);

@@ -104,28 +104,54 @@ struct LaneStep {
       if (b[l] != 0.0) P.rebuild(P.ctx, l);
   }
 
-  // RodIntegrator::plan_free_flight for one lane (scalar: a few lanes per evaluation need it).
-  static double plan_free_flight(const RodLanes& L, const LaneParams& P, int l,
-                                 double min_clearance) {
-    auto sq = [](double x) { return x * x; };
-    const double dr = std::sqrt(sq(L.r[0][l] - L.r0[0][l]) + sq(L.r[1][l] - L.r0[1][l]) +
-                                sq(L.r[2][l] - L.r0[2][l]));
-    const double du = std::sqrt(sq(L.u[0][l] - L.u0[0][l]) + sq(L.u[1][l] - L.u0[1][l]) +
-                                sq(L.u[2][l] - L.u0[2][l]));
-    const double room = P.skin - dr - P.half_axis * du;
-    const double budget = 0.9 * (room < min_clearance ? room : min_clearance);
-    if (!(budget > 0)) return 0.0;
-    double speed =
-        std::sqrt(L.v[0][l] * L.v[0][l] + L.v[1][l] * L.v[1][l] + L.v[2][l] * L.v[2][l]) +
-        P.half_axis *
-            std::sqrt(L.w[0][l] * L.w[0][l] + L.w[1][l] * L.w[1][l] + L.w[2][l] * L.w[2][l]);
+  // RodIntegrator::plan_free_flight for the lanes of m (min_clearance: theirs).
+  static void plan_free_flight(RodLanes& L, const LaneParams& P, const M& m,
+                               const B& min_clearance) {
+    const B zero(0.0);
+    auto norm = [](const B& x, const B& y, const B& z) { return xsimd::sqrt(x * x + y * y + z * z); };
+    const B dr = norm(ld(L.r[0]) - ld(L.r0[0]), ld(L.r[1]) - ld(L.r0[1]), ld(L.r[2]) - ld(L.r0[2]));
+    const B du = norm(ld(L.u[0]) - ld(L.u0[0]), ld(L.u[1]) - ld(L.u0[1]), ld(L.u[2]) - ld(L.u0[2]));
+    const B room = B(P.skin) - dr - B(P.half_axis) * du;
+    const B budget = B(0.9) * xsimd::select(room < min_clearance, room, min_clearance);
+    B speed = norm(ld(L.v[0]), ld(L.v[1]), ld(L.v[2])) +
+              B(P.half_axis) * norm(ld(L.w[0]), ld(L.w[1]), ld(L.w[2]));
     const double g = P.gravity_abs;
-    speed += g * P.dt;
-    const double tau = g > 0 ? 2.0 * budget / (speed + std::sqrt(speed * speed + 2.0 * g * budget))
-                             : (speed > 0 ? budget / speed : 1e6);
-    const double q = tau / P.dt;
-    const std::int64_t steps = static_cast<std::int64_t>(1e6 < q ? 1e6 : q) - 1;
-    return steps > 0 ? static_cast<double>(steps) : 0.0;
+    speed = speed + B(g * P.dt);
+    B tau;
+    if (g > 0)
+      tau = B(2.0) * budget / (speed + xsimd::sqrt(speed * speed + B(2.0 * g) * budget));
+    else
+      tau = xsimd::select(speed > zero, budget / speed, B(1e6));
+    B q = tau / B(P.dt);
+    q = xsimd::select(B(1e6) < q, B(1e6), q);
+    const B steps = xsimd::trunc(q) - B(1.0);  // static_cast<int64_t>: q >= 0 here
+    const B planned = xsimd::select(budget > zero, xsimd::select(steps > zero, steps, zero), zero);
+    st(L.free_steps, xsimd::select(m, planned, ld(L.free_steps)));
+  }
+
+  // The constituents that can touch the sphere of a slot, for the lanes of m: d^2 = perp^2 +
+  // (s_k - t0)^2, so only |s_k - t0| < sqrt(reach^2 - perp^2) can; one pitch of margin on each
+  // side (far above round-off), so no skipped constituent could have passed `d2 < reach2`.
+  // Skipping changes nothing but the work: the others are tested exactly as compute_forces does.
+  static void constituent_range(const LaneParams& P, const M& m, const B& dx, const B& dy,
+                                const B& dz, const B& t0, const B& reach2, int& k_lo,
+                                int& k_hi) {
+    const B perp2 = dx * dx + dy * dy + dz * dz - t0 * t0;
+    const B w2 = reach2 - perp2;
+    const B w = xsimd::sqrt(xsimd::select(w2 > B(0.0), w2, B(0.0)));
+    const B inv_pitch(1.0 / P.pitch), s0(P.s_k[0]);
+    alignas(64) double lo[kMaxLanes], hi[kMaxLanes];
+    st(lo, xsimd::select(m, (t0 - w - s0) * inv_pitch, B(1e9)));
+    st(hi, xsimd::select(m, (t0 + w - s0) * inv_pitch, B(-1e9)));
+    double a = 1e9, b = -1e9;
+    for (int l = 0; l < W; ++l) {
+      a = lo[l] < a ? lo[l] : a;
+      b = hi[l] > b ? hi[l] : b;
+    }
+    a = std::floor(a) - 1.0;
+    b = std::ceil(b) + 1.0;
+    k_lo = a > 0.0 ? static_cast<int>(a) : 0;
+    k_hi = b < P.n - 1.0 ? static_cast<int>(b) : P.n - 1;
   }
 
   // RodIntegrator::compute_forces for the lanes of e, then the rest of full_step after it.
@@ -144,8 +170,8 @@ struct LaneStep {
       const std::size_t o = static_cast<std::size_t>(i) * kMaxLanes;
       const B dx = ld(L.cx + o) - rx, dy = ld(L.cy + o) - ry, dz = ld(L.cz + o) - rz;
       const B reach2 = ld(L.reach2 + o);
-      B t = dx * ux + dy * uy + dz * uz;
-      t = xsimd::select(t < mh, mh, xsimd::select(h < t, h, t));  // std::clamp(t, -h, h)
+      const B t0 = dx * ux + dy * uy + dz * uz;
+      const B t = xsimd::select(t0 < mh, mh, xsimd::select(h < t0, h, t0));  // std::clamp
       const B px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
       const B clear2 = px * px + py * py + pz * pz - reach2;
       const M nearer = clear2 < min_clear2;
@@ -155,7 +181,9 @@ struct LaneStep {
       min_reach = xsimd::select(nearer, reach, min_reach);
       const M touch = e & !(clear2 >= zero);  // compute_forces: `continue` when >= 0
       if (!xsimd::any(touch)) continue;
-      for (int k = 0; k < P.n; ++k) {
+      int k_lo = 0, k_hi = P.n - 1;
+      if (P.pitch > 0) constituent_range(P, touch, dx, dy, dz, t0, reach2, k_lo, k_hi);
+      for (int k = k_lo; k <= k_hi; ++k) {
         const B s(P.s_k[k]);
         const B ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
         const B d2 = ex * ex + ey * ey + ez * ez;
@@ -194,13 +222,10 @@ struct LaneStep {
     const M contact = e & (cnt > zero);
     const M free = e & !(cnt > zero);
     if (P.skip_free_flight && xsimd::any(free)) {
-      alignas(64) double fr[kMaxLanes], clearance[kMaxLanes];
-      st(fr, xsimd::select(free, B(1.0), zero));
-      st(clearance, xsimd::sqrt(min_clear2 + min_reach2) - min_reach);
-      for (int l = 0; l < W; ++l)
-        if (fr[l] != 0.0)
-          L.free_steps[l] =
-              plan_free_flight(L, P, l, L.n_cand[l] > 0 ? clearance[l] : 1e300);
+      // Clearance of the nearest candidate: sqrt(d^2) - reach, with d^2 = clear2 + reach^2.
+      const B clearance = xsimd::select(ld(L.n_cand) > zero,
+                                        xsimd::sqrt(min_clear2 + min_reach2) - min_reach, B(1e300));
+      plan_free_flight(L, P, free, clearance);
     }
     if (xsimd::any(contact)) {
       kick(L, P, contact);
@@ -222,10 +247,80 @@ struct LaneStep {
     }
   }
 
+  // j steps in which every lane is in free flight (free_step), the state in registers.
+  static void free_stretch(RodLanes& L, const LaneParams& P, std::int64_t it0, std::int64_t j,
+                           bool plain) {
+    const B zero(0.0), dt(P.dt), hg(P.half_g_dt);
+    B rx = ld(L.r[0]), ry = ld(L.r[1]), rz = ld(L.r[2]);
+    B ux = ld(L.u[0]), uy = ld(L.u[1]), uz = ld(L.u[2]);
+    const B vx = ld(L.v[0]), vy = ld(L.v[1]);
+    B vz = ld(L.v[2]);
+    const B wx = ld(L.w[0]), wy = ld(L.w[1]), wz = ld(L.w[2]);
+    const B rc = ld(L.rot_c), rs = ld(L.rot_s);
+    const M turning = ld(L.rot_w2) > zero;
+    const bool any_turning = xsimd::any(turning);
+    const M act = ld(L.active) != zero;
+    B bin = ld(L.bin_sum);
+    M outside = act & (ld(L.entered) == zero);
+    for (std::int64_t i = 0; i < j; ++i) {
+      vz = vz - hg;
+      rx = rx + dt * vx;
+      ry = ry + dt * vy;
+      rz = rz + dt * vz;
+      if (any_turning) {  // rotate_axis
+        const B cx = wy * uz - wz * uy;
+        const B cy = wz * ux - wx * uz;
+        const B cz = wx * uy - wy * ux;
+        const B nx = ux * rc + cx * rs;
+        const B ny = uy * rc + cy * rs;
+        const B nz = uz * rc + cz * rs;
+        const B q = B(0.5) * (B(3.0) - (nx * nx + ny * ny + nz * nz));
+        ux = xsimd::select(turning, nx * q, ux);
+        uy = xsimd::select(turning, ny * q, uy);
+        uz = xsimd::select(turning, nz * q, uz);
+      }
+      vz = vz - hg;
+      if (!plain) continue;
+      bin = xsimd::select(act, bin + xsimd::abs(vz), bin);
+      const M entry = outside & (rz < zero);
+      if (xsimd::any(entry)) {
+        alignas(64) double b[kMaxLanes];
+        st(b, xsimd::select(entry, B(1.0), zero));
+        for (int l = 0; l < W; ++l)
+          if (b[l] != 0.0) {
+            L.entered[l] = 1.0;
+            L.entry_iter[l] = it0 + i;
+          }
+        outside = outside & !entry;
+      }
+    }
+    st(L.r[0], rx);
+    st(L.r[1], ry);
+    st(L.r[2], rz);
+    st(L.u[0], ux);
+    st(L.u[1], uy);
+    st(L.u[2], uz);
+    st(L.v[2], vz);
+    st(L.bin_sum, bin);
+    st(L.free_steps, ld(L.free_steps) - B(static_cast<double>(j)));
+  }
+
   static std::int64_t run(RodLanes& L, const LaneParams& P, std::int64_t k, bool plain) {
     const B zero(0.0), one(1.0), dt(P.dt), hg(P.half_g_dt);
     L.failed = 0;
     for (std::int64_t it = 1; it <= k; ++it) {
+      // Every lane in free flight for the next j steps: the tight loop.
+      const B fs_all = ld(L.free_steps);
+      alignas(64) double fsl[kMaxLanes];
+      st(fsl, fs_all);
+      double j = static_cast<double>(k - it + 1);
+      for (int l = 0; l < W; ++l) j = fsl[l] < j ? fsl[l] : j;  // empty lanes: kNeverFree
+      if (j >= 1.0) {
+        const auto n = static_cast<std::int64_t>(j);
+        free_stretch(L, P, it, n, plain);
+        it += n - 1;
+        continue;
+      }
       // full_step: the first half kick, only where the last evaluation had contacts.
       const M kicked = ld(L.contacts) > zero;
       if (xsimd::any(kicked)) {

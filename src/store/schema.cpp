@@ -356,6 +356,12 @@ const std::vector<Field>& result_fields() {
         "tasks/wall_s", 1, "s", "wall time of the task (not covered by the checksum)",
         [](const TaskResult& r, unsigned char* d) { std::memcpy(d, &r.wall_s, 8); },
         [](TaskResult& r, const unsigned char* s) { std::memcpy(&r.wall_s, s, 8); }, false));
+    f.push_back(task_field<std::int32_t>(
+        "tasks/dem_lanes", 1, "1",
+        "rods per vector register of the SIMD DEM path that ran the task, 0: scalar path "
+        "(either gives bitwise the same results; not covered by the checksum)",
+        [](const TaskResult& r, unsigned char* d) { std::memcpy(d, &r.dem_lanes, 4); },
+        [](TaskResult& r, const unsigned char* s) { std::memcpy(&r.dem_lanes, s, 4); }, false));
     // (tasks/rank is written by write_task from its argument: not a TaskResult member.)
     // Percolating statistics.
     f.push_back(RP_TASK(std::int64_t, "perc/samples", 1, "1", "percolating samples", perc.samples));

@@ -3,12 +3,14 @@
 #
 #   bench/peers/lammps/run.sh [--rods N] [--samples M] [--repeats K] [--equil-steps E]
 #                             [--build DIR] [--work DIR] [--jobs J] [--clock cpu|wall]
+#                             [--dem-path simd|scalar]
 #
 # Defaults: 1000 rods, M = 20 samples of 1006 steps (20120 steps = 1.0 T), K = 3 repeats,
 # E = 40240 equilibration steps (2 T), build dir <repo>/build-peer, work dir <build>/peer-lammps.
 # --clock: the ratio on the last line is of CPU times (default; LAMMPS: Loop time x its "% CPU
 # use") or of wall times (LAMMPS: Loop time). Both are printed; on a shared machine the wall
-# time also counts the time slices other processes take.
+# time also counts the time slices other processes take. --dem-path: run_task's path (default
+# simd, several rods per vector register; scalar: rod after rod), bitwise the same results.
 # Not part of CI. Installs Debian's lammps with apt when `lmp` is missing, builds
 # bench_peer_lammps (cmake Release), then for (R = 7, L* = 0.43, n = 5) and (R = 7, L* = 1,
 # n = 11):
@@ -35,6 +37,7 @@ EQUIL=40240
 BUILD="$ROOT/build-peer"
 WORK=""
 JOBS=2
+DEM_PATH=simd
 CLOCK=cpu
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -45,8 +48,9 @@ while [ $# -gt 0 ]; do
     --build) BUILD=$2; shift 2 ;;
     --work) WORK=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
+    --dem-path) DEM_PATH=$2; shift 2 ;;
     --clock) CLOCK=$2; shift 2 ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -93,12 +97,12 @@ for rep in $(seq 1 "$REPEATS"); do
     run_rp() {
       local traj=()
       [ "$rep" -eq 1 ] && traj=(--traj "$d/rp")
-      "$DRV" run --state "$d/state.bin" --steps "$N" --sample "$S" --repeat 3 "${traj[@]}" > "$d/rp_$rep.out"
+      "$DRV" run --state "$d/state.bin" --steps "$N" --sample "$S" --repeat 3 --dem-path "$DEM_PATH" "${traj[@]}" > "$d/rp_$rep.out"
       log "$c repeat $rep: rodperc $(cat "$d/rp_$rep.out")"
     }
     if [ $((rep % 2)) -eq 1 ]; then run_lmp; run_rp; else run_rp; run_lmp; fi
   done
 done
 
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?'); rodperc $(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo nogit)"
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?'); rodperc $(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo nogit), dem path $DEM_PATH"
 /usr/bin/python3 "$HERE/compare.py" "$WORK" --clock "$CLOCK"
