@@ -223,8 +223,8 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
       waiting.emplace(run.index(), Waiting{t_arrest, run.rod(), std::move(run.sampler())});
     }
     for (auto it = waiting.find(next_commit); it != waiting.end(); it = waiting.find(next_commit)) {
-      it->second.perc.commit_before(it->second.t_arrest_T, task.in->seed, it->second.rod,
-                                    res.perc, res.contact_points);
+      it->second.perc.commit_before(it->second.t_arrest_T, task.in->seed, it->second.rod, res.perc,
+                                    res.contact_points);
       waiting.erase(it);
       ++next_commit;
     }

@@ -6,10 +6,9 @@
 // values through select(), so a lane's bits never depend on the lanes beside it. Everything here
 // has internal linkage (anonymous namespace): each translation unit keeps its own copy, built
 // for its own instruction set.
-#include <xsimd/xsimd.hpp>
-
 #include <cmath>
 #include <cstdint>
+#include <xsimd/xsimd.hpp>
 
 #include "dem/rod_lanes.hpp"
 
@@ -33,8 +32,7 @@ struct LaneStep {
     const B a2 = w2 * dt * dt;
     const B one(1.0);
     const B c = one - a2 * (B(0.5) - a2 * (B(1.0 / 24.0) - a2 * B(1.0 / 720.0)));
-    const B s =
-        dt * (one - a2 * (B(1.0 / 6.0) - a2 * (B(1.0 / 120.0) - a2 * B(1.0 / 5040.0))));
+    const B s = dt * (one - a2 * (B(1.0 / 6.0) - a2 * (B(1.0 / 120.0) - a2 * B(1.0 / 5040.0))));
     st(L.rot_c, xsimd::select(m, c, ld(L.rot_c)));
     st(L.rot_s, xsimd::select(m, s, ld(L.rot_s)));
     const M big = m & !(a2 < B(1e-4));
@@ -94,9 +92,8 @@ struct LaneStep {
     const double half = 0.5 * P.skin;
     const B lim2(half * half);
     const B h(P.half_axis);
-    const M need =
-        e & ((dr0 * dr0 + dr1 * dr1 + dr2 * dr2 > lim2) |
-             (h * h * (du0 * du0 + du1 * du1 + du2 * du2) > lim2));
+    const M need = e & ((dr0 * dr0 + dr1 * dr1 + dr2 * dr2 > lim2) |
+                        (h * h * (du0 * du0 + du1 * du1 + du2 * du2) > lim2));
     if (!xsimd::any(need)) return;
     alignas(64) double b[kMaxLanes];
     st(b, xsimd::select(need, B(1.0), B(0.0)));
@@ -104,29 +101,85 @@ struct LaneStep {
       if (b[l] != 0.0) P.rebuild(P.ctx, l);
   }
 
-  // RodIntegrator::plan_free_flight for the lanes of m (min_clearance: theirs).
-  static void plan_free_flight(RodLanes& L, const LaneParams& P, const M& m,
-                               const B& min_clearance) {
-    const B zero(0.0);
-    auto norm = [](const B& x, const B& y, const B& z) { return xsimd::sqrt(x * x + y * y + z * z); };
-    const B dr = norm(ld(L.r[0]) - ld(L.r0[0]), ld(L.r[1]) - ld(L.r0[1]), ld(L.r[2]) - ld(L.r0[2]));
-    const B du = norm(ld(L.u[0]) - ld(L.u0[0]), ld(L.u[1]) - ld(L.u0[1]), ld(L.u[2]) - ld(L.u0[2]));
-    const B room = B(P.skin) - dr - B(P.half_axis) * du;
-    const B budget = B(0.9) * xsimd::select(room < min_clearance, room, min_clearance);
-    B speed = norm(ld(L.v[0]), ld(L.v[1]), ld(L.v[2])) +
-              B(P.half_axis) * norm(ld(L.w[0]), ld(L.w[1]), ld(L.w[2]));
-    const double g = P.gravity_abs;
-    speed = speed + B(g * P.dt);
-    B tau;
-    if (g > 0)
-      tau = B(2.0) * budget / (speed + xsimd::sqrt(speed * speed + B(2.0 * g) * budget));
-    else
-      tau = xsimd::select(speed > zero, budget / speed, B(1e6));
-    B q = tau / B(P.dt);
-    q = xsimd::select(B(1e6) < q, B(1e6), q);
-    const B steps = xsimd::trunc(q) - B(1.0);  // static_cast<int64_t>: q >= 0 here
-    const B planned = xsimd::select(budget > zero, xsimd::select(steps > zero, steps, zero), zero);
-    st(L.free_steps, xsimd::select(m, planned, ld(L.free_steps)));
+  // Time [T] until a gap (>= 0, margin included) can close when it shrinks at most at `speed`
+  // and gravity adds g t^2 / 2: RodIntegrator::plan_free_flight's tau.
+  static double tau_isotropic(double gap, double speed, double g) {
+    if (g > 0) return 2.0 * gap / (speed + std::sqrt(speed * speed + 2.0 * g * gap));
+    return speed > 0 ? gap / speed : 1e6;
+  }
+
+  // Free flight of lane l (no contact at this evaluation): how many steps no contact can begin.
+  // RodIntegrator::plan_free_flight bounds every candidate by the nearest one's clearance and
+  // the largest speed of any constituent, |v| + h |omega|. Here each candidate that could bind
+  // also gets a directional bound, per constituent k: |x_k(t) - X| >= d_k + (x_k(t) -
+  // x_k(0)).n_k (Cauchy-Schwarz, n_k the unit vector from X to x_k), and x_k moves by v t - g
+  // t^2/2 z (the half-step lag: g dt) and at most |s_k| |omega| t by the rotation, so
+  //   |x_k(t) - X| - reach >= gap_k + (v.n_k - |s_k| |omega| - g dt) t - g t^2 / 2.
+  // The larger of the two bounds holds. A rod leaving a contact moves away from that sphere:
+  // the isotropic bound would replan every few steps, this one lets it fly. Only the number of
+  // skipped contact searches changes: every step is bitwise the step the scalar path takes
+  // (free steps are full steps without contacts; the candidate list is exact either way and its
+  // order does not depend on where it was built). Scalar, lane by lane: usually one lane plans,
+  // and a vector of square roots and divisions for one lane costs more than the scalar ones.
+  static double plan_free_flight(const RodLanes& L, const LaneParams& P, int l) {
+    auto norm = [](double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); };
+    const double rx = L.r[0][l], ry = L.r[1][l], rz = L.r[2][l];
+    const double ux = L.u[0][l], uy = L.u[1][l], uz = L.u[2][l];
+    const double vx = L.v[0][l], vy = L.v[1][l], vz = L.v[2][l];
+    const double dr = norm(rx - L.r0[0][l], ry - L.r0[1][l], rz - L.r0[2][l]);
+    const double du = norm(ux - L.u0[0][l], uy - L.u0[1][l], uz - L.u0[2][l]);
+    const double h = P.half_axis, g = P.gravity_abs, g_dt = g * P.dt;
+    const double spin = norm(L.w[0][l], L.w[1][l], L.w[2][l]);
+    const double speed = norm(vx, vy, vz) + h * spin + g_dt;
+    // Spheres outside the list: skin - (|dr| + h |du|) away, isotropic (0.9: round-off margin).
+    const double room = P.skin - dr - h * du;
+    double tau = room > 0 ? tau_isotropic(0.9 * room, speed, g) : 0.0;
+    // A sphere (constituent) can only lower tau if it is nearer than reach + `extra`, the gap
+    // the isotropic bound closes in tau: the tests below need no square root or division.
+    auto extra_of = [&](double t) { return (speed * t + 0.5 * g * t * t) / 0.9; };
+    double extra = extra_of(tau);
+    const int nc = static_cast<int>(L.n_cand[l]);
+    for (int i = 0; i < nc && tau > 0; ++i) {
+      const std::size_t o = static_cast<std::size_t>(i) * kMaxLanes + l;
+      const double dx = L.cx[o] - rx, dy = L.cy[o] - ry, dz = L.cz[o] - rz;
+      const double reach = L.reach[o];
+      const double t0 = dx * ux + dy * uy + dz * uz;
+      const double t = t0 < -h ? -h : (h < t0 ? h : t0);
+      const double px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
+      const double p2 = px * px + py * py + pz * pz;
+      const double lim = reach + extra, lim2 = lim * lim;
+      if (!(p2 < lim2)) continue;
+      const double clearance = std::sqrt(p2) - reach;
+      const double tau_iso = clearance > 0 ? tau_isotropic(0.9 * clearance, speed, g) : 0.0;
+      double tau_dir = 1e300;  // over the constituents near enough to matter (others: >= tau)
+      for (int k = 0; k < P.n; ++k) {
+        const double s = P.s_k[k];
+        const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
+        const double d2 = ex * ex + ey * ey + ez * ez;
+        if (!(d2 < lim2)) continue;
+        const double d = std::sqrt(d2);
+        const double gap = 0.9 * (d - reach);
+        double tk = 0.0;
+        if (gap > 0) {
+          const double a = (vx * ex + vy * ey + vz * ez) / d - std::fabs(s) * spin - g_dt;
+          if (g > 0) {
+            const double root = std::sqrt(a * a + 2.0 * g * gap);
+            tk = a > 0 ? (a + root) / g : 2.0 * gap / (root - a);
+          } else {
+            tk = a < 0 ? gap / -a : 1e300;
+          }
+        }
+        tau_dir = tk < tau_dir ? tk : tau_dir;
+      }
+      const double tau_i = tau_dir > tau_iso ? tau_dir : tau_iso;
+      if (tau_i < tau) {
+        tau = tau_i;
+        extra = extra_of(tau);
+      }
+    }
+    const double q = tau / P.dt;
+    const std::int64_t steps = static_cast<std::int64_t>(1e6 < q ? 1e6 : q) - 1;  // as there
+    return steps > 0 ? static_cast<double>(steps) : 0.0;
   }
 
   // The constituents that can touch the sphere of a slot, for the lanes of m: d^2 = perp^2 +
@@ -134,19 +187,20 @@ struct LaneStep {
   // side (far above round-off), so no skipped constituent could have passed `d2 < reach2`.
   // Skipping changes nothing but the work: the others are tested exactly as compute_forces does.
   static void constituent_range(const LaneParams& P, const M& m, const B& dx, const B& dy,
-                                const B& dz, const B& t0, const B& reach2, int& k_lo,
-                                int& k_hi) {
-    const B perp2 = dx * dx + dy * dy + dz * dz - t0 * t0;
-    const B w2 = reach2 - perp2;
-    const B w = xsimd::sqrt(xsimd::select(w2 > B(0.0), w2, B(0.0)));
-    const B inv_pitch(1.0 / P.pitch), s0(P.s_k[0]);
-    alignas(64) double lo[kMaxLanes], hi[kMaxLanes];
-    st(lo, xsimd::select(m, (t0 - w - s0) * inv_pitch, B(1e9)));
-    st(hi, xsimd::select(m, (t0 + w - s0) * inv_pitch, B(-1e9)));
+                                const B& dz, const B& t0, const B& reach2, int& k_lo, int& k_hi) {
+    // Scalar square roots, lane by lane: usually one lane touches.
+    alignas(64) double w2[kMaxLanes], c[kMaxLanes], on[kMaxLanes];
+    st(w2, reach2 - (dx * dx + dy * dy + dz * dz - t0 * t0));
+    st(c, t0);
+    st(on, xsimd::select(m, B(1.0), B(0.0)));
+    const double inv_pitch = 1.0 / P.pitch;
     double a = 1e9, b = -1e9;
     for (int l = 0; l < W; ++l) {
-      a = lo[l] < a ? lo[l] : a;
-      b = hi[l] > b ? hi[l] : b;
+      if (on[l] == 0.0) continue;
+      const double w = w2[l] > 0 ? std::sqrt(w2[l]) : 0.0;
+      const double lo = (c[l] - w - P.s_k[0]) * inv_pitch, hi = (c[l] + w - P.s_k[0]) * inv_pitch;
+      a = lo < a ? lo : a;
+      b = hi > b ? hi : b;
     }
     a = std::floor(a) - 1.0;
     b = std::ceil(b) + 1.0;
@@ -154,7 +208,15 @@ struct LaneStep {
     k_hi = b < P.n - 1.0 ? static_cast<int>(b) : P.n - 1;
   }
 
-  // RodIntegrator::compute_forces for the lanes of e, then the rest of full_step after it.
+  // The slots the lanes of m use (the block's largest list is padding for the others).
+  static int slots_of(const RodLanes& L, const M& m) {
+    alignas(64) double nc[kMaxLanes];
+    st(nc, xsimd::select(m, ld(L.n_cand), B(0.0)));
+    double most = 0;
+    for (int l = 0; l < W; ++l) most = nc[l] > most ? nc[l] : most;
+    return static_cast<int>(most);
+  }
+
   static void evaluate(RodLanes& L, const LaneParams& P, const M& e) {
     const B zero(0.0);
     B Fx = zero, Fy = zero, Fz = zero, Tx = zero, Ty = zero, Tz = zero;
@@ -165,8 +227,8 @@ struct LaneStep {
     const B wx = ld(L.w[0]), wy = ld(L.w[1]), wz = ld(L.w[2]);
     const B h(P.half_axis), mh(-P.half_axis);
     const B k_n(P.k_n), gamma_n(P.gamma_n);
-    B min_clear2(1e300), min_reach2 = zero, min_reach = zero;
-    for (int i = 0; i < L.slots; ++i) {
+    const int slots = slots_of(L, e);
+    for (int i = 0; i < slots; ++i) {
       const std::size_t o = static_cast<std::size_t>(i) * kMaxLanes;
       const B dx = ld(L.cx + o) - rx, dy = ld(L.cy + o) - ry, dz = ld(L.cz + o) - rz;
       const B reach2 = ld(L.reach2 + o);
@@ -174,11 +236,7 @@ struct LaneStep {
       const B t = xsimd::select(t0 < mh, mh, xsimd::select(h < t0, h, t0));  // std::clamp
       const B px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
       const B clear2 = px * px + py * py + pz * pz - reach2;
-      const M nearer = clear2 < min_clear2;
-      min_clear2 = xsimd::select(nearer, clear2, min_clear2);
-      min_reach2 = xsimd::select(nearer, reach2, min_reach2);
       const B reach = ld(L.reach + o);
-      min_reach = xsimd::select(nearer, reach, min_reach);
       const M touch = e & !(clear2 >= zero);  // compute_forces: `continue` when >= 0
       if (!xsimd::any(touch)) continue;
       int k_lo = 0, k_hi = P.n - 1;
@@ -222,10 +280,10 @@ struct LaneStep {
     const M contact = e & (cnt > zero);
     const M free = e & !(cnt > zero);
     if (P.skip_free_flight && xsimd::any(free)) {
-      // Clearance of the nearest candidate: sqrt(d^2) - reach, with d^2 = clear2 + reach^2.
-      const B clearance = xsimd::select(ld(L.n_cand) > zero,
-                                        xsimd::sqrt(min_clear2 + min_reach2) - min_reach, B(1e300));
-      plan_free_flight(L, P, free, clearance);
+      alignas(64) double fr[kMaxLanes];
+      st(fr, xsimd::select(free, B(1.0), zero));
+      for (int l = 0; l < W; ++l)
+        if (fr[l] != 0.0) L.free_steps[l] = plan_free_flight(L, P, l);
     }
     if (xsimd::any(contact)) {
       kick(L, P, contact);
@@ -365,9 +423,9 @@ struct LaneStep {
 }  // namespace rodperc
 
 // The entry point of one instruction set: rod_block_<isa>.cpp is this line.
-#define RODPERC_LANE_KERNEL(isa, arch)                                                   \
-  namespace rodperc {                                                                     \
-  LaneKernel lane_kernel_##isa() {                                                        \
-    return {LaneStep<xsimd::arch>::W, &LaneStep<xsimd::arch>::run, #isa};                 \
-  }                                                                                       \
+#define RODPERC_LANE_KERNEL(isa, arch)                                    \
+  namespace rodperc {                                                     \
+  LaneKernel lane_kernel_##isa() {                                        \
+    return {LaneStep<xsimd::arch>::W, &LaneStep<xsimd::arch>::run, #isa}; \
+  }                                                                       \
   }

@@ -31,8 +31,8 @@ struct alignas(64) RodLanes {
   double active[kMaxLanes];                   // 1: the lane holds a rod
   double bin_sum[kMaxLanes];                  // TrapDetector::bin_sum of the lane's rod
   double entered[kMaxLanes];                  // 1: the centre has been below z = 0
-  std::int64_t entry_iter[kMaxLanes];  // plain run: its step (1..k) of the entry, 0 if none
-  std::uint32_t failed = 0;            // lanes with a runaway overlap in the last step
+  std::int64_t entry_iter[kMaxLanes];         // plain run: its step (1..k) of the entry, 0 if none
+  std::uint32_t failed = 0;                   // lanes with a runaway overlap in the last step
   // Candidates, slot-major: slot i of lane l at [i * kMaxLanes + l]; `slots` slots in use (the
   // largest list of the block), padding far away (never in reach, never the nearest).
   double *cx = nullptr, *cy = nullptr, *cz = nullptr, *reach = nullptr, *reach2 = nullptr;

@@ -135,8 +135,7 @@ std::int64_t RodRun::plain_steps() const {
 }
 
 void RodRun::advance_plain(std::int64_t k, std::int64_t entry_iter) {
-  if (entry_iter > 0)
-    rr_->entry_time_T = static_cast<double>(step_ + entry_iter) * task_.g->dt_T;
+  if (entry_iter > 0) rr_->entry_time_T = static_cast<double>(step_ + entry_iter) * task_.g->dt_T;
   td_.advance_within_bin(k);
   to_sample_ -= k;
   to_tick_ -= k;
@@ -151,8 +150,8 @@ void RodRun::after_step(const RodIntegrator& integ, bool ok) {
   if (!ok) {
     failed_ = true;
     std::ostringstream os;
-    os << "rod " << rod_ << " at t = " << static_cast<double>(step) * dt
-       << " T: runaway overlap " << integ.max_overlap_d_L() / g.d_S_d_L
+    os << "rod " << rod_ << " at t = " << static_cast<double>(step) * dt << " T: runaway overlap "
+       << integ.max_overlap_d_L() / g.d_S_d_L
        << " d_S exceeds max_overlap_fraction = " << rp.max_overlap_fraction
        << " (time step too large or forces non-physical)";
     why_ = os.str();
@@ -245,8 +244,7 @@ double RodRun::finish(const RodIntegrator& integ) {
 }
 
 void RodRun::commit(double t_arrest_T) {
-  perc_.commit_before(t_arrest_T, task_.in->seed, rod_, task_.res->perc,
-                      task_.res->contact_points);
+  perc_.commit_before(t_arrest_T, task_.in->seed, rod_, task_.res->perc, task_.res->contact_points);
 }
 
 }  // namespace rodperc
