@@ -44,13 +44,18 @@ RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const Dyna
   p.half_axis = ri.half_axis_;
   p.skin = ri.p_.skin_d_L;
   p.max_overlap = ri.p_.max_overlap_d_L;
+  double max_d = 0;
+  for (double d : grid.bed().d) max_d = std::max(max_d, d);
+  p.max_reach = 0.5 * (ri.d_S_ + max_d);
   p.k_n = ri.p_.law.k_n;
   p.gamma_n = ri.p_.law.gamma_n;
   p.clip_attractive = ri.p_.law.clip_attractive;
   p.skip_free_flight = ri.p_.skip_free_flight;
   p.n = ri.n_;
   for (int k = 0; k < ri.n_; ++k) p.s_k[k] = ri.s_k_[k];
-  if (ri.n_ >= kMinConstituentsToSkip) {
+  // Measured (bench/RESULTS.md, n = 11): the skip saves time with 2 and 4 lanes and costs time
+  // with 8, where the ranges of more touching lanes are merged and the scalar reduction grows.
+  if (ri.n_ >= kMinConstituentsToSkip && kernel_.width <= 4) {
     const double pitch = (p.s_k[p.n - 1] - p.s_k[0]) / (p.n - 1);
     bool uniform = pitch > 0;
     for (int k = 1; k < p.n; ++k)

@@ -138,17 +138,48 @@ struct LaneStep {
     // the isotropic bound closes in tau: the tests below need no square root or division.
     auto extra_of = [&](double t) { return (speed * t + 0.5 * g * t * t) / 0.9; };
     double extra = extra_of(tau);
+    // Nearest candidates first (capsule distance^2 from the axis segment): once one is beyond
+    // reach + extra, so are the rest, and extra only shrinks as tau does.
     const int nc = static_cast<int>(L.n_cand[l]);
-    for (int i = 0; i < nc && tau > 0; ++i) {
+    constexpr int kSorted = 64;
+    double p2s[kSorted];
+    int order[kSorted];
+    const int ns = nc < kSorted ? nc : kSorted;
+    for (int i = 0; i < nc; ++i) {
       const std::size_t o = static_cast<std::size_t>(i) * kMaxLanes + l;
       const double dx = L.cx[o] - rx, dy = L.cy[o] - ry, dz = L.cz[o] - rz;
-      const double reach = L.reach[o];
       const double t0 = dx * ux + dy * uy + dz * uz;
       const double t = t0 < -h ? -h : (h < t0 ? h : t0);
       const double px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
       const double p2 = px * px + py * py + pz * pz;
+      if (i >= kSorted) {  // beyond the sorted ones: bounded isotropically here
+        const double c = std::sqrt(p2) - L.reach[o];
+        const double ti = c > 0 ? tau_isotropic(0.9 * c, speed, g) : 0.0;
+        tau = ti < tau ? ti : tau;
+        continue;
+      }
+      int j = i;  // insertion sort: a few candidates
+      for (; j > 0 && p2s[j - 1] > p2; --j) {
+        p2s[j] = p2s[j - 1];
+        order[j] = order[j - 1];
+      }
+      p2s[j] = p2;
+      order[j] = i;
+    }
+    extra = extra_of(tau);
+    for (int r = 0; r < ns && tau > 0; ++r) {
+      const int i = order[r];
+      const std::size_t o = static_cast<std::size_t>(i) * kMaxLanes + l;
+      const double dx = L.cx[o] - rx, dy = L.cy[o] - ry, dz = L.cz[o] - rz;
+      const double reach = L.reach[o];
+      const double p2 = p2s[r];
       const double lim = reach + extra, lim2 = lim * lim;
-      if (!(p2 < lim2)) continue;
+      if (!(p2 < lim2)) {
+        // Sorted by p2, but reach differs between spheres: stop only once no larger reach
+        // could bring a later one within reach + extra.
+        if (!(p2 < (P.max_reach + extra) * (P.max_reach + extra))) break;
+        continue;
+      }
       const double clearance = std::sqrt(p2) - reach;
       const double tau_iso = clearance > 0 ? tau_isotropic(0.9 * clearance, speed, g) : 0.0;
       double tau_dir = 1e300;  // over the constituents near enough to matter (others: >= tau)
@@ -269,14 +300,16 @@ struct LaneStep {
         max_alpha = xsimd::select(m & (max_alpha < alpha), alpha, max_alpha);
       }
     }
-    st(L.F[0], xsimd::select(e, Fx, ld(L.F[0])));
-    st(L.F[1], xsimd::select(e, Fy, ld(L.F[1])));
-    st(L.F[2], xsimd::select(e, Fz, ld(L.F[2])));
-    st(L.T[0], xsimd::select(e, Tx, ld(L.T[0])));
-    st(L.T[1], xsimd::select(e, Ty, ld(L.T[1])));
-    st(L.T[2], xsimd::select(e, Tz, ld(L.T[2])));
-    st(L.contacts, xsimd::select(e, cnt, ld(L.contacts)));
-    st(L.max_alpha, xsimd::select(e, max_alpha, ld(L.max_alpha)));
+    // A lane outside e is in free flight or empty: its last evaluation had no contact, so its
+    // F, T, contacts and max_alpha are +0, as the sums left untouched by the masks here.
+    st(L.F[0], Fx);
+    st(L.F[1], Fy);
+    st(L.F[2], Fz);
+    st(L.T[0], Tx);
+    st(L.T[1], Ty);
+    st(L.T[2], Tz);
+    st(L.contacts, cnt);
+    st(L.max_alpha, max_alpha);
     const M contact = e & (cnt > zero);
     const M free = e & !(cnt > zero);
     if (P.skip_free_flight && xsimd::any(free)) {
@@ -316,7 +349,7 @@ struct LaneStep {
     const B wx = ld(L.w[0]), wy = ld(L.w[1]), wz = ld(L.w[2]);
     const B rc = ld(L.rot_c), rs = ld(L.rot_s);
     const M turning = ld(L.rot_w2) > zero;
-    const bool any_turning = xsimd::any(turning);
+    const bool any_turning = xsimd::any(turning), all_turning = xsimd::all(turning);
     const M act = ld(L.active) != zero;
     B bin = ld(L.bin_sum);
     M outside = act & (ld(L.entered) == zero);
@@ -325,7 +358,18 @@ struct LaneStep {
       rx = rx + dt * vx;
       ry = ry + dt * vy;
       rz = rz + dt * vz;
-      if (any_turning) {  // rotate_axis
+      if (all_turning) {  // rotate_axis, every lane
+        const B cx = wy * uz - wz * uy;
+        const B cy = wz * ux - wx * uz;
+        const B cz = wx * uy - wy * ux;
+        const B nx = ux * rc + cx * rs;
+        const B ny = uy * rc + cy * rs;
+        const B nz = uz * rc + cz * rs;
+        const B q = B(0.5) * (B(3.0) - (nx * nx + ny * ny + nz * nz));
+        ux = nx * q;
+        uy = ny * q;
+        uz = nz * q;
+      } else if (any_turning) {  // rotate_axis
         const B cx = wy * uz - wz * uy;
         const B cy = wz * ux - wx * uz;
         const B cz = wx * uy - wy * ux;

@@ -43,6 +43,7 @@ struct alignas(64) RodLanes {
 struct LaneParams {
   double dt = 0, hm = 0, hi = 0, half_g_dt = 0, gravity_abs = 0;
   double half_axis = 0, skin = 0, max_overlap = 0;
+  double max_reach = 0;  // largest (d_S + d_j) / 2 of the bed
   double k_n = 0, gamma_n = 0;
   bool clip_attractive = false, skip_free_flight = true;
   int n = 0;
