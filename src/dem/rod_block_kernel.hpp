@@ -326,7 +326,8 @@ struct LaneStep {
       st(L.w[0], xsimd::select(contact, nwx - wu * ux, nwx));
       st(L.w[1], xsimd::select(contact, nwy - wu * uy, nwy));
       st(L.w[2], xsimd::select(contact, nwz - wu * uz, nwz));
-      update_rotation(L, P, contact);
+      // full_step also caches omega's rotation coefficients here; nothing reads them: a lane
+      // with contacts takes the first half kick of its next step, which computes them again.
     }
     // full_step's return value: max_alpha <= max_overlap.
     const M runaway = e & !(max_alpha <= B(P.max_overlap));
