@@ -239,6 +239,31 @@ struct LaneStep {
     k_hi = b < P.n - 1.0 ? static_cast<int>(b) : P.n - 1;
   }
 
+  // d = sqrt(d2), inv_d = 1 / d on the lanes of m. With 8 lanes a contact is usually one lane's,
+  // and a 512-bit square root and division wait far longer than scalar ones (measured, n = 11):
+  // then the lane's values are computed in scalar code and broadcast (the same IEEE results).
+  static void root_and_inverse(const M& m, const B& d2, B& d, B& inv_d) {
+    if constexpr (W == 8) {
+      alignas(64) double on[kMaxLanes], x[kMaxLanes];
+      st(on, xsimd::select(m, B(1.0), B(0.0)));
+      int n = 0, lane = 0;
+      for (int l = 0; l < W; ++l)
+        if (on[l] != 0.0) {
+          ++n;
+          lane = l;
+        }
+      if (n == 1) {
+        st(x, d2);
+        const double dl = std::sqrt(x[lane]);
+        d = B(dl);
+        inv_d = B(1.0 / dl);
+        return;
+      }
+    }
+    d = xsimd::sqrt(d2);
+    inv_d = B(1.0) / d;
+  }
+
   // The slots the lanes of m use (the block's largest list is padding for the others).
   static int slots_of(const RodLanes& L, const M& m) {
     alignas(64) double nc[kMaxLanes];
@@ -278,8 +303,8 @@ struct LaneStep {
         const B d2 = ex * ex + ey * ey + ez * ez;
         const M m = touch & !(d2 >= reach2);
         if (!xsimd::any(m)) continue;
-        const B d = xsimd::sqrt(d2);
-        const B inv_d = B(1.0) / d;
+        B d, inv_d;
+        root_and_inverse(m, d2, d, inv_d);
         const B nx = ex * inv_d, ny = ey * inv_d, nz = ez * inv_d;
         const B alpha = reach - d;
         const B ax = s * ux, ay = s * uy, az = s * uz;
