@@ -50,8 +50,8 @@ void expect_same_rods(const TaskResult& a, const TaskResult& b, int from = 0, in
   const std::size_t ns = static_cast<std::size_t>(a.n_samples);
   for (int i = from; i < n; ++i) {
     EXPECT_TRUE(same_rod(a.rods[i], b.rods[i - offset_b])) << "rod " << i;
-    for (const auto p : {&TaskResult::traj_z_d_L, &TaskResult::traj_theta_deg,
-                         &TaskResult::traj_vz_V}) {
+    for (const auto p :
+         {&TaskResult::traj_z_d_L, &TaskResult::traj_theta_deg, &TaskResult::traj_vz_V}) {
       const float* x = (a.*p).data() + i * ns;
       const float* y = (b.*p).data() + (i - offset_b) * ns;
       EXPECT_EQ(std::memcmp(x, y, ns * sizeof(float)), 0) << "trajectory of rod " << i;

@@ -379,6 +379,8 @@ struct LaneStep {
     const M act = ld(L.active) != zero;
     B bin = ld(L.bin_sum);
     M outside = act & (ld(L.entered) == zero);
+    const bool all_active = xsimd::all(act);
+    bool any_outside = xsimd::any(outside);
     for (std::int64_t i = 0; i < j; ++i) {
       vz = vz - hg;
       rx = rx + dt * vx;
@@ -409,7 +411,8 @@ struct LaneStep {
       }
       vz = vz - hg;
       if (!plain) continue;
-      bin = xsimd::select(act, bin + xsimd::abs(vz), bin);
+      bin = all_active ? bin + xsimd::abs(vz) : xsimd::select(act, bin + xsimd::abs(vz), bin);
+      if (!any_outside) continue;
       const M entry = outside & (rz < zero);
       if (xsimd::any(entry)) {
         alignas(64) double b[kMaxLanes];
@@ -420,6 +423,7 @@ struct LaneStep {
             L.entry_iter[l] = it0 + i;
           }
         outside = outside & !entry;
+        any_outside = xsimd::any(outside);
       }
     }
     st(L.r[0], rx);
@@ -439,11 +443,11 @@ struct LaneStep {
     for (std::int64_t it = 1; it <= k; ++it) {
       // Every lane in free flight for the next j steps: the tight loop.
       const B fs_all = ld(L.free_steps);
-      alignas(64) double fsl[kMaxLanes];
-      st(fsl, fs_all);
-      double j = static_cast<double>(k - it + 1);
-      for (int l = 0; l < W; ++l) j = fsl[l] < j ? fsl[l] : j;  // empty lanes: kNeverFree
-      if (j >= 1.0) {
+      if (xsimd::all(fs_all >= one)) {
+        alignas(64) double fsl[kMaxLanes];
+        st(fsl, fs_all);
+        double j = static_cast<double>(k - it + 1);
+        for (int l = 0; l < W; ++l) j = fsl[l] < j ? fsl[l] : j;  // empty lanes: kNeverFree
         const auto n = static_cast<std::int64_t>(j);
         free_stretch(L, P, it, n, plain);
         it += n - 1;
