@@ -22,6 +22,20 @@ struct LaneStep {
   static constexpr int W = static_cast<int>(B::size);
   static_assert(W <= kMaxLanes);
 
+  // Bit l set: lane l of m (movemask, or the AVX-512 mask register itself).
+  static unsigned lane_bits(const M& m) {
+    if constexpr (W == 8)
+      return static_cast<unsigned>(m.data);
+    else if constexpr (W == 4)
+      return static_cast<unsigned>(_mm256_movemask_pd(m.data));
+    else
+      return static_cast<unsigned>(_mm_movemask_pd(m.data));
+  }
+  template <class F>
+  static void for_each_lane(unsigned bits, F&& f) {
+    for (; bits; bits &= bits - 1) f(__builtin_ctz(bits));
+  }
+
   static B ld(const double* p) { return B::load_aligned(p); }
   static void st(double* p, const B& x) { x.store_aligned(p); }
 
@@ -36,16 +50,11 @@ struct LaneStep {
     st(L.rot_c, xsimd::select(m, c, ld(L.rot_c)));
     st(L.rot_s, xsimd::select(m, s, ld(L.rot_s)));
     const M big = m & !(a2 < B(1e-4));
-    if (xsimd::any(big)) {
-      alignas(64) double b[kMaxLanes];
-      st(b, xsimd::select(big, one, B(0.0)));
-      for (int l = 0; l < W; ++l) {
-        if (b[l] == 0.0) continue;
-        const double wn = std::sqrt(L.rot_w2[l]);
-        L.rot_c[l] = std::cos(wn * P.dt);
-        L.rot_s[l] = std::sin(wn * P.dt) / wn;
-      }
-    }
+    for_each_lane(lane_bits(big), [&](int l) {
+      const double wn = std::sqrt(L.rot_w2[l]);
+      L.rot_c[l] = std::cos(wn * P.dt);
+      L.rot_s[l] = std::sin(wn * P.dt) / wn;
+    });
   }
 
   // v += hm F, w += hi T on the lanes of m, then omega's rotation coefficients (full_step).
@@ -94,11 +103,7 @@ struct LaneStep {
     const B h(P.half_axis);
     const M need = e & ((dr0 * dr0 + dr1 * dr1 + dr2 * dr2 > lim2) |
                         (h * h * (du0 * du0 + du1 * du1 + du2 * du2) > lim2));
-    if (!xsimd::any(need)) return;
-    alignas(64) double b[kMaxLanes];
-    st(b, xsimd::select(need, B(1.0), B(0.0)));
-    for (int l = 0; l < W; ++l)
-      if (b[l] != 0.0) P.rebuild(P.ctx, l);
+    for_each_lane(lane_bits(need), [&](int l) { P.rebuild(P.ctx, l); });
   }
 
   // Time [T] until a gap (>= 0, margin included) can close when it shrinks at most at `speed`
@@ -220,19 +225,17 @@ struct LaneStep {
   static void constituent_range(const LaneParams& P, const M& m, const B& dx, const B& dy,
                                 const B& dz, const B& t0, const B& reach2, int& k_lo, int& k_hi) {
     // Scalar square roots, lane by lane: usually one lane touches.
-    alignas(64) double w2[kMaxLanes], c[kMaxLanes], on[kMaxLanes];
+    alignas(64) double w2[kMaxLanes], c[kMaxLanes];
     st(w2, reach2 - (dx * dx + dy * dy + dz * dz - t0 * t0));
     st(c, t0);
-    st(on, xsimd::select(m, B(1.0), B(0.0)));
     const double inv_pitch = 1.0 / P.pitch;
     double a = 1e9, b = -1e9;
-    for (int l = 0; l < W; ++l) {
-      if (on[l] == 0.0) continue;
+    for_each_lane(lane_bits(m), [&](int l) {
       const double w = w2[l] > 0 ? std::sqrt(w2[l]) : 0.0;
       const double lo = (c[l] - w - P.s_k[0]) * inv_pitch, hi = (c[l] + w - P.s_k[0]) * inv_pitch;
       a = lo < a ? lo : a;
       b = hi > b ? hi : b;
-    }
+    });
     a = std::floor(a) - 1.0;
     b = std::ceil(b) + 1.0;
     k_lo = a > 0.0 ? static_cast<int>(a) : 0;
@@ -244,17 +247,11 @@ struct LaneStep {
   // then the lane's values are computed in scalar code and broadcast (the same IEEE results).
   static void root_and_inverse(const M& m, const B& d2, B& d, B& inv_d) {
     if constexpr (W == 8) {
-      alignas(64) double on[kMaxLanes], x[kMaxLanes];
-      st(on, xsimd::select(m, B(1.0), B(0.0)));
-      int n = 0, lane = 0;
-      for (int l = 0; l < W; ++l)
-        if (on[l] != 0.0) {
-          ++n;
-          lane = l;
-        }
-      if (n == 1) {
+      const unsigned bits = lane_bits(m);
+      if ((bits & (bits - 1)) == 0) {
+        alignas(64) double x[kMaxLanes];
         st(x, d2);
-        const double dl = std::sqrt(x[lane]);
+        const double dl = std::sqrt(x[__builtin_ctz(bits)]);
         d = B(dl);
         inv_d = B(1.0 / dl);
         return;
@@ -266,10 +263,8 @@ struct LaneStep {
 
   // The slots the lanes of m use (the block's largest list is padding for the others).
   static int slots_of(const RodLanes& L, const M& m) {
-    alignas(64) double nc[kMaxLanes];
-    st(nc, xsimd::select(m, ld(L.n_cand), B(0.0)));
     double most = 0;
-    for (int l = 0; l < W; ++l) most = nc[l] > most ? nc[l] : most;
+    for_each_lane(lane_bits(m), [&](int l) { most = L.n_cand[l] > most ? L.n_cand[l] : most; });
     return static_cast<int>(most);
   }
 
@@ -337,12 +332,8 @@ struct LaneStep {
     st(L.max_alpha, max_alpha);
     const M contact = e & (cnt > zero);
     const M free = e & !(cnt > zero);
-    if (P.skip_free_flight && xsimd::any(free)) {
-      alignas(64) double fr[kMaxLanes];
-      st(fr, xsimd::select(free, B(1.0), zero));
-      for (int l = 0; l < W; ++l)
-        if (fr[l] != 0.0) L.free_steps[l] = plan_free_flight(L, P, l);
-    }
+    if (P.skip_free_flight)
+      for_each_lane(lane_bits(free), [&](int l) { L.free_steps[l] = plan_free_flight(L, P, l); });
     if (xsimd::any(contact)) {
       kick(L, P, contact);
       // Keep omega perpendicular to u (full_step).
@@ -356,12 +347,7 @@ struct LaneStep {
     }
     // full_step's return value: max_alpha <= max_overlap.
     const M runaway = e & !(max_alpha <= B(P.max_overlap));
-    if (xsimd::any(runaway)) {
-      alignas(64) double b[kMaxLanes];
-      st(b, xsimd::select(runaway, B(1.0), zero));
-      for (int l = 0; l < W; ++l)
-        if (b[l] != 0.0) L.failed |= 1u << l;
-    }
+    L.failed |= lane_bits(runaway);
   }
 
   // j steps in which every lane is in free flight (free_step), the state in registers.
