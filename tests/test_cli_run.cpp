@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -157,6 +158,31 @@ TEST(CliRun, FrictionParametersReachTheStore) {
   EXPECT_EQ(q.input.run.kt_ratio, 2.0 / 7.0);
   EXPECT_EQ(q.input.run.gammat_ratio, 0.5);
   EXPECT_NE(f.info().tasks[0].id, n.info().tasks[0].id);
+}
+
+TEST(CliRun, DemPathIsRecordedAndGivesTheSameResults) {
+  // --dem-path (issue 12): the SIMD path (default) and the scalar reference give bitwise the
+  // same store data; /tasks/dem_lanes says which ran; the task id does not depend on it.
+  const std::string common =
+      "run --R 7 --Lstar 0.43 --n 5 --seed 1 --rods 11 --t-end 3 --quiet --bed '" + bed_file() +
+      "' --out ";
+  ASSERT_EQ(cli(common + p("simd.h5")).code, 0);
+  ASSERT_EQ(cli(common + p("scalar.h5") + " --dem-path scalar").code, 0);
+  rodperc::store::StoreReader a((dir() / "simd.h5").string());
+  rodperc::store::StoreReader b((dir() / "scalar.h5").string());
+  const rodperc::TaskResult v = a.read_task(0), s = b.read_task(0);
+  EXPECT_GT(v.dem_lanes, 0);
+  EXPECT_EQ(s.dem_lanes, 0);
+  ASSERT_EQ(v.rods.size(), s.rods.size());
+  for (std::size_t i = 0; i < v.rods.size(); ++i)
+    EXPECT_EQ(std::memcmp(&v.rods[i], &s.rods[i], sizeof(rodperc::RodResult)), 0) << i;
+  EXPECT_EQ(v.traj_z_d_L, s.traj_z_d_L);
+  EXPECT_EQ(v.traj_vz_V, s.traj_vz_V);
+  EXPECT_EQ(v.contact_points, s.contact_points);
+  EXPECT_EQ(a.info().tasks[0].id, b.info().tasks[0].id);
+  const Out bad = cli(common + p("bad.h5") + " --dem-path vector");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--dem-path"), std::string::npos) << bad.err;
 }
 
 TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {

@@ -15,6 +15,7 @@
 #include "campaign/resources.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/dem_path_option.hpp"
 #include "cli/output_guard.hpp"
 #include "core/error.hpp"
 #include "dem/percolation_run.hpp"
@@ -81,10 +82,6 @@ Args run_args() {
               "0")
       .option("--kt-ratio", "K", "tangential stiffness k_t / k_n (with --mu > 0)", "2/7")
       .option("--gammat-ratio", "G", "tangential damping gamma_t / gamma_n (with --mu > 0)", "0.5")
-      .option("--dem-path", "simd|scalar",
-              "integrate several rods per vector register, or rod after rod (the reference); "
-              "bitwise the same results, recorded in /tasks/dem_lanes; friction runs scalar",
-              "simd")
       .option("--k-n", "DYN_CM", "normal spring constant [dyn/cm]", "1e5")
       .option("--gamma-n", "G_S", "normal dashpot [g/s]", "0.47")
       .option("--out", "FILE", "the store to write (HDF5); an existing file needs --force")
@@ -95,6 +92,7 @@ Args run_args() {
           "--out),\n"
           "4 the task failed numerically (recorded in --out as failed, with its reason and no "
           "data)");
+  add_dem_path_option(a);
   return a;
 }
 
@@ -165,10 +163,7 @@ int cmd_run(const std::vector<std::string>& argv) {
   if (!(in.run.gammat_ratio >= 0 && in.run.gammat_ratio <= 100))
     a.fail("--gammat-ratio = " + a.str("--gammat-ratio") +
            " is invalid: need 0 <= gamma_t/gamma_n <= 100");
-  const std::string dem_path = a.str("--dem-path", "simd");
-  if (dem_path != "simd" && dem_path != "scalar")
-    a.fail("--dem-path = " + dem_path + " is invalid: use simd or scalar");
-  in.dem_path = dem_path == "simd" ? DemPath::Simd : DemPath::Scalar;
+  in.dem_path = dem_path_option(a);
   a.forbid_together("--bed", "--n-bed");
   if (a.has("--bed-id") && !a.has("--bed")) a.fail("--bed-id needs --bed");
   BedProtocol protocol;

@@ -7,6 +7,7 @@
 #include "campaign/campaign.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/dem_path_option.hpp"
 #include "cli/mpi_session.hpp"
 #include "store/store.hpp"
 #include "sweep/manifest.hpp"
@@ -44,16 +45,17 @@ int run(const std::vector<std::string>& argv, int rank) {
       .flag("--allow-version-change", "resume a store written by another rodperc version")
       .option("--progress-interval", "S",
               "seconds between progress lines when stderr is not a terminal", "60")
-      .flag("--quiet", "no progress output")
-      .epilog(
-          "exit codes: 0 every task done, 2 bad input (nothing changed), 1 runtime failure,\n"
-          "3 stopped early (resume to finish), 4 finished but some tasks failed (rodperc status)");
+      .flag("--quiet", "no progress output");
+  add_dem_path_option(a).epilog(
+      "exit codes: 0 every task done, 2 bad input (nothing changed), 1 runtime failure,\n"
+      "3 stopped early (resume to finish), 4 finished but some tasks failed (rodperc status)");
   if (!a.parse(argv)) return 0;
   const int given =
       (a.has("SWEEP") ? 1 : 0) + (a.has("--resume") ? 1 : 0) + (a.has("--manifest") ? 1 : 0);
   if (given != 1) a.fail("give exactly one of SWEEP, --resume FILE or --manifest FILE");
   if (a.has("--resume") && a.has("--store")) a.fail("--resume FILE names the store: drop --store");
   if (!a.has("--resume") && !a.has("--store")) a.fail("--store FILE is required");
+  const DemPath dem_path = dem_path_option(a);
 
   campaign::Options opt;
   opt.store_path = a.has("--resume") ? a.str("--resume") : a.str("--store");
@@ -113,6 +115,8 @@ int run(const std::vector<std::string>& argv, int rank) {
     spec = SweepSpec::parse(sweep_text, source);
     table = expand(spec);
   }
+  // Not a task input (bitwise the same results): it applies to this run, resumed or not.
+  for (Task& t : table.tasks) t.input.dem_path = dem_path;
   const campaign::Outcome o = campaign::run_campaign(spec, table, opt, MPI_COMM_WORLD);
   if (o.pending > 0) {
     if (rank == 0)
