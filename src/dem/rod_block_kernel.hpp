@@ -188,7 +188,19 @@ struct LaneStep {
       const double clearance = std::sqrt(p2) - reach;
       const double tau_iso = clearance > 0 ? tau_isotropic(0.9 * clearance, speed, g) : 0.0;
       double tau_dir = 1e300;  // over the constituents near enough to matter (others: >= tau)
-      for (int k = 0; k < P.n; ++k) {
+      // Only |s_k - t0| < sqrt(lim^2 - perp^2) can be nearer than lim (d_k^2 = perp^2 +
+      // (s_k - t0)^2); one pitch of margin each side.
+      int k_lo = 0, k_hi = P.n - 1;
+      if (P.uniform_pitch > 0) {
+        const double t0 = dx * ux + dy * uy + dz * uz;
+        const double w2 = lim2 - (dx * dx + dy * dy + dz * dz - t0 * t0);
+        const double w = w2 > 0 ? std::sqrt(w2) : 0.0;
+        const double a = std::floor((t0 - w - P.s_k[0]) / P.uniform_pitch) - 1.0;
+        const double b = std::ceil((t0 + w - P.s_k[0]) / P.uniform_pitch) + 1.0;
+        k_lo = a > 0.0 ? static_cast<int>(a) : 0;
+        k_hi = b < P.n - 1.0 ? static_cast<int>(b) : P.n - 1;
+      }
+      for (int k = k_lo; k <= k_hi; ++k) {
         const double s = P.s_k[k];
         const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
         const double d2 = ex * ex + ey * ey + ez * ez;

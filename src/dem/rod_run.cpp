@@ -128,12 +128,6 @@ void RodRun::sample(const RodIntegrator& integ, int j) {
     perc_.add(t_s, s, th, integ);
 }
 
-std::int64_t RodRun::plain_steps() const {
-  if (td_.state() != TrapDetector::State::Moving) return 0;
-  return std::min({to_sample_ - 1, to_tick_ - 1, td_.steps_to_bin_end() - 1,
-                   task_.sampling.n_steps - step_ - 1});
-}
-
 void RodRun::advance_plain(std::int64_t k, std::int64_t entry_iter) {
   if (entry_iter > 0) rr_->entry_time_T = static_cast<double>(step_ + entry_iter) * task_.g->dt_T;
   td_.advance_within_bin(k);
@@ -142,7 +136,7 @@ void RodRun::advance_plain(std::int64_t k, std::int64_t entry_iter) {
   step_ += k;
 }
 
-void RodRun::after_step(const RodIntegrator& integ, bool ok) {
+void RodRun::after_event(const RodIntegrator& integ, bool ok) {
   const RunParams& rp = task_.in->run;
   const RodGeometry& g = *task_.g;
   const double dt = g.dt_T;

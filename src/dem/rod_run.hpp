@@ -4,6 +4,8 @@
 // trajectory samples and the PercolatingSampler, and checks for numerical failure. The scalar
 // path (one RodIntegrator, rod after rod) and the SIMD path (a block of rods, src/dem/rod_block)
 // both drive it, so a rod's result is the same whichever path integrated it.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -36,14 +38,33 @@ class RodRun {
   bool running() const { return !failed_ && !confirmed_ && step_ < task_.sampling.n_steps; }
   // Steps ahead whose bookkeeping is only the trap window's |v_z| sum: no sample, arrest tick or
   // bin end, not stopped, and not the last step.
-  std::int64_t plain_steps() const;
+  std::int64_t plain_steps() const {
+    if (td_.state() != TrapDetector::State::Moving) return 0;
+    return std::min({to_sample_ - 1, to_tick_ - 1, td_.steps_to_bin_end() - 1,
+                     task_.sampling.n_steps - step_ - 1});
+  }
   bool entered() const { return rr_->entry_time_T >= 0; }
   TrapDetector& trap_detector() { return td_; }
   // k plain steps were taken (their |v_z| already added to trap_detector().bin_sum());
   // entry_iter: the one (1..k) after which the centre first went below z = 0, 0 if none.
   void advance_plain(std::int64_t k, std::int64_t entry_iter);
-  // The bookkeeping of the step just taken (`ok`: RodIntegrator::step's result).
-  void after_step(const RodIntegrator& integ, bool ok);
+  // The bookkeeping of the step just taken (`ok`: RodIntegrator::step's result). Inline for the
+  // common step (the scalar path calls it every step): moving, no bin end, tick or sample; it
+  // does what after_event does for such a step, in the same order.
+  void after_step(const RodIntegrator& integ, bool ok) {
+    if (!ok || td_.state() != TrapDetector::State::Moving || td_.steps_to_bin_end() <= 1 ||
+        to_tick_ <= 1 || to_sample_ <= 1) {
+      after_event(integ, ok);
+      return;
+    }
+    const RodState& s = integ.state();
+    const std::int64_t step = ++step_;
+    if (rr_->entry_time_T < 0 && s.r[2] < 0)
+      rr_->entry_time_T = static_cast<double>(step) * task_.g->dt_T;
+    td_.feed_vz(step, s.r[2], std::fabs(s.v[2]));  // not the bin's last step
+    --to_tick_;
+    --to_sample_;
+  }
 
   bool failed() const { return failed_; }
   const std::string& failure_reason() const { return why_; }
@@ -57,6 +78,7 @@ class RodRun {
   PercolatingSampler& sampler() { return perc_; }
 
  private:
+  void after_event(const RodIntegrator& integ, bool ok);
   void sample(const RodIntegrator& integ, int j);
 
   RodRunTask task_;
