@@ -20,8 +20,7 @@ inline Args& add_dem_path_option(Args& a) {
 
 inline DemPath dem_path_option(const Args& a) {
   const std::string v = a.str("--dem-path", "simd");
-  if (v != "simd" && v != "scalar")
-    a.fail("--dem-path = " + v + " is invalid: use simd or scalar");
+  if (v != "simd" && v != "scalar") a.fail("--dem-path = " + v + " is invalid: use simd or scalar");
   return v == "simd" ? DemPath::Simd : DemPath::Scalar;
 }
 
