@@ -1,12 +1,38 @@
 #pragma once
 // Hand-made beds and one-rod drivers for the DEM tests.
 #include <array>
+#include <cstring>
 #include <vector>
 
 #include "bed/bed.hpp"
+#include "bed/bed_protocol.hpp"
 #include "dem/rod_integrator.hpp"
+#include "dem/task.hpp"
 
 namespace rodperc::testing {
+
+// The 300-sphere bed of seed 1 (built once per test binary, about a second).
+inline const Bed& small_bed() {
+  static const Bed bed = make_bed_for_seed(1, 300, Material{});
+  return bed;
+}
+
+// A task at R = 7 with the paper's n for L*.
+inline TaskInput task_r7(int rods, double t_end_T, double Lstar, std::uint64_t seed) {
+  TaskInput in;
+  in.size_ratio = 7;
+  in.A = Lstar * 7;
+  in.n = kAutoN;
+  in.seed = seed;
+  in.run.n_rods = rods;
+  in.run.t_end_T = t_end_T;
+  return in;
+}
+
+// Bitwise, NaN padding included.
+inline bool same_rod(const RodResult& a, const RodResult& b) {
+  return std::memcmp(&a, &b, sizeof(RodResult)) == 0;
+}
 
 inline Bed bed_of(PeriodicBox box, const std::vector<std::array<double, 3>>& centres,
                   double d = 1.0) {

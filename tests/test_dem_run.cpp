@@ -7,29 +7,16 @@
 #include "bed/bed_protocol.hpp"
 #include "core/error.hpp"
 #include "dem/percolation_run.hpp"
+#include "dem_fixtures.hpp"
 
 using namespace rodperc;
 
 namespace {
-const Bed& small_bed() {
-  static const Bed bed = make_bed_for_seed(1, 300, Material{});
-  return bed;
-}
+using rodperc::testing::same_rod;
+using rodperc::testing::small_bed;
 
 TaskInput task(int rods, double t_end, double Lstar = 0.71) {
-  TaskInput in;
-  in.size_ratio = 7;
-  in.A = Lstar * 7;
-  in.n = kAutoN;
-  in.seed = 3;
-  in.run.n_rods = rods;
-  in.run.t_end_T = t_end;
-  return in;
-}
-
-bool same_rod(const RodResult& a, const RodResult& b) {
-  // Bitwise: NaN padding included.
-  return std::memcmp(&a, &b, sizeof(RodResult)) == 0;
+  return rodperc::testing::task_r7(rods, t_end, Lstar, 3);
 }
 }  // namespace
 

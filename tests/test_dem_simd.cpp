@@ -9,26 +9,19 @@
 #include "bed/bed_protocol.hpp"
 #include "dem/percolation_run.hpp"
 #include "dem/rod_block.hpp"
+#include "dem_fixtures.hpp"
 
 using namespace rodperc;
 
 namespace {
-const Bed& small_bed() {
-  static const Bed bed = make_bed_for_seed(1, 300, Material{});
-  return bed;
-}
+using rodperc::testing::same_rod;
+using rodperc::testing::small_bed;
 
 // Rods dropped just above the bed, short windows, a high threshold: within 3 T rods enter,
 // collide, percolate, stop and some freeze, at different times, so lanes are refilled while
 // others run and stopped rods take the step-by-step bookkeeping.
 TaskInput task(int rods, DemPath path, double Lstar = 0.71) {
-  TaskInput in;
-  in.size_ratio = 7;
-  in.A = Lstar * 7;
-  in.n = kAutoN;
-  in.seed = 5;
-  in.run.n_rods = rods;
-  in.run.t_end_T = 3;
+  TaskInput in = rodperc::testing::task_r7(rods, 3, Lstar, 5);
   in.run.drop_gap_d_L = 0.6;
   in.run.trap_window_T = 0.25;
   in.run.confirm_window_T = 0.05;
@@ -36,10 +29,6 @@ TaskInput task(int rods, DemPath path, double Lstar = 0.71) {
   in.run.trace_rods = 10;
   in.dem_path = path;
   return in;
-}
-
-bool same_rod(const RodResult& a, const RodResult& b) {
-  return std::memcmp(&a, &b, sizeof(RodResult)) == 0;  // bitwise, NaN padding included
 }
 
 // Rods [from, ...) of a against rods [from - offset_b, ...) of b.

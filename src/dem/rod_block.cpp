@@ -53,17 +53,16 @@ RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const Dyna
   p.skip_free_flight = ri.p_.skip_free_flight;
   p.n = ri.n_;
   for (int k = 0; k < ri.n_; ++k) p.s_k[k] = ri.s_k_[k];
-  if (ri.n_ >= kMinConstituentsToSkip) {
+  // Measured (bench/RESULTS.md, n = 11): skipping the constituents out of reach in the contact
+  // search saves time with 2 and 4 lanes and costs time with 8, where the ranges of more
+  // touching lanes are merged. (In the free-flight plan it costs time on both.)
+  if (ri.n_ >= kMinConstituentsToSkip && kernel_.width <= 4) {
     const double pitch = (p.s_k[p.n - 1] - p.s_k[0]) / (p.n - 1);
     bool uniform = pitch > 0;
     for (int k = 1; k < p.n; ++k)
       uniform = uniform && std::fabs(p.s_k[k] - p.s_k[k - 1] - pitch) < 1e-9 * pitch;
-    p.uniform_pitch = uniform ? pitch : 0.0;
+    p.pitch = uniform ? pitch : 0.0;
   }
-  // Measured (bench/RESULTS.md, n = 11): skipping the constituents out of reach in the contact
-  // search saves time with 2 and 4 lanes and costs time with 8, where the ranges of more
-  // touching lanes are merged.
-  if (ri.n_ >= kMinConstituentsToSkip && kernel_.width <= 4) p.pitch = p.uniform_pitch;
   p.rebuild = &RodBlock::rebuild;
   p.ctx = this;
   reserve_slots(32);

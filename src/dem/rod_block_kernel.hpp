@@ -73,23 +73,39 @@ struct LaneStep {
     rotation_coefficients(L, P, m & (w2 > B(0.0)));
   }
 
+  // RodIntegrator::rotate_axis: u turned about omega (cos rc, sin/|omega| rs), renormalised.
+  static void turned(const B& ux, const B& uy, const B& uz, const B& wx, const B& wy, const B& wz,
+                     const B& rc, const B& rs, B& nx, B& ny, B& nz) {
+    const B cx = wy * uz - wz * uy;
+    const B cy = wz * ux - wx * uz;
+    const B cz = wx * uy - wy * ux;
+    nx = ux * rc + cx * rs;
+    ny = uy * rc + cy * rs;
+    nz = uz * rc + cz * rs;
+    const B q = B(0.5) * (B(3.0) - (nx * nx + ny * ny + nz * nz));
+    nx = nx * q;
+    ny = ny * q;
+    nz = nz * q;
+  }
+
   // RodIntegrator::rotate_axis on the lanes with rot_w2 > 0.
   static void rotate_axis(RodLanes& L) {
     const M m = ld(L.rot_w2) > B(0.0);
     if (!xsimd::any(m)) return;
     const B ux = ld(L.u[0]), uy = ld(L.u[1]), uz = ld(L.u[2]);
-    const B wx = ld(L.w[0]), wy = ld(L.w[1]), wz = ld(L.w[2]);
-    const B rc = ld(L.rot_c), rs = ld(L.rot_s);
-    const B cx = wy * uz - wz * uy;
-    const B cy = wz * ux - wx * uz;
-    const B cz = wx * uy - wy * ux;
-    const B nx = ux * rc + cx * rs;
-    const B ny = uy * rc + cy * rs;
-    const B nz = uz * rc + cz * rs;
-    const B q = B(0.5) * (B(3.0) - (nx * nx + ny * ny + nz * nz));
-    st(L.u[0], xsimd::select(m, nx * q, ux));
-    st(L.u[1], xsimd::select(m, ny * q, uy));
-    st(L.u[2], xsimd::select(m, nz * q, uz));
+    B nx, ny, nz;
+    turned(ux, uy, uz, ld(L.w[0]), ld(L.w[1]), ld(L.w[2]), ld(L.rot_c), ld(L.rot_s), nx, ny, nz);
+    st(L.u[0], xsimd::select(m, nx, ux));
+    st(L.u[1], xsimd::select(m, ny, uy));
+    st(L.u[2], xsimd::select(m, nz, uz));
+  }
+
+  // The lanes of `entry` went below z = 0 at iteration `it` of a plain run.
+  static void record_entry(RodLanes& L, const M& entry, std::int64_t it) {
+    for_each_lane(lane_bits(entry), [&](int l) {
+      L.entered[l] = 1.0;
+      L.entry_iter[l] = it;
+    });
   }
 
   // RodIntegrator::rebuild_if_needed for the lanes of e.
@@ -188,19 +204,7 @@ struct LaneStep {
       const double clearance = std::sqrt(p2) - reach;
       const double tau_iso = clearance > 0 ? tau_isotropic(0.9 * clearance, speed, g) : 0.0;
       double tau_dir = 1e300;  // over the constituents near enough to matter (others: >= tau)
-      // Only |s_k - t0| < sqrt(lim^2 - perp^2) can be nearer than lim (d_k^2 = perp^2 +
-      // (s_k - t0)^2); one pitch of margin each side.
-      int k_lo = 0, k_hi = P.n - 1;
-      if (P.uniform_pitch > 0) {
-        const double t0 = dx * ux + dy * uy + dz * uz;
-        const double w2 = lim2 - (dx * dx + dy * dy + dz * dz - t0 * t0);
-        const double w = w2 > 0 ? std::sqrt(w2) : 0.0;
-        const double a = std::floor((t0 - w - P.s_k[0]) / P.uniform_pitch) - 1.0;
-        const double b = std::ceil((t0 + w - P.s_k[0]) / P.uniform_pitch) + 1.0;
-        k_lo = a > 0.0 ? static_cast<int>(a) : 0;
-        k_hi = b < P.n - 1.0 ? static_cast<int>(b) : P.n - 1;
-      }
-      for (int k = k_lo; k <= k_hi; ++k) {
+      for (int k = 0; k < P.n; ++k) {
         const double s = P.s_k[k];
         const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
         const double d2 = ex * ex + ey * ey + ez * ez;
@@ -384,28 +388,12 @@ struct LaneStep {
       rx = rx + dt * vx;
       ry = ry + dt * vy;
       rz = rz + dt * vz;
-      if (all_turning) {  // rotate_axis, every lane
-        const B cx = wy * uz - wz * uy;
-        const B cy = wz * ux - wx * uz;
-        const B cz = wx * uy - wy * ux;
-        const B nx = ux * rc + cx * rs;
-        const B ny = uy * rc + cy * rs;
-        const B nz = uz * rc + cz * rs;
-        const B q = B(0.5) * (B(3.0) - (nx * nx + ny * ny + nz * nz));
-        ux = nx * q;
-        uy = ny * q;
-        uz = nz * q;
-      } else if (any_turning) {  // rotate_axis
-        const B cx = wy * uz - wz * uy;
-        const B cy = wz * ux - wx * uz;
-        const B cz = wx * uy - wy * ux;
-        const B nx = ux * rc + cx * rs;
-        const B ny = uy * rc + cy * rs;
-        const B nz = uz * rc + cz * rs;
-        const B q = B(0.5) * (B(3.0) - (nx * nx + ny * ny + nz * nz));
-        ux = xsimd::select(turning, nx * q, ux);
-        uy = xsimd::select(turning, ny * q, uy);
-        uz = xsimd::select(turning, nz * q, uz);
+      if (any_turning) {  // rotate_axis
+        B nx, ny, nz;
+        turned(ux, uy, uz, wx, wy, wz, rc, rs, nx, ny, nz);
+        ux = all_turning ? nx : xsimd::select(turning, nx, ux);
+        uy = all_turning ? ny : xsimd::select(turning, ny, uy);
+        uz = all_turning ? nz : xsimd::select(turning, nz, uz);
       }
       vz = vz - hg;
       if (!plain) continue;
@@ -413,13 +401,7 @@ struct LaneStep {
       if (!any_outside) continue;
       const M entry = outside & (rz < zero);
       if (xsimd::any(entry)) {
-        alignas(64) double b[kMaxLanes];
-        st(b, xsimd::select(entry, B(1.0), zero));
-        for (int l = 0; l < W; ++l)
-          if (b[l] != 0.0) {
-            L.entered[l] = 1.0;
-            L.entry_iter[l] = it0 + i;
-          }
+        record_entry(L, entry, it0 + i);
         outside = outside & !entry;
         any_outside = xsimd::any(outside);
       }
@@ -477,15 +459,7 @@ struct LaneStep {
       const M act = ld(L.active) != zero;
       st(L.bin_sum, xsimd::select(act, ld(L.bin_sum) + xsimd::abs(vz), ld(L.bin_sum)));
       const M entry = act & (ld(L.entered) == zero) & (ld(L.r[2]) < zero);
-      if (xsimd::any(entry)) {
-        alignas(64) double b[kMaxLanes];
-        st(b, xsimd::select(entry, one, zero));
-        for (int l = 0; l < W; ++l)
-          if (b[l] != 0.0) {
-            L.entered[l] = 1.0;
-            L.entry_iter[l] = it;
-          }
-      }
+      record_entry(L, entry, it);
     }
     return k;
   }

@@ -51,7 +51,6 @@ struct LaneParams {
   // Spacing of the constituents when uniform and long enough for skipping the ones out of reach
   // of a candidate to pay (rod_block_kernel.hpp: constituent_range); 0: test them all.
   double pitch = 0;
-  double uniform_pitch = 0;  // the same for the free-flight plan, on any number of lanes
   // Rebuilds lane l's candidate list at its current r, u (RodLanes may be reallocated).
   void (*rebuild)(void* ctx, int lane) = nullptr;
   void* ctx = nullptr;
