@@ -38,6 +38,11 @@ struct LaneStep {
 
   static B ld(const double* p) { return B::load_aligned(p); }
   static void st(double* p, const B& x) { x.store_aligned(p); }
+  static void st3(double (&p)[3][kMaxLanes], const B& x, const B& y, const B& z) {
+    st(p[0], x);
+    st(p[1], y);
+    st(p[2], z);
+  }
 
   // RodIntegrator::rotation_coefficients for the lanes of m (w2 > 0 there).
   static void rotation_coefficients(RodLanes& L, const LaneParams& P, const M& m) {
@@ -338,12 +343,8 @@ struct LaneStep {
     }
     // A lane outside e is in free flight or empty: its last evaluation had no contact, so its
     // F, T, contacts and max_alpha are +0, as the sums left untouched by the masks here.
-    st(L.F[0], Fx);
-    st(L.F[1], Fy);
-    st(L.F[2], Fz);
-    st(L.T[0], Tx);
-    st(L.T[1], Ty);
-    st(L.T[2], Tz);
+    st3(L.F, Fx, Fy, Fz);
+    st3(L.T, Tx, Ty, Tz);
     st(L.contacts, cnt);
     st(L.max_alpha, max_alpha);
     const M contact = e & (cnt > zero);
@@ -406,12 +407,8 @@ struct LaneStep {
         any_outside = xsimd::any(outside);
       }
     }
-    st(L.r[0], rx);
-    st(L.r[1], ry);
-    st(L.r[2], rz);
-    st(L.u[0], ux);
-    st(L.u[1], uy);
-    st(L.u[2], uz);
+    st3(L.r, rx, ry, rz);
+    st3(L.u, ux, uy, uz);
     st(L.v[2], vz);
     st(L.bin_sum, bin);
     st(L.free_steps, ld(L.free_steps) - B(static_cast<double>(j)));
