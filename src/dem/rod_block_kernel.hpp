@@ -389,12 +389,18 @@ struct LaneStep {
       rx = rx + dt * vx;
       ry = ry + dt * vy;
       rz = rz + dt * vz;
-      if (any_turning) {  // rotate_axis
+      if (all_turning) {  // rotate_axis, every lane: no select
         B nx, ny, nz;
         turned(ux, uy, uz, wx, wy, wz, rc, rs, nx, ny, nz);
-        ux = all_turning ? nx : xsimd::select(turning, nx, ux);
-        uy = all_turning ? ny : xsimd::select(turning, ny, uy);
-        uz = all_turning ? nz : xsimd::select(turning, nz, uz);
+        ux = nx;
+        uy = ny;
+        uz = nz;
+      } else if (any_turning) {
+        B nx, ny, nz;
+        turned(ux, uy, uz, wx, wy, wz, rc, rs, nx, ny, nz);
+        ux = xsimd::select(turning, nx, ux);
+        uy = xsimd::select(turning, ny, uy);
+        uz = xsimd::select(turning, nz, uz);
       }
       vz = vz - hg;
       if (!plain) continue;
