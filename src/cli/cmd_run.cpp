@@ -15,6 +15,7 @@
 #include "campaign/resources.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/dem_path_option.hpp"
 #include "cli/output_guard.hpp"
 #include "core/error.hpp"
 #include "dem/percolation_run.hpp"
@@ -91,6 +92,7 @@ Args run_args() {
           "--out),\n"
           "4 the task failed numerically (recorded in --out as failed, with its reason and no "
           "data)");
+  add_dem_path_option(a);
   return a;
 }
 
@@ -161,6 +163,7 @@ int cmd_run(const std::vector<std::string>& argv) {
   if (!(in.run.gammat_ratio >= 0 && in.run.gammat_ratio <= 100))
     a.fail("--gammat-ratio = " + a.str("--gammat-ratio") +
            " is invalid: need 0 <= gamma_t/gamma_n <= 100");
+  in.dem_path = dem_path_option(a);
   a.forbid_together("--bed", "--n-bed");
   if (a.has("--bed-id") && !a.has("--bed")) a.fail("--bed-id needs --bed");
   BedProtocol protocol;
