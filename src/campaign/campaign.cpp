@@ -262,7 +262,8 @@ class TaskRunner {
     rep.rod_begin = a.rod_begin;
     Execution ex;
     if (static_cast<Unit>(a.unit) == Unit::Combine) {
-      ex = combine_task(w_, row, rank_, 1e-6 * static_cast<double>(a.wall_us));
+      ex = combine_task(w_, row, rank_, 1e-6 * static_cast<double>(a.wall_us),
+                        static_cast<std::int32_t>(a.dem_lanes));
     } else {
       const Bed& bed = bed_for(lay.bed_index, task);
       if (a.write_bed) w_.write_bed(lay.bed_index, bed, compute_bed_stats(bed));
@@ -276,6 +277,7 @@ class TaskRunner {
     if (ex.done) rep.trapped = ex.result.trapped_count();
     rep.rods = static_cast<std::int64_t>(ex.result.rods.size());
     rep.wall_us = std::llround(1e6 * ex.result.wall_s);
+    rep.dem_lanes = ex.result.dem_lanes;
     return rep;
   }
   const std::set<int>& beds_held() const { return held_; }
@@ -322,6 +324,7 @@ struct Dispatcher {
   std::vector<int> in_flight;                         // blocks handed out and not reported, by row
   std::vector<std::int64_t> trapped;                  // by row, summed over its blocks
   std::vector<std::int64_t> wall_us;                  // by row, summed over its blocks
+  std::vector<std::int64_t> dem_lanes;                // by row, the most over its blocks
   std::vector<std::int64_t> units_of_worker;          // assignments per worker (not kStop)
   std::int64_t blocks = 0, combined = 0, wholes = 0;  // units handed out, by kind
 
@@ -339,6 +342,7 @@ struct Dispatcher {
         in_flight(p.cost.size(), 0),
         trapped(p.cost.size(), 0),
         wall_us(p.cost.size(), 0),
+        dem_lanes(p.cost.size(), 0),
         units_of_worker(static_cast<std::size_t>(ranks), 0) {
     // Combines left by an interrupted run go first, like those that become ready.
     for (auto it = p.units.rbegin(); it != p.units.rend(); ++it)
@@ -389,7 +393,10 @@ struct Dispatcher {
     a.unit = static_cast<std::int64_t>(u.unit);
     a.rod_begin = u.rod_begin;
     a.rod_end = u.rod_end;
-    if (u.unit == Unit::Combine) a.wall_us = wall_us[static_cast<std::size_t>(u.row)];
+    if (u.unit == Unit::Combine) {
+      a.wall_us = wall_us[static_cast<std::size_t>(u.row)];
+      a.dem_lanes = dem_lanes[static_cast<std::size_t>(u.row)];
+    }
     ++units_of_worker[static_cast<std::size_t>(worker)];
     (u.unit == Unit::Block ? blocks : u.unit == Unit::Combine ? combined : wholes)++;
     if (!started[static_cast<std::size_t>(u.row)]) {
@@ -419,6 +426,7 @@ struct Dispatcher {
       }
       trapped[row] += rep.trapped;
       wall_us[row] += rep.wall_us;
+      dem_lanes[row] = std::max(dem_lanes[row], rep.dem_lanes);
       if (--blocks_left[row] == 0)
         urgent.push_back({static_cast<int>(rep.row), Unit::Combine, 0, 0, 0});
       return;

@@ -44,14 +44,16 @@ Execution execute_block(store::StoreWriter& w, int row, const Bed& bed, const Ta
   return ex;
 }
 
-Execution combine_task(store::StoreWriter& w, int row, int rank, double blocks_wall_s) {
+Execution combine_task(store::StoreWriter& w, int row, int rank, double blocks_wall_s,
+                       std::int32_t blocks_dem_lanes) {
   const auto t0 = std::chrono::steady_clock::now();
   w.begin_task(row);
   Execution ex;
   ex.result = w.read_rods(row);
   combine_rods(ex.result, ex.result.geometry.dt_T);
   ex.result.status = "done";
-  // Not hashed: the blocks' time the master summed, and the combine's.
+  // Not hashed: the blocks' time the master summed, and the combine's; their DEM path.
+  ex.result.dem_lanes = blocks_dem_lanes;
   ex.result.wall_s =
       blocks_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   w.write_task_rows(row, ex.result, rank);

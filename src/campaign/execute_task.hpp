@@ -33,7 +33,9 @@ Execution execute_block(store::StoreWriter& w, int row, const Bed& bed, const Ta
 // (combine_rods) and its per-task rows and completion record written: the bytes of the
 // unsplit run. RuntimeFailure when a rod is missing or does not verify.
 // The stored wall_s is blocks_wall_s (the blocks' time, as the caller knows it) plus the
-// combine's own.
-Execution combine_task(store::StoreWriter& w, int row, int rank = 0, double blocks_wall_s = 0);
+// combine's own; dem_lanes is blocks_dem_lanes (the most lanes of the blocks this campaign ran:
+// 0 when all of them were stored by an earlier run).
+Execution combine_task(store::StoreWriter& w, int row, int rank = 0, double blocks_wall_s = 0,
+                       std::int32_t blocks_dem_lanes = 0);
 
 }  // namespace rodperc::campaign

@@ -1,8 +1,9 @@
 #pragma once
 // Master/worker messages: fixed arrays of int64, one message each way per unit of work.
-//   worker -> master (kTagReport): {kind, row, trapped rods, rods, unit, rod_begin, wall_us}
+//   worker -> master (kTagReport): {kind, row, trapped rods, rods, unit, rod_begin, wall_us,
+//                                   dem_lanes}
 //   master -> worker (kTagAssign): {row or kStop, write_bed flag, unit, rod_begin, rod_end,
-//                                   wall_us}
+//                                   wall_us, dem_lanes}
 // A unit is a whole task, a block of its rods, or the combine of a task whose blocks are all
 // stored (docs/store_layout.md, "Tasks in blocks"). The master never touches physics or the
 // store's data; workers never talk to each other.
@@ -28,6 +29,7 @@ struct Report {
   std::int64_t kind = 0, row = -1, trapped = 0, rods = 0;
   std::int64_t unit = 0, rod_begin = 0;  // the unit done
   std::int64_t wall_us = 0;              // the unit's run time [us]
+  std::int64_t dem_lanes = 0;            // lanes of the DEM path that ran it (0: scalar)
 };
 
 struct Assignment {
@@ -36,10 +38,11 @@ struct Assignment {
   std::int64_t unit = 0;       // Unit
   std::int64_t rod_begin = 0, rod_end = 0;
   std::int64_t wall_us = 0;  // Combine: the task's blocks' run time in this campaign [us]
+  std::int64_t dem_lanes = 0;  // Combine: the most lanes of its blocks in this campaign
 };
 
-constexpr int kReportInts = 7;
-constexpr int kAssignInts = 6;
+constexpr int kReportInts = 8;
+constexpr int kAssignInts = 7;
 static_assert(sizeof(Report) == kReportInts * sizeof(std::int64_t));
 static_assert(sizeof(Assignment) == kAssignInts * sizeof(std::int64_t));
 

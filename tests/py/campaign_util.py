@@ -13,7 +13,7 @@ SRC = os.environ.get("RODPERC_SOURCE_DIR", ".")
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            HDF5_USE_FILE_LOCKING="FALSE", OMPI_MCA_rmaps_base_oversubscribe="1")
 # Results that legitimately differ between runs of the same task.
-RUNTIME = {"/tasks/wall_s", "/tasks/rank", "/tasks/attempts"}
+RUNTIME = {"/tasks/wall_s", "/tasks/rank", "/tasks/attempts", "/tasks/dem_lanes"}
 
 
 def sweep_file(name):

@@ -10,6 +10,8 @@ import subprocess
 import sys
 import unittest
 
+import h5py
+
 sys.path.insert(0, os.path.dirname(__file__))
 import campaign_util as cu  # noqa: E402
 
@@ -68,6 +70,10 @@ class Blocks(unittest.TestCase):
         self.assert_same(store)
         st = cu.status(store)
         self.assertEqual((st["done"], st["partial"]), (6, 0))
+        # Provenance (not compared above): the combine records the lanes its blocks ran with.
+        with h5py.File(store, "r") as f:
+            lanes = f["tasks/dem_lanes"][()]
+        self.assertTrue((lanes >= 2).all(), lanes)
 
     def test_split_task_equals_unsplit_byte_for_byte(self):
         # Blocks of 2 rods: the traced rods 0..2 and the contact slots straddle blocks.
