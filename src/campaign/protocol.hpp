@@ -37,7 +37,7 @@ struct Assignment {
   std::int64_t write_bed = 0;  // 1: this worker also writes the task's bed into the store
   std::int64_t unit = 0;       // Unit
   std::int64_t rod_begin = 0, rod_end = 0;
-  std::int64_t wall_us = 0;  // Combine: the task's blocks' run time in this campaign [us]
+  std::int64_t wall_us = 0;    // Combine: the task's blocks' run time in this campaign [us]
   std::int64_t dem_lanes = 0;  // Combine: the most lanes of its blocks in this campaign
 };
 
