@@ -8,24 +8,11 @@
 #   scripts/friction.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=${RODPERC_BIN:-build/rodperc}
-if [ ! -x "$BIN" ]; then
-  scripts/setup.sh
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build -j"$(nproc)" --target rodperc
-fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
+source scripts/study_env.sh
 OUT=out/friction
 mkdir -p "$OUT"
-ranks=$(( $(nproc) + 1 ))
 store="$OUT/campaign.h5"
-if [ -e "$store" ] && "$BIN" status "$store" | head -1 | grep -q ' 0 pending, 0 failed, 0 corrupt'; then
-  echo "friction: $store is complete; drawing the report from it"
-elif [ -e "$store" ]; then
-  mpirun --oversubscribe -n "$ranks" "$BIN" sweep --resume "$store" --progress-interval 60
-else
-  mpirun --oversubscribe -n "$ranks" "$BIN" sweep sweeps/friction.json --store "$store" --progress-interval 60
-fi
+run_sweep sweeps/friction.json "$store"
 "$BIN" index "$store" --csv "$OUT/index" --quiet
 FIG=docs/figures/friction
 mkdir -p "$FIG"

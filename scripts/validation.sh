@@ -7,22 +7,11 @@
 #   scripts/validation.sh [--skip-sensitivity]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=${RODPERC_BIN:-build/rodperc}
-if [ ! -x "$BIN" ]; then
-  scripts/setup.sh
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build -j"$(nproc)" --target rodperc
-fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 HDF5_USE_FILE_LOCKING=FALSE
+source scripts/study_env.sh
 OUT=out/validation
 mkdir -p "$OUT"
-ranks=$(( $(nproc) + 1 ))
 store="$OUT/campaign.h5"
-if [ -e "$store" ]; then
-  mpirun --oversubscribe -n "$ranks" "$BIN" sweep --resume "$store" --progress-interval 60
-else
-  mpirun --oversubscribe -n "$ranks" "$BIN" sweep sweeps/validation.json --store "$store" --progress-interval 60
-fi
+run_sweep sweeps/validation.json "$store"
 "$BIN" index "$store" --csv "$OUT/index" --quiet
 [ "${1:-}" = "--skip-sensitivity" ] || scripts/sensitivity.sh
 mkdir -p docs/figures/validation

@@ -43,6 +43,18 @@ def run_figures(store, out, *extra):
                           capture_output=True, text=True, timeout=300)
 
 
+def campaign(spec):
+    """A fresh directory and the store of `spec` swept into it at -n 3."""
+    d = cu.tmpdir()
+    sweep = os.path.join(d, "sweep.json")
+    with open(sweep, "w") as fh:
+        json.dump(spec, fh)
+    store = os.path.join(d, "campaign.h5")
+    r = cu.sweep(3, sweep, store, timeout=300)
+    assert r.returncode == 0, r.stderr
+    return d, store
+
+
 def all_ids():
     sys.path.insert(0, os.path.join(cu.SRC, "analysis"))
     import figures  # noqa: E402
@@ -52,13 +64,7 @@ def all_ids():
 class FiguresTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.dir = cu.tmpdir()
-        sweep = os.path.join(cls.dir, "sweep.json")
-        with open(sweep, "w") as fh:
-            json.dump(SWEEP, fh)
-        cls.store = os.path.join(cls.dir, "campaign.h5")
-        r = cu.sweep(3, sweep, cls.store, timeout=300)
-        assert r.returncode == 0, r.stderr
+        cls.dir, cls.store = campaign(SWEEP)
         shutil.copy(cls.store, os.path.join(cls.dir, "unindexed.h5"))
         r = cu.run([cu.BIN, "index", cls.store, "--csv", os.path.join(cls.dir, "csv")])
         assert r.returncode == 0, r.stderr + r.stdout
@@ -152,13 +158,7 @@ class FrictionFiguresTest(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        cls.dir = cu.tmpdir()
-        sweep = os.path.join(cls.dir, "sweep.json")
-        with open(sweep, "w") as fh:
-            json.dump(FRICTION_SWEEP, fh)
-        cls.store = os.path.join(cls.dir, "campaign.h5")
-        r = cu.sweep(3, sweep, cls.store, timeout=300)
-        assert r.returncode == 0, r.stderr
+        cls.dir, cls.store = campaign(FRICTION_SWEEP)
         r = cu.run([cu.BIN, "index", cls.store, "--csv", os.path.join(cls.dir, "csv")])
         assert r.returncode == 0, r.stderr + r.stdout
 
