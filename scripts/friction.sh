@@ -9,11 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/study_env.sh
-OUT=out/friction
-mkdir -p "$OUT"
-store="$OUT/campaign.h5"
-run_sweep sweeps/friction.json "$store"
-"$BIN" index "$store" --csv "$OUT/index" --quiet
+run_study out/friction sweeps/friction.json
 FIG=docs/figures/friction
 mkdir -p "$FIG"
 /usr/bin/python3 analysis/figures.py "$store" --out "$OUT/figures" --rodperc "$BIN" \

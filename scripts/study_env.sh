@@ -21,3 +21,12 @@ run_sweep() {
     mpirun --oversubscribe -n "$ranks" "$BIN" sweep "$sweep" --store "$store" --progress-interval 60
   fi
 }
+# run_study DIR SWEEP: the store DIR/campaign.h5 of SWEEP swept (run_sweep) and indexed, with
+# the index tables as CSV in DIR/index; sets $OUT = DIR and $store.
+run_study() {
+  OUT=$1
+  store="$OUT/campaign.h5"
+  mkdir -p "$OUT"
+  run_sweep "$2" "$store"
+  "$BIN" index "$store" --csv "$OUT/index" --quiet
+}

@@ -8,11 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/study_env.sh
-OUT=out/validation
-mkdir -p "$OUT"
-store="$OUT/campaign.h5"
-run_sweep sweeps/validation.json "$store"
-"$BIN" index "$store" --csv "$OUT/index" --quiet
+run_study out/validation sweeps/validation.json
 [ "${1:-}" = "--skip-sensitivity" ] || scripts/sensitivity.sh
 mkdir -p docs/figures/validation
 /usr/bin/python3 analysis/figures.py "$store" --out "$OUT/figures" --rodperc "$BIN" >/dev/null
