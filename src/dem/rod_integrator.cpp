@@ -124,77 +124,51 @@ void RodIntegrator::rebuild_if_needed() {
   }
 }
 
-void RodIntegrator::compute_forces() {
-  double Fx = 0, Fy = 0, Fz = 0;  // contact forces only; gravity is applied in the kicks
-  double Tx = 0, Ty = 0, Tz = 0;
-  int contacts = 0;
-  double max_alpha = 0;
-  const double rx = s_.r[0], ry = s_.r[1], rz = s_.r[2];
-  const double ux = s_.u[0], uy = s_.u[1], uz = s_.u[2];
-  const double h = half_axis_;
-  const std::size_t nc = cand_.size();
-  const double* cx = cand_.x.data();
-  const double* cy = cand_.y.data();
-  const double* cz = cand_.z.data();
-  const double* reach2 = cand_.reach2.data();
-  // Smallest (capsule distance^2 - reach^2) over the candidates: positive means no contact.
-  double min_clear2 = 1e300;
-  std::size_t min_i = 0;
-  for (std::size_t i = 0; i < nc; ++i) {
-    // Capsule filter: distance from the sphere centre to the axis segment.
-    const double dx = cx[i] - rx, dy = cy[i] - ry, dz = cz[i] - rz;
-    const double t = std::clamp(dx * ux + dy * uy + dz * uz, -h, h);
-    const double px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
-    const double clear2 = px * px + py * py + pz * pz - reach2[i];
-    if (clear2 < min_clear2) {
-      min_clear2 = clear2;
-      min_i = i;
-    }
-    if (clear2 >= 0.0) continue;
-    const double reach = cand_.reach[i];
-    for (int k = 0; k < n_; ++k) {
-      const double s = s_k_[k];
-      const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;  // x_k - X_j
-      const double d2 = ex * ex + ey * ey + ez * ez;
-      if (d2 >= reach2[i]) continue;
-      const double d = std::sqrt(d2);
-      const double inv_d = 1.0 / d;
-      const double nx = ex * inv_d, ny = ey * inv_d, nz = ez * inv_d;
-      const double alpha = reach - d;
-      // Constituent velocity v + omega x (s u).
-      const double ax = s * ux, ay = s * uy, az = s * uz;
-      const double vkx = s_.v[0] + (s_.w[1] * az - s_.w[2] * ay);
-      const double vky = s_.v[1] + (s_.w[2] * ax - s_.w[0] * az);
-      const double vkz = s_.v[2] + (s_.w[0] * ay - s_.w[1] * ax);
-      const double alpha_dot = -(vkx * nx + vky * ny + vkz * nz);
-      const double f = p_.law.force(alpha, alpha_dot);
-      const double fx = f * nx, fy = f * ny, fz = f * nz;
-      Fx += fx;
-      Fy += fy;
-      Fz += fz;
-      Tx += ay * fz - az * fy;
-      Ty += az * fx - ax * fz;
-      Tz += ax * fy - ay * fx;
-      ++contacts;
-      max_alpha = std::max(max_alpha, alpha);
-    }
+void RodIntegrator::finish_forces(const double F[3], const double T[3], int contacts,
+                                  double max_alpha, const Nearest& nearest) {
+  for (int c = 0; c < 3; ++c) {
+    F_[c] = F[c];
+    T_[c] = T[c];
   }
-  F_[0] = Fx;
-  F_[1] = Fy;
-  F_[2] = Fz;
-  T_[0] = Tx;
-  T_[1] = Ty;
-  T_[2] = Tz;
   contacts_ = contacts;
   max_alpha_ = max_alpha;
   if (contacts == 0 && p_.skip_free_flight) {
     // Clearance of the nearest candidate: sqrt(d^2) - reach, with d^2 = clear2 + reach^2.
+    const std::size_t i = nearest.i;
     const double clearance =
-        nc ? std::sqrt(min_clear2 + reach2[min_i]) - cand_.reach[min_i] : 1e300;
-    plan_free_flight(clearance);
+        cand_.size() ? std::sqrt(nearest.clear2 + cand_.reach2[i]) - cand_.reach[i] : 1e300;
+    plan_free_flight(clearance);  // with friction |omega| bounds h |omega_perp|: constant too
   } else {
     free_steps_ = 0;
   }
+}
+
+void RodIntegrator::compute_forces() {
+  double F[3] = {0, 0, 0};  // contact forces only; gravity is applied in the kicks
+  double T[3] = {0, 0, 0};
+  int contacts = 0;
+  double max_alpha = 0;
+  const double ux = s_.u[0], uy = s_.u[1], uz = s_.u[2];
+  const Nearest nearest =
+      scan_overlaps([&](std::size_t, int, double s, double nx, double ny, double nz, double alpha) {
+        // Constituent velocity v + omega x (s u).
+        const double ax = s * ux, ay = s * uy, az = s * uz;
+        const double vkx = s_.v[0] + (s_.w[1] * az - s_.w[2] * ay);
+        const double vky = s_.v[1] + (s_.w[2] * ax - s_.w[0] * az);
+        const double vkz = s_.v[2] + (s_.w[0] * ay - s_.w[1] * ax);
+        const double alpha_dot = -(vkx * nx + vky * ny + vkz * nz);
+        const double f = p_.law.force(alpha, alpha_dot);
+        const double fx = f * nx, fy = f * ny, fz = f * nz;
+        F[0] += fx;
+        F[1] += fy;
+        F[2] += fz;
+        T[0] += ay * fz - az * fy;
+        T[1] += az * fx - ax * fz;
+        T[2] += ax * fy - ay * fx;
+        ++contacts;
+        max_alpha = std::max(max_alpha, alpha);
+      });
+  finish_forces(F, T, contacts, max_alpha, nearest);
 }
 
 void RodIntegrator::rotation_coefficients(double w2, double& c, double& sa_over_w) const {
@@ -309,131 +283,89 @@ void RodIntegrator::gather_keeping_history() {
 }
 
 void RodIntegrator::compute_forces_friction(bool update_history) {
-  double Fx = 0, Fy = 0, Fz = 0;
-  double Tx = 0, Ty = 0, Tz = 0;
+  double F[3] = {0, 0, 0};
+  double T[3] = {0, 0, 0};
   double Ftx = 0, Fty = 0, Ftz = 0;
   int contacts = 0, sliding = 0;
   double max_alpha = 0;
   const std::int64_t prev = eval_++;
-  const double rx = s_.r[0], ry = s_.r[1], rz = s_.r[2];
   const double ux = s_.u[0], uy = s_.u[1], uz = s_.u[2];
   const double wx = s_.w[0], wy = s_.w[1], wz = s_.w[2];
-  const double h = half_axis_;
   const double a = 0.5 * d_S_;  // constituent radius
   const double dt = p_.dt_T;
   const TangentialSpringDashpot& tl = p_.tangential;
-  const std::size_t nc = cand_.size();
-  const double* cx = cand_.x.data();
-  const double* cy = cand_.y.data();
-  const double* cz = cand_.z.data();
-  const double* reach2 = cand_.reach2.data();
-  double min_clear2 = 1e300;
-  std::size_t min_i = 0;
-  for (std::size_t i = 0; i < nc; ++i) {
-    const double dx = cx[i] - rx, dy = cy[i] - ry, dz = cz[i] - rz;
-    const double t = std::clamp(dx * ux + dy * uy + dz * uz, -h, h);
-    const double px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
-    const double clear2 = px * px + py * py + pz * pz - reach2[i];
-    if (clear2 < min_clear2) {
-      min_clear2 = clear2;
-      min_i = i;
+  const Nearest nearest = scan_overlaps([&](std::size_t i, int k, double s, double nx, double ny,
+                                            double nz, double alpha) {
+    // Contact point: the middle of the overlap, a - alpha/2 from the constituent centre along
+    // -n (MercuryDPM's convention); rho is its lever arm from the centre of mass.
+    const double b = a - 0.5 * alpha;
+    const double qx = s * ux - b * nx, qy = s * uy - b * ny, qz = s * uz - b * nz;
+    const double vcx = s_.v[0] + (wy * qz - wz * qy);
+    const double vcy = s_.v[1] + (wz * qx - wx * qz);
+    const double vcz = s_.v[2] + (wx * qy - wy * qx);
+    const double vn = vcx * nx + vcy * ny + vcz * nz;
+    const double fn = p_.law.force(alpha, -vn);  // w x n has no normal part: alpha_dot as before
+    const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
+    const std::size_t idx = i * n_ + k;
+    double* xi = &hist_[3 * idx];
+    if (stamp_[idx] != prev) {
+      xi[0] = xi[1] = xi[2] = 0.0;  // a new contact
+    } else {
+      // Rotate the spring into the current tangent plane, keeping its length.
+      const double old2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+      const double xn = xi[0] * nx + xi[1] * ny + xi[2] * nz;
+      xi[0] -= xn * nx;
+      xi[1] -= xn * ny;
+      xi[2] -= xn * nz;
+      const double new2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+      if (new2 > 0.0) {
+        const double sc = std::sqrt(old2 / new2);
+        xi[0] *= sc;
+        xi[1] *= sc;
+        xi[2] *= sc;
+      }
     }
-    if (clear2 >= 0.0) continue;
-    const double reach = cand_.reach[i];
-    for (int k = 0; k < n_; ++k) {
-      const double s = s_k_[k];
-      const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
-      const double d2 = ex * ex + ey * ey + ez * ez;
-      if (d2 >= reach2[i]) continue;
-      const double d = std::sqrt(d2);
-      const double inv_d = 1.0 / d;
-      const double nx = ex * inv_d, ny = ey * inv_d, nz = ez * inv_d;
-      const double alpha = reach - d;
-      // Contact point: the middle of the overlap, a - alpha/2 from the constituent centre along
-      // -n (MercuryDPM's convention); rho is its lever arm from the centre of mass.
-      const double b = a - 0.5 * alpha;
-      const double qx = s * ux - b * nx, qy = s * uy - b * ny, qz = s * uz - b * nz;
-      const double vcx = s_.v[0] + (wy * qz - wz * qy);
-      const double vcy = s_.v[1] + (wz * qx - wx * qz);
-      const double vcz = s_.v[2] + (wx * qy - wy * qx);
-      const double vn = vcx * nx + vcy * ny + vcz * nz;
-      const double fn = p_.law.force(alpha, -vn);  // w x n has no normal part: alpha_dot as before
-      const double vtx = vcx - vn * nx, vty = vcy - vn * ny, vtz = vcz - vn * nz;
-      const std::size_t idx = i * n_ + k;
-      double* xi = &hist_[3 * idx];
-      if (stamp_[idx] != prev) {
-        xi[0] = xi[1] = xi[2] = 0.0;  // a new contact
-      } else {
-        // Rotate the spring into the current tangent plane, keeping its length.
-        const double old2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
-        const double xn = xi[0] * nx + xi[1] * ny + xi[2] * nz;
-        xi[0] -= xn * nx;
-        xi[1] -= xn * ny;
-        xi[2] -= xn * nz;
-        const double new2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
-        if (new2 > 0.0) {
-          const double sc = std::sqrt(old2 / new2);
-          xi[0] *= sc;
-          xi[1] *= sc;
-          xi[2] *= sc;
-        }
-      }
-      stamp_[idx] = eval_;
-      if (update_history) {
-        xi[0] += vtx * dt;
-        xi[1] += vty * dt;
-        xi[2] += vtz * dt;
-      }
-      double ftx = -tl.k_t * xi[0] - tl.gamma_t * vtx;
-      double fty = -tl.k_t * xi[1] - tl.gamma_t * vty;
-      double ftz = -tl.k_t * xi[2] - tl.gamma_t * vtz;
-      const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-      const double limit = tl.mu * std::fabs(fn);
-      if (ft2 > limit * limit) {
-        // Coulomb: the force at the limit, the spring set consistently with it.
-        const double sc = limit / std::sqrt(ft2);
-        ftx *= sc;
-        fty *= sc;
-        ftz *= sc;
-        const double inv_kt = 1.0 / tl.k_t;
-        xi[0] = -(ftx + tl.gamma_t * vtx) * inv_kt;
-        xi[1] = -(fty + tl.gamma_t * vty) * inv_kt;
-        xi[2] = -(ftz + tl.gamma_t * vtz) * inv_kt;
-        ++sliding;
-      }
-      const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
-      Fx += fx;
-      Fy += fy;
-      Fz += fz;
-      Ftx += ftx;
-      Fty += fty;
-      Ftz += ftz;
-      Tx += qy * fz - qz * fy;
-      Ty += qz * fx - qx * fz;
-      Tz += qx * fy - qy * fx;
-      ++contacts;
-      max_alpha = std::max(max_alpha, alpha);
+    stamp_[idx] = eval_;
+    if (update_history) {
+      xi[0] += vtx * dt;
+      xi[1] += vty * dt;
+      xi[2] += vtz * dt;
     }
-  }
-  F_[0] = Fx;
-  F_[1] = Fy;
-  F_[2] = Fz;
-  T_[0] = Tx;
-  T_[1] = Ty;
-  T_[2] = Tz;
+    double ftx = -tl.k_t * xi[0] - tl.gamma_t * vtx;
+    double fty = -tl.k_t * xi[1] - tl.gamma_t * vty;
+    double ftz = -tl.k_t * xi[2] - tl.gamma_t * vtz;
+    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const double limit = tl.mu * std::fabs(fn);
+    if (ft2 > limit * limit) {
+      // Coulomb: the force at the limit, the spring set consistently with it.
+      const double sc = limit / std::sqrt(ft2);
+      ftx *= sc;
+      fty *= sc;
+      ftz *= sc;
+      const double inv_kt = 1.0 / tl.k_t;
+      xi[0] = -(ftx + tl.gamma_t * vtx) * inv_kt;
+      xi[1] = -(fty + tl.gamma_t * vty) * inv_kt;
+      xi[2] = -(ftz + tl.gamma_t * vtz) * inv_kt;
+      ++sliding;
+    }
+    const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
+    F[0] += fx;
+    F[1] += fy;
+    F[2] += fz;
+    Ftx += ftx;
+    Fty += fty;
+    Ftz += ftz;
+    T[0] += qy * fz - qz * fy;
+    T[1] += qz * fx - qx * fz;
+    T[2] += qx * fy - qy * fx;
+    ++contacts;
+    max_alpha = std::max(max_alpha, alpha);
+  });
   Ft_[0] = Ftx;
   Ft_[1] = Fty;
   Ft_[2] = Ftz;
-  contacts_ = contacts;
   sliding_ = sliding;
-  max_alpha_ = max_alpha;
-  if (contacts == 0 && p_.skip_free_flight) {
-    const double clearance =
-        nc ? std::sqrt(min_clear2 + reach2[min_i]) - cand_.reach[min_i] : 1e300;
-    plan_free_flight(clearance);  // |omega| bounds h |omega_perp|, constant in free flight
-  } else {
-    free_steps_ = 0;
-  }
+  finish_forces(F, T, contacts, max_alpha, nearest);
 }
 
 void RodIntegrator::kick_angular(double half_dt) {

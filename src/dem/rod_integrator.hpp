@@ -2,6 +2,7 @@
 // One rod against a frozen bed: contact forces and the symplectic step (docs/physics.md sections 3,
 // 4). The hot loop works on plain arrays (the rod's CandidateList) and allocates nothing: the
 // candidate vectors keep their capacity between rebuilds.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -140,6 +141,19 @@ class RodIntegrator {
     s.u[2] = uz * q;
   }
   void rotation_coefficients(double w2, double& c, double& sa_over_w) const;
+  // The candidate nearest to contact: smallest (capsule distance^2 - reach^2), at slot i.
+  struct Nearest {
+    double clear2 = 1e300;
+    std::size_t i = 0;
+  };
+  // The one contact search of both laws: the capsule filter of every candidate slot, then the
+  // overlap test of each constituent; on_contact(slot, k, s_k, n_x, n_y, n_z, alpha) for every
+  // pair in contact, in slot then constituent order (n from the bed sphere to the constituent).
+  template <class OnContact>
+  Nearest scan_overlaps(OnContact&& on_contact) const;
+  // Stores the force call's totals and plans the free flight when nothing touches.
+  void finish_forces(const double F[3], const double T[3], int contacts, double max_alpha,
+                     const Nearest& nearest);
   void compute_forces();
 
   // Friction (mu > 0): docs/physics.md sections 3.1 and 4.1.
@@ -200,6 +214,42 @@ class RodIntegrator {
   // what compute_forces would return, so skipping the contact search changes nothing.
   std::int64_t free_steps_ = 0;
 };
+
+template <class OnContact>
+RodIntegrator::Nearest RodIntegrator::scan_overlaps(OnContact&& on_contact) const {
+  const double rx = s_.r[0], ry = s_.r[1], rz = s_.r[2];
+  const double ux = s_.u[0], uy = s_.u[1], uz = s_.u[2];
+  const double h = half_axis_;
+  const std::size_t nc = cand_.size();
+  const double* cx = cand_.x.data();
+  const double* cy = cand_.y.data();
+  const double* cz = cand_.z.data();
+  const double* reach2 = cand_.reach2.data();
+  Nearest nearest;
+  for (std::size_t i = 0; i < nc; ++i) {
+    // Capsule filter: distance from the sphere centre to the axis segment.
+    const double dx = cx[i] - rx, dy = cy[i] - ry, dz = cz[i] - rz;
+    const double t = std::clamp(dx * ux + dy * uy + dz * uz, -h, h);
+    const double px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
+    const double clear2 = px * px + py * py + pz * pz - reach2[i];
+    if (clear2 < nearest.clear2) {
+      nearest.clear2 = clear2;
+      nearest.i = i;
+    }
+    if (clear2 >= 0.0) continue;
+    const double reach = cand_.reach[i];
+    for (int k = 0; k < n_; ++k) {
+      const double s = s_k_[k];
+      const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;  // x_k - X_j
+      const double d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 >= reach2[i]) continue;
+      const double d = std::sqrt(d2);
+      const double inv_d = 1.0 / d;
+      on_contact(i, k, s, ex * inv_d, ey * inv_d, ez * inv_d, reach - d);
+    }
+  }
+  return nearest;
+}
 
 template <class F>
 void RodIntegrator::for_each_contact(F&& f) const {
