@@ -16,6 +16,7 @@
 using namespace rodperc;
 
 using rodperc::bench::inside_bed;
+using rodperc::bench::percolating_case;
 
 int main(int argc, char** argv) {
   const int rods = argc > 1 ? std::atoi(argv[1]) : 200;
@@ -28,14 +29,8 @@ int main(int argc, char** argv) {
     int n;
   } cases[] = {{7, 0.43, 5}, {7, 1.0, 11}};
   for (const Case& c : cases) {
-    TaskInput in;
-    in.size_ratio = c.R;
-    in.A = c.Lstar * c.R;
-    in.n = c.n;
-    in.run.n_rods = rods;
-    in.run.t_end_T = t_end;
+    TaskInput in = percolating_case(c.R, c.Lstar, c.n, rods, t_end, true);  // all timed work
     in.run.mu = mu;
-    in.run.confirm_window_T = 1e9;  // never freeze: every rod-step is timed work
     const RodGeometry g = task_geometry(in);
     std::vector<RodState> starts;  // placed before timing: rejection sampling is slow
     for (int i = 0; i < rods; ++i) starts.push_back(inside_bed(bed, g, i));

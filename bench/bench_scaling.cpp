@@ -84,14 +84,7 @@ struct Case {
 const Case kCases[] = {{7, 0.43, 5}, {7, 1.0, 11}};
 
 TaskInput input_of(const Case& c, int rods, double t_end, bool never_freeze) {
-  TaskInput in;
-  in.size_ratio = c.R;
-  in.A = c.Lstar * c.R;
-  in.n = c.n;
-  in.run.n_rods = rods;
-  in.run.t_end_T = t_end;
-  if (never_freeze) in.run.confirm_window_T = 1e9;  // every rod-step is percolation work
-  return in;
+  return rodperc::bench::percolating_case(c.R, c.Lstar, c.n, rods, t_end, never_freeze);
 }
 
 struct Timed {

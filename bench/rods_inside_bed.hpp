@@ -9,9 +9,24 @@
 #include "bed/bed.hpp"
 #include "core/random.hpp"
 #include "dem/rod_state.hpp"
+#include "dem/task.hpp"
 #include "geometry/rod_geometry.hpp"
 
 namespace rodperc::bench {
+
+// A benchmark case (R, L*, n) as a task of `rods` rods run to t_end_T; never_freeze: no rod is
+// ever frozen, so every rod-step is percolation work.
+inline TaskInput percolating_case(double R, double Lstar, int n, int rods, double t_end_T,
+                                  bool never_freeze) {
+  TaskInput in;
+  in.size_ratio = R;
+  in.A = Lstar * R;
+  in.n = n;
+  in.run.n_rods = rods;
+  in.run.t_end_T = t_end_T;
+  if (never_freeze) in.run.confirm_window_T = 1e9;
+  return in;
+}
 
 inline RodState inside_bed(const Bed& bed, const RodGeometry& g, std::int64_t rod) {
   RandomStream rs(12345, StreamKind::Rod, static_cast<std::uint64_t>(rod));

@@ -10,20 +10,14 @@
 #include "bed/bed_protocol.hpp"
 #include "dem/percolation_run.hpp"
 #include "index/percolation_velocity.hpp"
+#include "task_input.hpp"
 
 using namespace rodperc;
 
 namespace {
 
 TaskInput input(double R, double A, int n, std::uint64_t seed, int rods, double t_end) {
-  TaskInput in;
-  in.size_ratio = R;
-  in.A = A;
-  in.n = n;
-  in.seed = seed;
-  in.run.n_rods = rods;
-  in.run.t_end_T = t_end;
-  return in;
+  return rodperc::testing::task_input(R, A, n, seed, rods, t_end);
 }
 
 // The rod task of test_store_layout.cpp: R = 7, L* = 0.43 in a 300-sphere bed, 8 rods.

@@ -24,6 +24,7 @@
 #include "store/bed_file.hpp"
 #include "store/hash64.hpp"
 #include "store/store.hpp"
+#include "task_input.hpp"
 
 using namespace rodperc;
 using namespace rodperc::store;
@@ -39,14 +40,7 @@ const Bed& small_bed() {
 }
 
 TaskInput input(double R, double A, int n, std::uint64_t seed, int rods, double t_end) {
-  TaskInput in;
-  in.size_ratio = R;
-  in.A = A;
-  in.n = n;
-  in.seed = seed;
-  in.run.n_rods = rods;
-  in.run.t_end_T = t_end;
-  return in;
+  return rodperc::testing::task_input(R, A, n, seed, rods, t_end);
 }
 
 // Results reused by several tests (each run_task costs well under a second).

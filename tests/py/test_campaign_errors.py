@@ -10,14 +10,9 @@ import h5py
 
 sys.path.insert(0, os.path.dirname(__file__))
 import campaign_util as cu  # noqa: E402
+from safety_base import write_json  # noqa: E402
 
 TINY = cu.sweep_file("tiny.json")
-
-
-def write_json(path, obj):
-    with open(path, "w") as f:
-        json.dump(obj, f)
-    return path
 
 
 class BadInput(unittest.TestCase):
