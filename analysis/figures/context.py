@@ -87,11 +87,12 @@ class Ctx:
         counts = [np.sum(ok & np.isclose(R, r)) for r in cands]
         return float(cands[int(np.argmax(counts))])
 
-    def rows_of(self, group_rows):
-        """Task rows of groups (indices into the groups table)."""
+    def rows_of(self, group_rows, groups=None):
+        """Task rows of groups (indices into `groups`, by default the groups at this mu, G)."""
+        G = self.G if groups is None else groups
         out = []
         for g in np.atleast_1d(group_rows):
-            out += [int(x) for x in str(self.G["task_rows"][int(g)]).split(";") if x != ""]
+            out += [int(x) for x in str(G["task_rows"][int(g)]).split(";") if x != ""]
         return sorted(set(out))
 
     def caption(self, rows, extra=""):

@@ -38,11 +38,7 @@ def _series(c):
 
 
 def _rows(c, groups):
-    G = c.ALL_G
-    out = []
-    for g in groups:
-        out += [int(x) for x in str(G["task_rows"][int(g)]).split(";") if x != ""]
-    return sorted(set(out))
+    return c.rows_of(groups, c.ALL_G)
 
 
 def _critical(c, R, mu):
