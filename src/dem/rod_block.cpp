@@ -60,7 +60,7 @@ RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const Dyna
     const double pitch = (p.s_k[p.n - 1] - p.s_k[0]) / (p.n - 1);
     bool uniform = pitch > 0;
     for (int k = 1; k < p.n; ++k)
-      uniform = uniform && std::fabs(p.s_k[k] - p.s_k[k - 1] - pitch) < 1e-9 * pitch;
+      uniform = uniform && std::fabs(p.s_k[k] - (p.s_k[0] + k * pitch)) < 1e-9 * pitch;
     p.pitch = uniform ? pitch : 0.0;
   }
   p.rebuild = &RodBlock::rebuild;

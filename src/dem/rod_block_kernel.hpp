@@ -36,6 +36,19 @@ struct LaneStep {
     for (; bits; bits &= bits - 1) f(__builtin_ctz(bits));
   }
 
+  // !(a >= b), true where either is NaN, as the scalar `if (a >= b) continue` lets NaN through:
+  // one unordered compare (xsimd's operator! on masks costs several instructions).
+  // (_CMP_NGE_UQ, which the SSE2 build's headers do not define.)
+  static constexpr int kCmpNotGreaterEqualUnordered = 0x19;
+  static M not_ge(const B& a, const B& b) {
+    if constexpr (W == 8)
+      return M(_mm512_cmp_pd_mask(a, b, kCmpNotGreaterEqualUnordered));
+    else if constexpr (W == 4)
+      return M(_mm256_cmp_pd(a, b, kCmpNotGreaterEqualUnordered));
+    else
+      return M(_mm_cmpnge_pd(a, b));
+  }
+
   static B ld(const double* p) { return B::load_aligned(p); }
   static void st(double* p, const B& x) { x.store_aligned(p); }
   static void st3(double (&p)[3][kMaxLanes], const B& x, const B& y, const B& z) {
@@ -240,27 +253,32 @@ struct LaneStep {
   }
 
   // The constituents that can touch the sphere of a slot, for the lanes of m: d^2 = perp^2 +
-  // (s_k - t0)^2, so only |s_k - t0| < sqrt(reach^2 - perp^2) can; one pitch of margin on each
-  // side (far above round-off), so no skipped constituent could have passed `d2 < reach2`.
-  // Skipping changes nothing but the work: the others are tested exactly as compute_forces does.
-  static void constituent_range(const LaneParams& P, const M& m, const B& dx, const B& dy,
-                                const B& dz, const B& t0, const B& reach2, int& k_lo, int& k_hi) {
-    // Scalar square roots, lane by lane: usually one lane touches.
-    alignas(64) double w2[kMaxLanes], c[kMaxLanes];
-    st(w2, reach2 - (dx * dx + dy * dy + dz * dz - t0 * t0));
-    st(c, t0);
-    const double inv_pitch = 1.0 / P.pitch;
-    double a = 1e9, b = -1e9;
-    for_each_lane(lane_bits(m), [&](int l) {
-      const double w = w2[l] > 0 ? std::sqrt(w2[l]) : 0.0;
-      const double lo = (c[l] - w - P.s_k[0]) * inv_pitch, hi = (c[l] + w - P.s_k[0]) * inv_pitch;
-      a = lo < a ? lo : a;
-      b = hi > b ? hi : b;
-    });
-    a = std::floor(a) - 1.0;
-    b = std::ceil(b) + 1.0;
-    k_lo = a > 0.0 ? static_cast<int>(a) : 0;
-    k_hi = b < P.n - 1.0 ? static_cast<int>(b) : P.n - 1;
+  // (s_k - t0)^2 with perp^2 = |X - r|^2 - t0^2, so only |s_k - t0| < w = sqrt(reach^2 -
+  // perp^2) can. The margin kRangeMargin_d_L covers the round-off between this formula and
+  // compute_forces' d^2 (a few ulp of |X - r|^2 <= 2 d_L^2, so w is off by at most ~1e-7 d_L
+  // when reach^2 - perp^2 is near 0) and s_k's deviation from s_0 + k pitch (< 1e-9 pitch, as
+  // RodBlock checks). Skipping changes nothing but the work: the constituents kept are tested
+  // exactly as compute_forces does. A lane gone NaN is caught by RodRun and its task rerun on
+  // the scalar path; here NaN only must not reach a conversion to int (it gives the full range).
+  static constexpr double kRangeMargin_d_L = 1e-6;
+  static void constituent_range(const LaneParams& P, const M& m, const B& dd, const B& t0,
+                                const B& reach2, int& k_lo, int& k_hi) {
+    const B w = xsimd::sqrt(xsimd::max(reach2 - (dd - t0 * t0), B(0.0)));
+    alignas(64) double lo[kMaxLanes], hi[kMaxLanes];
+    st(lo, xsimd::select(m, t0 - w, B(1e300)));
+    st(hi, xsimd::select(m, t0 + w, B(-1e300)));
+    double a = lo[0], b = hi[0];
+    for (int l = 1; l < W; ++l) {
+      a = lo[l] < a ? lo[l] : a;
+      b = hi[l] > b ? hi[l] : b;
+    }
+    const double inv_pitch = 1.0 / P.pitch, last = P.n - 1.0;
+    a = (a - kRangeMargin_d_L - P.s_k[0]) * inv_pitch;
+    b = (b + kRangeMargin_d_L - P.s_k[0]) * inv_pitch;
+    k_lo = a > 0.0 ? (a < last ? static_cast<int>(std::ceil(a)) : P.n - 1) : 0;   // NaN: 0
+    k_hi = b < last ? (b > 0.0 ? static_cast<int>(std::floor(b)) : 0) : P.n - 1;  // NaN: n-1
+    if (a > last) k_lo = P.n;  // beyond the last constituent: none
+    if (b < 0.0) k_hi = -1;    // before the first: none
   }
 
   // d = sqrt(d2), inv_d = 1 / d on the lanes of m. With 8 lanes a contact is usually one lane's,
@@ -309,15 +327,16 @@ struct LaneStep {
       const B px = dx - t * ux, py = dy - t * uy, pz = dz - t * uz;
       const B clear2 = px * px + py * py + pz * pz - reach2;
       const B reach = ld(L.reach + o);
-      const M touch = e & !(clear2 >= zero);  // compute_forces: `continue` when >= 0
+      const M touch = e & not_ge(clear2, zero);  // compute_forces: `continue` when >= 0
       if (!xsimd::any(touch)) continue;
       int k_lo = 0, k_hi = P.n - 1;
-      if (P.pitch > 0) constituent_range(P, touch, dx, dy, dz, t0, reach2, k_lo, k_hi);
+      if (P.pitch > 0)
+        constituent_range(P, touch, dx * dx + dy * dy + dz * dz, t0, reach2, k_lo, k_hi);
       for (int k = k_lo; k <= k_hi; ++k) {
         const B s(P.s_k[k]);
         const B ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
         const B d2 = ex * ex + ey * ey + ez * ez;
-        const M m = touch & !(d2 >= reach2);
+        const M m = touch & not_ge(d2, reach2);
         if (!xsimd::any(m)) continue;
         B d, inv_d;
         root_and_inverse(m, d2, d, inv_d);
