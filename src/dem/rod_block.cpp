@@ -147,6 +147,7 @@ void RodBlock::load(int lane) {
   L.contacts[lane] = ri.contacts_;
   L.max_alpha[lane] = ri.max_alpha_;
   L.free_steps[lane] = static_cast<double>(ri.free_steps_);
+  L.plan_wait[lane] = 0.0;
   L.active[lane] = 1.0;
   copy_candidates(lane);
 }
@@ -162,6 +163,7 @@ void RodBlock::clear(int lane) {
   L.rot_s[lane] = 0.0;
   L.contacts[lane] = L.max_alpha[lane] = 0.0;
   L.free_steps[lane] = kNeverFree;
+  L.plan_wait[lane] = 0.0;
   L.active[lane] = 0.0;
   L.bin_sum[lane] = L.entered[lane] = 0.0;
   if (lane < kernel_.width) {

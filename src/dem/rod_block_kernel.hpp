@@ -49,6 +49,28 @@ struct LaneStep {
       return M(_mm_cmpnge_pd(a, b));
   }
 
+  // The smallest / largest lane (no NaN here but through t0, which constituent_range handles).
+  static double hmin(const B& x) {
+    if constexpr (W == 8) {
+      return _mm512_reduce_min_pd(x);
+    } else if constexpr (W == 4) {
+      const __m128d m = _mm_min_pd(_mm256_castpd256_pd128(x), _mm256_extractf128_pd(x, 1));
+      return _mm_cvtsd_f64(_mm_min_sd(m, _mm_unpackhi_pd(m, m)));
+    } else {
+      return _mm_cvtsd_f64(_mm_min_sd(x, _mm_unpackhi_pd(x, x)));
+    }
+  }
+  static double hmax(const B& x) {
+    if constexpr (W == 8) {
+      return _mm512_reduce_max_pd(x);
+    } else if constexpr (W == 4) {
+      const __m128d m = _mm_max_pd(_mm256_castpd256_pd128(x), _mm256_extractf128_pd(x, 1));
+      return _mm_cvtsd_f64(_mm_max_sd(m, _mm_unpackhi_pd(m, m)));
+    } else {
+      return _mm_cvtsd_f64(_mm_max_sd(x, _mm_unpackhi_pd(x, x)));
+    }
+  }
+
   static B ld(const double* p) { return B::load_aligned(p); }
   static void st(double* p, const B& x) { x.store_aligned(p); }
   static void st3(double (&p)[3][kMaxLanes], const B& x, const B& y, const B& z) {
@@ -206,7 +228,10 @@ struct LaneStep {
       order[j] = i;
     }
     extra = extra_of(tau);
-    for (int r = 0; r < ns && tau > 0; ++r) {
+    // Below 1.5 steps the plan is 0 steps whatever the rest gives (tau only falls; below 2 in
+    // exact arithmetic, 1.5 so that the rounding of tau / dt cannot reach 2): stop there.
+    const double tau_zero = 1.5 * P.dt;
+    for (int r = 0; r < ns && tau >= tau_zero; ++r) {
       const int i = order[r];
       const std::size_t o = static_cast<std::size_t>(i) * kMaxLanes + l;
       const double dx = L.cx[o] - rx, dy = L.cy[o] - ry, dz = L.cz[o] - rz;
@@ -222,7 +247,14 @@ struct LaneStep {
       const double clearance = std::sqrt(p2) - reach;
       const double tau_iso = clearance > 0 ? tau_isotropic(0.9 * clearance, speed, g) : 0.0;
       double tau_dir = 1e300;  // over the constituents near enough to matter (others: >= tau)
-      for (int k = 0; k < P.n; ++k) {
+      int k_lo = 0, k_hi = P.n - 1;
+      if (P.pitch > 0) {  // only |s_k - t0| < sqrt(lim^2 - perp^2) can pass d2 < lim2
+        const double t0 = dx * ux + dy * uy + dz * uz;
+        const double w2 = lim2 - (dx * dx + dy * dy + dz * dz - t0 * t0);
+        const double w = w2 > 0 ? std::sqrt(w2) : 0.0;
+        constituents_within(P, t0 - w, t0 + w, k_lo, k_hi);
+      }
+      for (int k = k_lo; k <= k_hi; ++k) {
         const double s = P.s_k[k];
         const double ex = s * ux - dx, ey = s * uy - dy, ez = s * uz - dz;
         const double d2 = ex * ex + ey * ey + ez * ez;
@@ -264,14 +296,13 @@ struct LaneStep {
   static void constituent_range(const LaneParams& P, const M& m, const B& dd, const B& t0,
                                 const B& reach2, int& k_lo, int& k_hi) {
     const B w = xsimd::sqrt(xsimd::max(reach2 - (dd - t0 * t0), B(0.0)));
-    alignas(64) double lo[kMaxLanes], hi[kMaxLanes];
-    st(lo, xsimd::select(m, t0 - w, B(1e300)));
-    st(hi, xsimd::select(m, t0 + w, B(-1e300)));
-    double a = lo[0], b = hi[0];
-    for (int l = 1; l < W; ++l) {
-      a = lo[l] < a ? lo[l] : a;
-      b = hi[l] > b ? hi[l] : b;
-    }
+    double a = hmin(xsimd::select(m, t0 - w, B(1e300)));
+    double b = hmax(xsimd::select(m, t0 + w, B(-1e300)));
+    constituents_within(P, a, b, k_lo, k_hi);
+  }
+
+  // The constituents k_lo..k_hi with s_k in [a, b] widened by kRangeMargin_d_L (uniform pitch).
+  static void constituents_within(const LaneParams& P, double a, double b, int& k_lo, int& k_hi) {
     const double inv_pitch = 1.0 / P.pitch, last = P.n - 1.0;
     a = (a - kRangeMargin_d_L - P.s_k[0]) * inv_pitch;
     b = (b + kRangeMargin_d_L - P.s_k[0]) * inv_pitch;
@@ -307,6 +338,7 @@ struct LaneStep {
     return static_cast<int>(most);
   }
 
+  static constexpr double kPlanBackoff = 4;
   static void evaluate(RodLanes& L, const LaneParams& P, const M& e) {
     const B zero(0.0);
     B Fx = zero, Fy = zero, Fz = zero, Tx = zero, Ty = zero, Tz = zero;
@@ -368,8 +400,22 @@ struct LaneStep {
     st(L.max_alpha, max_alpha);
     const M contact = e & (cnt > zero);
     const M free = e & !(cnt > zero);
-    if (P.skip_free_flight)
-      for_each_lane(lane_bits(free), [&](int l) { L.free_steps[l] = plan_free_flight(L, P, l); });
+    if (P.skip_free_flight) {
+      // A plan of 0 steps (a sphere within reach of the next step) is usually followed by more:
+      // the next kPlanBackoff evaluations without contact do not plan (free_steps stays 0,
+      // always exact; only the work changes). A contact resets it: a rod leaving one flies.
+      st(L.plan_wait, xsimd::select(contact, zero, ld(L.plan_wait)));
+      for_each_lane(lane_bits(free), [&](int l) {
+        if (L.plan_wait[l] > 0) {
+          L.plan_wait[l] -= 1;
+          L.free_steps[l] = 0;
+          return;
+        }
+        const double f = plan_free_flight(L, P, l);
+        L.free_steps[l] = f;
+        if (f == 0) L.plan_wait[l] = kPlanBackoff;
+      });
+    }
     if (xsimd::any(contact)) {
       kick(L, P, contact);
       // Keep omega perpendicular to u (full_step).

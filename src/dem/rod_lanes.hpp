@@ -26,6 +26,7 @@ struct alignas(64) RodLanes {
   double contacts[kMaxLanes];    // pairs in contact at the last evaluation (exact integers)
   double max_alpha[kMaxLanes];   // largest overlap then [d_L]
   double free_steps[kMaxLanes];  // steps left of provable free flight (exact integers)
+  double plan_wait[kMaxLanes];   // evaluations without contact left before the next plan
   double r0[3][kMaxLanes], u0[3][kMaxLanes];  // rod centre and axis at the candidate build
   double n_cand[kMaxLanes];                   // candidates of the lane (slots past it: padding)
   double active[kMaxLanes];                   // 1: the lane holds a rod
