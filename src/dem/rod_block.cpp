@@ -62,6 +62,7 @@ RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const Dyna
     for (int k = 1; k < p.n; ++k)
       uniform = uniform && std::fabs(p.s_k[k] - (p.s_k[0] + k * pitch)) < 1e-9 * pitch;
     p.pitch = uniform ? pitch : 0.0;
+    p.inv_pitch = uniform ? 1.0 / pitch : 0.0;
   }
   p.rebuild = &RodBlock::rebuild;
   p.ctx = this;

@@ -303,9 +303,9 @@ struct LaneStep {
 
   // The constituents k_lo..k_hi with s_k in [a, b] widened by kRangeMargin_d_L (uniform pitch).
   static void constituents_within(const LaneParams& P, double a, double b, int& k_lo, int& k_hi) {
-    const double inv_pitch = 1.0 / P.pitch, last = P.n - 1.0;
-    a = (a - kRangeMargin_d_L - P.s_k[0]) * inv_pitch;
-    b = (b + kRangeMargin_d_L - P.s_k[0]) * inv_pitch;
+    const double last = P.n - 1.0;
+    a = (a - kRangeMargin_d_L - P.s_k[0]) * P.inv_pitch;
+    b = (b + kRangeMargin_d_L - P.s_k[0]) * P.inv_pitch;
     k_lo = a > 0.0 ? (a < last ? static_cast<int>(std::ceil(a)) : P.n - 1) : 0;   // NaN: 0
     k_hi = b < last ? (b > 0.0 ? static_cast<int>(std::floor(b)) : 0) : P.n - 1;  // NaN: n-1
     if (a > last) k_lo = P.n;  // beyond the last constituent: none

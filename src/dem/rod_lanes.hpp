@@ -51,7 +51,7 @@ struct LaneParams {
   double s_k[kMaxConstituents] = {};
   // Spacing of the constituents when uniform and long enough for skipping the ones out of reach
   // of a candidate to pay (rod_block_kernel.hpp: constituent_range); 0: test them all.
-  double pitch = 0;
+  double pitch = 0, inv_pitch = 0;
   // Rebuilds lane l's candidate list at its current r, u (RodLanes may be reallocated).
   void (*rebuild)(void* ctx, int lane) = nullptr;
   void* ctx = nullptr;
