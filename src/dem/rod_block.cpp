@@ -53,16 +53,19 @@ RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const Dyna
   p.skip_free_flight = ri.p_.skip_free_flight;
   p.n = ri.n_;
   for (int k = 0; k < ri.n_; ++k) p.s_k[k] = ri.s_k_[k];
-  // Measured (bench/RESULTS.md, n = 11): skipping the constituents out of reach in the contact
-  // search saves time with 2 and 4 lanes and costs time with 8, where the ranges of more
-  // touching lanes are merged. (In the free-flight plan it costs time on both.)
-  if (ri.n_ >= kMinConstituentsToSkip && kernel_.width <= 4) {
+  // Measured (bench/RESULTS.md, n = 11): skipping the constituents out of reach saves
+  // instructions in the free-flight plans (scalar, lane by lane) at any width, and time in the
+  // contact search with 2 and 4 lanes; with 8 (AVX-512) it cost time there, where the ranges of
+  // more touching lanes are merged (measured before the range was a vector square root with a
+  // 1e-6 d_L margin; not measured since, no AVX-512 machine at hand).
+  if (ri.n_ >= kMinConstituentsToSkip) {
     const double pitch = (p.s_k[p.n - 1] - p.s_k[0]) / (p.n - 1);
     bool uniform = pitch > 0;
     for (int k = 1; k < p.n; ++k)
       uniform = uniform && std::fabs(p.s_k[k] - (p.s_k[0] + k * pitch)) < 1e-9 * pitch;
     p.pitch = uniform ? pitch : 0.0;
     p.inv_pitch = uniform ? 1.0 / pitch : 0.0;
+    p.range_in_contact_search = uniform && kernel_.width <= 4;
   }
   p.rebuild = &RodBlock::rebuild;
   p.ctx = this;

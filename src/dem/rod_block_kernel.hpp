@@ -362,7 +362,7 @@ struct LaneStep {
       const M touch = e & not_ge(clear2, zero);  // compute_forces: `continue` when >= 0
       if (!xsimd::any(touch)) continue;
       int k_lo = 0, k_hi = P.n - 1;
-      if (P.pitch > 0)
+      if (P.range_in_contact_search)
         constituent_range(P, touch, dx * dx + dy * dy + dz * dz, t0, reach2, k_lo, k_hi);
       for (int k = k_lo; k <= k_hi; ++k) {
         const B s(P.s_k[k]);

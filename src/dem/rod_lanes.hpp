@@ -50,8 +50,11 @@ struct LaneParams {
   int n = 0;
   double s_k[kMaxConstituents] = {};
   // Spacing of the constituents when uniform and long enough for skipping the ones out of reach
-  // of a candidate to pay (rod_block_kernel.hpp: constituent_range); 0: test them all.
+  // of a candidate to pay (rod_block_kernel.hpp: constituents_within); 0: test them all. The
+  // free-flight plans skip them whenever pitch > 0; the contact search only when also
+  // range_in_contact_search (measured per vector width: RodBlock).
   double pitch = 0, inv_pitch = 0;
+  bool range_in_contact_search = false;
   // Rebuilds lane l's candidate list at its current r, u (RodLanes may be reallocated).
   void (*rebuild)(void* ctx, int lane) = nullptr;
   void* ctx = nullptr;
