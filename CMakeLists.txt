@@ -79,13 +79,15 @@ rodperc_warnings(rodperc_physics)
 # SIMD across rods (src/dem/rod_block*): xsimd (Debian libxsimd-dev, header-only), one kernel
 # file per instruction set, chosen at run time (rod_block.cpp), so the default build runs on any
 # x86-64. -ffp-contract=off: no fused multiply-add, every lane rounds as the scalar code does.
+# -fno-math-errno: a square root is the one instruction (the same IEEE result), without the
+# branch to libm that sets errno for a negative argument (nothing reads errno).
 # Its headers only: the exported target also links xtl, which the headers used here do not need.
 find_package(xsimd REQUIRED)
 get_target_property(RODPERC_XSIMD_INCLUDE xsimd INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(rodperc_physics PRIVATE ${RODPERC_XSIMD_INCLUDE})
-set_source_files_properties(src/dem/rod_block_sse2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
-set_source_files_properties(src/dem/rod_block_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
-set_source_files_properties(src/dem/rod_block_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off;-Wno-maybe-uninitialized")
+set_source_files_properties(src/dem/rod_block_sse2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+set_source_files_properties(src/dem/rod_block_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off;-fno-math-errno")
+set_source_files_properties(src/dem/rod_block_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off;-fno-math-errno;-Wno-maybe-uninitialized")
 
 # Pore networks of beds (issue 13): physics + CGAL, no MPI, HDF5 or JSON. CGAL is linked
 # privately: only src/pores/periodic_tetrahedralisation_cgal.cpp includes its headers.
