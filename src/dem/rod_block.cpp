@@ -30,12 +30,13 @@ LaneKernel best_lane_kernel() {
 
 RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const DynamicsParams& dyn,
                    LaneKernel kernel)
-    : kernel_(kernel), lanes_(std::make_unique<RodLanes>()) {  // value-initialised: zeros
-  lanes_integ_.reserve(kernel_.width);
-  for (int l = 0; l < kernel_.width; ++l) lanes_integ_.emplace_back(grid, geom, dyn);
+    : kernel_(kernel),
+      n_groups_(std::clamp(kRodsInFlight / std::max(kernel.width, 1), 1, kMaxGroups)) {
+  integ_.reserve(holders());
+  for (int h = 0; h < holders(); ++h) integ_.emplace_back(grid, geom, dyn);
   // The constants exactly as RodIntegrator computes them in its steps.
-  const RodIntegrator& ri = lanes_integ_[0];
-  LaneParams& p = params_;
+  const RodIntegrator& ri = integ_[0];
+  LaneParams p;
   p.dt = ri.p_.dt_T;
   p.hm = 0.5 * p.dt * ri.inv_M_;
   p.hi = 0.5 * p.dt * ri.inv_I_;
@@ -68,41 +69,63 @@ RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const Dyna
     p.range_in_contact_search = uniform && kernel_.width <= 4;
   }
   p.rebuild = &RodBlock::rebuild;
-  p.ctx = this;
-  reserve_slots(32);
-  for (int l = 0; l < kMaxLanes; ++l) clear(l);
+  for (int g = 0; g < n_groups_; ++g) {
+    Group& G = groups_[g];
+    G.lanes = std::make_unique<RodLanes>();  // value-initialised: zeros
+    G.params = p;
+    G.params.ctx = &G;
+    G.block = this;
+    G.g = g;
+    reserve_slots(g, 32);
+    for (int l = 0; l < kMaxLanes; ++l) {
+      holder_[g][l] = l < kernel_.width ? g * kernel_.width + l : -1;
+      clear(g, l);
+    }
+  }
 }
 
-void RodBlock::reserve_slots(int slots) {
-  if (slots <= capacity_) return;
-  const int cap = std::max(slots, 2 * capacity_);
+void RodBlock::reserve_slots(int g, int slots) {
+  Group& G = groups_[g];
+  if (slots <= G.capacity) return;
+  const int cap = std::max(slots, 2 * G.capacity);
   const std::size_t per = static_cast<std::size_t>(cap) * kMaxLanes;
   std::vector<double> buf(5 * per + 8);
   double* base = buf.data();
   while (reinterpret_cast<std::uintptr_t>(base) % 64 != 0) ++base;
-  RodLanes& L = *lanes_;
+  RodLanes& L = *G.lanes;
   double* old[5] = {L.cx, L.cy, L.cz, L.reach, L.reach2};
   const double pad[5] = {kFar_d_L, kFar_d_L, kFar_d_L, 0.0, 0.0};
   for (int a = 0; a < 5; ++a) {
     double* dst = base + a * per;
     std::fill(dst, dst + per, pad[a]);
-    if (old[a]) std::copy(old[a], old[a] + static_cast<std::size_t>(capacity_) * kMaxLanes, dst);
+    if (old[a]) std::copy(old[a], old[a] + static_cast<std::size_t>(G.capacity) * kMaxLanes, dst);
   }
-  slot_buf_.swap(buf);
+  G.slot_buf.swap(buf);
   L.cx = base;
   L.cy = base + per;
   L.cz = base + 2 * per;
   L.reach = base + 3 * per;
   L.reach2 = base + 4 * per;
-  capacity_ = cap;
+  G.capacity = cap;
 }
 
-void RodBlock::copy_candidates(int lane) {
-  const CandidateList& c = lanes_integ_[lane].cand_;
-  const int nc = static_cast<int>(c.size());
-  reserve_slots(nc);
-  RodLanes& L = *lanes_;
+void RodBlock::update_slots(int g) {
+  RodLanes& L = *groups_[g].lanes;
+  int slots = 0;
+  for (int l = 0; l < kernel_.width; ++l) slots = std::max(slots, static_cast<int>(L.n_cand[l]));
+  L.slots = slots;
+}
+
+void RodBlock::copy_candidates(int g, int lane) {
+  RodLanes& L = *groups_[g].lanes;
   const int old = static_cast<int>(L.n_cand[lane]);
+  if (lane >= kernel_.width) {
+    L.n_cand[lane] = 0;
+    return;
+  }
+  const CandidateList& c = integrator(g, lane).cand_;
+  const int nc = static_cast<int>(c.size());
+  reserve_slots(g, nc);
   for (int i = 0; i < std::max(nc, old); ++i) {
     const std::size_t o = static_cast<std::size_t>(i) * kMaxLanes + lane;
     const bool real = i < nc;
@@ -117,26 +140,25 @@ void RodBlock::copy_candidates(int lane) {
     L.r0[a][lane] = c.r0[a];
     L.u0[a][lane] = c.u0[a];
   }
-  int slots = 0;
-  for (int l = 0; l < kernel_.width; ++l) slots = std::max(slots, static_cast<int>(L.n_cand[l]));
-  L.slots = slots;
+  update_slots(g);
 }
 
 void RodBlock::rebuild(void* ctx, int lane) {
-  auto* b = static_cast<RodBlock*>(ctx);
-  RodIntegrator& ri = b->lanes_integ_[lane];
-  const RodLanes& L = *b->lanes_;
+  auto* G = static_cast<Group*>(ctx);
+  RodBlock* b = G->block;
+  RodIntegrator& ri = b->integrator(G->g, lane);
+  const RodLanes& L = *G->lanes;
   for (int a = 0; a < 3; ++a) {
     ri.s_.r[a] = L.r[a][lane];
     ri.s_.u[a] = L.u[a][lane];
   }
   ri.grid_.gather(ri.s_.r, ri.s_.u, ri.half_axis_, ri.d_S_, ri.p_.skin_d_L, ri.cand_);
-  b->copy_candidates(lane);
+  b->copy_candidates(G->g, lane);
 }
 
-void RodBlock::load(int lane) {
-  const RodIntegrator& ri = lanes_integ_[lane];
-  RodLanes& L = *lanes_;
+void RodBlock::load(int g, int lane) {
+  const RodIntegrator& ri = integrator(g, lane);
+  RodLanes& L = *groups_[g].lanes;
   for (int a = 0; a < 3; ++a) {
     L.r[a][lane] = ri.s_.r[a];
     L.u[a][lane] = ri.s_.u[a];
@@ -152,12 +174,13 @@ void RodBlock::load(int lane) {
   L.max_alpha[lane] = ri.max_alpha_;
   L.free_steps[lane] = static_cast<double>(ri.free_steps_);
   L.plan_wait[lane] = 0.0;
+  L.contact_run[lane] = 0.0;
   L.active[lane] = 1.0;
-  copy_candidates(lane);
+  copy_candidates(g, lane);
 }
 
-void RodBlock::clear(int lane) {
-  RodLanes& L = *lanes_;
+void RodBlock::clear(int g, int lane) {
+  RodLanes& L = *groups_[g].lanes;
   for (int a = 0; a < 3; ++a) {
     L.r[a][lane] = L.v[a][lane] = L.w[a][lane] = L.F[a][lane] = L.T[a][lane] = 0.0;
     L.u[a][lane] = L.r0[a][lane] = L.u0[a][lane] = a == 2 ? 1.0 : 0.0;
@@ -168,17 +191,16 @@ void RodBlock::clear(int lane) {
   L.contacts[lane] = L.max_alpha[lane] = 0.0;
   L.free_steps[lane] = kNeverFree;
   L.plan_wait[lane] = 0.0;
+  L.contact_run[lane] = 0.0;
   L.active[lane] = 0.0;
   L.bin_sum[lane] = L.entered[lane] = 0.0;
-  if (lane < kernel_.width) {
-    lanes_integ_[lane].cand_.clear();
-    copy_candidates(lane);
-  }
+  if (lane < kernel_.width) integrator(g, lane).cand_.clear();
+  copy_candidates(g, lane);
 }
 
-void RodBlock::sync(int lane) {
-  RodIntegrator& ri = lanes_integ_[lane];
-  const RodLanes& L = *lanes_;
+void RodBlock::sync(int g, int lane) {
+  RodIntegrator& ri = integrator(g, lane);
+  const RodLanes& L = *groups_[g].lanes;
   for (int a = 0; a < 3; ++a) {
     ri.s_.r[a] = L.r[a][lane];
     ri.s_.u[a] = L.u[a][lane];
@@ -189,6 +211,70 @@ void RodBlock::sync(int lane) {
   ri.max_alpha_ = L.max_alpha[lane];
 }
 
+void RodBlock::swap_lanes(int ga, int la, int gb, int lb) {
+  RodLanes& A = *groups_[ga].lanes;
+  RodLanes& C = *groups_[gb].lanes;
+  auto sw = [](double& x, double& y) { std::swap(x, y); };
+  for (int a = 0; a < 3; ++a) {
+    sw(A.r[a][la], C.r[a][lb]);
+    sw(A.u[a][la], C.u[a][lb]);
+    sw(A.v[a][la], C.v[a][lb]);
+    sw(A.w[a][la], C.w[a][lb]);
+    sw(A.F[a][la], C.F[a][lb]);
+    sw(A.T[a][la], C.T[a][lb]);
+    sw(A.r0[a][la], C.r0[a][lb]);
+    sw(A.u0[a][la], C.u0[a][lb]);
+  }
+  sw(A.rot_w2[la], C.rot_w2[lb]);
+  sw(A.rot_c[la], C.rot_c[lb]);
+  sw(A.rot_s[la], C.rot_s[lb]);
+  sw(A.contacts[la], C.contacts[lb]);
+  sw(A.max_alpha[la], C.max_alpha[lb]);
+  sw(A.free_steps[la], C.free_steps[lb]);
+  sw(A.plan_wait[la], C.plan_wait[lb]);
+  sw(A.contact_run[la], C.contact_run[lb]);
+  sw(A.active[la], C.active[lb]);
+  sw(A.bin_sum[la], C.bin_sum[lb]);
+  sw(A.entered[la], C.entered[lb]);
+  std::swap(A.entry_iter[la], C.entry_iter[lb]);
+  const int most = std::max(static_cast<int>(A.n_cand[la]), static_cast<int>(C.n_cand[lb]));
+  reserve_slots(ga, most);
+  reserve_slots(gb, most);
+  for (int i = 0; i < most; ++i) {  // past a lane's own list both hold padding
+    const std::size_t oa = static_cast<std::size_t>(i) * kMaxLanes + la;
+    const std::size_t oc = static_cast<std::size_t>(i) * kMaxLanes + lb;
+    sw(A.cx[oa], C.cx[oc]);
+    sw(A.cy[oa], C.cy[oc]);
+    sw(A.cz[oa], C.cz[oc]);
+    sw(A.reach[oa], C.reach[oc]);
+    sw(A.reach2[oa], C.reach2[oc]);
+  }
+  sw(A.n_cand[la], C.n_cand[lb]);
+  std::swap(holder_[ga][la], holder_[gb][lb]);
+  update_slots(ga);
+  update_slots(gb);
+}
+
+void RodBlock::sink_resting(int g) {
+  const RodLanes& C = *groups_[g].lanes;
+  for (int l = 0; l < kernel_.width; ++l) {
+    if (C.active[l] == 0.0 || C.contact_run[l] < kRestingEvaluations) continue;
+    // The lowest group with a lane not resting (empty or in free flight first).
+    for (int h = 0; h < g; ++h) {
+      const RodLanes& H = *groups_[h].lanes;
+      int best = -1;
+      for (int m = 0; m < kernel_.width; ++m) {
+        if (H.active[m] != 0.0 && H.contact_run[m] >= kRestingEvaluations) continue;
+        if (best < 0 || H.contact_run[m] < H.contact_run[best]) best = m;
+      }
+      if (best >= 0) {
+        swap_lanes(h, best, g, l);
+        break;
+      }
+    }
+  }
+}
+
 bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const RodRunTask& task,
                     const std::function<RodState(std::int64_t)>& start,
                     const RodProgress& progress) {
@@ -197,11 +283,11 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
   RodBlock block(grid, *task.g, dyn, best_lane_kernel());
   const int W = block.width();
   res.dem_lanes = W;
-  RodLanes& L = block.lanes();
+  // Per holder: its rod's bookkeeping (the holder moves between lanes with its rod).
   std::vector<RodRun> runs;
-  runs.reserve(W);
-  for (int l = 0; l < W; ++l) runs.emplace_back(task);
-  std::vector<bool> busy(W, false);
+  runs.reserve(block.holders());
+  for (int h = 0; h < block.holders(); ++h) runs.emplace_back(task);
+  std::vector<bool> busy(block.holders(), false);
   // Percolating samples are summed into the task in rod order, as the scalar path does: a rod
   // that ends before an earlier one waits here.
   struct Waiting {
@@ -212,22 +298,23 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
   std::map<int, Waiting> waiting;
   int next_rod = 0, next_commit = 0;
 
-  auto start_lane = [&](int l) {
+  auto start_lane = [&](int g, int l) {
+    const int h = block.holder(g, l);
     if (next_rod >= n_rods) {
-      busy[l] = false;
-      block.clear(l);
+      busy[h] = false;
+      block.clear(g, l);
       return;
     }
     const int ir = next_rod++;
-    RodIntegrator& ri = block.integrator(l);
+    RodIntegrator& ri = block.integrator(g, l);
     ri.reset(start(task.rod_begin + ir));
-    runs[l].begin(ir, ri);
-    block.load(l);
-    busy[l] = true;
+    runs[h].begin(ir, ri);
+    block.load(g, l);
+    busy[h] = true;
   };
-  auto finish_lane = [&](int l) {
-    RodRun& run = runs[l];
-    const double t_arrest = run.finish(block.integrator(l));
+  auto finish_lane = [&](int g, int l) {
+    RodRun& run = runs[block.holder(g, l)];
+    const double t_arrest = run.finish(block.integrator(g, l));
     if (run.index() == next_commit) {
       run.commit(t_arrest);
       ++next_commit;
@@ -242,40 +329,51 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
     if (progress) progress(next_commit);
   };
 
-  for (int l = 0; l < W; ++l) start_lane(l);
-  for (;;) {
-    std::int64_t k = std::numeric_limits<std::int64_t>::max();
-    bool any = false;
-    for (int l = 0; l < W; ++l)
-      if (busy[l]) {
-        any = true;
-        k = std::min(k, runs[l].plain_steps());
+  for (int g = 0; g < block.groups(); ++g)
+    for (int l = 0; l < W; ++l) start_lane(g, l);
+  // Each group to its next event in turn (rods of different groups need not be in step).
+  for (bool any = true; any;) {
+    any = false;
+    for (int g = 0; g < block.groups(); ++g) {
+      RodLanes& L = block.lanes(g);
+      std::int64_t k = std::numeric_limits<std::int64_t>::max();
+      bool group_busy = false;
+      for (int l = 0; l < W; ++l)
+        if (busy[block.holder(g, l)]) {
+          group_busy = true;
+          k = std::min(k, runs[block.holder(g, l)].plain_steps());
+        }
+      if (!group_busy) continue;
+      any = true;
+      if (k > 0) {
+        for (int l = 0; l < W; ++l) {
+          RodRun& run = runs[block.holder(g, l)];
+          if (!busy[block.holder(g, l)]) continue;
+          L.bin_sum[l] = run.trap_detector().bin_sum();
+          L.entered[l] = run.entered() ? 1.0 : 0.0;
+          L.entry_iter[l] = 0;
+        }
+        if (!block.step(g, k, true)) return false;
+        for (int l = 0; l < W; ++l) {
+          RodRun& run = runs[block.holder(g, l)];
+          if (!busy[block.holder(g, l)]) continue;
+          run.trap_detector().bin_sum() = L.bin_sum[l];
+          run.advance_plain(k, L.entry_iter[l]);
+        }
       }
-    if (!any) break;
-    if (k > 0) {
+      // A step with an event for some lane: every lane's bookkeeping as in the scalar loop.
+      if (!block.step(g, 1, false)) return false;
       for (int l = 0; l < W; ++l) {
-        if (!busy[l]) continue;
-        L.bin_sum[l] = runs[l].trap_detector().bin_sum();
-        L.entered[l] = runs[l].entered() ? 1.0 : 0.0;
-        L.entry_iter[l] = 0;
+        const int h = block.holder(g, l);
+        if (!busy[h]) continue;
+        block.sync(g, l);
+        runs[h].after_step(block.integrator(g, l), true);
+        if (runs[h].failed()) return false;
+        if (runs[h].running()) continue;
+        finish_lane(g, l);
+        start_lane(g, l);
       }
-      if (!block.step(k, true)) return false;
-      for (int l = 0; l < W; ++l) {
-        if (!busy[l]) continue;
-        runs[l].trap_detector().bin_sum() = L.bin_sum[l];
-        runs[l].advance_plain(k, L.entry_iter[l]);
-      }
-    }
-    // A step with an event for some lane: every lane's bookkeeping as in the scalar loop.
-    if (!block.step(1, false)) return false;
-    for (int l = 0; l < W; ++l) {
-      if (!busy[l]) continue;
-      block.sync(l);
-      runs[l].after_step(block.integrator(l), true);
-      if (runs[l].failed()) return false;
-      if (runs[l].running()) continue;
-      finish_lane(l);
-      start_lane(l);
+      block.sink_resting(g);  // between kernel calls: every group is between two steps
     }
   }
   return true;

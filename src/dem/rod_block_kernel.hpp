@@ -400,6 +400,9 @@ struct LaneStep {
     st(L.max_alpha, max_alpha);
     const M contact = e & (cnt > zero);
     const M free = e & !(cnt > zero);
+    // Evaluations in a row with a contact (RodBlock::sink_resting reads it).
+    const B run_now = ld(L.contact_run);
+    st(L.contact_run, xsimd::select(contact, run_now + B(1.0), xsimd::select(e, zero, run_now)));
     if (P.skip_free_flight) {
       // A plan of 0 steps (a sphere within reach of the next step) is usually followed by more:
       // the next kPlanBackoff evaluations without contact do not plan (free_steps stays 0,

@@ -23,10 +23,11 @@ struct alignas(64) RodLanes {
   double r[3][kMaxLanes], u[3][kMaxLanes], v[3][kMaxLanes], w[3][kMaxLanes];
   double F[3][kMaxLanes], T[3][kMaxLanes];  // contact force and torque of the last evaluation
   double rot_w2[kMaxLanes], rot_c[kMaxLanes], rot_s[kMaxLanes];
-  double contacts[kMaxLanes];    // pairs in contact at the last evaluation (exact integers)
-  double max_alpha[kMaxLanes];   // largest overlap then [d_L]
-  double free_steps[kMaxLanes];  // steps left of provable free flight (exact integers)
-  double plan_wait[kMaxLanes];   // evaluations without contact left before the next plan
+  double contacts[kMaxLanes];     // pairs in contact at the last evaluation (exact integers)
+  double max_alpha[kMaxLanes];    // largest overlap then [d_L]
+  double free_steps[kMaxLanes];   // steps left of provable free flight (exact integers)
+  double plan_wait[kMaxLanes];    // evaluations without contact left before the next plan
+  double contact_run[kMaxLanes];  // evaluations in a row with a contact (exact integers)
   double r0[3][kMaxLanes], u0[3][kMaxLanes];  // rod centre and axis at the candidate build
   double n_cand[kMaxLanes];                   // candidates of the lane (slots past it: padding)
   double active[kMaxLanes];                   // 1: the lane holds a rod
