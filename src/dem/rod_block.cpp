@@ -255,6 +255,15 @@ void RodBlock::swap_lanes(int ga, int la, int gb, int lb) {
   update_slots(gb);
 }
 
+bool RodBlock::room_below(int g) const {
+  for (int h = 0; h < g; ++h) {
+    const RodLanes& H = *groups_[h].lanes;
+    for (int m = 0; m < kernel_.width; ++m)
+      if (H.active[m] == 0.0 || H.contact_run[m] < kRestingEvaluations) return true;
+  }
+  return false;
+}
+
 void RodBlock::sink_resting(int g) {
   const RodLanes& C = *groups_[g].lanes;
   for (int l = 0; l < kernel_.width; ++l) {
@@ -353,16 +362,23 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
           L.entered[l] = run.entered() ? 1.0 : 0.0;
           L.entry_iter[l] = 0;
         }
-        if (!block.step(g, k, true)) return false;
+        // A rod settling into a contact leaves for a lower group at once, if one has room.
+        const std::int64_t done = block.step(g, k, true, g > 0 && block.room_below(g));
+        if (L.failed) return false;
         for (int l = 0; l < W; ++l) {
           RodRun& run = runs[block.holder(g, l)];
           if (!busy[block.holder(g, l)]) continue;
           run.trap_detector().bin_sum() = L.bin_sum[l];
-          run.advance_plain(k, L.entry_iter[l]);
+          run.advance_plain(done, L.entry_iter[l]);
+        }
+        if (done < k) {
+          block.sink_resting(g);
+          continue;
         }
       }
       // A step with an event for some lane: every lane's bookkeeping as in the scalar loop.
-      if (!block.step(g, 1, false)) return false;
+      block.step(g, 1, false, false);
+      if (L.failed) return false;
       for (int l = 0; l < W; ++l) {
         const int h = block.holder(g, l);
         if (!busy[h]) continue;

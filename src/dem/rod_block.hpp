@@ -9,12 +9,12 @@
 //
 // A step in which one lane touches costs a force evaluation for the whole register, and the
 // lanes beside it take a full step instead of a free-flight stretch. So the block holds
-// kRodsInFlight rods in groups of lanes, each group its own register, and at each of a group's
-// events a rod that has been in contact for kRestingEvaluations evaluations in a row (resting,
-// rattling or sliding on spheres) changes places with a rod not in contact of the lowest group
-// that has one (RodBlock::sink_resting): rods in contact gather in the first groups, the others
-// fly in the cheap stretches. The groups advance independently (rods share nothing); a lane's
-// arithmetic never depends on its place, and a rod carries all its state when it moves.
+// kRodsInFlight rods in groups of lanes, each group its own register, and a rod that has been in
+// contact for kRestingEvaluations evaluations in a row (a collision, resting, rattling or sliding
+// on spheres) changes places with a rod not in contact of the lowest group that has one
+// (RodBlock::sink_resting): rods in contact gather in the first groups, the others fly in the
+// cheap stretches. The groups advance independently (rods share nothing); a lane's arithmetic
+// never depends on its place, and a rod carries all its state when it moves.
 // Results: bitwise those of the scalar path, rod by rod, whatever rods share a register.
 #include <array>
 #include <functional>
@@ -38,10 +38,10 @@ LaneKernel best_lane_kernel();
 // holders() - 1), which stays with the rod when it changes lanes.
 class RodBlock {
  public:
-  // Rods integrated at once: 8 groups of 4 (AVX2), 4 of 8 (AVX-512), 16 of 2 (SSE2). Measured
-  // at n = 11 (AVX2, bench/RESULTS.md): 16 rods 17.3, 32 rods 16.9, 64 rods 16.7 ns per
-  // rod-step against 19.4 for one group of 4.
-  static constexpr int kRodsInFlight = 32;
+  // Rods integrated at once: 16 groups of 4 (AVX2), 8 of 8 (AVX-512), 32 of 2 (SSE2). Measured
+  // at n = 11 (AVX2, bench/RESULTS.md): 16 rods 16.1, 32 rods 15.35, 64 rods 15.24 ns per
+  // rod-step, against 16.1 with 32 rods sorted only at events and 17.9 with one group of 4.
+  static constexpr int kRodsInFlight = 64;
   static constexpr int kMaxGroups = kRodsInFlight / 2;
 
   RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const DynamicsParams& dyn,
@@ -59,15 +59,21 @@ class RodBlock {
   void clear(int g, int lane);
   // The lane's integrator gets the lane's state, for the bookkeeping.
   void sync(int g, int lane);
-  // k steps of every lane of group g (LaneStepFn); false on a runaway overlap.
-  bool step(int g, std::int64_t k, bool plain) {
-    kernel_.step(*groups_[g].lanes, groups_[g].params, k, plain);
-    return groups_[g].lanes->failed == 0;
+  // Up to k steps of every lane of group g (LaneStepFn), the steps done; lanes(g).failed on a
+  // runaway overlap. sink: stop once a lane has been in contact kRestingEvaluations times in a
+  // row (then sink_resting(g)).
+  std::int64_t step(int g, std::int64_t k, bool plain, bool sink) {
+    groups_[g].params.sink_at_run = sink ? kRestingEvaluations : 0.0;
+    return kernel_.step(*groups_[g].lanes, groups_[g].params, k, plain);
   }
+  // A group below g has a lane not in contact kRestingEvaluations times in a row, or empty.
+  bool room_below(int g) const;
   // Each rod of group g in contact for kRestingEvaluations evaluations in a row changes places
   // with the rod of a lower group that has been in contact least (or an empty lane), in the
-  // lowest group that has one not in contact as long. Between the groups' kernel calls only.
-  // Measured (n = 11, AVX2): 2, 4 and 8 evaluations within 1% of each other in instructions.
+  // lowest group that has one not in contact as long. Between the groups' kernel calls only: a
+  // group's call ends at its next event or, when a lower group has room, in the step in which
+  // one of its rods reaches kRestingEvaluations. Measured (n = 11, AVX2): 2 and 4 alike, 8 1%
+  // slower.
   static constexpr double kRestingEvaluations = 4;
   void sink_resting(int g);
 

@@ -402,7 +402,9 @@ struct LaneStep {
     const M free = e & !(cnt > zero);
     // Evaluations in a row with a contact (RodBlock::sink_resting reads it).
     const B run_now = ld(L.contact_run);
-    st(L.contact_run, xsimd::select(contact, run_now + B(1.0), xsimd::select(e, zero, run_now)));
+    const B run_next = run_now + B(1.0);
+    st(L.contact_run, xsimd::select(contact, run_next, xsimd::select(e, zero, run_now)));
+    if (P.sink_at_run > 0 && xsimd::any(contact & (run_next == B(P.sink_at_run)))) L.sink_due = 1;
     if (P.skip_free_flight) {
       // A plan of 0 steps (a sphere within reach of the next step) is usually followed by more:
       // the next kPlanBackoff evaluations without contact do not plan (free_steps stays 0,
@@ -491,6 +493,7 @@ struct LaneStep {
   static std::int64_t run(RodLanes& L, const LaneParams& P, std::int64_t k, bool plain) {
     const B zero(0.0), one(1.0), dt(P.dt), hg(P.half_g_dt);
     L.failed = 0;
+    L.sink_due = 0;
     for (std::int64_t it = 1; it <= k; ++it) {
       // Every lane in free flight for the next j steps: the tight loop.
       const B fs_all = ld(L.free_steps);
@@ -531,6 +534,7 @@ struct LaneStep {
       st(L.bin_sum, xsimd::select(act, ld(L.bin_sum) + xsimd::abs(vz), ld(L.bin_sum)));
       const M entry = act & (ld(L.entered) == zero) & (ld(L.r[2]) < zero);
       record_entry(L, entry, it);
+      if (L.sink_due) return it;  // this step done, bookkeeping included
     }
     return k;
   }

@@ -35,6 +35,7 @@ struct alignas(64) RodLanes {
   double entered[kMaxLanes];                  // 1: the centre has been below z = 0
   std::int64_t entry_iter[kMaxLanes];         // plain run: its step (1..k) of the entry, 0 if none
   std::uint32_t failed = 0;                   // lanes with a runaway overlap in the last step
+  std::uint32_t sink_due = 0;  // a lane's contact_run reached LaneParams::sink_at_run
   // Candidates, slot-major: slot i of lane l at [i * kMaxLanes + l]; `slots` slots in use (the
   // largest list of the block), padding far away (never in reach, never the nearest).
   double *cx = nullptr, *cy = nullptr, *cz = nullptr, *reach = nullptr, *reach2 = nullptr;
@@ -48,6 +49,9 @@ struct LaneParams {
   double max_reach = 0;  // largest (d_S + d_j) / 2 of the bed
   double k_n = 0, gamma_n = 0;
   bool clip_attractive = false, skip_free_flight = true;
+  // > 0: the step in which a lane's contact_run reaches it ends the kernel call (RodBlock moves
+  // that rod to a register of rods in contact); 0: never.
+  double sink_at_run = 0;
   int n = 0;
   double s_k[kMaxConstituents] = {};
   // Spacing of the constituents when uniform and long enough for skipping the ones out of reach
@@ -63,7 +67,8 @@ struct LaneParams {
 
 // k steps of every active lane. plain: also the bookkeeping of a step with no event (adds
 // |v_z| to bin_sum, records the entry below z = 0); otherwise the caller does the bookkeeping.
-// Returns the steps done: fewer than k when a lane had a runaway overlap (RodLanes::failed).
+// Returns the steps done: fewer than k when a lane had a runaway overlap (RodLanes::failed) or
+// a lane has been in contact for LaneParams::sink_at_run evaluations (RodLanes::sink_due).
 using LaneStepFn = std::int64_t (*)(RodLanes& lanes, const LaneParams& p, std::int64_t k,
                                     bool plain);
 
