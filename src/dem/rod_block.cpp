@@ -212,44 +212,33 @@ void RodBlock::sync(int g, int lane) {
 }
 
 void RodBlock::swap_lanes(int ga, int la, int gb, int lb) {
+  // Every per-lane field of RodLanes: a rod carries its whole state (bin_sum, entered and
+  // entry_iter are rewritten before each plain run, but travel too).
+  using Vec3 = double(RodLanes::*)[3][kMaxLanes];
+  using Lane = double(RodLanes::*)[kMaxLanes];
+  using Slots = double* RodLanes::*;
+  static constexpr Vec3 kVec3[] = {&RodLanes::r, &RodLanes::u, &RodLanes::v,  &RodLanes::w,
+                                   &RodLanes::F, &RodLanes::T, &RodLanes::r0, &RodLanes::u0};
+  static constexpr Lane kLane[] = {
+      &RodLanes::rot_w2,    &RodLanes::rot_c,      &RodLanes::rot_s,     &RodLanes::contacts,
+      &RodLanes::max_alpha, &RodLanes::free_steps, &RodLanes::plan_wait, &RodLanes::contact_run,
+      &RodLanes::active,    &RodLanes::bin_sum,    &RodLanes::entered,   &RodLanes::n_cand};
+  static constexpr Slots kSlots[] = {&RodLanes::cx, &RodLanes::cy, &RodLanes::cz, &RodLanes::reach,
+                                     &RodLanes::reach2};
   RodLanes& A = *groups_[ga].lanes;
   RodLanes& C = *groups_[gb].lanes;
-  auto sw = [](double& x, double& y) { std::swap(x, y); };
-  for (int a = 0; a < 3; ++a) {
-    sw(A.r[a][la], C.r[a][lb]);
-    sw(A.u[a][la], C.u[a][lb]);
-    sw(A.v[a][la], C.v[a][lb]);
-    sw(A.w[a][la], C.w[a][lb]);
-    sw(A.F[a][la], C.F[a][lb]);
-    sw(A.T[a][la], C.T[a][lb]);
-    sw(A.r0[a][la], C.r0[a][lb]);
-    sw(A.u0[a][la], C.u0[a][lb]);
-  }
-  sw(A.rot_w2[la], C.rot_w2[lb]);
-  sw(A.rot_c[la], C.rot_c[lb]);
-  sw(A.rot_s[la], C.rot_s[lb]);
-  sw(A.contacts[la], C.contacts[lb]);
-  sw(A.max_alpha[la], C.max_alpha[lb]);
-  sw(A.free_steps[la], C.free_steps[lb]);
-  sw(A.plan_wait[la], C.plan_wait[lb]);
-  sw(A.contact_run[la], C.contact_run[lb]);
-  sw(A.active[la], C.active[lb]);
-  sw(A.bin_sum[la], C.bin_sum[lb]);
-  sw(A.entered[la], C.entered[lb]);
-  std::swap(A.entry_iter[la], C.entry_iter[lb]);
   const int most = std::max(static_cast<int>(A.n_cand[la]), static_cast<int>(C.n_cand[lb]));
   reserve_slots(ga, most);
   reserve_slots(gb, most);
+  for (const Vec3 f : kVec3)
+    for (int a = 0; a < 3; ++a) std::swap((A.*f)[a][la], (C.*f)[a][lb]);
+  for (const Lane f : kLane) std::swap((A.*f)[la], (C.*f)[lb]);
+  std::swap(A.entry_iter[la], C.entry_iter[lb]);
   for (int i = 0; i < most; ++i) {  // past a lane's own list both hold padding
     const std::size_t oa = static_cast<std::size_t>(i) * kMaxLanes + la;
     const std::size_t oc = static_cast<std::size_t>(i) * kMaxLanes + lb;
-    sw(A.cx[oa], C.cx[oc]);
-    sw(A.cy[oa], C.cy[oc]);
-    sw(A.cz[oa], C.cz[oc]);
-    sw(A.reach[oa], C.reach[oc]);
-    sw(A.reach2[oa], C.reach2[oc]);
+    for (const Slots f : kSlots) std::swap((A.*f)[oa], (C.*f)[oc]);
   }
-  sw(A.n_cand[la], C.n_cand[lb]);
   std::swap(holder_[ga][la], holder_[gb][lb]);
   update_slots(ga);
   update_slots(gb);
