@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "dem/rod_block.hpp"
 #include "dem/task.hpp"
 #include "store/space.hpp"
 
@@ -34,12 +35,14 @@ std::uint64_t task_peak(const store::TaskLayout& t, int max_samples, std::int64_
   const auto traced =
       static_cast<std::uint64_t>(std::max(0, std::min(t.input.run.trace_rods, t.n_rods)));
   const auto trace = traced * 40ull * static_cast<std::uint64_t>(max_samples);
-  // One rod at a time: its arrest ticks (32 B per arrest_resolution, src/dem/arrest_tracker.hpp)
+  // The rods being integrated (RodBlock::kRodsInFlight at once on the SIMD path, one on the
+  // scalar path): each its arrest ticks (32 B per arrest_resolution, src/dem/arrest_tracker.hpp)
   // and its buffered percolating samples (about 64 B each, plus 16 B per contact).
   const double ticks = 1.01 * t.input.run.t_end_T / t.input.run.arrest_resolution_T + 2;
   const auto one_rod =
       static_cast<std::uint64_t>(32.0 * ticks) + 96ull * static_cast<std::uint64_t>(t.n_samples);
-  return kProcessBytes + rods * (per_rod_result + per_rod_packed) + trace + one_rod +
+  const auto in_flight = std::min<std::uint64_t>(rods, RodBlock::kRodsInFlight);
+  return kProcessBytes + rods * (per_rod_result + per_rod_packed) + trace + in_flight * one_rod +
          kBedBytesPerSphere * static_cast<std::uint64_t>(std::max<std::int64_t>(n_spheres, 0));
 }
 

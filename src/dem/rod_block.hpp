@@ -38,10 +38,11 @@ LaneKernel best_lane_kernel();
 // holders() - 1), which stays with the rod when it changes lanes.
 class RodBlock {
  public:
-  // Rods integrated at once: 16 groups of 4 (AVX2), 8 of 8 (AVX-512), 32 of 2 (SSE2). Measured
+  // Rods integrated at once: 8 groups of 4 (AVX2), 4 of 8 (AVX-512), 16 of 2 (SSE2). Measured
   // at n = 11 (AVX2, bench/RESULTS.md): 16 rods 16.1, 32 rods 15.35, 64 rods 15.24 ns per
   // rod-step, against 16.1 with 32 rods sorted only at events and 17.9 with one group of 4.
-  static constexpr int kRodsInFlight = 64;
+  // Each rod in flight buffers its arrest ticks and samples (about 1 MB at 200 T): 32, not 64.
+  static constexpr int kRodsInFlight = 32;
   static constexpr int kMaxGroups = kRodsInFlight / 2;
 
   RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const DynamicsParams& dyn,
