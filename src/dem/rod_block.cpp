@@ -244,27 +244,31 @@ void RodBlock::swap_lanes(int ga, int la, int gb, int lb) {
   update_slots(gb);
 }
 
+namespace {
+// Lane m of a group can take a resting rod's place: empty, or its rod not resting.
+bool takes_a_resting_rod(const RodLanes& H, int m) {
+  return H.active[m] == 0.0 || H.contact_run[m] < RodBlock::kRestingEvaluations;
+}
+}  // namespace
+
 bool RodBlock::room_below(int g) const {
-  for (int h = 0; h < g; ++h) {
-    const RodLanes& H = *groups_[h].lanes;
+  for (int h = 0; h < g; ++h)
     for (int m = 0; m < kernel_.width; ++m)
-      if (H.active[m] == 0.0 || H.contact_run[m] < kRestingEvaluations) return true;
-  }
+      if (takes_a_resting_rod(*groups_[h].lanes, m)) return true;
   return false;
 }
 
 void RodBlock::sink_resting(int g) {
   const RodLanes& C = *groups_[g].lanes;
   for (int l = 0; l < kernel_.width; ++l) {
-    if (C.active[l] == 0.0 || C.contact_run[l] < kRestingEvaluations) continue;
+    if (takes_a_resting_rod(C, l)) continue;  // not resting itself
     // The lowest group with a lane not resting (empty or in free flight first).
     for (int h = 0; h < g; ++h) {
       const RodLanes& H = *groups_[h].lanes;
       int best = -1;
-      for (int m = 0; m < kernel_.width; ++m) {
-        if (H.active[m] != 0.0 && H.contact_run[m] >= kRestingEvaluations) continue;
-        if (best < 0 || H.contact_run[m] < H.contact_run[best]) best = m;
-      }
+      for (int m = 0; m < kernel_.width; ++m)
+        if (takes_a_resting_rod(H, m) && (best < 0 || H.contact_run[m] < H.contact_run[best]))
+          best = m;
       if (best >= 0) {
         swap_lanes(h, best, g, l);
         break;

@@ -49,25 +49,20 @@ struct LaneStep {
       return M(_mm_cmpnge_pd(a, b));
   }
 
-  // The smallest / largest lane (no NaN here but through t0, which constituent_range handles).
-  static double hmin(const B& x) {
+  // The smallest lane of lo and the largest of hi (constituent_range: the masked-out lanes hold
+  // +-1e300; a NaN lane drops out, as the scalar min/max would drop it).
+  static void lane_min_max(const B& lo, const B& hi, double& a, double& b) {
     if constexpr (W == 8) {
-      return _mm512_reduce_min_pd(x);
+      a = _mm512_reduce_min_pd(lo);
+      b = _mm512_reduce_max_pd(hi);
     } else if constexpr (W == 4) {
-      const __m128d m = _mm_min_pd(_mm256_castpd256_pd128(x), _mm256_extractf128_pd(x, 1));
-      return _mm_cvtsd_f64(_mm_min_sd(m, _mm_unpackhi_pd(m, m)));
+      const __m128d m = _mm_min_pd(_mm256_castpd256_pd128(lo), _mm256_extractf128_pd(lo, 1));
+      const __m128d x = _mm_max_pd(_mm256_castpd256_pd128(hi), _mm256_extractf128_pd(hi, 1));
+      a = _mm_cvtsd_f64(_mm_min_sd(m, _mm_unpackhi_pd(m, m)));
+      b = _mm_cvtsd_f64(_mm_max_sd(x, _mm_unpackhi_pd(x, x)));
     } else {
-      return _mm_cvtsd_f64(_mm_min_sd(x, _mm_unpackhi_pd(x, x)));
-    }
-  }
-  static double hmax(const B& x) {
-    if constexpr (W == 8) {
-      return _mm512_reduce_max_pd(x);
-    } else if constexpr (W == 4) {
-      const __m128d m = _mm_max_pd(_mm256_castpd256_pd128(x), _mm256_extractf128_pd(x, 1));
-      return _mm_cvtsd_f64(_mm_max_sd(m, _mm_unpackhi_pd(m, m)));
-    } else {
-      return _mm_cvtsd_f64(_mm_max_sd(x, _mm_unpackhi_pd(x, x)));
+      a = _mm_cvtsd_f64(_mm_min_sd(lo, _mm_unpackhi_pd(lo, lo)));
+      b = _mm_cvtsd_f64(_mm_max_sd(hi, _mm_unpackhi_pd(hi, hi)));
     }
   }
 
@@ -296,8 +291,8 @@ struct LaneStep {
   static void constituent_range(const LaneParams& P, const M& m, const B& dd, const B& t0,
                                 const B& reach2, int& k_lo, int& k_hi) {
     const B w = xsimd::sqrt(xsimd::max(reach2 - (dd - t0 * t0), B(0.0)));
-    double a = hmin(xsimd::select(m, t0 - w, B(1e300)));
-    double b = hmax(xsimd::select(m, t0 + w, B(-1e300)));
+    double a, b;
+    lane_min_max(xsimd::select(m, t0 - w, B(1e300)), xsimd::select(m, t0 + w, B(-1e300)), a, b);
     constituents_within(P, a, b, k_lo, k_hi);
   }
 
