@@ -17,7 +17,7 @@ ranks=$(( $(nproc) + 1 ))
 mpirun --oversubscribe -n "$ranks" build/rodperc sweep "$SWEEP" --store "$OUT/campaign.h5" --progress-interval 30
 build/rodperc status "$OUT/campaign.h5"
 # The derived results into the store's /index (and as CSV), then every figure the store supports.
-build/rodperc index "$OUT/campaign.h5" --csv "$OUT/index"
+build/rodperc index "$OUT/campaign.h5" --csv "$OUT/index" --force
 # The pore network of each bed (/beds/<id>/pores, docs/PORES.md) for the pore figures.
 build/rodperc pores "$OUT/campaign.h5" --write >/dev/null
 /usr/bin/python3 analysis/figures.py "$OUT/campaign.h5" --out "$OUT/figures" --rodperc build/rodperc

@@ -19,10 +19,10 @@ for sw in sweeps/sensitivity/*.json; do
   else
     mpirun --oversubscribe -n "$ranks" "$BIN" sweep "$sw" --store "$store" --progress-interval 120 >/dev/null
   fi
-  "$BIN" index "$store" --csv "$OUT/$name" --quiet
+  "$BIN" index "$store" --csv "$OUT/$name" --quiet --force
 done
 # The fit window: a longer entry transient and a larger minimum share of rods per bin.
-"$BIN" index "$OUT/default_bed.h5" --csv "$OUT/default_bed_skip5" --vp-skip-entry 5 --quiet
-"$BIN" index "$OUT/default_bed.h5" --csv "$OUT/default_bed_frac30" --vp-min-rod-fraction 0.3 --quiet
-"$BIN" index "$OUT/default_bed.h5" --csv "$OUT/default_bed" --quiet  # the default index back in the store
+"$BIN" index "$OUT/default_bed.h5" --csv "$OUT/default_bed_skip5" --vp-skip-entry 5 --quiet --force
+"$BIN" index "$OUT/default_bed.h5" --csv "$OUT/default_bed_frac30" --vp-min-rod-fraction 0.3 --quiet --force
+"$BIN" index "$OUT/default_bed.h5" --csv "$OUT/default_bed" --quiet --force  # the default index back in the store
 echo "sensitivity: stores and tables in $OUT (${SECONDS} s)"

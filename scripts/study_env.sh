@@ -28,5 +28,5 @@ run_study() {
   store="$OUT/campaign.h5"
   mkdir -p "$OUT"
   run_sweep "$2" "$store"
-  "$BIN" index "$store" --csv "$OUT/index" --quiet
+  "$BIN" index "$store" --csv "$OUT/index" --quiet --force
 }

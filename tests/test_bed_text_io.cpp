@@ -165,11 +165,12 @@ TEST(BedTextIo, ErrorsNameFileLineAndProblem) {
 
 TEST(BedTextIo, FailedWriteLeavesNothing) {
   const Bed b = two_spheres(1, 3);
-  EXPECT_THROW(write_bed_text(b, "/nonexistent/dir/bed.txt"), RuntimeFailure);
+  // A bad output path is bad input (the output gate, core/output_file.hpp).
+  EXPECT_THROW(write_bed_text(b, "/nonexistent/dir/bed.txt"), InputError);
   const fs::path dir = temp_dir();
   const fs::path target = dir / "sub";
-  fs::create_directories(target);  // a directory in the way: the rename must fail
-  EXPECT_THROW(write_bed_text(b, target.string()), RuntimeFailure);
+  fs::create_directories(target);  // a directory in the way
+  EXPECT_THROW(write_bed_text(b, target.string()), InputError);
   std::size_t entries = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     ++entries;

@@ -214,7 +214,7 @@ TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
       {"run --R 7 --Lstar 0.43 --n-bed 300 " + ok, "cannot be used together"},
       {"run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed '" + bed_file() + "' --out " +
            p("no/such/dir/bad.h5"),
-       "cannot write output"},
+       "does not exist or is not readable"},
       {"bed --seed 1 --import x --out " + p("bad.h5"), "exactly one"},
       {"bed --seed 1 --n-bed 0 --out " + p("bad.h5"), "--n-bed"},
       {"summary", "missing FILE"},

@@ -20,7 +20,6 @@
 #include "core/version.hpp"
 #include "dem/percolation_run.hpp"
 #include "scratch_dir.hpp"
-#include "store/atomic_file.hpp"
 #include "store/bed_file.hpp"
 #include "store/hash64.hpp"
 #include "store/store.hpp"
@@ -710,41 +709,6 @@ TEST(StoreOpen, RefusesForeignAndIncompatibleFiles) {
     else
       EXPECT_THROW(read_bed_h5(bedfile), InputError) << v;
   }
-}
-
-TEST(StoreAtomic, TempPathLeavesNothingUnlessCommitted) {
-  const fs::path out = scratch("atomic_out.h5");
-  {
-    TempPath t(out.string());
-    EXPECT_TRUE(fs::exists(t.path()));
-    EXPECT_EQ(t.path().rfind(out.string() + ".tmp-", 0), 0u);
-  }
-  EXPECT_FALSE(fs::exists(out));
-  for (const auto& e : fs::directory_iterator(out.parent_path()))
-    EXPECT_EQ(e.path().string().find("atomic_out.h5.tmp-"), std::string::npos);
-  {
-    TempPath t(out.string());
-    std::ofstream(t.path()) << "x";
-    t.commit();
-  }
-  EXPECT_TRUE(fs::exists(out));
-  EXPECT_THROW(TempPath(scratch("no/such/dir/x.h5").string()), InputError);
-  EXPECT_THROW(TempPath(out.parent_path().string()), InputError);  // a directory
-  EXPECT_THROW(TempPath("/dev/null"), InputError);                 // not a regular file
-  EXPECT_THROW(TempPath("/dev/stdout"), InputError);               // a link to /proc/self/fd/1
-  // Through a symbolic link: the target is replaced, the link stays.
-  const fs::path link = scratch("atomic_link.h5");
-  fs::create_symlink(out, link);
-  {
-    TempPath t(link.string());
-    std::ofstream(t.path()) << "y";
-    t.commit();
-  }
-  EXPECT_TRUE(fs::is_symlink(link));
-  std::ifstream back(out);
-  std::string content;
-  back >> content;
-  EXPECT_EQ(content, "y");
 }
 
 namespace {

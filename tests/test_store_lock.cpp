@@ -1,15 +1,15 @@
-// The writer lock of a store (store_lock.hpp), the space checks (space.hpp) and the liveness
-// of temporary outputs (atomic_file.hpp): issue 9.
+// The writer lock of a store (store_lock.hpp): one writer, through any name of the file; the
+// space checks (space.hpp).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.hpp"
 #include "scratch_dir.hpp"
-#include "store/atomic_file.hpp"
 #include "store/space.hpp"
 #include "store/store_lock.hpp"
 
@@ -84,12 +84,66 @@ TEST(Space, ReserveFileAllocatesTheBlocks) {
   EXPECT_GE(static_cast<long long>(st.st_blocks) * 512, 1 << 20);
 }
 
-TEST(TempPath, LeftoversOfDeadWritersAreRemovedLiveOnesKept) {
-  const std::string out = p("out.h5");
-  { std::ofstream(out + ".tmp-DEADAA") << "x"; }  // a killed run's leftover: nobody locks it
-  TempPath live(out);                             // removes it, and locks its own
-  EXPECT_FALSE(std::filesystem::exists(out + ".tmp-DEADAA"));
-  TempPath second(out);  // must not remove the live one
-  EXPECT_TRUE(std::filesystem::exists(live.path()));
-  EXPECT_TRUE(std::filesystem::exists(second.path()));
+TEST(StoreLock, FollowsTheFileNotItsName) {
+  namespace fs = std::filesystem;
+  const std::string s = p("real.h5");
+  { std::ofstream(s) << "store"; }
+  const std::string link = p("link.h5");
+  fs::create_symlink(s, link);
+  const std::string hard = p("hard.h5");
+  fs::create_hard_link(s, hard);
+  fs::create_directories(p("sub"));
+  const std::string dotdot = p("sub") + "/../real.h5";
+  StoreLock held = StoreLock::acquire(s, "sweep");
+  EXPECT_EQ(StoreLock::lock_path(link), StoreLock::lock_path(s));
+  for (const std::string& other : {link, dotdot}) {
+    try {
+      StoreLock second = StoreLock::acquire(other, "index");
+      FAIL() << "a writer through " << other << " got the lock";
+    } catch (const RuntimeFailure& e) {
+      EXPECT_NE(std::string(e.what()).find("is being written by rodperc sweep"), std::string::npos)
+          << e.what();
+    }
+    EXPECT_NE(StoreLock::holder(other).find("rodperc sweep"), std::string::npos);
+  }
+  try {
+    StoreLock second = StoreLock::acquire(hard, "index");
+    FAIL() << "a writer through a hard link got the lock";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("hard link"), std::string::npos) << e.what();
+  }
+  held.release();
+  StoreLock again = StoreLock::acquire(hard, "index");
+  EXPECT_TRUE(again.held());
+}
+
+TEST(StoreLock, AStoreCreatedUnderTheLockIsAttached) {
+  namespace fs = std::filesystem;
+  const std::string s = p("created.h5");
+  StoreLock held = StoreLock::acquire(s, "sweep");  // no store yet
+  { std::ofstream(s) << "store"; }
+  held.attach(s);
+  const std::string hard = p("created_hard.h5");
+  fs::create_hard_link(s, hard);
+  EXPECT_THROW(StoreLock::acquire(hard, "index"), RuntimeFailure);
+}
+
+TEST(StoreLock, APlantedLockLinkIsRefusedNotFollowed) {
+  namespace fs = std::filesystem;
+  const std::string s = p("pend.h5");
+  { std::ofstream(s) << "precious store"; }
+  fs::create_symlink(s, s + ".lock");
+  try {
+    StoreLock l = StoreLock::acquire(s, "sweep");
+    FAIL() << "the lock followed a link";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("symbolic link"), std::string::npos) << e.what();
+  }
+  std::ifstream in(s);
+  std::string content;
+  std::getline(in, content);
+  EXPECT_EQ(content, "precious store");
+  fs::remove(s + ".lock");
+  fs::create_directory(s + ".lock");
+  EXPECT_THROW(StoreLock::acquire(s, "sweep"), std::exception);
 }

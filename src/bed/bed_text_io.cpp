@@ -14,6 +14,7 @@
 
 #include "bed/bed_protocol.hpp"  // StableHash
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 
 namespace rodperc {
 namespace {
@@ -158,34 +159,27 @@ Bed read_bed_text(const std::string& path) {
   return read_bed_text_stream(in, path);
 }
 
-void write_bed_text(const Bed& bed, const std::string& path) {
+std::string bed_text(const Bed& bed) {
   const std::size_t n = bed.size();
   if (bed.y.size() != n || bed.z.size() != n || bed.d.size() != n)
     throw InputError("write_bed_text: x, y, z and d have different lengths");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out)
-      throw RuntimeFailure("cannot write bed file '" + path + "' (temporary '" + tmp + "')");
-    out << "# rodperc bed: " << n << " spheres, id " << bed.id << ", origin " << bed.origin << "\n"
-        << "# lengths in d_L; periodic in x, y, z; columns x y z d\n"
-        << "box " << shortest(bed.box.Lx_d_L) << ' ' << shortest(bed.box.Ly_d_L) << ' '
-        << shortest(bed.box.Lz_d_L) << '\n';
-    for (std::size_t i = 0; i < n; ++i)
-      out << shortest(bed.x[i]) << ' ' << shortest(bed.y[i]) << ' ' << shortest(bed.z[i]) << ' '
-          << shortest(bed.d[i]) << '\n';
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw RuntimeFailure("writing bed file '" + path + "' failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw RuntimeFailure("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
-  }
+  std::ostringstream os;
+  os << "# rodperc bed: " << n << " spheres, id " << bed.id << ", origin " << bed.origin << "\n"
+     << "# lengths in d_L; periodic in x, y, z; columns x y z d\n"
+     << "box " << shortest(bed.box.Lx_d_L) << ' ' << shortest(bed.box.Ly_d_L) << ' '
+     << shortest(bed.box.Lz_d_L) << '\n';
+  for (std::size_t i = 0; i < n; ++i)
+    os << shortest(bed.x[i]) << ' ' << shortest(bed.y[i]) << ' ' << shortest(bed.z[i]) << ' '
+       << shortest(bed.d[i]) << '\n';
+  return os.str();
+}
+
+void write_bed_text(const Bed& bed, const OutputRequest& out) {
+  write_output_text(out, bed_text(bed));
+}
+
+void write_bed_text(const Bed& bed, const std::string& path) {
+  write_bed_text(bed, OutputRequest{path, "write_bed_text", "", true, {}, {}});
 }
 
 }  // namespace rodperc

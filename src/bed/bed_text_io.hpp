@@ -12,6 +12,7 @@
 #include <string>
 
 #include "bed/bed.hpp"
+#include "core/output_file.hpp"
 
 namespace rodperc {
 
@@ -21,8 +22,13 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name);
 Bed read_bed_text(const std::string& path);
 
 // Shortest round-trip decimal for every number (reading it back gives the same doubles).
-// Written to a temporary file beside path and renamed, so a failure leaves no partial file.
-// Throws RuntimeFailure naming the path when it cannot write.
+// Through the output gate (core/output_file.hpp): a temporary file beside the path, renamed
+// into place, so a failure leaves no partial file; InputError when a rule of the gate refuses,
+// RuntimeFailure naming the path when it cannot write.
+void write_bed_text(const Bed& bed, const OutputRequest& out);
+// The text write_bed_text writes.
+std::string bed_text(const Bed& bed);
+// For library callers: a file at `path`, replacing an existing one (the gate's other rules hold).
 void write_bed_text(const Bed& bed, const std::string& path);
 
 // The id an imported bed gets: hash of the box and the spheres.

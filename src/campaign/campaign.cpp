@@ -646,6 +646,7 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
         throw;
       }
       std::filesystem::rename(tmp, path);
+      lock.attach(path);  // the new store's inode: a hard link to it meets this lock too
     });
     MPI_Barrier(comm);
   }

@@ -13,10 +13,9 @@
 #include "bed/bed_text_io.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
-#include "cli/output_guard.hpp"
 #include "core/error.hpp"
-#include "store/atomic_file.hpp"
 #include "store/bed_file.hpp"
+#include "store/hdf5_output.hpp"
 #include "store/store.hpp"
 
 namespace rodperc::cli {
@@ -25,6 +24,15 @@ namespace {
 
 Bed read_any_bed(const std::string& path, const std::string& bed_id) {
   return store::load_bed_file(path, bed_id);
+}
+
+// The output's rules checked before the work (a build takes minutes): the probe's temporary
+// file and lock go when it does.
+void check_output_early(const OutputRequest& req, bool hdf5) {
+  if (hdf5)
+    store::Hdf5Output probe(req);
+  else
+    OutputFile probe(req);
 }
 
 void report(const Bed& bed, const std::string& out) {
@@ -70,10 +78,8 @@ int cmd_bed(const std::vector<std::string>& argv) {
   const std::string out = a.str("--out");
   const bool quiet = a.has("--quiet");
   const Material mat;
-  // Held until the new file is in place (an existing --out replaced with --force).
-  const store::StoreLock out_lock =
-      out == "-" ? store::StoreLock{} : guard_output(out, a.has("--force"), "bed");
-
+  const OutputRequest req{
+      out, "bed", "--out", a.has("--force"), {a.str("--import", ""), a.str("--export", "")}, {}};
   if (a.has("--seed")) {
     BedProtocol p;
     p.seed = a.u64("--seed", 1);
@@ -85,16 +91,16 @@ int cmd_bed(const std::vector<std::string>& argv) {
     } catch (const InputError& e) {
       throw InputError("bed: " + std::string(e.what()));
     }
-    store::TempPath probe(out);  // refuse an unwritable --out before the build
+    check_output_early(req, true);  // a refusal before the build, not after it
     const Bed bed = build_bed(p, mat);
-    store::write_bed_h5(bed, out, &mat);
+    store::write_bed_h5(bed, req, &mat);
     if (!quiet) report(bed, out);
     return 0;
   }
   if (a.has("--import")) {
-    store::TempPath probe(out);
+    check_output_early(req, true);
     const Bed bed = read_any_bed(a.str("--import"), a.str("--bed-id", ""));
-    store::write_bed_h5(bed, out);
+    store::write_bed_h5(bed, req);
     if (!quiet) report(bed, out);
     return 0;
   }
@@ -103,24 +109,16 @@ int cmd_bed(const std::vector<std::string>& argv) {
   if (out == "-") {
     if (fmt != "text") a.fail("--out - (stdout) is for --format text only");
     const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
-    // write_bed_text writes files only: go through a temporary file.
-    const std::string t =
-        (std::filesystem::temp_directory_path() / "rodperc-bed-export.txt").string();
-    store::TempPath tmp(t);
-    write_bed_text(bed, tmp.path());
-    std::ifstream in(tmp.path());
-    std::cout << in.rdbuf();
+    std::cout << bed_text(bed);
     std::cout.flush();
     return 0;
   }
-  store::TempPath tmp(out);
+  check_output_early(req, fmt != "text");
   const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
-  if (fmt == "text") {
-    write_bed_text(bed, tmp.path());
-    tmp.commit();
-  } else {
-    store::write_bed_h5(bed, out);
-  }
+  if (fmt == "text")
+    write_bed_text(bed, req);
+  else
+    store::write_bed_h5(bed, req);
   if (!quiet) report(bed, out);
   return 0;
 }

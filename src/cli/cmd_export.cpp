@@ -5,12 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "core/output_file.hpp"
 #include "dem/percolation_run.hpp"
 #include "store/store.hpp"
 
@@ -24,6 +25,12 @@ std::string g6(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.7g", x);
   return b;
+}
+
+std::string frame_name(int sample) {
+  char name[32];
+  std::snprintf(name, sizeof name, "rods_%05d.vtp", sample);
+  return name;
 }
 
 int resolve_task(const store::StoreInfo& info, const Args& a, const std::string& path) {
@@ -62,7 +69,7 @@ struct PolyFile {
   double traced_rods = NAN;  // field data: rods drawn exactly (NaN: not written)
 };
 
-void write_array(std::ofstream& os, const std::string& name, const std::vector<double>& v,
+void write_array(std::ostream& os, const std::string& name, const std::vector<double>& v,
                  const char* type, int components = 1, bool field = false) {
   os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\"";
   if (components > 1) os << " NumberOfComponents=\"" << components << "\"";
@@ -74,16 +81,33 @@ void write_array(std::ofstream& os, const std::string& name, const std::vector<d
   os << "\n        </DataArray>\n";
 }
 
-void write_ints(std::ofstream& os, const std::string& name, const std::vector<std::int64_t>& v) {
+void write_ints(std::ostream& os, const std::string& name, const std::vector<std::int64_t>& v) {
   os << "        <DataArray type=\"Int64\" Name=\"" << name << "\" format=\"ascii\">\n          ";
   for (std::size_t i = 0; i < v.size(); ++i)
     os << v[i] << ((i + 1) % 20 == 0 ? "\n          " : " ");
   os << "\n        </DataArray>\n";
 }
 
-void write_vtp(const std::filesystem::path& file, const PolyFile& p) {
-  std::ofstream os(file);
-  if (!os) throw RuntimeFailure("export: cannot write " + file.string());
+// Every file of an export goes through the output gate: an existing one is replaced only with
+// --force, never a link or an HDF5 file (so a link planted in DIR cannot carry the export onto
+// a store), never the store read. check() runs every name's rules before the first is written.
+struct ExportFiles {
+  std::filesystem::path dir;
+  bool force = false;
+  std::string store;
+  OutputRequest request(const std::string& name) const {
+    return OutputRequest{(dir / name).string(), "export", "--vtk", force, {store}, {}};
+  }
+  void check(const std::vector<std::string>& names) const {
+    for (const std::string& n : names) OutputFile probe(request(n));
+  }
+  void write(const std::string& name, const std::string& text) const {
+    write_output_text(request(name), text);
+  }
+};
+
+void write_vtp(const ExportFiles& out, const std::string& file, const PolyFile& p) {
+  std::ostringstream os;
   const std::size_t np = p.xyz.size() / 3, nc = p.offsets.size();
   os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
         "byte_order=\"LittleEndian\" "
@@ -112,7 +136,7 @@ void write_vtp(const std::filesystem::path& file, const PolyFile& p) {
   write_ints(os, "offsets", p.offsets);
   os << "      </" << (p.lines ? "Lines" : "Verts") << ">\n";
   os << "    </Piece>\n  </PolyData>\n</VTKFile>\n";
-  if (!os) throw RuntimeFailure("export: error writing " + file.string());
+  out.write(file, os.str());
 }
 
 const char* kReadme =
@@ -173,6 +197,7 @@ int cmd_export(const std::vector<std::string>& argv) {
       .option("--task", "ID",
               "task id or row of the task table (not needed for a single-task store)")
       .option("--vtk", "DIR", "output folder (created)")
+      .flag("--force", "replace files of an earlier export in DIR (never a store, nor FILE)")
       .option("--every", "K", "export every K-th sample")
       .option("--frames", "N",
               "at most N evenly spaced samples (default 201; ignored with --every)")
@@ -213,8 +238,21 @@ int cmd_export(const std::vector<std::string>& argv) {
 
   const std::filesystem::path dir = a.str("--vtk");
   std::error_code ec;
+  {
+    std::error_code lec;
+    if (std::filesystem::is_symlink(dir, lec))
+      throw InputError("export: --vtk '" + dir.string() +
+                       "' is a symbolic link: rodperc never writes through one (give the real "
+                       "folder)");
+  }
   std::filesystem::create_directories(dir, ec);
   if (ec) throw RuntimeFailure("export: cannot create " + dir.string() + ": " + ec.message());
+  const ExportFiles out{dir, a.has("--force"), path};
+  {
+    std::vector<std::string> names{"bed.vtp", "task.pvd", "rods.pvd", "README.txt"};
+    for (int j = 0; j < ns && j * iv <= t_max + 1e-12; j += every) names.push_back(frame_name(j));
+    out.check(names);
+  }
 
   {
     PolyFile b;
@@ -227,7 +265,7 @@ int cmd_export(const std::vector<std::string>& argv) {
       b.offsets.push_back(static_cast<std::int64_t>(i + 1));
     }
     b.point_data = {{"diameter", d}, {"radius", rad}};
-    write_vtp(dir / "bed.vtp", b);
+    write_vtp(out, "bed.vtp", b);
   }
   const std::size_t nr = res.rods.size();
   std::vector<RodState> init(nr);
@@ -334,14 +372,12 @@ int cmd_export(const std::vector<std::string>& argv) {
                    {"psi_exact", c_psi_exact},
                    {"xy_exact", c_xy_exact}};
     p.traced_rods = static_cast<double>(n_exact);
-    char name[32];
-    std::snprintf(name, sizeof name, "rods_%05d.vtp", j);
-    write_vtp(dir / name, p);
+    const std::string name = frame_name(j);
+    write_vtp(out, name, p);
     frames.emplace_back(t, name);
   }
   for (const char* pvd : {"task.pvd", "rods.pvd"}) {
-    std::ofstream os(dir / pvd);
-    if (!os) throw RuntimeFailure("export: cannot write " + (dir / pvd).string());
+    std::ostringstream os;
     os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
           "byte_order=\"LittleEndian\">\n"
           "  <Collection>\n";
@@ -354,9 +390,10 @@ int cmd_export(const std::vector<std::string>& argv) {
          << "\" file=\"" << f << "\"/>\n";
     }
     os << "  </Collection>\n</VTKFile>\n";
+    out.write(pvd, os.str());
   }
   {
-    std::ofstream os(dir / "README.txt");
+    std::ostringstream os;
     os << kReadme << "\nstore: " << path << "\ntask: " << lay.id << " (row " << row
        << "), R = " << geom.size_ratio << ", L* = " << geom.Lstar << ", A = " << geom.A
        << ", n = " << geom.n << ", seed = " << lay.input.seed << ", rods = " << nr << ", bed "
@@ -364,6 +401,7 @@ int cmd_export(const std::vector<std::string>& argv) {
        << bed.box.Ly_d_L << " x " << bed.box.Lz_d_L << " d_L)\nframes: " << frames.size()
        << ", every " << every << " samples (" << every * iv << " T)\n"
        << exact_note << "\n";
+    out.write("README.txt", os.str());
   }
   std::printf(
       "export: %s task %s (row %d): bed of %zu spheres, %zu rods x %d constituents, %zu frames "

@@ -7,12 +7,15 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "core/output_file.hpp"
 #include "index/campaign_index.hpp"
+#include "store/hdf5_output.hpp"
 #include "store/index_io.hpp"
 #include "store/store.hpp"
 #include "store/store_lock.hpp"
@@ -83,44 +86,36 @@ void print_tables(const index::StoreIndex& idx) {
   }
 }
 
-// --csv DIR: created and probed for writing up front, so that an unwritable folder fails
-// before the store's /index is replaced.
+// --csv DIR: created up front, so that an unwritable folder fails before anything is computed.
+// Its files go through the output gate (an existing one only with --force).
 void check_csv_dir(const std::filesystem::path& dir) {
   std::error_code ec;
+  if (std::filesystem::is_symlink(dir, ec))
+    throw InputError("index: --csv '" + dir.string() +
+                     "' is a symbolic link: rodperc never writes through one (give the real "
+                     "folder)");
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     throw InputError("index: --csv " + dir.string() + ": cannot create the folder" +
                      (ec ? ": " + ec.message() : ""));
-  const std::filesystem::path probe = dir / ".rodperc-write-probe";
-  {
-    std::ofstream os(probe);
-    if (!os || !(os << "x") || !os.flush())
-      throw InputError("index: --csv " + dir.string() + ": the folder is not writable");
-  }
-  std::filesystem::remove(probe, ec);
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw InputError("index: --csv " + dir.string() + ": the folder is not writable");
 }
 
-// --out FILE: never the store itself nor another store, and in a writable folder.
-void check_index_out(const std::string& out, const std::string& store_path) {
-  std::error_code ec;
-  if (std::filesystem::exists(out, ec)) {
-    if (std::filesystem::equivalent(out, store_path, ec))
-      throw InputError("index: --out " + out +
-                       " is the store itself (leave --out out to write into the store)");
-    if (std::filesystem::is_directory(out))
-      throw InputError("index: --out " + out + " is a directory");
-    bool is_store = false;
-    try {
-      store::StoreReader r(out);
-      is_store = true;
-    } catch (const std::exception&) {
+// The CSV files of the index, by name.
+std::vector<std::pair<std::string, std::string>> csv_files(const index::StoreIndex& idx) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const index::Table& t : idx.tables) {
+    std::ostringstream os;
+    index::write_csv(t, os);
+    out.emplace_back(t.name + ".csv", os.str());
+    for (const std::string& fam : index::families(t)) {
+      std::ostringstream f;
+      index::write_csv_family(t, fam, f);
+      out.emplace_back(t.name + "_" + fam + ".csv", f.str());
     }
-    if (is_store)
-      throw InputError("index: --out " + out + " is a rodperc store: refusing to replace it");
   }
-  const auto parent = std::filesystem::absolute(out).parent_path();
-  if (::access(parent.c_str(), W_OK) != 0)
-    throw InputError("index: --out " + out + ": folder " + parent.string() + " is not writable");
+  return out;
 }
 
 }  // namespace
@@ -153,6 +148,9 @@ int cmd_index(const std::vector<std::string>& argv) {
       .option("--csv", "DIR", "also write every table as CSV into DIR (created)")
       .option("--out", "FILE",
               "write the /index group into FILE (a new HDF5 file) instead of the store")
+      .flag("--force",
+            "replace an existing --out file or earlier CSV files in --csv DIR (never a campaign "
+            "store, nor FILE)")
       .flag("--partial", "index the finished tasks of a store that has pending or corrupt ones")
       .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
       .option("--vp-skip-entry", "T", "v_p: the entry transient left out of the fit [T]", "2")
@@ -191,7 +189,8 @@ int cmd_index(const std::vector<std::string>& argv) {
            " is invalid: need 0 < F < 1");
   const bool to_file = a.has("--out");
   // Every output is checked before anything is computed or written.
-  if (to_file) check_index_out(a.str("--out"), path);
+  const OutputRequest out_req{a.str("--out", ""), "index", "--out", a.has("--force"), {path}, {}};
+  if (to_file) store::Hdf5Output probe(out_req);
   if (!to_file) {
     const std::string who = store::StoreLock::holder(path);
     if (!who.empty())
@@ -281,29 +280,25 @@ int cmd_index(const std::vector<std::string>& argv) {
   attrs.numbers["stop_jackknife_groups"] = prm.stop.jackknife_groups;
   attrs.numbers["trap_min_points"] = prm.trap.min_points;
   attrs.numbers["trap_max_points"] = prm.trap.max_points;
+  // The CSV files' rules are checked before the store's /index is replaced.
+  std::vector<std::pair<std::string, std::string>> csv;
+  const auto csv_request = [&](const std::string& name) {
+    return OutputRequest{(std::filesystem::path(a.str("--csv")) / name).string(),
+                         "index",
+                         "--csv",
+                         a.has("--force"),
+                         {path},
+                         {}};
+  };
+  if (a.has("--csv")) {
+    csv = csv_files(idx);
+    for (const auto& [name, text] : csv) OutputFile probe(csv_request(name));
+  }
   if (to_file)
-    store::write_index_file(a.str("--out"), path, idx.tables, index_summary(idx), attrs);
+    store::write_index_file(out_req, path, idx.tables, index_summary(idx), attrs);
   else
     store::write_index(path, idx.tables, index_summary(idx), attrs);
-
-  if (a.has("--csv")) {
-    const std::filesystem::path dir = a.str("--csv");
-    auto open = [&](const std::string& name) {
-      std::ofstream os(dir / name);
-      if (!os) throw RuntimeFailure("index: cannot write " + (dir / name).string());
-      return os;
-    };
-    for (const index::Table& t : idx.tables) {
-      {
-        std::ofstream os = open(t.name + ".csv");
-        index::write_csv(t, os);
-      }
-      for (const std::string& fam : index::families(t)) {
-        std::ofstream os = open(t.name + "_" + fam + ".csv");
-        index::write_csv_family(t, fam, os);
-      }
-    }
-  }
+  for (const auto& [name, text] : csv) write_output_text(csv_request(name), text);
   if (!a.has("--quiet")) {
     print_tables(idx);
     std::size_t main_misses = 0;

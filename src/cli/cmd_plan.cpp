@@ -5,12 +5,14 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "bed/bed_protocol.hpp"
 #include "campaign/campaign.hpp"
 #include "campaign/resources.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "core/output_file.hpp"
 #include "dem/percolation_run.hpp"
 #include "store/space.hpp"
 #include "sweep/manifest.hpp"
@@ -65,13 +67,21 @@ int cmd_plan(const std::vector<std::string>& argv) {
       .option("--store", "FILE", "where the store will be (its free space is checked)", ".")
       .option("--ranks-per-node", "N", "workers sharing this node's memory", "1")
       .option("--manifest", "FILE", "write the task manifest to FILE")
+      .flag("--force", "replace an existing --manifest file (never a store, nor SWEEP itself)")
       .option("--rate", "NS", "use this cost per rod-step [ns] instead of measuring one");
   if (!a.parse(argv)) return 0;
+  if (a.has("--force") && !a.has("--manifest")) a.fail("--force applies to --manifest only");
+  // The output is checked before the sweep is expanded (a refusal costs nothing).
+  std::optional<OutputFile> manifest;
+  if (a.has("--manifest"))
+    manifest.emplace(OutputRequest{
+        a.str("--manifest"), "plan", "--manifest", a.has("--force"), {a.str("SWEEP")}, {}});
   const SweepSpec spec = SweepSpec::from_file(a.str("SWEEP"));
   const TaskTable table = expand(spec);
   if (table.tasks.empty()) throw InputError("plan: " + a.str("SWEEP") + " expands to no task");
-  if (a.has("--manifest")) {
-    write_manifest(a.str("--manifest"), spec, table);
+  if (manifest) {
+    manifest->write(manifest_text(spec, table));
+    manifest->commit();
     std::printf("wrote %s: %zu tasks\n", a.str("--manifest").c_str(), table.tasks.size());
     return 0;
   }

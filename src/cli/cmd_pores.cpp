@@ -18,9 +18,9 @@
 #include "pores/pore_geometry.hpp"
 #include "pores/pore_network.hpp"
 #include "pores/pore_stats.hpp"
-#include "store/atomic_file.hpp"
 #include "store/bed_file.hpp"
 #include "store/h5.hpp"
+#include "store/hdf5_output.hpp"
 #include "store/pores_io.hpp"
 #include "store/store.hpp"
 
@@ -227,6 +227,7 @@ int cmd_pores(const std::vector<std::string>& argv) {
       .flag(
           "--write",
           "add /beds/<id>/pores to the HDF5 input itself (bed file, or a store no sweep has open)")
+      .flag("--force", "replace an existing --out file (never a campaign store, nor BED itself)")
       .flag("--json", "print JSON (one object per bed, in an array) instead of the text summary")
       .option("--overlap-tol", "D", "largest sphere overlap accepted [d_L]", "0.01")
       .option("--trap-R", "FROM:TO:STEP|R1,R2,...", "size ratios of the downward-walk prediction",
@@ -255,9 +256,10 @@ int cmd_pores(const std::vector<std::string>& argv) {
   if (a.has("--out") && ids.size() != 1)
     a.fail("--out writes one bed; '" + in + "' holds " + std::to_string(ids.size()) +
            " (choose one with --bed-id)");
-  std::unique_ptr<store::TempPath> probe;
-  if (a.has("--out"))
-    probe = std::make_unique<store::TempPath>(a.str("--out"));  // refuse an unwritable --out early
+  if (a.has("--force") && !a.has("--out")) a.fail("--force applies to --out only");
+  const OutputRequest out_req{a.str("--out", ""), "pores", "--out", a.has("--force"), {in}, {}};
+  // The rules of --out checked before the tetrahedralisation (minutes on a large bed).
+  if (a.has("--out")) store::Hdf5Output probe(out_req);
 
   json all = json::array();
   for (const std::string& id : ids) {
@@ -266,11 +268,10 @@ int cmd_pores(const std::vector<std::string>& argv) {
     pores::PoreNetwork net;
     json j = analyse(bed, in, o, rec, net);
     if (a.has("--write")) store::write_pores_group(in, bed.id, rec);
-    if (a.has("--out")) {
-      probe.reset();
-      store::write_bed_h5(bed, a.str("--out"));
-      store::write_pores_group(a.str("--out"), bed.id, rec);
-    }
+    if (a.has("--out"))
+      store::write_bed_h5(bed, out_req, nullptr, [&](const std::string& tmp) {
+        store::add_pores_group(tmp, bed.id, rec);
+      });
     if (a.has("--json"))
       all.push_back(j);
     else

@@ -16,11 +16,10 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/dem_path_option.hpp"
-#include "cli/output_guard.hpp"
 #include "core/error.hpp"
 #include "dem/percolation_run.hpp"
-#include "store/atomic_file.hpp"
 #include "store/bed_file.hpp"
+#include "store/hdf5_output.hpp"
 #include "store/space.hpp"
 #include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -202,8 +201,14 @@ int cmd_run(const std::vector<std::string>& argv) {
     store::require_space(out, res.store.total_bytes, res.store.total_bytes,
                          "run: the store " + out);
   }
-  const store::StoreLock out_lock = guard_output(out, a.has("--force"), "run");
-  store::TempPath tmp(out);  // InputError when --out cannot be written
+  // The output gate: an existing --out only with --force (locked until replaced), never a
+  // campaign store nor the --bed file.
+  store::Hdf5Output tmp(OutputRequest{out,
+                                      "run",
+                                      "--out",
+                                      a.has("--force"),
+                                      {a.has("--bed") ? a.str("--bed") : std::string()},
+                                      {}});
 
   // 2. The bed (unreadable file: runtime failure, exit 1).
   Bed bed;

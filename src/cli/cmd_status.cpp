@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "core/output_file.hpp"
 #include "store/store.hpp"
 #include "sweep/manifest.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -21,9 +23,19 @@ int cmd_status(const std::vector<std::string>& argv) {
       "how many are done, pending, failed and corrupt. Safe while a sweep is writing the store.");
   a.positional("STORE", "campaign or single-task store (HDF5)")
       .flag("--json", "print one JSON object")
-      .option("--pending-manifest", "FILE", "write the tasks that are not done as a manifest");
+      .option("--pending-manifest", "FILE", "write the tasks that are not done as a manifest")
+      .flag("--force",
+            "replace an existing --pending-manifest file (never a store, nor STORE itself)");
   if (!a.parse(argv)) return 0;
   const std::string path = a.str("STORE");
+  if (a.has("--force") && !a.has("--pending-manifest"))
+    a.fail("--force applies to --pending-manifest only");
+  // status is a reader: its one output is checked before the store is read, and is never a
+  // store (of any format) or STORE itself.
+  std::optional<OutputFile> manifest;
+  if (a.has("--pending-manifest"))
+    manifest.emplace(OutputRequest{
+        a.str("--pending-manifest"), "status", "--pending-manifest", a.has("--force"), {path}, {}});
   store::StoreReader r(path);
   const auto& info = r.info();
   const std::vector<store::TaskStatus> st = r.verify_all();
@@ -85,7 +97,8 @@ int cmd_status(const std::vector<std::string>& argv) {
                              " is not in its sweep");
       pending.tasks.push_back(*t);
     }
-    write_manifest(a.str("--pending-manifest"), spec, pending);
+    manifest->write(manifest_text(spec, pending));
+    manifest->commit();
     std::fprintf(stderr, "wrote %s: %zu tasks not done\n", a.str("--pending-manifest").c_str(),
                  pending.tasks.size());
   }

@@ -12,9 +12,9 @@
 #include "bed/bed_text_io.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
-#include "store/atomic_file.hpp"
 #include "store/bed_group.hpp"
 #include "store/h5.hpp"
+#include "store/hdf5_output.hpp"
 
 namespace rodperc::store {
 
@@ -76,10 +76,16 @@ void close_file(Hid& f, const std::string& path) {
 }  // namespace
 
 void write_bed_h5(const Bed& bed, const std::string& path, const Material* material) {
+  write_bed_h5(bed, OutputRequest{path, "write_bed_h5", "", true, {}, {}}, material);
+}
+
+void write_bed_h5(const Bed& bed, const OutputRequest& out, const Material* material,
+                  const std::function<void(const std::string& tmp_path)>& before_commit) {
   h5::init();
+  const std::string& path = out.path;
   const BedSlot slot = bed_slot(bed);
   const BedStats stats = compute_bed_stats(bed, slot.stats_r_max_d_L, slot.stats_bins);
-  TempPath tmp(path);
+  Hdf5Output tmp(out);
   {
     Hid fapl = h5::file_access(false, MPI_COMM_SELF, tmp.path());
     Hid f(H5Fcreate(tmp.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
@@ -102,6 +108,7 @@ void write_bed_h5(const Bed& bed, const std::string& path, const Material* mater
     }
     close_file(f, path);
   }
+  if (before_commit) before_commit(tmp.path());
   tmp.commit();
 }
 

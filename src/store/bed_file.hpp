@@ -1,15 +1,23 @@
 #pragma once
 // Standalone bed files (`rodperc bed`): format "rodperc-bed", one bed under /beds/<id>, in the
 // same group layout as a store's beds (bed_group.hpp).
+#include <functional>
 #include <string>
 
 #include "bed/bed.hpp"
 #include "bed/bed_stats.hpp"
+#include "core/output_file.hpp"
 #include "core/units.hpp"
 
 namespace rodperc::store {
 
-// Computes the bed statistics, writes to `<path>.tmp-XXXXXX` and renames.
+// Computes the bed statistics and writes the bed file through the output gate
+// (hdf5_output.hpp: an existing file only with out.force, never a campaign store).
+// `before_commit`, when given, is called with the temporary file's path once the bed is in it
+// (to add to the new file, e.g. its pore network, before it appears at out.path).
+void write_bed_h5(const Bed& bed, const OutputRequest& out, const Material* material = nullptr,
+                  const std::function<void(const std::string& tmp_path)>& before_commit = {});
+// For library callers: a file at `path`, replacing an existing one (the gate's other rules hold).
 void write_bed_h5(const Bed& bed, const std::string& path, const Material* material = nullptr);
 // A bed file or a store (`bed_id` picks one when the store holds several), bit-exact.
 Bed read_bed_h5(const std::string& path, const std::string& bed_id = "");

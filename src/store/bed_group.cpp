@@ -7,7 +7,6 @@
 
 #include "bed/bed_stats.hpp"
 #include "core/version.hpp"
-#include "store/atomic_file.hpp"
 #include "store/hash64.hpp"
 
 namespace rodperc::store {

@@ -10,11 +10,12 @@
 #include <limits>
 
 #include "core/version.hpp"
-#include "store/atomic_file.hpp"
 #include "store/h5.hpp"
+#include "store/hdf5_output.hpp"
 #include "store/layout.hpp"
 #include "store/space.hpp"
 #include "store/store_lock.hpp"
+#include "store/update_in_place.hpp"
 
 namespace rodperc::store {
 
@@ -208,40 +209,31 @@ void close_file(Hid& f, const std::string& F) {
 
 void write_index(const std::string& path, const std::vector<Table>& tables,
                  const IndexSummary& summary, const IndexAttributes& attrs) {
-  StoreLock lock = StoreLock::acquire(path, "index");
-  {
-    Hid probe = open_store(path, false);  // InputError for a foreign file, before any reservation
-  }
-  // The space the new index takes is reserved first (or found missing) while the store is
-  // still untouched: a full disk refuses here instead of failing half way through HDF5
-  // metadata writes, which would leave a store that no longer opens.
-  const std::uint64_t need = index_bytes(tables);
-  std::error_code ec;
-  const std::uint64_t size = std::filesystem::file_size(path, ec);
-  require_space(path, need, size + need, "rodperc index of '" + path + "'");
-  reserve_past_end(path, need, "rodperc index of '" + path + "'");
-  Hid f = open_store(path, true);
-  write_index_group(f, tables, summary, attrs, path);
-  close_file(f, path);
-  // Give back the reserved blocks the index did not use (a truncate to the same size drops
-  // the allocation past the end of the file); best effort.
-  const std::uint64_t now = std::filesystem::file_size(path, ec);
-  if (!ec) (void)::truncate(path.c_str(), static_cast<off_t>(now));
+  update_in_place(
+      path, "index", index_bytes(tables),
+      [&] { Hid probe = open_store(path, false); },  // InputError for a foreign file
+      [&] {
+        Hid f = open_store(path, true);
+        write_index_group(f, tables, summary, attrs, path);
+        close_file(f, path);
+      });
 }
 
-void write_index_file(const std::string& out, const std::string& store_path,
+void write_index_file(const OutputRequest& out, const std::string& store_path,
                       const std::vector<Table>& tables, const IndexSummary& summary,
                       const IndexAttributes& attrs) {
   h5::init();
-  TempPath tmp(out);
+  OutputRequest req = out;
+  req.inputs.push_back(store_path);
+  Hdf5Output tmp(req);
   {
     Hid fapl = h5::file_access(false, MPI_COMM_SELF, tmp.path());
     Hid f(H5Fcreate(tmp.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
-    if (!f.valid()) h5::fail("creating the index file", out);
-    h5::attr(f, "format", kIndexFileFormat, out);
-    h5::attr(f, "store", store_path, out);
-    write_index_group(f, tables, summary, attrs, out);
-    close_file(f, out);
+    if (!f.valid()) h5::fail("creating the index file", out.path);
+    h5::attr(f, "format", kIndexFileFormat, out.path);
+    h5::attr(f, "store", store_path, out.path);
+    write_index_group(f, tables, summary, attrs, out.path);
+    close_file(f, out.path);
   }
   tmp.commit();
 }

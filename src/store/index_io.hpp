@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/output_file.hpp"
 #include "index/table.hpp"
 
 namespace rodperc::store {
@@ -40,8 +41,9 @@ void write_index(const std::string& path, const std::vector<index::Table>& table
                  const IndexSummary& summary, const IndexAttributes& attrs = {});
 
 // The same /index group into a new file `out` (format "rodperc-index-file", attribute "store"),
-// written under a temporary name and renamed; the store is only read.
-void write_index_file(const std::string& out, const std::string& store_path,
+// through the output gate (hdf5_output.hpp: never onto a campaign store or the store itself);
+// the store is only read.
+void write_index_file(const OutputRequest& out, const std::string& store_path,
                       const std::vector<index::Table>& tables, const IndexSummary& summary,
                       const IndexAttributes& attrs = {});
 

@@ -1,7 +1,6 @@
 #include "store/pores_io.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +13,7 @@
 #include "pores/pore_geometry.hpp"
 #include "store/h5.hpp"
 #include "store/layout.hpp"
+#include "store/update_in_place.hpp"
 
 namespace rodperc::store {
 
@@ -23,34 +23,6 @@ using h5::Hid;
 
 constexpr const char* kPoresGroup = "pores";
 constexpr const char* kPoresTmp = "pores.tmp";
-
-// Exclusive advisory lock while the group is written (two writers cannot interleave).
-class Flock {
- public:
-  explicit Flock(const std::string& path) {
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw RuntimeFailure("cannot open '" + path + "': " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int e = errno;
-      ::close(fd_);
-      fd_ = -1;
-      throw RuntimeFailure(
-          "'" + path + "' is locked by another process (rodperc index or pores?); try again" +
-          (e == EWOULDBLOCK ? std::string() : std::string(": ") + std::strerror(e)));
-    }
-  }
-  Flock(const Flock&) = delete;
-  Flock& operator=(const Flock&) = delete;
-  ~Flock() {
-    if (fd_ >= 0) {
-      ::flock(fd_, LOCK_UN);
-      ::close(fd_);
-    }
-  }
-
- private:
-  int fd_ = -1;
-};
 
 Hid open_beds_file(const std::string& path, bool write) {
   h5::init();
@@ -111,10 +83,38 @@ std::vector<std::string> bed_ids_h5(const std::string& path) {
   return h5::read_strings(beds, "ids", path);
 }
 
+namespace {
+
+// Bytes the new group takes: its per-throat and per-pore data, the small datasets, and about
+// 2 KB of metadata per dataset, doubled for the heap and B-tree growth (this only sizes a
+// reservation).
+std::uint64_t pores_bytes(const PoresRecord& rec) {
+  const pores::PoreNetwork& net = *rec.network;
+  std::uint64_t b = 256 * 1024 + 40 * 2048;
+  b += 8 * static_cast<std::uint64_t>(net.throats.size() + net.pore_diameter_d_L.size());
+  b += 8 * 8 * static_cast<std::uint64_t>(rec.trapping.size() + 64);
+  return 2 * b;
+}
+
+}  // namespace
+
 void write_pores_group(const std::string& path, const std::string& bed_id, const PoresRecord& rec) {
   if (!rec.network) throw RuntimeFailure("write_pores_group: no network");
+  update_in_place(
+      path, "pores --write", pores_bytes(rec),
+      [&] {
+        Hid f = open_beds_file(path, false);  // InputError for a foreign file
+        Hid beds = h5::open_group(f, "beds", path);
+        const auto ids = h5::read_strings(beds, "ids", path);
+        if (std::find(ids.begin(), ids.end(), bed_id) == ids.end())
+          throw InputError("'" + path + "' has no bed '" + bed_id + "'");
+      },
+      [&] { add_pores_group(path, bed_id, rec); });
+}
+
+void add_pores_group(const std::string& path, const std::string& bed_id, const PoresRecord& rec) {
+  if (!rec.network) throw RuntimeFailure("add_pores_group: no network");
   const pores::PoreNetwork& net = *rec.network;
-  Flock lock(path);
   Hid f = open_beds_file(path, true);
   const std::string& F = path;
   Hid beds = h5::open_group(f, "beds", F);

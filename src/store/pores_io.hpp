@@ -30,9 +30,14 @@ struct PoresRecord {
 // The bed ids of a bed file or a store (/beds/ids).
 std::vector<std::string> bed_ids_h5(const std::string& path);
 
-// Replaces /beds/<bed_id>/pores of the file at `path`. InputError when it is not a bed file or
-// store or has no such bed; RuntimeFailure when it cannot be written or is locked.
+// Replaces /beds/<bed_id>/pores of the bed file or store at `path`, in place, as a store writer
+// (update_in_place.hpp: the writer lock, the space reserved first, the group written under
+// pores.tmp and moved into place). InputError when it is not a bed file or store or has no
+// such bed; RuntimeFailure when it cannot be written or another writer holds it.
 void write_pores_group(const std::string& path, const std::string& bed_id, const PoresRecord& rec);
+// The same without lock or reservation, for a file nobody else can see yet (the temporary file
+// of a new output).
+void add_pores_group(const std::string& path, const std::string& bed_id, const PoresRecord& rec);
 
 // R_perc of /beds/<bed_id>/pores (NaN when the group is absent).
 double read_pores_R_perc(const std::string& path, const std::string& bed_id);

@@ -9,6 +9,7 @@
 #include <ctime>
 
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 
 namespace rodperc::store {
 
@@ -67,24 +68,74 @@ StoreLock& StoreLock::operator=(StoreLock&& o) noexcept {
   if (this != &o) {
     release();
     fd_ = o.fd_;
+    store_fd_ = o.store_fd_;
     o.fd_ = -1;
+    o.store_fd_ = -1;
   }
   return *this;
 }
 
 void StoreLock::release() {
+  // Closing a descriptor releases its record lock; the record stays (stale, harmless).
+  if (store_fd_ >= 0) ::close(store_fd_);
+  store_fd_ = -1;
   if (fd_ < 0) return;
-  // Closing the descriptor releases the record lock; the record stays (stale, harmless).
   ::close(fd_);
   fd_ = -1;
 }
 
+std::string StoreLock::lock_path(const std::string& store_path) {
+  return canonical_path(store_path) + ".lock";
+}
+
+void StoreLock::attach(const std::string& store_path) {
+  if (fd_ < 0 || store_fd_ >= 0) return;
+  const std::string real = canonical_path(store_path);
+  const int fd = ::open(real.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+  // A store this process cannot open for writing cannot be written through this name either:
+  // the writer fails on its own, with HDF5's message.
+  if (fd < 0) return;
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return;
+  }
+  struct flock fl {};
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  fl.l_start = static_cast<off_t>(kStoreByteLocked);
+  fl.l_len = 1;
+  if (::fcntl(fd, kSetLk, &fl) != 0) {
+    const int e = errno;
+    ::close(fd);
+    if (e == EACCES || e == EAGAIN)
+      throw RuntimeFailure("store '" + store_path +
+                           "' is being written by another rodperc through another name of the "
+                           "same file (a hard link): one writer at a time (wait for it to end)");
+    throw RuntimeFailure("cannot lock store '" + store_path + "': " + std::strerror(e) +
+                         " (the file system must support fcntl locks; on Lustre mount with "
+                         "-o flock)");
+  }
+  store_fd_ = fd;
+}
+
 StoreLock StoreLock::acquire(const std::string& store_path, const std::string& command) {
   const std::string lp = lock_path(store_path);
-  const int fd = ::open(lp.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  const int fd = ::open(lp.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0 && errno == ELOOP)
+    throw InputError("the lock file '" + lp + "' of store '" + store_path +
+                     "' is a symbolic link: rodperc never follows one (remove the link)");
   if (fd < 0)
     throw RuntimeFailure("cannot create the lock file '" + lp + "' of store '" + store_path +
                          "': " + std::strerror(errno) + " (a writer needs a writable directory)");
+  {
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd);
+      throw InputError("the lock file '" + lp + "' of store '" + store_path +
+                       "' is not a regular file (remove it)");
+    }
+  }
   struct flock fl {};
   fl.l_type = F_WRLCK;
   fl.l_whence = SEEK_SET;
@@ -120,12 +171,18 @@ StoreLock StoreLock::acquire(const std::string& store_path, const std::string& c
   }
   StoreLock l;
   l.fd_ = fd;
+  l.attach(store_path);  // a store that exists: its inode too
   return l;
 }
 
 std::string StoreLock::holder(const std::string& store_path) {
-  const std::string lp = lock_path(store_path);
-  const int fd = ::open(lp.c_str(), O_RDONLY | O_CLOEXEC);
+  std::string lp;
+  try {
+    lp = lock_path(store_path);
+  } catch (const InputError&) {
+    return "";
+  }
+  const int fd = ::open(lp.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) return "";
   struct flock q {};
   q.l_type = F_RDLCK;

@@ -12,6 +12,14 @@
 // ever needs to be deleted by hand. The file is never removed by rodperc (removing it while
 // another process waits on it would let two writers lock two different files).
 //
+// The lock follows the file, not its name: the lock file is named from the store's canonical
+// path (links followed, `..` resolved), so a symbolic link or another spelling of the path
+// meets the same lock, and once the store exists its holder also takes an open-file-description
+// lock on one byte of the store file itself, far past any data (kStoreByteLocked), so a hard
+// link (another name of the same inode) meets it too. The lock file is opened without following
+// a link and must be a regular file: a link planted at `<store>.lock` is refused, never written
+// through.
+//
 // Readers (status, summary, export, index --out) take no lock: they open the store read-only.
 #include <string>
 
@@ -26,9 +34,19 @@ class StoreLock {
   static StoreLock acquire(const std::string& store_path, const std::string& command);
   // The owner record of a held lock ("" when nobody holds it).
   static std::string holder(const std::string& store_path);
-  static std::string lock_path(const std::string& store_path) { return store_path + ".lock"; }
+  // `<canonical store path>.lock` (InputError when the store's directory does not exist).
+  static std::string lock_path(const std::string& store_path);
+  // Takes the lock on the store file itself, once a holder has created it (sweep: after the
+  // rename into place). RuntimeFailure when another process holds it through another name.
+  void attach(const std::string& store_path);
+  // The byte of the store file the holder locks: past the end of any store (HDF5 never locks
+  // and never writes there; MPI-IO's locks cover the bytes it writes).
+  static constexpr long long kStoreByteLocked = 1LL << 62;
 
-  StoreLock(StoreLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  StoreLock(StoreLock&& o) noexcept : fd_(o.fd_), store_fd_(o.store_fd_) {
+    o.fd_ = -1;
+    o.store_fd_ = -1;
+  }
   StoreLock& operator=(StoreLock&& o) noexcept;
   StoreLock(const StoreLock&) = delete;
   StoreLock& operator=(const StoreLock&) = delete;
@@ -38,6 +56,7 @@ class StoreLock {
 
  private:
   int fd_ = -1;
+  int store_fd_ = -1;  // the store file, holding kStoreByteLocked
 };
 
 }  // namespace rodperc::store

@@ -71,20 +71,12 @@ std::string manifest_text(const SweepSpec& spec, const TaskTable& tasks) {
   return os.str();
 }
 
+void write_manifest(const OutputRequest& out, const SweepSpec& spec, const TaskTable& tasks) {
+  write_output_text(out, manifest_text(spec, tasks));
+}
+
 void write_manifest(const std::string& path, const SweepSpec& spec, const TaskTable& tasks) {
-  const std::string text = manifest_text(spec, tasks);
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  auto refuse = [&](const std::string& what) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write manifest (" + what + "): " + reason);
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) refuse("create " + tmp);
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
-                  std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  if (std::fclose(f) != 0 || !ok) refuse("write " + tmp);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) refuse("rename " + tmp);
+  write_manifest(OutputRequest{path, "write_manifest", "", true, {}, {}}, spec, tasks);
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/output_file.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
 
@@ -26,8 +27,12 @@ nlohmann::ordered_json manifest_entry(const Task& t);
 // `tasks` must come from expand(spec) (any subset, any order).
 std::string manifest_text(const SweepSpec& spec, const TaskTable& tasks);
 
-// Atomic: written to a temporary file beside `path`, flushed, then renamed over it, so a
-// reader never sees half a manifest. InputError if the place is not writable.
+// Through the output gate (core/output_file.hpp): written to a temporary file beside the path,
+// flushed, then renamed into place, so a reader never sees half a manifest; never onto an HDF5
+// file (a store) or the command's input, an existing file only with out.force. InputError if
+// the place is not writable or a rule refuses.
+void write_manifest(const OutputRequest& out, const SweepSpec& spec, const TaskTable& tasks);
+// For library callers: a file at `path`, replacing an existing one (the gate's other rules hold).
 void write_manifest(const std::string& path, const SweepSpec& spec, const TaskTable& tasks);
 
 // Strict; InputError starting with the JSON path of the bad value ("/tasks/3/id: ...").
