@@ -124,7 +124,121 @@ TEST(IndexTrapLength, KaplanMeierIsTheTrappedFractionWithoutCensoring) {
   EXPECT_NEAR(G[2], 1 - (7.0 / 8) * (4.0 / 6), 1e-12);
 }
 
+TEST(IndexTrapLength, ThePapersEstimatorRecoversLambdaWhenEveryRodTraps) {
+  std::mt19937_64 rng(31);
+  for (double lambda : {1.5, 4.0}) {
+    double mean = 0;
+    for (int rep = 0; rep < 20; ++rep) {
+      std::vector<double> trap, free;
+      draw_depths(rng, lambda, 500, 1e9, trap, free);  // no censoring: every rod traps
+      ASSERT_TRUE(free.empty());
+      const PaperTrapLengthFit f = fit_trap_length_paper(trap, 500);
+      ASSERT_TRUE(f.ok) << f.reason;
+      EXPECT_EQ(f.points, 500);
+      EXPECT_GT(f.lambda_err_d_L, 0);
+      // The unweighted fit of one cumulative curve: its points are correlated and its stated
+      // error too small, so the scatter is checked against counting statistics instead.
+      EXPECT_LT(std::fabs(f.lambda_d_L - lambda), 4 * lambda / std::sqrt(500.0));
+      mean += f.lambda_d_L / 20;
+    }
+    EXPECT_NEAR(mean, lambda, 3 * lambda / std::sqrt(20 * 500.0));  // no bias
+  }
+}
+
+TEST(IndexTrapLength, ThePapersEstimatorIsBiasedByRodsFreeNearTheSurface) {
+  // 20% of the rods rock near the surface to the end: the paper counts them as never trapping,
+  // so N_trap/N saturates at 0.8 and its fit lengthens lambda; the censored fit does not.
+  std::mt19937_64 rng(77);
+  double paper = 0, censored = 0;
+  const int reps = 20;
+  for (int rep = 0; rep < reps; ++rep) {
+    std::vector<double> trap, free;
+    draw_depths(rng, 3.0, 400, 1e9, trap, free);
+    std::uniform_real_distribution<double> u(0.2, 1.5);
+    for (int i = 0; i < 100; ++i) free.push_back(u(rng));
+    const PaperTrapLengthFit pf = fit_trap_length_paper(trap, 500);
+    const TrapLengthFit cf = fit_trap_length(trap, free);
+    ASSERT_TRUE(pf.ok && cf.ok) << pf.reason << cf.reason;
+    paper += pf.lambda_d_L / reps;
+    censored += cf.lambda_d_L / reps;
+  }
+  // The censored fit counts the caged rods' exposure (about 100 x 0.85 d_L over 400 traps:
+  // +0.21 d_L), the paper's fit a saturated curve (much more).
+  EXPECT_NEAR(censored, 3.21, 0.12) << "paper " << paper;
+  EXPECT_GT(paper, censored + 0.5) << "the paper's estimator should lengthen lambda";
+  // Free rods far below every trap (percolating when the run ends) lengthen it too: the curve
+  // saturates at 0.8 wherever the free rods are.
+  std::vector<double> trap, free;
+  draw_depths(rng, 3.0, 2000, 1e9, trap, free);
+  const PaperTrapLengthFit deep = fit_trap_length_paper(trap, 2500);
+  ASSERT_TRUE(deep.ok);
+  EXPECT_GT(deep.lambda_d_L, 3.5);
+}
+
+TEST(IndexTrapLength, ThePapersEstimatorSaysWhyItCannotFit) {
+  PaperTrapLengthFit f = fit_trap_length_paper({1.0, 2.0}, 10);
+  EXPECT_FALSE(f.ok);
+  EXPECT_TRUE(std::isnan(f.lambda_d_L));
+  EXPECT_NE(f.reason.find("too few trapped rods"), std::string::npos) << f.reason;
+  f = fit_trap_length_paper(std::vector<double>(6, 0.0), 10);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("surface"), std::string::npos) << f.reason;
+}
+
 // ---- critical length ----
+
+TEST(IndexCriticalLength, TheFreeExponentFitRecoversNu) {
+  const std::vector<double> L = {0.5, 0.54, 0.57, 0.6, 0.65, 0.71, 0.86, 1.0};
+  for (double nu : {1.0, 1.35}) {
+    const double c = 1.9, Lc = 0.47;
+    std::vector<double> lam, err;
+    for (double x : L) {
+      lam.push_back(c / std::pow(x - Lc, nu));
+      err.push_back(0.04 * lam.back());
+    }
+    const CriticalPowerFit f = fit_critical_power(L, lam, err);
+    ASSERT_TRUE(f.ok) << f.reason;
+    EXPECT_NEAR(f.nu, nu, 1e-5);
+    EXPECT_NEAR(f.Lstar_c, Lc, 1e-5);
+    EXPECT_NEAR(f.c, c, 1e-4);
+    EXPECT_GT(f.nu_err, 0);
+    // The exponent-1 law on nu = 1.35 data misfits: chi2/dof far above 1.
+    if (nu > 1) {
+      const CriticalLengthFit one = fit_critical_length(L, lam, err);
+      ASSERT_TRUE(one.ok);
+      EXPECT_GT(one.chi2 / one.dof, 5.0);
+    }
+  }
+  EXPECT_FALSE(fit_critical_power({0.6, 0.7, 0.8}, {5, 3, 2}, {0.1, 0.1, 0.1}).ok);
+}
+
+TEST(IndexCriticalLength, UnweightedFitsIgnoreTheErrorsAndScaleByTheResiduals) {
+  const std::vector<double> L = {0.54, 0.57, 0.6, 0.65, 0.71, 0.86, 1.0};
+  std::vector<double> lam, err, ones(L.size(), 1.0);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0, 1);
+  for (double x : L) {
+    lam.push_back(1.1 / (x - 0.52) * (1 + 0.03 * g(rng)));
+    err.push_back(1e-3);  // absurdly small: a weighted fit would follow them
+  }
+  CriticalLengthParams uw;
+  uw.unweighted = true;
+  const CriticalLengthFit a = fit_critical_length(L, lam, err, uw);
+  const CriticalLengthFit b = fit_critical_length(L, lam, ones, uw);
+  ASSERT_TRUE(a.ok && b.ok);
+  EXPECT_DOUBLE_EQ(a.Lstar_c, b.Lstar_c);
+  EXPECT_DOUBLE_EQ(a.Lstar_c_err, b.Lstar_c_err);
+  EXPECT_NEAR(a.Lstar_c, 0.52, 5 * a.Lstar_c_err);
+  EXPECT_LT(a.Lstar_c_err, 0.05);  // from the residuals (3%), not from unit errors
+}
+
+TEST(IndexCriticalLength, ThePapersGrid) {
+  for (double g : kPaperLstarGrid) EXPECT_TRUE(on_paper_grid(g)) << g;
+  EXPECT_TRUE(on_paper_grid(0.5433));
+  EXPECT_FALSE(on_paper_grid(0.5));
+  EXPECT_FALSE(on_paper_grid(0.55));
+  EXPECT_FALSE(on_paper_grid(0.43));
+}
 
 TEST(IndexCriticalLength, RecoversLstarCAndC) {
   const std::vector<double> L = {0.54, 0.57, 0.6, 0.65, 0.71, 0.86, 1.0};

@@ -109,6 +109,12 @@ def fig_phase(c):
         h, = ax.plot(G["R"][undecided], G["Lstar"][undecided], "D", mfc="none", mec="tab:orange", mew=1.2, ms=5.5,
                      ls="none", zorder=4)
         handles.append((h, "undecided (too few rods or too short a run)"))
+    # The paper's rule beside the index's: a small dot where no rod arrested in the run (stores indexed before the
+    # column existed have none).
+    paper = np.asarray(G["passing_paper"]) == 1 if "passing_paper" in G else np.zeros(len(reg), bool)
+    if paper.any():
+        h, = ax.plot(G["R"][paper], G["Lstar"][paper], ".", color="tab:blue", ms=3.5, ls="none", zorder=5)
+        handles.append((h, "no rod arrested (the paper's passing rule)"))
     Rmin, Rmax = G["R"].min(), G["R"].max()
     rr = np.linspace(min(Rmin, R_T) * 0.95, Rmax * 1.05, 200)
     h, = ax.plot(rr, 1 / rr, "k-", lw=1)
@@ -121,6 +127,11 @@ def fig_phase(c):
             h = ax.errorbar(c.CR["R"][ok], c.CR["Lstar_c"][ok], yerr=c.CR["Lstar_c_err"][ok], fmt="r-", lw=1.2,
                             capsize=2)
             handles.append((h, r"critical trapping length $L_*^c(R)$ (fit)"))
+        okp = np.isfinite(c.CR["Lstar_c_paper"]) if "Lstar_c_paper" in c.CR else np.zeros(len(ok), bool)
+        if okp.any():
+            h = ax.errorbar(c.CR["R"][okp], c.CR["Lstar_c_paper"][okp], yerr=c.CR["Lstar_c_paper_err"][okp],
+                            fmt="b--", lw=1.0, capsize=2)
+            handles.append((h, r"$L_*^c(R)$ the paper's way (its estimator and grid)"))
     ax.set_xlabel(L_R)
     ax.set_ylabel(L_LSTAR)
     ax.set_ylim(0, max(1.05, G["Lstar"].max() * 1.05))
@@ -129,8 +140,9 @@ def fig_phase(c):
     n_crit = int(np.sum(np.isfinite(c.CR.get("Lstar_c", np.array([])))))
     c.save(fig, "fig03_phase_diagram", c.rows_of(range(len(G["R"]))),
            "%d passing, %d trapping, %d undecided (R, L*): passing when the exact 95%% interval of lambda lies above "
-           "%s x the depth percolated, trapping when below, else undecided (docs/index.md); L*_c fitted at %d R over "
-           "the trapping points" % (passing.sum(), trapping.sum(), undecided.sum(), fmt(m), n_crit))
+           "%s x the depth percolated, trapping when below, else undecided (docs/index.md); %d with no rod arrested (the "
+           "paper's rule); L*_c fitted at %d R over the trapping and undecided points"
+           % (passing.sum(), trapping.sum(), undecided.sum(), fmt(m), int(paper.sum()), n_crit))
 
 
 def _trap_density(c, key, lo, hi, fid, xlabel, ylabel, what, count, note):

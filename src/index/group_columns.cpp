@@ -37,6 +37,8 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
   t.add("passing", K::I64, "1",
         "regime: 1 passing, 0 trapping, -1 undecided (rule: docs/index.md)");
   t.add("regime", K::Str, "", "passing, trapping or undecided");
+  t.add("passing_paper", K::I64, "1",
+        "the paper's regime rule: 1 when no rod arrested in the run, else 0");
   t.add("lambda_lo_d_L", K::F64, "d_L",
         "lower end of the exact 95% interval of lambda (exposure rule)");
   t.add("lambda_hi_d_L", K::F64, "d_L", "upper end (inf: no rod arrested)");
@@ -60,6 +62,11 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
         "maximum-likelihood lambda (exponential, rods not arrested censored), a check");
   t.add("lambda_ml_err_d_L", K::F64, "d_L", "its standard error lambda_ml / sqrt(N_arrested)");
   t.add("lambda_reason", K::Str, "", "why lambda is NaN");
+  t.add("lambda_paper_d_L", K::F64, "d_L",
+        "the paper's estimator: unweighted least squares of N_trap/N over all N rods, free rods "
+        "never counted (docs/index.md)");
+  t.add("lambda_paper_err_d_L", K::F64, "d_L", "its standard error (residual variance)");
+  t.add("lambda_paper_points", K::I64, "1", "trapped rods fitted by the paper's estimator");
   t.add("vp_V", K::F64, "V",
         "percolation velocity v_p~ = -slope of z_bar(tau), pooled over the tasks");
   t.add("vp_err_V", K::F64, "V", "standard error of v_p (jackknife over groups of rods)");

@@ -94,6 +94,7 @@ Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskRe
             : rc.regime == Regime::Trapping ? 0
                                             : -1);
   t.set_str("regime", row, to_string(rc.regime));
+  t.set_int("passing_paper", row, ntrap == 0 ? 1 : 0);
   t.set("lambda_lo_d_L", row, rc.lambda_lo_d_L);
   t.set("lambda_hi_d_L", row, rc.lambda_hi_d_L);
   t.set("depth_percolated_d_L", row, rc.depth_percolated_d_L);
@@ -135,6 +136,10 @@ Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskRe
   t.set("lambda_ml_err_d_L", row, lf.lambda_ml_err_d_L);
   t.set_str("lambda_reason", row, lf.ok ? "" : lf.reason);
   if (!lf.ok) miss("lambda", lf.reason);
+  const PaperTrapLengthFit pf = fit_trap_length_paper(trap_d, N, p.trap.min_trapped);
+  t.set("lambda_paper_d_L", row, pf.ok ? pf.lambda_d_L : kNaN);
+  t.set("lambda_paper_err_d_L", row, pf.ok ? pf.lambda_err_d_L : kNaN);
+  t.set_int("lambda_paper_points", row, pf.points);
   return Trapping{std::move(trap_d), std::move(free_d), lf, N};
 }
 

@@ -132,6 +132,70 @@ std::vector<double> trapped_fraction_km(const std::vector<double>& trap,
   return out;
 }
 
+PaperTrapLengthFit fit_trap_length_paper(const std::vector<double>& trap_depths_d_L, long n_rods,
+                                         int min_trapped) {
+  PaperTrapLengthFit out;
+  out.lambda_d_L = out.lambda_err_d_L = kNaN;
+  std::vector<double> D;
+  for (double d : trap_depths_d_L)
+    if (std::isfinite(d)) D.push_back(std::fmax(d, 0.0));  // above the surface counts at 0
+  std::sort(D.begin(), D.end());
+  out.points = static_cast<int>(D.size());
+  if (out.points < std::max(2, min_trapped)) {
+    out.reason = "too few trapped rods (" + std::to_string(out.points) + " < " +
+                 std::to_string(std::max(2, min_trapped)) + ")";
+    return out;
+  }
+  if (n_rods < static_cast<long>(D.size())) {
+    out.reason = "fewer rods than trapped rods";
+    return out;
+  }
+  const double N = static_cast<double>(n_rods);
+  const std::size_t m = D.size();
+  // The empirical curve at each trapped rod's depth, at the middle of its step.
+  std::vector<double> F(m);
+  for (std::size_t i = 0; i < m; ++i) F[i] = (static_cast<double>(i) + 0.5) / N;
+  double mean = 0;
+  for (double d : D) mean += d;
+  mean /= static_cast<double>(m);
+  if (!(mean > 0)) {
+    out.reason = "every trapped rod at the surface";
+    return out;
+  }
+  auto rf = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
+    Eigen::VectorXd r(static_cast<Eigen::Index>(m));
+    for (std::size_t i = 0; i < m; ++i)
+      r(static_cast<Eigen::Index>(i)) = F[i] - (1.0 - std::exp(-D[i] / q(0)));
+    return r;
+  };
+  auto jf = [&](const Eigen::VectorXd& q) -> Eigen::MatrixXd {
+    Eigen::MatrixXd J(static_cast<Eigen::Index>(m), 1);
+    for (std::size_t i = 0; i < m; ++i)
+      J(static_cast<Eigen::Index>(i), 0) = D[i] / (q(0) * q(0)) * std::exp(-D[i] / q(0));
+    return J;
+  };
+  Eigen::VectorXd p0(1);
+  p0(0) = mean;
+  const LmResult fit =
+      levenberg_marquardt(rf, jf, p0, [](const Eigen::VectorXd& q) { return q(0) > 0; });
+  if (!fit.ok) {
+    out.reason = "least-squares fit failed: " + fit.reason;
+    return out;
+  }
+  const int dof = out.points - 1;
+  out.lambda_d_L = fit.p(0);
+  out.lambda_err_d_L = std::sqrt(fit.cov(0, 0) * fit.chi2 / dof);
+  out.ok = std::isfinite(out.lambda_d_L) && std::isfinite(out.lambda_err_d_L);
+  if (!out.ok) out.reason = "the fit's error is not finite";
+  return out;
+}
+
+bool on_paper_grid(double Lstar) {
+  for (double g : kPaperLstarGrid)
+    if (std::fabs(Lstar - g) <= 0.006) return true;
+  return false;
+}
+
 TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths,
                               const std::vector<double>& free_depths, const TrapLengthParams& prm) {
   TrapLengthFit out;
@@ -263,11 +327,11 @@ CriticalLengthFit fit_critical_length(const std::vector<double>& Ls,
   out.Lstar_c = out.Lstar_c_err = out.c = out.c_err = out.correlation = kNaN;
   std::vector<double> L, y, s;
   for (std::size_t i = 0; i < Ls.size() && i < lams.size() && i < errs.size(); ++i) {
-    if (std::isfinite(Ls[i]) && std::isfinite(lams[i]) && lams[i] > 0 && std::isfinite(errs[i]) &&
-        errs[i] > 0) {
+    if (std::isfinite(Ls[i]) && std::isfinite(lams[i]) && lams[i] > 0 &&
+        (prm.unweighted || (std::isfinite(errs[i]) && errs[i] > 0))) {
       L.push_back(Ls[i]);
       y.push_back(lams[i]);
-      s.push_back(errs[i]);
+      s.push_back(prm.unweighted ? 1.0 : errs[i]);
     }
   }
   out.points = static_cast<int>(L.size());
@@ -328,7 +392,9 @@ CriticalLengthFit fit_critical_length(const std::vector<double>& Ls,
   }
   out.chi2 = fit.chi2;
   out.dof = out.points - 2;
-  const double scale = out.dof > 0 ? std::fmax(1.0, out.chi2 / out.dof) : 1.0;
+  const double scale = out.dof <= 0     ? 1.0
+                       : prm.unweighted ? out.chi2 / out.dof
+                                        : std::fmax(1.0, out.chi2 / out.dof);
   out.c = fit.p(0);
   out.Lstar_c = fit.p(1);
   out.c_err = std::sqrt(fit.cov(0, 0) * scale);
@@ -339,6 +405,71 @@ CriticalLengthFit fit_critical_length(const std::vector<double>& Ls,
     out.reason = "non-finite covariance";
     out.Lstar_c = out.Lstar_c_err = out.c = out.c_err = kNaN;
   }
+  return out;
+}
+
+CriticalPowerFit fit_critical_power(const std::vector<double>& Ls, const std::vector<double>& lams,
+                                    const std::vector<double>& errs,
+                                    const CriticalLengthParams& prm) {
+  CriticalPowerFit out;
+  out.Lstar_c = out.Lstar_c_err = out.c = out.c_err = out.nu = out.nu_err = kNaN;
+  CriticalLengthParams p1 = prm;
+  p1.min_points = std::max(prm.min_points, 4);  // 3 parameters + 1 degree of freedom
+  const CriticalLengthFit start = fit_critical_length(Ls, lams, errs, p1);
+  out.points = start.points;
+  if (!start.ok) {
+    out.reason = "no exponent-1 fit to start from: " + start.reason;
+    return out;
+  }
+  std::vector<double> L, y, s;
+  for (std::size_t i = 0; i < Ls.size() && i < lams.size() && i < errs.size(); ++i)
+    if (std::isfinite(Ls[i]) && std::isfinite(lams[i]) && lams[i] > 0 && std::isfinite(errs[i]) &&
+        errs[i] > 0) {
+      L.push_back(Ls[i]);
+      y.push_back(lams[i]);
+      s.push_back(errs[i]);
+    }
+  const double Lmin = *std::min_element(L.begin(), L.end());
+  const std::size_t n = L.size();
+  // Parameters (c, L*_c, nu).
+  auto rf = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
+    Eigen::VectorXd r(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      r(static_cast<Eigen::Index>(i)) = (y[i] - q(0) * std::pow(L[i] - q(1), -q(2))) / s[i];
+    return r;
+  };
+  auto jf = [&](const Eigen::VectorXd& q) -> Eigen::MatrixXd {
+    Eigen::MatrixXd J(static_cast<Eigen::Index>(n), 3);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = L[i] - q(1), m = std::pow(x, -q(2));
+      const auto k = static_cast<Eigen::Index>(i);
+      J(k, 0) = -m / s[i];
+      J(k, 1) = -q(0) * q(2) * m / x / s[i];
+      J(k, 2) = q(0) * m * std::log(x) / s[i];
+    }
+    return J;
+  };
+  auto valid = [&](const Eigen::VectorXd& q) {
+    return q(0) > 0 && q(1) < Lmin && q(2) > 0.05 && q(2) < 20 && std::isfinite(q(1));
+  };
+  Eigen::VectorXd p0(3);
+  p0 << start.c, start.Lstar_c, 1.0;
+  const LmResult fit = levenberg_marquardt(rf, jf, p0, valid);
+  if (!fit.ok) {
+    out.reason = "least-squares fit failed: " + fit.reason;
+    return out;
+  }
+  out.chi2 = fit.chi2;
+  out.dof = out.points - 3;
+  const double scale = out.dof > 0 ? std::fmax(1.0, out.chi2 / out.dof) : 1.0;
+  out.c = fit.p(0);
+  out.Lstar_c = fit.p(1);
+  out.nu = fit.p(2);
+  out.c_err = std::sqrt(fit.cov(0, 0) * scale);
+  out.Lstar_c_err = std::sqrt(fit.cov(1, 1) * scale);
+  out.nu_err = std::sqrt(fit.cov(2, 2) * scale);
+  out.ok = std::isfinite(out.c_err) && std::isfinite(out.Lstar_c_err) && std::isfinite(out.nu_err);
+  if (!out.ok) out.reason = "the fit's covariance is singular";
   return out;
 }
 

@@ -73,6 +73,23 @@ TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths_d_L,
 // The model, for plotting and tests.
 double trapped_fraction_model(double depth_d_L, double lambda_d_L);
 
+// The paper's own estimator, literally: the fraction N_trap(D)/N of all N rods of the run that
+// are trapped above depth D at its end (a rod free at the end never counts, wherever it is),
+// fitted with 1 - exp(-D/lambda) by unweighted least squares at the depths of the trapped rods
+// (the steps of the empirical curve, each at the midpoint of its step). Where every rod traps it
+// estimates the same lambda as fit_trap_length; where some are still free the curve saturates
+// below 1 and the fit lengthens lambda, wherever the free rods are (caged near the surface or
+// percolating far below): the bias the censored fit removes. The error is the unweighted
+// fit's, from the residual variance (too small: the points are one cumulative curve).
+struct PaperTrapLengthFit {
+  bool ok = false;
+  std::string reason;
+  double lambda_d_L = 0, lambda_err_d_L = 0;  // NaN when !ok
+  int points = 0;                             // trapped rods fitted
+};
+PaperTrapLengthFit fit_trap_length_paper(const std::vector<double>& trap_depths_d_L, long n_rods,
+                                         int min_trapped = 5);
+
 // Passing vs trapping (docs/index.md, "Regime"). The depths at which rods stop are exponential
 // with rate 1/lambda, so with k rods arrested over a total exposure S (the sum over all rods of
 // the depth at which each arrested or was last seen, as in lambda_ml) the exact two-sided
@@ -108,6 +125,9 @@ double chi2_quantile_even(int k, double p);
 
 struct CriticalLengthParams {
   int min_points = 3;  // (L*, lambda) points needed (2 parameters + 1 degree of freedom)
+  // The paper's way: every point weighs the same (the errors are ignored) and the parameter
+  // errors come from the residual variance (covariance scaled by chi2/dof whatever its size).
+  bool unweighted = false;
 };
 
 struct CriticalLengthFit {
@@ -126,5 +146,25 @@ CriticalLengthFit fit_critical_length(const std::vector<double>& Lstar,
                                       const std::vector<double>& lambda_d_L,
                                       const std::vector<double>& lambda_err_d_L,
                                       const CriticalLengthParams& p = {});
+
+// The law with a free exponent, lambda/d_L = c / (L* - L*_c)^nu, fitted the same way (weighted,
+// started from the exponent-1 fit); nu = 1 within its error says the paper's law holds.
+struct CriticalPowerFit {
+  bool ok = false;
+  std::string reason;
+  double Lstar_c = 0, Lstar_c_err = 0, c = 0, c_err = 0, nu = 0, nu_err = 0;
+  double chi2 = 0;
+  int dof = 0;
+  int points = 0;
+};
+CriticalPowerFit fit_critical_power(const std::vector<double>& Lstar,
+                                    const std::vector<double>& lambda_d_L,
+                                    const std::vector<double>& lambda_err_d_L,
+                                    const CriticalLengthParams& p = {});
+
+// The L* of the paper's trapping fits at R = 7 (its Fig. 4: 0.54 to 1); a store's L* key within
+// 0.006 of one of them is on the paper's grid.
+inline constexpr double kPaperLstarGrid[] = {0.54, 0.57, 0.6, 0.65, 0.71, 0.86, 1.0};
+bool on_paper_grid(double Lstar);
 
 }  // namespace rodperc::index
