@@ -5,9 +5,11 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -16,6 +18,8 @@
 namespace rodperc::json_input {
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string type_name(const json& v) {
   if (v.is_string()) return "a string";
@@ -70,26 +74,86 @@ std::string number_text(double x) {
   return std::string(buf, r.ptr);
 }
 
-std::string shown(const std::string& path) { return path.empty() ? "/" : path; }
+std::string shown(const std::string& path) {
+  if (path.empty()) return "/";
+  std::string s;
+  for (unsigned char c : path) {
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      s += buf;
+    } else {
+      s += static_cast<char>(c);
+    }
+  }
+  // A path 64 levels deep with long keys would fill the screen: its ends say where it is.
+  constexpr std::size_t kMax = 240;
+  if (s.size() > kMax)
+    s = s.substr(0, kMax / 2) + "...(" + std::to_string(s.size()) + " characters)..." +
+        s.substr(s.size() - kMax / 2);
+  return s;
+}
 
 void fail(const std::string& path, const std::string& message) {
   throw InputError(shown(path) + ": " + message);
 }
 
+namespace {
+
+// Appends a preview of v to out, stopping soon after out holds `limit` characters; recursion
+// is bounded by kPreviewDepth whatever the nesting of v.
+void preview(std::string& out, const json& v, int depth, std::size_t limit) {
+  if (out.size() > limit) return;
+  if (v.is_string()) {
+    const auto& s = v.get_ref<const std::string&>();
+    // Only a prefix is escaped; a cut through a multi-byte character is replaced, not thrown.
+    const json head(s.size() > limit ? s.substr(0, limit) : s);
+    out += head.dump(-1, ' ', false, json::error_handler_t::replace);
+    return;
+  }
+  if (!v.is_structured()) {
+    out += v.dump();
+    return;
+  }
+  const bool arr = v.is_array();
+  if (v.empty()) {
+    out += arr ? "[]" : "{}";
+    return;
+  }
+  if (depth >= kPreviewDepth) {
+    out += arr ? "[...]" : "{...}";
+    return;
+  }
+  out += arr ? '[' : '{';
+  bool first = true;
+  for (auto it = v.begin(); it != v.end() && out.size() <= limit; ++it, first = false) {
+    if (!first) out += ',';
+    if (!arr) {
+      preview(out, json(it.key()), depth + 1, limit);
+      out += ':';
+    }
+    preview(out, *it, depth + 1, limit);
+  }
+  out += arr ? ']' : '}';
+}
+
+}  // namespace
+
 std::string brief(const json& v, std::size_t max_chars) {
-  std::string s = v.dump();
-  if (s.size() > max_chars) s = s.substr(0, max_chars - 3) + "...";
+  std::string s;
+  preview(s, v, 0, max_chars);
+  if (s.size() > max_chars) s = s.substr(0, max_chars > 3 ? max_chars - 3 : 0) + "...";
   return s;
 }
 
 bool Bounds::contains(double x) const {
-  if (!std::isfinite(x)) return false;
+  if (!std::isfinite(x)) return false;  // whatever the bounds: inputs are finite doubles
   if (lo_open ? !(x > lo) : !(x >= lo)) return false;
   return hi_open ? x < hi : x <= hi;
 }
 
 std::string Bounds::describe() const {
-  const bool has_lo = lo > -1e307, has_hi = hi < 1e307;
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
   if (has_lo && has_hi)
     return std::string("in ") + (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) +
            (hi_open ? ")" : "]");
@@ -98,8 +162,8 @@ std::string Bounds::describe() const {
   return "finite";
 }
 
-Bounds positive() { return Bounds{0.0, 1e308, true, false}; }
-Bounds non_negative() { return Bounds{0.0, 1e308, false, false}; }
+Bounds positive() { return Bounds{0.0, kInf, true, false}; }
+Bounds non_negative() { return Bounds{0.0, kInf, false, false}; }
 Bounds closed(double lo, double hi) { return Bounds{lo, hi, false, false}; }
 Bounds open_closed(double lo, double hi) { return Bounds{lo, hi, true, false}; }
 Bounds open(double lo, double hi) { return Bounds{lo, hi, true, true}; }
@@ -110,7 +174,7 @@ double read_number(const json& v, const std::string& path, const std::string& na
   if (!b.contains(x))
     fail(path, name + " = " + brief(v) + " is invalid: " + name + " must be " +
                    (std::isfinite(x) ? b.describe() : "finite"));
-  return x;
+  return canonical_zero(x);
 }
 
 long long read_integer(const json& v, const std::string& path, const std::string& name,
@@ -138,12 +202,17 @@ long long read_integer(const json& v, const std::string& path, const std::string
 
 std::uint64_t read_u64(const json& v, const std::string& path, const std::string& name) {
   if (v.is_number_unsigned()) return v.get<std::uint64_t>();
-  if (v.is_number_integer())  // only negative integers land here
-    fail(path, name + " = " + brief(v) + " is invalid: " + name + " must be >= 0");
+  if (v.is_number_integer()) {  // written with a minus sign: negative, or -0
+    const auto x = v.get<std::int64_t>();
+    if (x == 0) return 0;  // -0 is 0
+    fail(path, name + " = " + std::to_string(x) + " is invalid: " + name + " must be >= 0");
+  }
   if (v.is_number_float()) {
     const double x = v.get<double>();
-    if (std::nearbyint(x) == x && x >= 0 && x < 9007199254740992.0)
+    if (std::nearbyint(x) == x && x >= 0 && x < 9007199254740992.0)  // -0.0 >= 0: it is 0
       return static_cast<std::uint64_t>(x);
+    if (std::nearbyint(x) == x && x < 0)
+      fail(path, name + " = " + brief(v) + " is invalid: " + name + " must be >= 0");
   }
   wrong_type(v, path, "a non-negative integer");
 }
@@ -200,10 +269,14 @@ json parse_strict(const std::string& text, const std::string& source) {
   json::parser_callback_t cb = [&](int, json::parse_event_t ev, json& parsed) {
     switch (ev) {
       case json::parse_event_t::object_start:
-        stack.emplace_back(false);
-        break;
       case json::parse_event_t::array_start:
-        stack.emplace_back(true);
+        // Here, before the value exists: everything after the parse (messages, copies,
+        // comparisons, nlohmann's dump) recurses, and 10^5 levels overflow the stack.
+        if (stack.size() >= static_cast<std::size_t>(kMaxNesting))
+          throw InputError(source + ": " + shown(here()) + ": nested deeper than " +
+                           std::to_string(kMaxNesting) + " levels of lists and objects (at most " +
+                           std::to_string(kMaxNesting) + ")");
+        stack.emplace_back(ev == json::parse_event_t::object_start ? false : true);
         break;
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:
@@ -214,7 +287,7 @@ json parse_strict(const std::string& text, const std::string& source) {
         auto& f = stack.back();
         f.key = parsed.get<std::string>();
         if (!f.keys.insert(f.key).second)
-          fail(here(), "duplicate key \"" + f.key + "\" (JSON keeps only one of them)");
+          fail(here(), "duplicate key " + brief(json(f.key)) + " (JSON keeps only one of them)");
         break;
       }
       case json::parse_event_t::value:

@@ -117,7 +117,8 @@ Manifest parse_manifest_json(const json& j, const std::string& source) {
     TaskInput in;
     in.material = m.sweep.material;
     in.run = m.sweep.run;
-    in.size_ratio = ji::read_number(e.required("R"), e.at("R"), "R", ji::open(1, 1e308));
+    in.size_ratio = ji::read_number(e.required("R"), e.at("R"), "R",
+                                    ji::open(1, std::numeric_limits<double>::infinity()));
     in.A = ji::read_number(e.required("A"), e.at("A"), "A", ji::closed(1, kMaxConstituents));
     const double Lstar =
         ji::read_number(e.required("Lstar"), e.at("Lstar"), "Lstar", ji::positive());
