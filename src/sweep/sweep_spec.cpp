@@ -4,6 +4,10 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
+#include <unordered_map>
+#include <unordered_set>
 #include <variant>
 
 #include "bed/bed_protocol.hpp"
@@ -96,8 +100,27 @@ const std::vector<Field<BedProtocol>>& bed_fields() {
 template <class S>
 json fields_to_json(const S& s, const std::vector<Field<S>>& fields) {
   json j = json::object();
-  for (const auto& f : fields) std::visit([&](auto m) { j[f.name] = s.*m; }, f.member);
+  for (const auto& f : fields)
+    std::visit(
+        [&](auto m) {
+          if constexpr (std::is_same_v<decltype(m), double S::*>)
+            j[f.name] = ji::canonical_zero(s.*m);  // nlohmann writes -0 as "-0.0"
+          else
+            j[f.name] = s.*m;
+        },
+        f.member);
   return j;
+}
+
+template <class S>
+void zeros_of_fields(S& s, const std::vector<Field<S>>& fields) {
+  for (const auto& f : fields)
+    if (auto* d = std::get_if<double S::*>(&f.member)) s.*(*d) = ji::canonical_zero(s.*(*d));
+}
+
+std::vector<double> canonical_zeros(std::vector<double> v) {
+  for (double& x : v) x = ji::canonical_zero(x);
+  return v;
 }
 
 template <class S>
@@ -267,7 +290,11 @@ ExplicitTask read_task(const json& v, const std::string& path) {
   if (o.has("run")) {
     RunParams probe;
     fields_from_json(probe, o["run"], o.at("run"), run_fields());  // validates names and ranges
+    // As given, but -0 written as 0: the override is part of the canonical form.
     t.run_override = o["run"];
+    for (auto& item : t.run_override.items())
+      if (item.value().is_number_float())
+        item.value() = ji::canonical_zero(item.value().get<double>());
   }
   return t;
 }
@@ -299,6 +326,15 @@ void check_cross_fields(const SweepSpec& s, const std::string& base) {
 }  // namespace
 
 json material_to_json(const Material& m) { return fields_to_json(m, material_fields()); }
+
+void canonicalise_zeros(TaskInput& in) {
+  in.size_ratio = ji::canonical_zero(in.size_ratio);
+  in.A = ji::canonical_zero(in.A);
+  zeros_of_fields(in.material, material_fields());
+  zeros_of_fields(in.run, run_fields());
+}
+
+void canonicalise_zeros(BedProtocol& b) { zeros_of_fields(b, bed_fields()); }
 json run_to_json(const RunParams& r) { return fields_to_json(r, run_fields()); }
 
 RunParams apply_run_override(const RunParams& base, const ExplicitTask& t) {
@@ -321,8 +357,8 @@ json SweepSpec::to_json() const {
   json grid_list = json::array();
   for (const auto& g : grids) {
     json gj;
-    gj["R"] = g.R;
-    gj[g.by_Lstar ? "Lstar" : "A"] = g.values;
+    gj["R"] = canonical_zeros(g.R);
+    gj[g.by_Lstar ? "Lstar" : "A"] = canonical_zeros(g.values);
     if (g.n.size() == 1 && g.n[0] == kAutoN) {
       gj["n"] = "auto";
     } else {
@@ -330,15 +366,17 @@ json SweepSpec::to_json() const {
       for (int n : g.n) gj["n"].push_back(n_to_json(n));
     }
     // Only when given: the canonical form of a sweep without a mu axis stays what it was.
-    if (!g.mu.empty()) gj["mu"] = g.mu;
+    if (!g.mu.empty()) gj["mu"] = canonical_zeros(g.mu);
     gj["seeds"] = g.seeds;
     grid_list.push_back(gj);
   }
   j["grid"] = grid_list.size() == 1 ? grid_list[0] : grid_list;
   j["tasks"] = json::array();
   for (const auto& t : tasks) {
-    json tj = {
-        {"R", t.R}, {t.by_Lstar ? "Lstar" : "A", t.value}, {"n", n_to_json(t.n)}, {"seed", t.seed}};
+    json tj = {{"R", ji::canonical_zero(t.R)},
+               {t.by_Lstar ? "Lstar" : "A", ji::canonical_zero(t.value)},
+               {"n", n_to_json(t.n)},
+               {"seed", t.seed}};
     if (!t.run_override.empty()) tj["run"] = t.run_override;
     j["tasks"].push_back(tj);
   }

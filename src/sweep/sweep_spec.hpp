@@ -84,6 +84,10 @@ std::vector<std::string> diff_json(const nlohmann::json& a, const nlohmann::json
 // Canonical JSON of the three parameter structs (every field, sorted keys). The bed's seed is
 // left out (each task's seed is its bed's seed); task ids add it back.
 nlohmann::json material_to_json(const Material& m);
+// -0 as 0 in every floating-point input (material, run, bed protocol, R and A): -0 == 0 gives
+// bitwise the same physics, so it must give the same canonical JSON and task id.
+void canonicalise_zeros(TaskInput& in);
+void canonicalise_zeros(BedProtocol& b);
 nlohmann::json run_to_json(const RunParams& r);
 nlohmann::json bed_to_json(const BedProtocol& b);
 

@@ -36,10 +36,12 @@ std::string hex16(std::uint64_t v) {
 json task_canonical_json(const TaskInput& in, const BedProtocol& bed) {
   json b = bed_to_json(bed);
   b["seed"] = in.seed;
+  const double R = json_input::canonical_zero(in.size_ratio);
+  const double A = json_input::canonical_zero(in.A);
   return json{{"rodperc_task", 1},
-              {"R", in.size_ratio},
-              {"A", in.A},
-              {"Lstar", Lstar_key(in.A, in.size_ratio)},
+              {"R", R},
+              {"A", A},
+              {"Lstar", json_input::canonical_zero(Lstar_key(A, R))},
               {"n", in.n},
               {"seed", in.seed},
               {"material", material_to_json(in.material)},
