@@ -11,6 +11,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <unordered_map>
 
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
@@ -40,18 +42,22 @@ void on_stop_signal(int) { g_stop_requested.store(true); }
 // Public (campaign.hpp): `rodperc plan` sizes the store from the same layout.
 store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& material,
                                        const std::vector<Task>& tasks,
-                                       const std::vector<store::BedSlot>& beds) {
+                                       std::vector<store::BedSlot> beds) {
   store::StoreLayoutSpec s;
   s.kind = kind;
   s.material = material;
-  s.beds = beds;
-  std::map<std::string, int> bed_index;
-  for (std::size_t b = 0; b < beds.size(); ++b) bed_index.emplace(beds[b].id, static_cast<int>(b));
+  s.beds = std::move(beds);
+  // Hashed: a sweep of 10^6 seeds has 10^6 beds, and an ordered map of them took seconds.
+  std::unordered_map<std::string_view, int> bed_index;
+  bed_index.reserve(s.beds.size());
+  for (std::size_t b = 0; b < s.beds.size(); ++b)
+    bed_index.emplace(s.beds[b].id, static_cast<int>(b));
+  s.tasks.reserve(tasks.size());
   for (const Task& t : tasks) {
     const auto it = bed_index.find(t.bed.id);
     if (it == bed_index.end())
       throw InputError("task " + t.id + ": its bed " + t.bed.id + " is not among the store's " +
-                       std::to_string(beds.size()) + " beds");
+                       std::to_string(s.beds.size()) + " beds");
     s.tasks.push_back({t.id, t.input, it->second});
   }
   return s;
@@ -60,7 +66,9 @@ store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& 
 store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
                                  const std::string& manifest) {
   std::vector<store::BedSlot> slots;
-  for (const BedKey& b : table.beds()) {
+  const std::vector<BedKey> beds = table.beds();
+  slots.reserve(beds.size());
+  for (const BedKey& b : beds) {
     store::BedSlot slot;
     slot.id = b.id;
     slot.n_spheres = b.protocol.n_bed;
@@ -68,7 +76,8 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
     slot.protocol = b.protocol;
     slots.push_back(slot);
   }
-  store::StoreLayoutSpec s = layout_of_tasks("campaign", spec.material, table.tasks, slots);
+  store::StoreLayoutSpec s =
+      layout_of_tasks("campaign", spec.material, table.tasks, std::move(slots));
   s.meta["sweep"] = spec.to_json().dump(2);
   if (!manifest.empty()) s.meta["manifest"] = manifest;
   return s;
@@ -77,12 +86,17 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
 void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
                      const std::string& store_path, int workers_here, bool store_exists,
                      const std::string& who) {
-  const Resources r = estimate_resources(layout_of(spec, table, manifest));
+  check_resources(estimate_resources(layout_of(spec, table, manifest)), table.tasks.size(),
+                  store_path, workers_here, store_exists, who);
+}
+
+void check_resources(const Resources& r, std::size_t n_tasks, const std::string& store_path,
+                     int workers_here, bool store_exists, const std::string& who) {
   // The disk first: it does not depend on where the job runs.
   if (!store_exists)
     store::require_space(
         store_path, r.store.total_bytes, r.store.total_bytes,
-        who + ": the store " + store_path + " (" + std::to_string(table.tasks.size()) + " tasks)");
+        who + ": the store " + store_path + " (" + std::to_string(n_tasks) + " tasks)");
   require_memory(
       r.worker_peak_bytes, workers_here, who + ": " + r.largest_task,
       "lower run.n_rods or run.t_end_T, raise run.sample_dt_T, or run fewer ranks per node");

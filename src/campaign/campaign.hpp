@@ -20,6 +20,7 @@
 #include <string>
 
 #include "campaign/agreement.hpp"
+#include "campaign/resources.hpp"
 #include "core/error.hpp"
 #include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -57,6 +58,10 @@ void install_stop_handlers();
 void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
                      const std::string& store_path, int workers_here, bool store_exists,
                      const std::string& who = "sweep");
+// The same check from resources already estimated (estimate_resources(layout_of(...))) for a
+// table of n_tasks tasks.
+void check_resources(const Resources& r, std::size_t n_tasks, const std::string& store_path,
+                     int workers_here, bool store_exists, const std::string& who);
 
 // Collective over `comm`. `rows_selected`: only these task ids run (empty: all of `table`).
 // Bad input (a store of another sweep or version, a foreign file, more ranks than rods + 1)
@@ -73,7 +78,7 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
 // pointing at its bed by Task::bed.id (InputError when that bed is not among `beds`).
 store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& material,
                                        const std::vector<Task>& tasks,
-                                       const std::vector<store::BedSlot>& beds);
+                                       std::vector<store::BedSlot> beds);
 
 // The store layout a campaign of `table` creates (tasks, beds, the sweep and manifest text).
 store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,

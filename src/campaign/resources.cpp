@@ -75,9 +75,12 @@ std::uint64_t cgroup_max() {
 }  // namespace
 
 Resources estimate_resources(const store::StoreLayoutSpec& spec) {
+  return estimate_resources(spec, store::plan_layout(spec));
+}
+
+Resources estimate_resources(const store::StoreLayoutSpec& spec, const store::StoreInfo& info) {
   Resources r;
-  r.store = store::estimate_store_size(spec);
-  const store::StoreInfo info = store::plan_layout(spec);
+  r.store = store::estimate_store_size(spec, info);
   std::int64_t all_spheres = 0;  // a worker keeps every bed it has built
   for (const store::BedSlot& b : info.beds) all_spheres += b.n_spheres;
   for (const store::TaskLayout& t : info.tasks) {

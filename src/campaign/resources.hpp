@@ -19,6 +19,8 @@ struct Resources {
   int largest_samples = 0;
 };
 Resources estimate_resources(const store::StoreLayoutSpec& spec);
+// The same from the layout of `spec` (store::plan_layout(spec)) when the caller has it.
+Resources estimate_resources(const store::StoreLayoutSpec& spec, const store::StoreInfo& info);
 
 // The memory this process may use: the smallest of MemAvailable (/proc/meminfo), the cgroup's
 // memory.max (Slurm jobs) and RLIMIT_AS (ulimit -v), with which of them it is.

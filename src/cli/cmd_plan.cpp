@@ -1,5 +1,7 @@
 // rodperc plan: validate and expand a sweep, print what it costs; writes nothing (or, with
 // --manifest, only the manifest).
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -45,6 +47,17 @@ double measure_ns_per_rod_step(const TaskTable& table, double seconds) {
   return steps ? wall / static_cast<double>(steps) * 1e9 : 0.0;
 }
 
+// Memory `plan` takes per task: the task table, the store layout made from it and the beds of
+// both (about 2.2 kB measured with one bed per task, 10^6 tasks: bench/plan_scaling.sh), with
+// a margin. The master of `rodperc sweep` holds the same structures.
+constexpr std::uint64_t kPlanBytesPerTask = 3000;
+
+std::uint64_t peak_rss_bytes() {
+  struct rusage ru {};
+  if (getrusage(RUSAGE_SELF, &ru) != 0) return 0;
+  return static_cast<std::uint64_t>(ru.ru_maxrss) * 1024;  // kB on Linux
+}
+
 }  // namespace
 
 int cmd_plan(const std::vector<std::string>& argv) {
@@ -67,7 +80,21 @@ int cmd_plan(const std::vector<std::string>& argv) {
       .option("--manifest", "FILE", "write the task manifest to FILE")
       .option("--rate", "NS", "use this cost per rod-step [ns] instead of measuring one");
   if (!a.parse(argv)) return 0;
+  const auto t_start = std::chrono::steady_clock::now();
   const SweepSpec spec = SweepSpec::from_file(a.str("SWEEP"));
+  {
+    // Before expanding: a table that cannot fit is refused with the reason, not swapped in.
+    const std::size_t upper = count_tasks(spec);
+    const campaign::MemoryLimit lim = campaign::memory_limit();
+    const double need = static_cast<double>(upper) * static_cast<double>(kPlanBytesPerTask);
+    if (lim.bytes != UINT64_MAX && need > static_cast<double>(lim.bytes))
+      throw InputError("plan: " + a.str("SWEEP") + " expands to up to " + std::to_string(upper) +
+                       " tasks, which need about " +
+                       store::human_bytes(static_cast<std::uint64_t>(need)) +
+                       " of memory to plan (" + std::to_string(kPlanBytesPerTask) +
+                       " bytes per task); this process may use " + store::human_bytes(lim.bytes) +
+                       " (" + lim.source + "): split the sweep");
+  }
   const TaskTable table = expand(spec);
   if (table.tasks.empty()) throw InputError("plan: " + a.str("SWEEP") + " expands to no task");
   if (a.has("--manifest")) {
@@ -78,11 +105,21 @@ int cmd_plan(const std::vector<std::string>& argv) {
   // What sweep checks before it creates the store, with the same numbers.
   const std::string dest = a.str("--store", ".");
   const int per_node = static_cast<int>(a.integer("--ranks-per-node", 1, 1, 100000));
-  const campaign::Resources res = campaign::estimate_resources(campaign::layout_of(spec, table));
+  // One layout for every estimate below: for 10^6 tasks each costs seconds and a gigabyte.
+  campaign::Resources res;
+  std::int64_t n_trace_total = 0;
+  int max_samples = 0;
+  {
+    const store::StoreLayoutSpec spec_layout = campaign::layout_of(spec, table);
+    const store::StoreInfo layout = store::plan_layout(spec_layout);
+    res = campaign::estimate_resources(spec_layout, layout);
+    n_trace_total = layout.n_trace_total;
+    max_samples = layout.max_samples;
+  }
   const store::SpaceAt space = store::space_at(dest);
   const campaign::MemoryLimit mem = campaign::memory_limit();
-  campaign::check_resources(spec, table, "", dest, per_node, std::filesystem::is_regular_file(dest),
-                            "plan");
+  campaign::check_resources(res, table.tasks.size(), dest, per_node,
+                            std::filesystem::is_regular_file(dest), "plan");
   const bool measured = !a.has("--rate");
   const double ns = measured ? measure_ns_per_rod_step(table, 1.0) : a.number("--rate");
   if (!(ns > 0)) a.fail("--rate must be > 0 ns");
@@ -91,9 +128,10 @@ int cmd_plan(const std::vector<std::string>& argv) {
   std::map<double, int> per_R;
   for (const Task& t : table.tasks) ++per_R[t.input.size_ratio];
   const auto beds = table.beds();
-  // The store as the campaign would create it: every dataset is allocated up front.
-  const store::StoreInfo layout = store::plan_layout(campaign::layout_of(spec, table, ""));
-  const double trace_bytes = 20.0 * static_cast<double>(layout.n_trace_total) * layout.max_samples;
+  const double plan_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const std::uint64_t plan_peak = peak_rss_bytes();
+  const double trace_bytes = 20.0 * static_cast<double>(n_trace_total) * max_samples;
   if (a.has("--json")) {
     nlohmann::json j;
     j["sweep"] = a.str("SWEEP");
@@ -116,7 +154,9 @@ int cmd_plan(const std::vector<std::string>& argv) {
     j["memory_limit_bytes"] = mem.bytes;
     j["memory_limit_source"] = mem.source;
     j["trace_bytes"] = trace_bytes;
-    j["traced_rods"] = layout.n_trace_total;
+    j["traced_rods"] = n_trace_total;
+    j["plan_seconds"] = plan_s;
+    j["plan_peak_memory_bytes"] = plan_peak;
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
@@ -140,12 +180,17 @@ int cmd_plan(const std::vector<std::string>& argv) {
   std::printf("  memory: %s peak per worker (%s); %s available here (%s)\n",
               store::human_bytes(res.worker_peak_bytes).c_str(), res.largest_task.c_str(),
               store::human_bytes(mem.bytes).c_str(), mem.source.c_str());
-  if (layout.n_trace_total > 0)
+  if (n_trace_total > 0)
     std::printf(
         "  traces: %lld traced rods, %s of full trajectories (20 B per sample; in the store's "
         "size)\n",
-        static_cast<long long>(layout.n_trace_total),
+        static_cast<long long>(n_trace_total),
         store::human_bytes(static_cast<std::uint64_t>(trace_bytes)).c_str());
+  std::printf(
+      "  plan: %zu tasks planned in %.1f s%s, %s peak memory of this process (the master of "
+      "rodperc sweep holds the same task table)\n",
+      table.tasks.size(), plan_s, measured ? " with the rate measurement" : "",
+      store::human_bytes(plan_peak).c_str());
   return 0;
 }
 

@@ -76,10 +76,12 @@ int cmd_status(const std::vector<std::string>& argv) {
       throw InputError("status: " + path + " records no sweep (a single-task store?)");
     const SweepSpec spec = SweepSpec::parse(sweep, path + ":/meta/sweep");
     const TaskTable full = expand(spec);
+    const auto by_id = full.id_index();  // one look-up per row, not a scan of the table
     TaskTable pending;
     for (std::size_t i = 0; i < info.tasks.size(); ++i) {
       if (st[i].state == store::TaskState::Done) continue;
-      const Task* t = full.find(info.tasks[i].id);
+      const auto found = by_id.find(info.tasks[i].id);
+      const Task* t = found == by_id.end() ? nullptr : &full.tasks[found->second];
       if (!t)
         throw RuntimeFailure("status: task " + info.tasks[i].id + " of " + path +
                              " is not in its sweep");

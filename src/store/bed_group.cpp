@@ -317,8 +317,9 @@ std::uint64_t bed_group_bytes(const BedSlot& slot) {
     for (const Item& it : items(b)) s += it.bytes;
     return s;
   };
-  const std::uint64_t base = bytes_of(0, 0);
-  const std::uint64_t per_sphere = bytes_of(1, 0) - base, per_bin = bytes_of(0, 1) - base;
+  // Once per process: the layout does not change, and a sweep of 10^6 seeds asks for 10^6 beds.
+  static const std::uint64_t base = bytes_of(0, 0);
+  static const std::uint64_t per_sphere = bytes_of(1, 0) - base, per_bin = bytes_of(0, 1) - base;
   return base + per_sphere * static_cast<std::uint64_t>(std::max<std::int64_t>(slot.n_spheres, 0)) +
          per_bin * static_cast<std::uint64_t>(std::max(slot.stats_bins, 0));
 }

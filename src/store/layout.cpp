@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <string>
+#include <string_view>
 #include <unordered_set>
 
 #include "core/error.hpp"
@@ -64,6 +65,9 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
   info.kind = spec.kind;
   info.material = spec.material;
   info.beds = spec.beds;
+  // A set of the ids, not a scan of the beds before: a sweep of 10^6 seeds has 10^6 beds.
+  std::unordered_set<std::string_view> bed_ids;
+  bed_ids.reserve(spec.beds.size());
   for (std::size_t b = 0; b < spec.beds.size(); ++b) {
     const BedSlot& s = spec.beds[b];
     if (s.id.empty() || s.id.size() > kIdWidth || s.id.find('/') != std::string::npos ||
@@ -71,12 +75,13 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
       throw InputError("bed " + std::to_string(b) + ": id '" + s.id + "' must be 1 to " +
                        std::to_string(kIdWidth) + " characters without '/'");
     if (s.n_spheres < 1) throw InputError("bed '" + s.id + "': needs at least one sphere");
-    for (std::size_t c = 0; c < b; ++c)
-      if (spec.beds[c].id == s.id) throw InputError("bed id '" + s.id + "' appears twice");
+    if (!bed_ids.insert(s.id).second) throw InputError("bed id '" + s.id + "' appears twice");
   }
   std::int64_t rod_off = 0, cont_off = 0, trace_off = 0;
   int max_samples = 0;
-  std::unordered_set<std::string> ids;
+  std::unordered_set<std::string_view> ids;  // views of spec's ids, which outlive it
+  ids.reserve(spec.tasks.size());
+  info.tasks.reserve(spec.tasks.size());
   for (std::size_t i = 0; i < spec.tasks.size(); ++i) {
     const TaskSlot& s = spec.tasks[i];
     const std::string who = "task " + std::to_string(i) + " (id " + s.id + ")";

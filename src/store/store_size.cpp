@@ -12,7 +12,10 @@ namespace rodperc::store {
 using namespace schema;
 
 StoreSize estimate_store_size(const StoreLayoutSpec& spec) {
-  const StoreInfo info = plan_layout(spec);
+  return estimate_store_size(spec, plan_layout(spec));
+}
+
+StoreSize estimate_store_size(const StoreLayoutSpec& spec, const StoreInfo& info) {
   StoreSize z;
   const auto nt = static_cast<std::uint64_t>(info.tasks.size());
   const auto rods = static_cast<std::uint64_t>(info.n_rods_total);

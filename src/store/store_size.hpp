@@ -15,5 +15,8 @@ struct StoreSize {
   int max_samples = 0;
 };
 StoreSize estimate_store_size(const StoreLayoutSpec& spec);
+// The same from the spec's layout when the caller has it already (plan_layout(spec)): for
+// 10^6 tasks a layout costs seconds and a gigabyte, so `plan` computes it once.
+StoreSize estimate_store_size(const StoreLayoutSpec& spec, const StoreInfo& info);
 
 }  // namespace rodperc::store

@@ -7,8 +7,10 @@
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 
 #include "core/error.hpp"
 #include "core/version.hpp"
@@ -103,11 +105,14 @@ Manifest parse_manifest_json(const json& j, const std::string& source) {
   Manifest m;
   m.sweep = SweepSpec::from_json_at(top.required("sweep"), source, "/sweep");
   const TaskTable full = expand(m.sweep);
+  // One look-up per entry: a scan of the table per entry made reading 10^5 entries take minutes.
+  const auto by_id = full.id_index();
 
   const json& list = top.required("tasks");
   if (!list.is_array())
     ji::fail(top.at("tasks"), "expected a list of tasks, got " + ji::brief(list));
-  std::map<std::string, std::size_t> seen;
+  std::unordered_map<std::string, std::size_t> seen;
+  seen.reserve(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string p = ji::join("/tasks", i);
     const ji::Object e(list[i], p,
@@ -140,7 +145,8 @@ Manifest parse_manifest_json(const json& j, const std::string& source) {
                    ": the entry or the sweep section was edited. Delete entries freely, "
                    "but regenerate the manifest (rodperc plan SWEEP --manifest FILE) to "
                    "change a value");
-    const Task* t = full.find(id);
+    const auto found = by_id.find(id);
+    const Task* t = found == by_id.end() ? nullptr : &full.tasks[found->second];
     if (!t)
       ji::fail(p, "task " + id +
                       " is not part of the manifest's sweep (expand the \"sweep\" "

@@ -191,12 +191,16 @@ std::vector<double> read_axis(const json& v, const std::string& path, const std:
              "\"step\" or \"count\"}, got " +
                  ji::brief(v));
   }
-  for (std::size_t i = 0; i < out.size(); ++i)
-    for (std::size_t k = 0; k < i; ++k)
-      if (out[i] == out[k])
-        refuse_value(
-            v.is_array() ? ji::join(path, i) : path, name, out[i],
-            "it appears twice (index " + std::to_string(k) + " and " + std::to_string(i) + ")");
+  // A map of the values seen, not a scan of those before: a list of 10^5 values stays linear.
+  std::unordered_map<double, std::size_t> first;
+  first.reserve(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto [it, fresh] = first.emplace(out[i], i);
+    if (!fresh)
+      refuse_value(v.is_array() ? ji::join(path, i) : path, name, out[i],
+                   "it appears twice (index " + std::to_string(it->second) + " and " +
+                       std::to_string(i) + ")");
+  }
   return out;
 }
 
@@ -243,16 +247,18 @@ std::vector<std::uint64_t> read_seeds(const json& v, const std::string& path) {
     return out;
   }
   if (v.empty()) ji::fail(path, "empty list: give at least one seed");
+  std::unordered_set<std::uint64_t> seen;  // not a scan of the seeds before: 10^6 may be listed
+  seen.reserve(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
     const auto s = ji::read_u64(v[i], ji::join(path, i), "seed");
-    for (auto t : out)
-      if (t == s) ji::fail(ji::join(path, i), "seed " + std::to_string(s) + " appears twice");
+    if (!seen.insert(s).second)
+      ji::fail(ji::join(path, i), "seed " + std::to_string(s) + " appears twice");
     out.push_back(s);
   }
   return out;
 }
 
-const ji::Bounds kRBounds = ji::open(1, 1e308);
+const ji::Bounds kRBounds = ji::open(1, std::numeric_limits<double>::infinity());
 const ji::Bounds kLstarBounds = ji::positive();
 const ji::Bounds kABounds = ji::closed(1, kMaxConstituents);
 

@@ -1,10 +1,14 @@
 #include "sweep/task_table.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "bed/bed_protocol.hpp"
 #include "core/error.hpp"
@@ -15,14 +19,22 @@ namespace rodperc {
 
 using nlohmann::json;
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+namespace {
+
+constexpr std::uint64_t kFnvOffsetBasis = 0xcbf29ce484222325ULL;
+
+// FNV-1a of the bytes after those already hashed into h.
+std::uint64_t fnv1a64_more(std::uint64_t h, std::string_view bytes) {
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 0x100000001b3ULL;
   }
   return h;
 }
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view bytes) { return fnv1a64_more(kFnvOffsetBasis, bytes); }
 
 std::string hex16(std::uint64_t v) {
   static const char* digits = "0123456789abcdef";
@@ -60,9 +72,17 @@ Task on_given_bed(const Task& t, const std::string& bed_id) {
   return r;
 }
 
-Task make_task(const TaskInput& in, const BedProtocol& bed_protocol, int index) {
-  const RodGeometry g = RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material,
-                                            in.run.dt_fraction, in.run.mass_model());
+namespace {
+
+RodGeometry geometry_of(const TaskInput& in) {
+  return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
+                             in.run.mass_model());
+}
+
+// The task of inputs whose zeros are canonical, with its geometry; the id is left to the
+// caller (task_id, or SeedIds for many seeds).
+Task task_of(const TaskInput& in, const RodGeometry& g, const BedProtocol& bed_protocol,
+             int index) {
   Task t;
   t.index = index;
   t.input = in;
@@ -70,11 +90,67 @@ Task make_task(const TaskInput& in, const BedProtocol& bed_protocol, int index) 
   t.input.A = g.A;  // 1 for spheres, min(A, n) within from_A's tolerance
   t.Lstar = Lstar_key(g.A, in.size_ratio);
   t.bed.protocol = bed_protocol;
+  canonicalise_zeros(t.bed.protocol);
   t.bed.protocol.seed = in.seed;
   t.bed.id = bed_protocol_id(t.bed.protocol, in.material);
-  t.id = task_id(t.input, t.bed.protocol);
   const double steps = std::ceil(in.run.t_end_T / g.dt_T);
   t.est_rod_steps = static_cast<std::int64_t>(in.run.n_rods) * static_cast<std::int64_t>(steps);
+  return t;
+}
+
+// The ids of tasks that differ only in their seed. Their canonical texts differ only in the
+// seed's digits, in its two places (the task's and its bed's): the text is serialised once,
+// cut there, and each id hashes the pieces with the seed's digits between them, the same
+// bytes as task_id's. Serialising per task made expansion of 10^6 seeds take most of a minute.
+class SeedIds {
+ public:
+  SeedIds(const TaskInput& in, const BedProtocol& bed) : in_(in), bed_(bed) {
+    TaskInput probe = in;
+    probe.seed = kProbe;
+    const std::string text = task_canonical_json(probe, bed).dump();
+    const std::string mark = std::to_string(kProbe);
+    std::size_t from = 0;
+    for (auto at = text.find(mark); at != std::string::npos; at = text.find(mark, from)) {
+      pieces_.push_back(text.substr(from, at - from));
+      from = at + mark.size();
+    }
+    pieces_.push_back(text.substr(from));
+    // Anything else (the digits elsewhere in the text) falls back to serialising per task.
+    spliced_ = pieces_.size() == 3;
+    if (spliced_) head_ = fnv1a64_more(kFnvOffsetBasis, pieces_[0]);
+  }
+
+  std::string id(std::uint64_t seed) const {
+    if (!spliced_) {
+      TaskInput in = in_;
+      in.seed = seed;
+      return task_id(in, bed_);
+    }
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof buf, seed);
+    const std::string_view digits(buf, static_cast<std::size_t>(r.ptr - buf));
+    std::uint64_t h = head_;
+    for (std::size_t i = 1; i < pieces_.size(); ++i)
+      h = fnv1a64_more(fnv1a64_more(h, digits), pieces_[i]);
+    return hex16(h);
+  }
+
+ private:
+  static constexpr std::uint64_t kProbe = UINT64_MAX;  // 20 digits no other input can print
+  TaskInput in_;
+  BedProtocol bed_;
+  std::vector<std::string> pieces_;
+  bool spliced_ = false;
+  std::uint64_t head_ = 0;
+};
+
+}  // namespace
+
+Task make_task(const TaskInput& given, const BedProtocol& bed_protocol, int index) {
+  TaskInput in = given;
+  canonicalise_zeros(in);  // -0 and 0 are one task
+  Task t = task_of(in, geometry_of(in), bed_protocol, index);
+  t.id = task_id(t.input, t.bed.protocol);
   return t;
 }
 
@@ -93,8 +169,23 @@ constexpr std::size_t kMaxTasks = 1'000'000;
 
 }  // namespace
 
+std::size_t count_tasks(const SweepSpec& spec) {
+  // Saturating: a grid of 10^5 values on each of four axes must not wrap around.
+  auto times = [](std::size_t a, std::size_t b) {
+    return b != 0 && a > SIZE_MAX / b ? SIZE_MAX : a * b;
+  };
+  std::size_t n = spec.tasks.size();
+  for (const auto& g : spec.grids) {
+    std::size_t k = times(times(g.R.size(), g.values.size()), g.n.size());
+    k = times(times(k, std::max<std::size_t>(g.mu.size(), 1)), g.seeds.size());
+    n = n > SIZE_MAX - k ? SIZE_MAX : n + k;
+  }
+  return n;
+}
+
 void TaskTable::check_unique() const {
-  std::map<std::string, std::size_t> seen;
+  std::unordered_map<std::string_view, std::size_t> seen;
+  seen.reserve(tasks.size());
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     const auto [it, fresh] = seen.emplace(tasks[i].id, i);
     if (fresh) continue;
@@ -107,10 +198,13 @@ void TaskTable::check_unique() const {
 }
 
 std::vector<BedKey> TaskTable::beds() const {
+  // A set of the ids seen, not a scan of the beds found so far: a sweep of 10^6 seeds has 10^6
+  // beds, and the scan made `plan` quadratic.
   std::vector<BedKey> out;
+  std::unordered_set<std::string_view> seen;
+  seen.reserve(tasks.size());
   for (const auto& t : tasks)
-    if (std::none_of(out.begin(), out.end(), [&](const BedKey& b) { return b.id == t.bed.id; }))
-      out.push_back(t.bed);
+    if (seen.insert(t.bed.id).second) out.push_back(t.bed);
   return out;
 }
 
@@ -138,19 +232,30 @@ const Task* TaskTable::find(std::string_view id) const {
   return nullptr;
 }
 
+std::unordered_map<std::string_view, std::size_t> TaskTable::id_index() const {
+  std::unordered_map<std::string_view, std::size_t> m;
+  m.reserve(tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) m.emplace(tasks[i].id, i);
+  return m;
+}
+
 TaskTable expand(const SweepSpec& spec) {
   TaskTable table;
   TaskInput base;
   base.material = spec.material;
   base.run = spec.run;
-  auto add = [&](TaskInput in, const std::string& origin) {
+  auto room_for = [&](const std::string& origin) {
     if (table.tasks.size() >= kMaxTasks)
       throw InputError(origin + ": the sweep expands to more than " + std::to_string(kMaxTasks) +
                        " tasks; split it into several sweeps");
+  };
+  auto add = [&](const TaskInput& in, const std::string& origin) {
+    room_for(origin);
     Task t = make_task(in, spec.bed, static_cast<int>(table.tasks.size()));
     t.origin = origin;
     table.tasks.push_back(std::move(t));
   };
+  table.tasks.reserve(std::min(count_tasks(spec), kMaxTasks));
 
   for (const auto& g : spec.grids) {
     const char* key = g.by_Lstar ? "Lstar" : "A";
@@ -163,9 +268,10 @@ TaskTable expand(const SweepSpec& spec) {
           in.n = n;
           // The geometry does not depend on the seed: check it once per combination.
           const std::string where = g.path + "/" + key + "/" + std::to_string(j);
+          RodGeometry geometry;
           try {
-            RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
-                                in.run.mass_model());
+            canonicalise_zeros(in);
+            geometry = geometry_of(in);
           } catch (const InputError& e) {
             std::string combo =
                 std::string(g.by_Lstar ? "L* = " : "A = ") + num(g.values[j]) +
@@ -181,10 +287,17 @@ TaskTable expand(const SweepSpec& spec) {
           // mu changes neither the geometry nor the bed: the check above holds for every mu.
           const std::vector<double> mus = g.mu.empty() ? std::vector<double>{base.run.mu} : g.mu;
           for (double mu : mus) {
-            in.run.mu = mu;
+            in.run.mu = json_input::canonical_zero(mu);
+            in.seed = g.seeds.front();
+            const Task first = task_of(in, geometry, spec.bed, 0);
+            const SeedIds ids(first.input, first.bed.protocol);
             for (auto seed : g.seeds) {
+              room_for(g.path);
               in.seed = seed;
-              add(in, g.path);
+              Task t = task_of(in, geometry, spec.bed, static_cast<int>(table.tasks.size()));
+              t.id = ids.id(seed);
+              t.origin = g.path;
+              table.tasks.push_back(std::move(t));
             }
           }
         }

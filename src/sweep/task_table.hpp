@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "bed/bed.hpp"
@@ -39,7 +40,11 @@ struct TaskTable {
   // early, so no rank is left alone with one at the end of a campaign.
   std::vector<int> dispatch_order() const;
   std::int64_t total_est_rod_steps() const;
-  const Task* find(std::string_view id) const;  // nullptr if absent
+  // nullptr if absent. A scan: for more than a few look-ups, take id_index() once.
+  const Task* find(std::string_view id) const;
+  // Position in `tasks` by id; the keys view the tasks' ids, so it is valid while `tasks` is
+  // not modified.
+  std::unordered_map<std::string_view, std::size_t> id_index() const;
   // Throws InputError naming both tasks if two share an id (identical inputs).
   void check_unique() const;
 };
@@ -48,6 +53,10 @@ struct TaskTable {
 // n, then seed; explicit tasks after. Geometry-invalid combinations are refused with the JSON
 // path and the combination, or skipped and listed when spec.skip_invalid.
 TaskTable expand(const SweepSpec& spec);
+
+// The tasks expand(spec) makes before skipping invalid combinations: an upper bound, known
+// without expanding (saturates at SIZE_MAX).
+std::size_t count_tasks(const SweepSpec& spec);
 
 // One task from its inputs (also for `rodperc run` without a sweep): validates the geometry
 // with RodGeometry::from_A (InputError), resolves n = auto, sets the bed seed to in.seed,
