@@ -146,5 +146,71 @@ TEST_F(ManifestTest, UnwritablePlaceIsAnInputError) {
   }
 }
 
+// The manifest reader parses with the sweep reader's limit: nesting deeper than 64 levels is
+// refused while parsing, naming the file and the path, before anything recurses.
+TEST_F(ManifestTest, NestingDeeperThan64LevelsIsRefusedWithItsPath) {
+  const std::string file = (dir / "deep.json").string();
+  auto with_description = [&](int arrays) {  // the manifest object and "sweep" are 2 levels
+    json j = json::parse(manifest_text(spec, table));
+    j["sweep"]["description"] = "@";
+    std::string text = j.dump();
+    const auto at = text.find("\"@\"");
+    text.replace(at, 3,
+                 std::string(static_cast<std::size_t>(arrays), '[') + "1" +
+                     std::string(static_cast<std::size_t>(arrays), ']'));
+    std::ofstream(file) << text;
+    try {
+      read_manifest(file);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::string path = "/sweep/description";
+  for (int i = 0; i < 62; ++i) path += "/0";
+  EXPECT_EQ(
+      with_description(63),
+      file + ": " + path + ": nested deeper than 64 levels of lists and objects (at most 64)");
+  // 64 levels parse: the sweep reader refuses the description as a value, previewed briefly.
+  const std::string at64 = with_description(62);
+  EXPECT_EQ(at64.rfind("/sweep/description: expected a string, got [[[[[...]]]]]", 0), 0u) << at64;
+  std::ofstream(file) << std::string(100000, '[');
+  try {
+    read_manifest(file);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(file + ": /0/0/0", 0), 0u) << e.what();
+    EXPECT_LT(std::string(e.what()).size(), 400u + file.size());
+  }
+}
+
+// -0 in the sweep section is 0: a manifest written for mu = 0 reads back with -0.0 there, to
+// the same tasks.
+TEST_F(ManifestTest, MinusZeroInTheSweepSectionIsZero) {
+  SweepSpec zero = spec;
+  zero.run.confirm_window_T = 0;
+  const TaskTable t0 = expand(zero);
+  json j = json::parse(manifest_text(zero, t0));
+  ASSERT_EQ(j["sweep"]["run"]["mu"].dump(), "0.0");
+  j["sweep"]["run"]["mu"] = -0.0;
+  j["sweep"]["run"]["confirm_window_T"] = -0.0;
+  ASSERT_NE(j.dump().find("-0.0"), std::string::npos);
+  const Manifest m = parse_manifest(j.dump(), "<minus zero>");
+  ASSERT_EQ(m.table.tasks.size(), t0.tasks.size());
+  for (std::size_t i = 0; i < t0.tasks.size(); ++i) EXPECT_EQ(m.table.tasks[i].id, t0.tasks[i].id);
+  EXPECT_EQ(m.sweep.to_json().dump(), zero.to_json().dump());
+}
+
+// Reading looks each entry up in a hashed index of the expanded sweep, not a scan per entry.
+TEST_F(ManifestTest, ManyEntriesReadInLinearTime) {
+  const SweepSpec big = SweepSpec::parse(
+      R"({"bed": {"n_bed": 30}, "run": {"n_rods": 1, "t_end_T": 1},
+          "grid": {"R": [7], "Lstar": [0.43], "seeds": {"count": 10000}}})");
+  const TaskTable t = expand(big);
+  const Manifest m = parse_manifest(manifest_text(big, t));
+  ASSERT_EQ(m.table.tasks.size(), 10000u);
+  EXPECT_EQ(m.table.tasks[9999].id, t.tasks[9999].id);
+}
+
 }  // namespace
 }  // namespace rodperc

@@ -2,10 +2,13 @@
 // JSON path of the offending value first; the canonical form is stable and diffs name paths.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include "core/error.hpp"
+#include "sweep/json_reader.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
 
@@ -238,6 +241,125 @@ TEST(SweepSpec, DiffNamesEveryDifferingPathWithBothValues) {
   b.grids[0].seeds.push_back(3);
   ASSERT_EQ(diff_specs(a, b).size(), 1u);
   EXPECT_EQ(diff_specs(a, b)[0], "/grid/seeds: [1,2] vs [1,2,3]");
+}
+
+std::string nested(int levels, const std::string& inner = "") {
+  return std::string(static_cast<std::size_t>(levels), '[') + inner +
+         std::string(static_cast<std::size_t>(levels), ']');
+}
+
+std::string message_of(const std::string& text, const std::string& source) {
+  try {
+    expand(SweepSpec::parse(text, source));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted";
+  return "";
+}
+
+// Everything after the parse recurses (messages that preview a value, copies, comparisons):
+// the depth is refused while parsing, with the path of the first container too deep.
+TEST(SweepSpec, NestingDeeperThan64LevelsIsRefusedWhileParsing) {
+  std::string deepest;  // the path of the 65th list: /0 64 times
+  for (int i = 0; i < 64; ++i) deepest += "/0";
+  EXPECT_EQ(
+      message_of(nested(65), "deep.json"),
+      "deep.json: " + deepest + ": nested deeper than 64 levels of lists and objects (at most 64)");
+  // 64 levels parse; the sweep reader then refuses the value itself, previewing it briefly.
+  const std::string at64 = message_of(nested(64), "deep.json");
+  EXPECT_EQ(at64.rfind("/: expected an object, got [[[[", 0), 0u) << at64;
+  EXPECT_LT(at64.size(), 200u);
+  EXPECT_NO_THROW(json_input::parse_strict(nested(64), "x"));
+  // Objects count as lists do, and the path names their keys.
+  std::string obj = R"({"grid": {"R": [7], "Lstar": [0.43]}, "description": )";
+  std::string path = "/description";
+  for (int i = 0; i < 64; ++i) obj += R"({"k": )";
+  for (int i = 0; i < 63; ++i) path += "/k";
+  obj += "1" + std::string(64, '}') + "}";
+  EXPECT_EQ(message_of(obj, "o.json"),
+            "o.json: " + path + ": nested deeper than 64 levels of lists and objects (at most 64)");
+  // The file that crashed the reader (a stack overflow): one short line.
+  const std::string crash = message_of(std::string(100000, '['), "crash.json");
+  EXPECT_EQ(crash.rfind("crash.json: /0/0/0", 0), 0u) << crash;
+  EXPECT_NE(crash.find("at most 64"), std::string::npos);
+  EXPECT_LT(crash.size(), 400u);
+  EXPECT_EQ(crash.find('\n'), std::string::npos);
+}
+
+TEST(SweepSpec, PreviewsInMessagesAreBoundedInDepthAndLength) {
+  using json_input::brief;
+  EXPECT_EQ(brief(nlohmann::json::parse(nested(64, "1"))), "[[[[[...]]]]]");
+  nlohmann::json big = nlohmann::json::array();
+  for (int i = 0; i < 100000; ++i) big.push_back(i);
+  EXPECT_LE(brief(big).size(), 80u);
+  EXPECT_EQ(brief(big).rfind("[0,1,2,3", 0), 0u);
+  // A cut through a multi-byte character is replaced, not an exception.
+  EXPECT_NO_THROW(brief(nlohmann::json(std::string(79, 'a') + "\xc3\xa9"), 80));
+  const std::string s = brief(nlohmann::json(std::string(100, '\xc3')), 20);
+  EXPECT_LE(s.size(), 20u);
+  // A key with a newline does not break the one-line message.
+  const std::string m = message_of(R"({"grid": {"R": [7], "Lstar": [0.43]}, "a\nb": 1})", "k.json");
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  EXPECT_EQ(m.rfind("/a\\u000ab: unknown key", 0), 0u) << m;
+}
+
+// -0 passes the checks of 0 and is 0 (JSON writes -0.0, so it would otherwise change the
+// canonical form and the task id); a seed of -0 is seed 0, and no message contradicts itself.
+TEST(SweepSpec, MinusZeroIsZeroAndSeedMessagesAgreeWithTheirCheck) {
+  const SweepSpec a = SweepSpec::parse(with(R"("run": {"mu": -0.0, "percolating_depth_d_L": -0})"));
+  const SweepSpec b = SweepSpec::parse(with(R"("run": {"mu": 0, "percolating_depth_d_L": 0})"));
+  EXPECT_FALSE(std::signbit(a.run.mu));
+  EXPECT_EQ(a.to_json().dump(), b.to_json().dump());
+  EXPECT_TRUE(diff_specs(a, b).empty());
+  const SweepSpec g =
+      SweepSpec::parse(R"({"grid": {"R": [7], "Lstar": [0.43], "mu": [-0.0, 0.5]}})");
+  EXPECT_EQ(g.to_json()["grid"]["mu"].dump(), "[0.0,0.5]");
+  const SweepSpec o =
+      SweepSpec::parse(R"({"tasks": [{"R": 7, "Lstar": 0.43, "run": {"mu": -0.0}}]})");
+  EXPECT_EQ(o.to_json()["tasks"][0]["run"]["mu"].dump(), "0.0");
+
+  const SweepSpec s =
+      SweepSpec::parse(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": [-0, 2]}})");
+  EXPECT_EQ(s.grids[0].seeds, (std::vector<std::uint64_t>{0, 2}));
+  EXPECT_EQ(
+      SweepSpec::parse(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": [-0.0]}})").grids[0].seeds,
+      (std::vector<std::uint64_t>{0}));
+  EXPECT_EQ(refused(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": [-3]}})", "/grid/seeds/0"),
+            "/grid/seeds/0: seed = -3 is invalid: seed must be >= 0");
+  EXPECT_EQ(refused(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": [-0, 0]}})", "/grid/seeds/1"),
+            "/grid/seeds/1: seed 0 appears twice");
+  refused(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": [-2.0]}})", "/grid/seeds/0");
+  refused(R"({"tasks": [{"R": 7, "Lstar": 0.43, "seed": -1}]})", "/tasks/0/seed");
+}
+
+// A value refused must break the rule the message states: an upper limit nobody is told about
+// (1e308 for "R must be > 1", "must be > 0") is no longer part of the checks.
+TEST(SweepSpec, BoundMessagesAgreeWithTheirChecks) {
+  EXPECT_EQ(SweepSpec::parse(R"({"grid": {"R": [1e308], "Lstar": [0.43]}})").grids[0].R[0], 1e308);
+  EXPECT_EQ(SweepSpec::parse(with(R"("material": {"k_n_dyn_cm": 1.7e308})")).material.k_n_dyn_cm,
+            1.7e308);
+  EXPECT_TRUE(json_input::positive().contains(1.7e308));
+  EXPECT_EQ(json_input::positive().describe(), "> 0");
+  EXPECT_EQ(json_input::non_negative().describe(), ">= 0");
+  EXPECT_EQ(json_input::open(1, std::numeric_limits<double>::infinity()).describe(), "> 1");
+  EXPECT_EQ(refused(R"({"grid": {"R": [1], "Lstar": [0.43]}})", "/grid/R/0"),
+            "/grid/R/0: R = 1 is invalid: R must be > 1");
+}
+
+// Duplicates are found with a set, not by comparing every pair (10^5 values in a list).
+TEST(SweepSpec, LongListsAreCheckedForDuplicatesInLinearTime) {
+  std::string seeds, Ls;
+  for (int i = 0; i < 100000; ++i) {
+    seeds += (i ? "," : "") + std::to_string(i + 1);
+    Ls += (i ? "," : "") + std::to_string(1.0 + i * 1e-3);
+  }
+  const SweepSpec s = SweepSpec::parse(R"({"grid": {"R": [7], "Lstar": [)" + Ls +
+                                       R"(], "seeds": [)" + seeds + "]}}");
+  EXPECT_EQ(s.grids[0].seeds.size(), 100000u);
+  EXPECT_EQ(s.grids[0].values.size(), 100000u);
+  EXPECT_EQ(refused(R"({"grid": {"R": [7, 8, 9, 8], "Lstar": [0.43]}})", "/grid/R/3"),
+            "/grid/R/3: R = 8 is invalid: it appears twice (index 1 and 3)");
 }
 
 }  // namespace

@@ -213,6 +213,76 @@ TEST(SweepTasks, DispatchLargestFirstTiesByIndex) {
   EXPECT_EQ(t.find("0000000000000000"), nullptr);
 }
 
+// -0 and 0 are the same physics bit for bit, so they are the same task: the same id, the same
+// canonical inputs, whether -0 comes from a sweep's run, its grid, an explicit task or
+// `rodperc run --mu -0` (make_task).
+TEST(SweepTasks, MinusZeroGivesTheIdOfZero) {
+  const TaskTable zero = table_of(R"({"grid": {"R": [7], "Lstar": [0.43], "seeds": [1, 2]}})");
+  for (const char* text :
+       {R"({"run": {"mu": -0.0}, "grid": {"R": [7], "Lstar": [0.43], "seeds": [1, 2]}})",
+        R"({"grid": {"R": [7], "Lstar": [0.43], "mu": [-0.0], "seeds": [1, 2]}})",
+        R"({"run": {"percolating_depth_d_L": 1, "mu": -0}, "grid": {"R": [7], "Lstar": [0.43],
+            "seeds": [1, 2]}})"}) {
+    const TaskTable t = table_of(text);
+    ASSERT_EQ(t.tasks.size(), 2u) << text;
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(t.tasks[i].id, zero.tasks[i].id) << text;
+      EXPECT_FALSE(std::signbit(t.tasks[i].input.run.mu)) << text;
+    }
+  }
+  const TaskTable expl = table_of(R"({"tasks": [{"R": 7, "Lstar": 0.43, "run": {"mu": -0.0}}]})");
+  EXPECT_EQ(expl.tasks.at(0).id, zero.tasks[0].id);
+  TaskInput in;
+  in.run.mu = -0.0;
+  in.run.confirm_window_T = -0.0;
+  TaskInput plain;
+  plain.run.confirm_window_T = 0.0;
+  EXPECT_EQ(make_task(in, BedProtocol{}).id, make_task(plain, BedProtocol{}).id);
+  EXPECT_EQ(task_id(in, BedProtocol{}), task_id(plain, BedProtocol{}));
+  EXPECT_FALSE(std::signbit(make_task(in, BedProtocol{}).input.run.mu));
+  BedProtocol bz;
+  bz.gamma_b_fraction = -0.0;
+  BedProtocol b0;
+  b0.gamma_b_fraction = 0.0;
+  EXPECT_EQ(make_task(TaskInput{}, bz).id, make_task(TaskInput{}, b0).id);
+  EXPECT_EQ(make_task(TaskInput{}, bz).bed.id, make_task(TaskInput{}, b0).bed.id);
+}
+
+// expand() serialises a task's canonical JSON once per combination and splices each seed in:
+// every id must be the one task_id gives (seed 0, large seeds and 2^64 - 1, the splice's own
+// marker, included).
+TEST(SweepTasks, ExpandedIdsAreTheIdsOfTheirInputs) {
+  for (
+      const char* text :
+      {R"({"skip_invalid": true, "grid": {"R": [7, 8.5], "Lstar": [0.43, 1], "n": [5, 11], "mu": [0, 0.25],
+            "seeds": [0, 1, 9, 10, 123456789]}})",
+       R"({"grid": {"R": [7], "A": [1, 3.01], "seeds": {"count": 20,
+            "first": 18446744073709551596}}})"}) {
+    const TaskTable t = table_of(text);
+    ASSERT_FALSE(t.tasks.empty());
+    for (const Task& task : t.tasks) {
+      EXPECT_EQ(task.id, task_id(task.input, task.bed.protocol)) << task.input.seed;
+      EXPECT_EQ(task.id, make_task(task.input, task.bed.protocol, task.index).id);
+    }
+  }
+}
+
+// The validator's largest seed count: beds(), the unique-id check and the expansion use sets,
+// never a scan per task (10^6 seeds took more than three minutes in `plan`). 10^5 here.
+TEST(SweepTasks, ManySeedsExpandWithOneBedEach) {
+  const TaskTable t = table_of(
+      R"({"bed": {"n_bed": 30}, "grid": {"R": [7], "Lstar": [0.43], "seeds": {"count": 100000}}})");
+  ASSERT_EQ(t.tasks.size(), 100000u);
+  EXPECT_EQ(t.beds().size(), 100000u);
+  const auto index = t.id_index();
+  EXPECT_EQ(index.size(), t.tasks.size());
+  EXPECT_EQ(index.at(t.tasks[77777].id), 77777u);
+  EXPECT_EQ(count_tasks(SweepSpec::parse(
+                R"({"grid": {"R": [7, 8], "Lstar": [0.43], "mu": [0, 1], "seeds": [1, 2, 3]},
+                    "tasks": [{"R": 7, "A": 1}]})")),
+            13u);
+}
+
 }  // namespace
 }  // namespace rodperc
 
