@@ -104,6 +104,16 @@ void check_resources(const Resources& r, std::size_t n_tasks, const std::string&
 
 namespace {
 
+// Store rows by task id, for one look-up per task instead of StoreInfo::task_row's scan per
+// task (quadratic: hours for a store of 10^6 tasks). The keys view info's ids.
+std::unordered_map<std::string_view, int> rows_by_id(const store::StoreInfo& info) {
+  std::unordered_map<std::string_view, int> rows;
+  rows.reserve(info.tasks.size());
+  for (std::size_t i = 0; i < info.tasks.size(); ++i)
+    rows.emplace(info.tasks[i].id, static_cast<int>(i));
+  return rows;
+}
+
 // The store at `path` must hold this sweep (as created from it) and every task of `table`.
 void check_existing_store(const std::string& path, const SweepSpec& spec, const TaskTable& table,
                           const Options& opt) {
@@ -140,8 +150,9 @@ void check_existing_store(const std::string& path, const SweepSpec& spec, const 
     os << ". Use another --store, or the sweep file the store was made from";
     throw InputError(os.str());
   }
+  const auto rows = rows_by_id(r->info());
   for (const Task& t : table.tasks)
-    if (r->info().task_row(t.id) < 0)
+    if (rows.find(t.id) == rows.end())
       throw InputError(
           "store " + path + " has no task " + t.id + " (R = " + std::to_string(t.input.size_ratio) +
           ", L* = " + std::to_string(t.Lstar) + "): it was made by another sweep or code version");
@@ -197,9 +208,13 @@ Plan make_plan(store::StoreWriter& w, const TaskTable& table, const Options& opt
   for (std::size_t b = 0; b < info.beds.size(); ++b)
     p.bed_written.push_back(w.verify_bed(static_cast<int>(b)).state == store::TaskState::Done);
   std::vector<std::vector<char>> rods_done;
+  const auto rows = rows_by_id(info);
   for (int pos : table.dispatch_order()) {
     const Task& t = table.tasks[static_cast<std::size_t>(pos)];
-    const int row = info.task_row(t.id);
+    const auto found = rows.find(t.id);
+    if (found == rows.end())
+      throw RuntimeFailure("store " + info.path + " has no row for task " + t.id);
+    const int row = found->second;
     p.cost[static_cast<std::size_t>(row)] = t.est_rod_steps;
     ++p.total;
     p.total_cost += t.est_rod_steps;
