@@ -11,6 +11,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <unordered_map>
 
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
@@ -40,18 +42,22 @@ void on_stop_signal(int) { g_stop_requested.store(true); }
 // Public (campaign.hpp): `rodperc plan` sizes the store from the same layout.
 store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& material,
                                        const std::vector<Task>& tasks,
-                                       const std::vector<store::BedSlot>& beds) {
+                                       std::vector<store::BedSlot> beds) {
   store::StoreLayoutSpec s;
   s.kind = kind;
   s.material = material;
-  s.beds = beds;
-  std::map<std::string, int> bed_index;
-  for (std::size_t b = 0; b < beds.size(); ++b) bed_index.emplace(beds[b].id, static_cast<int>(b));
+  s.beds = std::move(beds);
+  // Hashed: a sweep of 10^6 seeds has 10^6 beds, and an ordered map of them took seconds.
+  std::unordered_map<std::string_view, int> bed_index;
+  bed_index.reserve(s.beds.size());
+  for (std::size_t b = 0; b < s.beds.size(); ++b)
+    bed_index.emplace(s.beds[b].id, static_cast<int>(b));
+  s.tasks.reserve(tasks.size());
   for (const Task& t : tasks) {
     const auto it = bed_index.find(t.bed.id);
     if (it == bed_index.end())
       throw InputError("task " + t.id + ": its bed " + t.bed.id + " is not among the store's " +
-                       std::to_string(beds.size()) + " beds");
+                       std::to_string(s.beds.size()) + " beds");
     s.tasks.push_back({t.id, t.input, it->second});
   }
   return s;
@@ -60,7 +66,9 @@ store::StoreLayoutSpec layout_of_tasks(const std::string& kind, const Material& 
 store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
                                  const std::string& manifest) {
   std::vector<store::BedSlot> slots;
-  for (const BedKey& b : table.beds()) {
+  const std::vector<BedKey> beds = table.beds();
+  slots.reserve(beds.size());
+  for (const BedKey& b : beds) {
     store::BedSlot slot;
     slot.id = b.id;
     slot.n_spheres = b.protocol.n_bed;
@@ -68,7 +76,8 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
     slot.protocol = b.protocol;
     slots.push_back(slot);
   }
-  store::StoreLayoutSpec s = layout_of_tasks("campaign", spec.material, table.tasks, slots);
+  store::StoreLayoutSpec s =
+      layout_of_tasks("campaign", spec.material, table.tasks, std::move(slots));
   s.meta["sweep"] = spec.to_json().dump(2);
   if (!manifest.empty()) s.meta["manifest"] = manifest;
   return s;
@@ -77,18 +86,33 @@ store::StoreLayoutSpec layout_of(const SweepSpec& spec, const TaskTable& table,
 void check_resources(const SweepSpec& spec, const TaskTable& table, const std::string& manifest,
                      const std::string& store_path, int workers_here, bool store_exists,
                      const std::string& who) {
-  const Resources r = estimate_resources(layout_of(spec, table, manifest));
+  check_resources(estimate_resources(layout_of(spec, table, manifest)), table.tasks.size(),
+                  store_path, workers_here, store_exists, who);
+}
+
+void check_resources(const Resources& r, std::size_t n_tasks, const std::string& store_path,
+                     int workers_here, bool store_exists, const std::string& who) {
   // The disk first: it does not depend on where the job runs.
   if (!store_exists)
     store::require_space(
         store_path, r.store.total_bytes, r.store.total_bytes,
-        who + ": the store " + store_path + " (" + std::to_string(table.tasks.size()) + " tasks)");
+        who + ": the store " + store_path + " (" + std::to_string(n_tasks) + " tasks)");
   require_memory(
       r.worker_peak_bytes, workers_here, who + ": " + r.largest_task,
       "lower run.n_rods or run.t_end_T, raise run.sample_dt_T, or run fewer ranks per node");
 }
 
 namespace {
+
+// Store rows by task id, for one look-up per task instead of StoreInfo::task_row's scan per
+// task (quadratic: hours for a store of 10^6 tasks). The keys view info's ids.
+std::unordered_map<std::string_view, int> rows_by_id(const store::StoreInfo& info) {
+  std::unordered_map<std::string_view, int> rows;
+  rows.reserve(info.tasks.size());
+  for (std::size_t i = 0; i < info.tasks.size(); ++i)
+    rows.emplace(info.tasks[i].id, static_cast<int>(i));
+  return rows;
+}
 
 // The store at `path` must hold this sweep (as created from it) and every task of `table`.
 void check_existing_store(const std::string& path, const SweepSpec& spec, const TaskTable& table,
@@ -126,8 +150,9 @@ void check_existing_store(const std::string& path, const SweepSpec& spec, const 
     os << ". Use another --store, or the sweep file the store was made from";
     throw InputError(os.str());
   }
+  const auto rows = rows_by_id(r->info());
   for (const Task& t : table.tasks)
-    if (r->info().task_row(t.id) < 0)
+    if (rows.find(t.id) == rows.end())
       throw InputError(
           "store " + path + " has no task " + t.id + " (R = " + std::to_string(t.input.size_ratio) +
           ", L* = " + std::to_string(t.Lstar) + "): it was made by another sweep or code version");
@@ -183,9 +208,13 @@ Plan make_plan(store::StoreWriter& w, const TaskTable& table, const Options& opt
   for (std::size_t b = 0; b < info.beds.size(); ++b)
     p.bed_written.push_back(w.verify_bed(static_cast<int>(b)).state == store::TaskState::Done);
   std::vector<std::vector<char>> rods_done;
+  const auto rows = rows_by_id(info);
   for (int pos : table.dispatch_order()) {
     const Task& t = table.tasks[static_cast<std::size_t>(pos)];
-    const int row = info.task_row(t.id);
+    const auto found = rows.find(t.id);
+    if (found == rows.end())
+      throw RuntimeFailure("store " + info.path + " has no row for task " + t.id);
+    const int row = found->second;
     p.cost[static_cast<std::size_t>(row)] = t.est_rod_steps;
     ++p.total;
     p.total_cost += t.est_rod_steps;
