@@ -178,6 +178,45 @@ TEST(IndexArrest, StoppingDistanceFromTheAlignedSpeed) {
   EXPECT_NE(g.reason.find("too few arrested rods"), std::string::npos) << g.reason;
 }
 
+TEST(IndexArrest, AStoppingDistanceThatASpeedDipAboveCannotFool) {
+  // The same deceleration (s_d = 0.289 d_L at 85%), and every rod pauses for 1 T at 30% of its
+  // speed 7 to 8 T before its arrest, 1.0-1.1 d_L above it: the mean speed dips below the
+  // threshold there. Read from the approach range down (the earlier definition) s_d lands on the
+  // dip; read from the arrest up, on the deceleration.
+  Stops p;
+  p.t_d = 4;
+  p.k = 1;
+  p.D0 = 6;
+  p.lambda = 3;
+  p.v_spread = 0.0;
+  std::vector<TaskResult> tasks;
+  for (std::uint64_t seed : {1, 2}) tasks.push_back(stopping_rods(150, 120, p, seed));
+  for (TaskResult& r : tasks) {
+    const int ns = r.n_samples;
+    for (std::size_t i = 0; i < r.rods.size(); ++i) {
+      if (!r.rods[i].arrested) continue;
+      float* z = &r.traj_z_d_L[i * static_cast<std::size_t>(ns)];
+      const double t_a = r.rods[i].arrest_time_T, te = r.rods[i].entry_time_T;
+      // Before the pause the rod is lower by the distance the pause does not descend (the
+      // arrest point stays where it is).
+      const double lift = 0.7 * p.v * 1.0;
+      for (int j = 0; j < ns; ++j) {
+        const double t = j * 0.1, dt = t - t_a;
+        if (t < te + 0.5 || dt > -7) continue;
+        z[j] -= static_cast<float>(dt <= -8 ? lift : lift * (-7 - dt));
+      }
+    }
+  }
+  const std::vector<const TaskResult*> ptr = {&tasks[0], &tasks[1]};
+  StoppingSpeedCurve c;
+  const StoppingSpeedFit f = stopping_distance_speed(ptr, {}, &c);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_NEAR(f.s_d_d_L, 0.4 * 0.85 * 0.85, std::fmax(3 * f.s_d_err_d_L, 0.03));
+  EXPECT_LT(f.s_d_err_d_L, 0.05);
+  ASSERT_TRUE(std::isfinite(f.s_d_first_d_L));
+  EXPECT_GT(f.s_d_first_d_L, 0.9) << "the dip should fool the first crossing";
+}
+
 TEST(IndexArrest, ArrestSampleIgnoresRockingBelowEps) {
   const float z[] = {0.0f, -1.0f, -2.0f, -2.5f, -2.51f, -2.49f, -2.505f, -2.5f};
   EXPECT_EQ(arrest_sample(z, 8, 0.02), 3);

@@ -93,9 +93,14 @@ def fig_stopping(c):
         if np.isfinite(G["s_d_dt_onset_T"][g]):
             axs[2].plot(G["s_d_dt_onset_T"][g], sdv, "ko", ms=3.5)
         handles.insert(0, (Line2D([], [], color="k", ls=":", lw=1.2, marker="o", ms=3.5),
-                           r"speed $< %s\,v_\mathrm{app}$: $s_d = %.2f \pm %.2f\,d_\mathrm{L}$" % (fmt(frac, 2), sdv, sde)))
-        extra += ("; dotted: stopping distance s_d, where the aligned mean speed falls below %s of the approach speed "
-                  "(v_app = %.3f)" % (fmt(frac, 2), G["s_d_v_approach_V"][g]))
+                           r"result: speed $< %s\,v_\mathrm{app}$ up from the arrest: $s_d = %.2f \pm %.2f\,d_\mathrm{L}$"
+                           % (fmt(frac, 2), sdv, sde)))
+        extra += ("; dotted: the stopping distance s_d (the result), where the aligned mean speed, read from the arrest "
+                  "upward, is back at %s of the approach speed (v_app = %.3f)" % (fmt(frac, 2), G["s_d_v_approach_V"][g]))
+        sfv = G["s_d_first_d_L"][g] if "s_d_first_d_L" in G else np.nan
+        if np.isfinite(sfv) and abs(sfv - sdv) > 0.05:
+            extra += ("; the first crossing read from the approach down (the earlier definition) is at %.2f d_L: a dip "
+                      "of the noisy mean speed" % sfv)
     else:
         extra += "; s_d not computed: " + str(G["s_d_reason"][g])
     # (c) the last part of the approach: from where the mean is twice the larger estimate above the arrest point

@@ -96,9 +96,13 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
   t.add("v_rms_V", K::F64, "V", "RMS of |v - <v>| over percolating samples");
   t.add("omega_rms_T", K::F64, "1/T", "RMS of |omega| over percolating samples");
   t.add("s_d_d_L", K::F64, "d_L",
-        "stopping distance: height above the arrest point where the aligned mean speed falls below "
-        "speed_fraction of the approach speed (docs/index.md)");
+        "stopping distance: height above the arrest point where the aligned mean speed, read from "
+        "the arrest upward, is back at speed_fraction of the approach speed (docs/index.md)");
   t.add("s_d_err_d_L", K::F64, "d_L", "its jackknife error over groups of arrested rods");
+  t.add("s_d_first_d_L", K::F64, "d_L",
+        "the first crossing of the speed threshold below the approach range (the earlier "
+        "definition, fooled by noise of the mean speed)");
+  t.add("s_d_first_err_d_L", K::F64, "d_L", "its jackknife error");
   t.add("s_d_v_approach_V", K::F64, "V",
         "approach speed: slope of the aligned mean 2-5 d_L above the arrest point");
   t.add("s_d_dt_onset_T", K::F64, "T", "dt = t - t_arrest of the point that defines s_d");

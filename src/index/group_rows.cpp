@@ -234,6 +234,8 @@ StoppingSpeedCurve fill_stopping(Table& t, std::size_t row,
   const StoppingSpeedFit ss = stopping_distance_speed(res, p.stop_speed, curves ? &sc : nullptr);
   t.set("s_d_d_L", row, ss.ok ? ss.s_d_d_L : kNaN);
   t.set("s_d_err_d_L", row, ss.ok ? ss.s_d_err_d_L : kNaN);
+  t.set("s_d_first_d_L", row, ss.s_d_first_d_L);
+  t.set("s_d_first_err_d_L", row, ss.s_d_first_err_d_L);
   t.set("s_d_v_approach_V", row, ss.v_approach_V);
   t.set("s_d_dt_onset_T", row, ss.dt_onset_T);
   t.set_int("s_d_rods", row, ss.rods);

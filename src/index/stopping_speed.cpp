@@ -45,8 +45,12 @@ double ols_slope(const double* x, const double* y, int n) {
   return sxx > 0 ? sxy / sxx : kNaN;
 }
 
+// Which crossing of the speed threshold defines s_d (stopping_speed.hpp).
+enum class Crossing { LastFromArrest, FirstFromApproach };
+
 // Bin b is at dt = (b - k0) dts, b = 0 .. k0.
-Eval evaluate(const Bins& B, int k0, double dts, int rods, const StoppingSpeedParams& p) {
+Eval evaluate(const Bins& B, int k0, double dts, int rods, const StoppingSpeedParams& p,
+              Crossing crossing) {
   Eval e;
   const int need = std::max(
       {1, p.min_rods_per_point, static_cast<int>(std::ceil(p.min_fraction * rods - 1e-9))});
@@ -91,6 +95,31 @@ Eval evaluate(const Bins& B, int k0, double dts, int rods, const StoppingSpeedPa
     return e;
   }
   const double vt = p.speed_fraction * e.v_app;
+  if (crossing == Crossing::LastFromArrest) {
+    // Up from the arrest: the first point whose speed is back at the threshold ends the
+    // deceleration; a dip of the noisy speed further up cannot move it.
+    int i = np - 1;
+    while (i > last_approach && !(std::isfinite(e.v[i]) && e.v[i] >= vt)) --i;
+    if (i == np - 1) {
+      e.reason = "the aligned mean speed never fell below " +
+                 std::to_string(p.speed_fraction).substr(0, 4) + " of the approach speed";
+      return e;
+    }
+    if (i <= last_approach) {
+      e.reason = "the aligned mean speed is below " +
+                 std::to_string(p.speed_fraction).substr(0, 4) +
+                 " of the approach speed all the way up to the approach range";
+      return e;
+    }
+    // Linear interpolation of the crossing between point i (at or above) and i + 1 (below).
+    double h = e.m[i + 1];
+    if (std::isfinite(e.v[i + 1]) && e.v[i] > e.v[i + 1])
+      h = e.m[i] + (e.m[i + 1] - e.m[i]) * (e.v[i] - vt) / (e.v[i] - e.v[i + 1]);
+    e.s_d = h;
+    e.dt_onset = e.dt[i + 1];
+    e.ok = true;
+    return e;
+  }
   for (int i = last_approach + 1; i < np; ++i) {
     if (!std::isfinite(e.v[i]) || e.v[i] >= vt) continue;
     // Linear interpolation of the crossing between the previous point and this one.
@@ -121,6 +150,7 @@ StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& t
                                          const StoppingSpeedParams& p, StoppingSpeedCurve* curve) {
   StoppingSpeedFit out;
   out.s_d_d_L = out.s_d_err_d_L = out.v_approach_V = out.dt_onset_T = kNaN;
+  out.s_d_first_d_L = out.s_d_first_err_d_L = kNaN;
   if (curve) *curve = StoppingSpeedCurve{};
   double dts = 0;
   for (const TaskResult* t : tasks) {
@@ -174,7 +204,8 @@ StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& t
       all.s2[b] += B.s2[b];
       all.n[b] += B.n[b];
     }
-  const Eval e = evaluate(all, k0, dts, rods, p);
+  const Eval e = evaluate(all, k0, dts, rods, p, Crossing::LastFromArrest);
+  const Eval first = evaluate(all, k0, dts, rods, p, Crossing::FirstFromApproach);
   if (curve) {
     curve->dt_T = e.dt;
     curve->dz_mean_d_L = e.m;
@@ -189,14 +220,7 @@ StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& t
   }
   out.approach_points = e.approach_points;
   out.v_approach_V = e.v_app;
-  if (!e.ok) {
-    out.reason = e.reason;
-    return out;
-  }
-  out.ok = true;
-  out.s_d_d_L = e.s_d;
-  out.dt_onset_T = e.dt_onset;
-  std::vector<double> loo;
+  std::vector<double> loo, loo_first;
   for (int g = 0; g < std::min(G0, rods) && G0 >= 2; ++g) {
     Bins l(k0 + 1);
     for (int b = 0; b <= k0; ++b) {
@@ -204,9 +228,22 @@ StoppingSpeedFit stopping_distance_speed(const std::vector<const TaskResult*>& t
       l.s2[b] = all.s2[b] - grp[g].s2[b];
       l.n[b] = all.n[b] - grp[g].n[b];
     }
-    const Eval f = evaluate(l, k0, dts, rods - group_rods[g], p);
+    const Eval f = evaluate(l, k0, dts, rods - group_rods[g], p, Crossing::LastFromArrest);
     if (f.ok) loo.push_back(f.s_d);
+    const Eval f1 = evaluate(l, k0, dts, rods - group_rods[g], p, Crossing::FirstFromApproach);
+    if (f1.ok) loo_first.push_back(f1.s_d);
   }
+  if (first.ok) {
+    out.s_d_first_d_L = first.s_d;
+    if (loo_first.size() >= 2) out.s_d_first_err_d_L = jackknife_error(loo_first);
+  }
+  if (!e.ok) {
+    out.reason = e.reason;
+    return out;
+  }
+  out.ok = true;
+  out.s_d_d_L = e.s_d;
+  out.dt_onset_T = e.dt_onset;
   out.jackknife_groups = static_cast<int>(loo.size());
   if (loo.size() >= 2) out.s_d_err_d_L = jackknife_error(loo);
   return out;

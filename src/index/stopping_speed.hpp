@@ -19,6 +19,12 @@
 // range towards the arrest, where v(dt) < speed_fraction x v_app (0.85: "the speed has fallen
 // 15% below the approach speed"). The deceleration is gradual (no kink), so s_d depends on the
 // fraction; it is named and recorded. Error: delete-one-group jackknife over the rods.
+//
+// Which crossing: the mean of a few hundred rods is noisy, and a dip of its speed far above the
+// deceleration crosses the threshold too (1.2-2 d_L on unseen beds at L* = 0.86 and 1, with
+// errors up to 1.2 d_L). s_d is therefore read from the arrest upward: the last crossing, the
+// height where the speed is back at the threshold for good (s_d_d_L). The first crossing read
+// from the approach range down, the earlier definition, is kept beside it (s_d_first_d_L).
 #include <string>
 #include <vector>
 
@@ -49,7 +55,9 @@ struct StoppingSpeedCurve {
 struct StoppingSpeedFit {
   bool ok = false;
   std::string reason;
-  double s_d_d_L = 0, s_d_err_d_L = 0;  // NaN when !ok
+  double s_d_d_L = 0, s_d_err_d_L = 0;  // the last crossing; NaN when !ok
+  // The first crossing below the approach range (NaN when there is none).
+  double s_d_first_d_L = 0, s_d_first_err_d_L = 0;
   double v_approach_V = 0;
   double dt_onset_T = 0;  // dt of the point that defines s_d
   int approach_points = 0;
