@@ -10,11 +10,12 @@
 #                                           a developer's longer run: the inputs it finds are
 #                                           kept in BUILD/corpus/NAME and grow from run to run
 #
-# The checked-in seeds (tests/fuzz/corpus/NAME) are only read: new inputs go to a temporary
-# directory (or BUILD/corpus with --long), listed first so that libFuzzer writes there. Crashes,
-# sanitizer reports, other exceptions than InputError, timeouts (> 10 s for one input) and
-# memory over 2 GB are findings: the input is saved as BUILD/artifacts/NAME/crash-* (or
-# timeout-*, oom-*, leak-*) and the exit status is 1. Exit 2: clang or libFuzzer is missing.
+# The checked-in seeds (tests/fuzz/corpus/NAME) are only read: they are copied into a temporary
+# directory (BUILD/corpus/NAME with --long), where libFuzzer adds what it finds. The inputs of
+# past findings there (crash-*, slow-*) first run once each. Crashes, sanitizer reports, other
+# exceptions than InputError, timeouts (> 10 s for one input) and memory over 2 GB are findings:
+# the input is saved as BUILD/artifacts/NAME/crash-* (or timeout-*, oom-*, leak-*) and the exit
+# status is 1. Exit 2: clang or libFuzzer is missing, or the build failed.
 # BUILD is $RODPERC_FUZZ_BUILD, else build-fuzz in the checkout.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,7 +23,7 @@ ROOT=$PWD
 BUILD=${RODPERC_FUZZ_BUILD:-$ROOT/build-fuzz}
 TARGETS=(sweep_reader manifest_reader bed_text_reader)
 
-usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 
 mode=all secs=25 names=() extra=()
 case "${1:-}" in
@@ -74,6 +75,15 @@ mkdir -p "$BUILD"
 
 work_root=$(mktemp -d)
 trap 'rm -rf "$work_root"' EXIT
+# Show what libFuzzer said about a finding, and how to run the input again.
+report() {  # name log exit-status input
+  {
+    grep -E "^(==[0-9]+== ?ERROR|SUMMARY|fuzz finding|.*runtime error|.*Assertion)" "$2" || true
+    grep -E "^ +#[0-9]+ " "$2" | grep -vE "fuzzer::|__sanitizer|libc\.so|_start|/nptl/|/stdlib/" |
+      head -n 12 || true
+  } | awk '!seen[$0]++' | cut -c1-300 >&2
+  echo "fuzz: $1: FINDING (libFuzzer exit $3); reproduce: $BUILD/fuzz_$1 $4" >&2
+}
 failed=()
 for n in "${names[@]}"; do
   seeds=$ROOT/tests/fuzz/corpus/$n
@@ -85,21 +95,39 @@ for n in "${names[@]}"; do
     corpus=$work_root/$n
   fi
   mkdir -p "$corpus"
+  # The inputs of past findings (crash-*, slow-*) run once each, whole; the others seed the
+  # fuzzing, in a copy: libFuzzer writes what it finds into its first corpus directory.
+  regress=() nseeds=0
+  for f in "$seeds"/*; do
+    case "${f##*/}" in
+      crash-* | slow-*) regress+=("$f") ;;
+      *) cp -n "$f" "$corpus/"; nseeds=$((nseeds + 1)) ;;
+    esac
+  done
   log=$BUILD/$n.log
-  echo "fuzz: $n for ${secs} s over $(ls "$seeds" | wc -l) seeds (log $log)"
+  # One process each, so that every past finding still there is reported, not only the first.
+  for f in "${regress[@]}"; do
+    rc=0
+    "$BUILD/fuzz_$n" -rss_limit_mb=2048 -timeout=10 "$f" >"$log.regress" 2>&1 || rc=$?
+    if [ "$rc" -ne 0 ]; then
+      [[ " ${failed[*]} " == *" $n "* ]] || failed+=("$n")
+      report "$n" "$log.regress" "$rc" "$f"
+      cp "$log.regress" "$art/${f##*/}.log"
+    else
+      echo "fuzz: $n: ${f##*/} (a past finding) passes"
+    fi
+  done
+  echo "fuzz: $n for ${secs} s from $nseeds seeds (log $log)"
+  # max_len: the seeds are at most a few kB; without it libFuzzer would take the largest file.
   rc=0
-  "$BUILD/fuzz_$n" -max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 \
-    -print_final_stats=1 -artifact_prefix="$art/" "${extra[@]}" "$corpus" "$seeds" \
-    >"$log" 2>&1 || rc=$?
+  "$BUILD/fuzz_$n" -max_total_time="$secs" -max_len=16384 -rss_limit_mb=2048 -timeout=10 \
+    -print_final_stats=1 -artifact_prefix="$art/" "${extra[@]}" "$corpus" >"$log" 2>&1 || rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
   if [ "$rc" -ne 0 ]; then
-    failed+=("$n")
-    grep -E "^(==[0-9]+==ERROR|SUMMARY|fuzz finding|.*runtime error)" "$log" | head -n 20 >&2 || true
-    tail -n 40 "$log" >&2
+    [[ " ${failed[*]} " == *" $n "* ]] || failed+=("$n")
     newest=$(ls -t "$art" | head -n 1)
-    echo "fuzz: $n: FINDING (libFuzzer exit $rc) after ${runs:-?} runs;" \
-         "reproduce: $BUILD/fuzz_$n $art/${newest:-<input>}" >&2
+    report "$n" "$log" "$rc" "$art/${newest:-<input>}"
   else
     echo "fuzz: $n: no finding in ${runs:-?} runs (${rate:-?} exec/s)"
   fi

@@ -15,8 +15,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
-# -O1: fast enough to fuzz, quick to compile (CI has 2 cores), and stacks stay readable.
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g")
+# -O1: fast enough to fuzz, quick to compile (CI has 2 cores); line tables only: stacks name
+# files and lines, without the cost of full debug information.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -gline-tables-only")
 
 find_package(nlohmann_json 3.10 REQUIRED)
 get_filename_component(RODPERC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
