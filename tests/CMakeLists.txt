@@ -72,6 +72,24 @@ foreach(py ${RODPERC_PY_TESTS})
     ENVIRONMENT "RODPERC_BIN=$<TARGET_FILE:rodperc>;RODPERC_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
 
+# Fuzzing of the text readers (tests/fuzz, libFuzzer): built by scripts/fuzz.sh with clang, in a
+# project of its own under this build folder, then each target fuzzed for a bounded time over a
+# temporary copy of its seeds. Registered whatever the machine has: scripts/setup.sh installs
+# clang and libFuzzer, so a machine without them fails fuzz_build rather than skipping it.
+if(TARGET rodperc_sweep)
+  set(RODPERC_FUZZ_SECONDS 25 CACHE STRING "seconds each fuzz_* test fuzzes its reader")
+  set(fuzz_env "RODPERC_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
+  add_test(NAME fuzz_build COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --build)
+  set_tests_properties(fuzz_build PROPERTIES TIMEOUT 600 ENVIRONMENT "${fuzz_env}"
+    FIXTURES_SETUP rodperc_fuzzers)
+  foreach(target sweep_reader manifest_reader bed_text_reader)
+    add_test(NAME fuzz_${target}
+      COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --target ${target} ${RODPERC_FUZZ_SECONDS})
+    set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 300 ENVIRONMENT "${fuzz_env}"
+      FIXTURES_REQUIRED rodperc_fuzzers)
+  endforeach()
+endif()
+
 # The C++ sources follow .clang-format: part of the test command (scripts/check_format.sh).
 find_program(RODPERC_CLANG_FORMAT clang-format)
 if(RODPERC_CLANG_FORMAT)
