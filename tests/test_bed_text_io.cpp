@@ -152,6 +152,9 @@ TEST(BedTextIo, ErrorsNameFileLineAndProblem) {
   EXPECT_TRUE(has(m, "bad.txt:1:") && has(m, "box Lx Ly Lz")) << m;
   m = parse_error("box 4 4 4\n1 2 -3 -1\n");
   EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "diameter")) << m;
+  // A line without d in a box narrower than the default d = 1: the message names the default.
+  m = parse_error("box 0.5 4 4\n0.1 2 -3\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "d = 1 (the default)") && has(m, "fit")) << m;
   m = parse_error("box 4 4 4\n\n1 2 -3 nan\n");
   EXPECT_TRUE(has(m, "bad.txt:3:") && has(m, "not finite")) << m;
   m = parse_error("box 4 4 4\nbox 4 4 4\n");

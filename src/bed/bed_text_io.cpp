@@ -114,16 +114,18 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
     double v[4] = {0, 0, 0, 1.0};
     for (std::size_t k = 0; k < t.size(); ++k)
       v[k] = number(t[k], name, lineno, std::string("column ") + col[k]);
-    if (!(v[3] > 0)) fail(name, lineno, "diameter d = " + t[3] + " must be positive");
+    // A line of 3 numbers has no t[3]: its messages name the default.
+    const std::string d_text = t.size() == 4 ? t[3] : std::string("1 (the default)");
+    if (!(v[3] > 0)) fail(name, lineno, "diameter d = " + d_text + " must be positive");
     // Diameters are in units of d_L (about 1); a sphere wider than the box overlaps its own
     // periodic images, and a huge one makes the neighbour search visit the whole image lattice.
     if (v[3] > kMaxDiameter)
       fail(name, lineno,
-           "diameter d = " + t[3] + " is too large: at most " + shortest(kMaxDiameter) + " d_L");
+           "diameter d = " + d_text + " is too large: at most " + shortest(kMaxDiameter) + " d_L");
     const double min_side = std::min({bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L});
     if (!(v[3] < min_side))
       fail(name, lineno,
-           "diameter d = " + t[3] + " does not fit the box: need d < the smallest box side " +
+           "diameter d = " + d_text + " does not fit the box: need d < the smallest box side " +
                shortest(min_side));
     bed.x.push_back(into(v[0], bed.box.Lx_d_L, 0.0));
     bed.y.push_back(into(v[1], bed.box.Ly_d_L, 0.0));
