@@ -132,6 +132,11 @@ TEST(BedTextIo, PositionsAreWrappedIntoTheBox) {
   EXPECT_EQ(a.y[1], 0);
   EXPECT_EQ(a.z[1], -8);
   EXPECT_EQ(a.z[2], -8);  // inside [-Lz, 0): kept
+  // Far from the box, where L * floor(v / L) rounds past v: still inside.
+  const Bed f = parse("box 1000 1000 100\n1e308 -1e308 1.7976931348623156e308 1\n");
+  EXPECT_TRUE(f.x[0] >= 0 && f.x[0] < 1000) << f.x[0];
+  EXPECT_TRUE(f.y[0] >= 0 && f.y[0] < 1000) << f.y[0];
+  EXPECT_TRUE(f.z[0] >= -100 && f.z[0] < 0) << f.z[0];
 }
 
 TEST(BedTextIo, ErrorsNameFileLineAndProblem) {

@@ -52,7 +52,14 @@ double number(const std::string& tok, const std::string& name, long line, const 
 double into(double v, double L, double shift) {
   if (v >= shift && v < shift + L) return v;
   double w = PeriodicBox::wrap(v - shift, L) + shift;
-  return (w >= shift + L) ? shift : w;
+  if (w >= shift + L) return shift;
+  if (w >= shift) return w;
+  // Far from the box (|v| >> L), L * floor(v / L) can round past v and the wrapped value falls
+  // below the box; fmod is exact. Only such values come here: every other result is as before.
+  w = std::fmod(v - shift, L);
+  if (w < 0) w += L;
+  w += shift;
+  return (w >= shift && w < shift + L) ? w : shift;
 }
 
 std::string shortest(double v) {
