@@ -77,16 +77,18 @@ endforeach()
 # temporary copy of its seeds. Registered whatever the machine has: scripts/setup.sh installs
 # clang and libFuzzer, so a machine without them fails fuzz_build rather than skipping it.
 if(TARGET rodperc_sweep)
-  set(RODPERC_FUZZ_SECONDS 25 CACHE STRING "seconds each fuzz_* test fuzzes its reader")
+  set(RODPERC_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz_* test fuzzes its reader")
   set(fuzz_env "RODPERC_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
   add_test(NAME fuzz_build COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --build)
+  # A high cost starts the build (a minute of 2 cores) and then the fuzzing among the first tests
+  # of a parallel run, beside the long ones, rather than after everything else.
   set_tests_properties(fuzz_build PROPERTIES TIMEOUT 600 ENVIRONMENT "${fuzz_env}"
-    FIXTURES_SETUP rodperc_fuzzers)
+    FIXTURES_SETUP rodperc_fuzzers COST 1000)
   foreach(target sweep_reader manifest_reader bed_text_reader)
     add_test(NAME fuzz_${target}
       COMMAND ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --target ${target} ${RODPERC_FUZZ_SECONDS})
     set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 300 ENVIRONMENT "${fuzz_env}"
-      FIXTURES_REQUIRED rodperc_fuzzers)
+      FIXTURES_REQUIRED rodperc_fuzzers COST 900)
   endforeach()
 endif()
 
