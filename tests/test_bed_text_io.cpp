@@ -132,6 +132,11 @@ TEST(BedTextIo, PositionsAreWrappedIntoTheBox) {
   EXPECT_EQ(a.y[1], 0);
   EXPECT_EQ(a.z[1], -8);
   EXPECT_EQ(a.z[2], -8);  // inside [-Lz, 0): kept
+  // Far from the box, where L * floor(v / L) rounds past v: still inside.
+  const Bed f = parse("box 1000 1000 100\n1e308 -1e308 1.7976931348623156e308 1\n");
+  EXPECT_TRUE(f.x[0] >= 0 && f.x[0] < 1000) << f.x[0];
+  EXPECT_TRUE(f.y[0] >= 0 && f.y[0] < 1000) << f.y[0];
+  EXPECT_TRUE(f.z[0] >= -100 && f.z[0] < 0) << f.z[0];
 }
 
 TEST(BedTextIo, ErrorsNameFileLineAndProblem) {
@@ -152,6 +157,9 @@ TEST(BedTextIo, ErrorsNameFileLineAndProblem) {
   EXPECT_TRUE(has(m, "bad.txt:1:") && has(m, "box Lx Ly Lz")) << m;
   m = parse_error("box 4 4 4\n1 2 -3 -1\n");
   EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "diameter")) << m;
+  // A line without d in a box narrower than the default d = 1: the message names the default.
+  m = parse_error("box 0.5 4 4\n0.1 2 -3\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "d = 1 (the default)") && has(m, "fit")) << m;
   m = parse_error("box 4 4 4\n\n1 2 -3 nan\n");
   EXPECT_TRUE(has(m, "bad.txt:3:") && has(m, "not finite")) << m;
   m = parse_error("box 4 4 4\nbox 4 4 4\n");
