@@ -40,10 +40,17 @@ OpenBeds open_beds(const std::string& path, const std::string& bed_id) {
   Hid fapl = h5::file_access(false, MPI_COMM_SELF, path);
   o.file = Hid(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl));
   if (!o.file.valid()) h5::fail("opening", path);
-  const std::string fmt =
-      h5::has_attr(o.file, "format") ? h5::attr_string(o.file, "format", path) : "";
+  // Any other HDF5 file, whatever its `format` attribute holds (a number, an array, text in
+  // a type HDF5 cannot convert), is simply not a bed.
+  std::string fmt;
+  try {
+    if (h5::has_attr(o.file, "format")) fmt = h5::attr_string(o.file, "format", path);
+  } catch (const std::exception&) {
+    fmt = "(not a string)";
+  }
   if (fmt != kBedFormat && fmt != kStoreFormat)
-    throw InputError("'" + path + "' is neither a rodperc bed file nor a rodperc store");
+    throw InputError("'" + path + "' is not a rodperc bed or store" +
+                     (fmt.empty() ? "" : " (its format attribute is '" + fmt + "')"));
   // The /beds part is unchanged since format 2 (3 added /trace to stores): beds of version 2
   // files still load.
   constexpr std::int64_t kOldestBedVersion = 2;

@@ -393,10 +393,18 @@ std::string attr_string(hid_t obj, const std::string& name, const std::string& f
   Hid t(check(H5Aget_type(a), "H5Aget_type " + name, file));
   if (H5Tget_class(t) != H5T_STRING)
     throw H5Error("'" + file + "': attribute " + name + " is not a string");
+  {
+    // An array of strings would be read past the one value below.
+    Hid sp(check(H5Aget_space(a), "H5Aget_space " + name, file));
+    if (H5Sget_simple_extent_npoints(sp) != 1)
+      throw H5Error("'" + file + "': attribute " + name + " is not a single string");
+  }
   if (H5Tis_variable_str(t) > 0) {  // written by another tool (h5py writes variable-length)
     char* p = nullptr;
     Hid mt(H5Tcopy(H5T_C_S1));
     H5Tset_size(mt, H5T_VARIABLE);
+    // HDF5 converts no string between character sets: read h5py's UTF-8 as UTF-8.
+    H5Tset_cset(mt, H5Tget_cset(t));
     check_status(H5Aread(a, mt, &p), "reading attribute " + name, file);
     std::string s = p ? p : "";
     H5free_memory(p);
@@ -405,6 +413,7 @@ std::string attr_string(hid_t obj, const std::string& name, const std::string& f
   const std::size_t w = H5Tget_size(t);
   std::vector<char> buf(w + 1, '\0');
   Hid mt = string_type(w);
+  H5Tset_cset(mt, H5Tget_cset(t));
   check_status(H5Aread(a, mt, buf.data()), "reading attribute " + name, file);
   return unpack_string(buf.data(), w);
 }

@@ -62,9 +62,15 @@ Hid open_beds_file(const std::string& path, bool write) {
   Hid fapl = h5::file_access(false, MPI_COMM_SELF, path);
   Hid f(H5Fopen(path.c_str(), write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl));
   if (!f.valid()) h5::fail(write ? "opening for writing its pore network" : "opening", path);
-  const std::string fmt = h5::has_attr(f, "format") ? h5::attr_string(f, "format", path) : "";
+  std::string fmt;
+  try {
+    if (h5::has_attr(f, "format")) fmt = h5::attr_string(f, "format", path);
+  } catch (const std::exception&) {
+    fmt = "(not a string)";  // a foreign file's attribute of another type
+  }
   if (fmt != "rodperc-bed" && fmt != kStoreFormat)
-    throw InputError("'" + path + "' is neither a rodperc bed file nor a rodperc store");
+    throw InputError("'" + path + "' is not a rodperc bed or store" +
+                     (fmt.empty() ? "" : " (its format attribute is '" + fmt + "')"));
   return f;
 }
 
