@@ -2,13 +2,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
 
+#include "bed/bed_check.hpp"
 #include "bed/bed_stats.hpp"
 #include "bed/bed_text_io.hpp"
 #include "core/error.hpp"
@@ -19,19 +22,42 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Bed parse(const std::string& text, const std::string& name = "t.txt") {
+Bed parse(const std::string& text, const std::string& name = "t.txt", const BedCheck& check = {}) {
   std::istringstream in(text);
-  return read_bed_text_stream(in, name);
+  return read_bed_text_stream(in, name, check);
+}
+
+// Overlaps of any size accepted: for the tests of parsing and numbers, not of beds.
+BedCheck any_overlap() {
+  BedCheck c;
+  c.allow_overlap_d_L = 100;
+  return c;
 }
 
 // The InputError message of parsing text ("" if it parsed).
-std::string parse_error(const std::string& text) {
+std::string parse_error(const std::string& text, const BedCheck& check = {}) {
   try {
-    parse(text, "bad.txt");
+    parse(text, "bad.txt", check);
   } catch (const InputError& e) {
     return e.what();
   }
   return "";
+}
+
+bool has(const std::string& msg, const std::string& needle) {
+  return msg.find(needle) != std::string::npos;
+}
+
+// n x n x n simple cubic spheres of diameter d at spacing a (a box of n a), as text.
+std::string cubic_text(int n, double a, double d) {
+  std::ostringstream t;
+  t.precision(17);
+  t << "box " << n * a << " " << n * a << " " << n * a << "\n";
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        t << (i + 0.5) * a << " " << (j + 0.5) * a << " " << -(k + 0.5) * a << " " << d << "\n";
+  return t.str();
 }
 
 fs::path temp_dir() {
@@ -65,13 +91,13 @@ TEST(BedTextIo, RoundTripIsBitExact) {
   }
   b.x.push_back(-0.0), b.y.push_back(std::nextafter(b.box.Ly_d_L, 0.0)),
       b.z.push_back(-b.box.Lz_d_L);
-  b.d.push_back(5e-324);
+  b.d.push_back(std::nextafter(kMinDiameter_d_L, 1.0));  // the smallest diameter a bed may have
   b.id = "abc";
   b.origin = "protocol";
   const fs::path dir = temp_dir();
   const std::string path = (dir / "bed.txt").string();
   write_bed_text(b, path);
-  const Bed r = read_bed_text(path);
+  const Bed r = read_bed_text(path, any_overlap());  // random centres: spheres overlap
   ASSERT_EQ(r.size(), b.size());
   EXPECT_EQ(r.box.Lx_d_L, b.box.Lx_d_L);
   EXPECT_EQ(r.box.Ly_d_L, b.box.Ly_d_L);
@@ -87,7 +113,7 @@ TEST(BedTextIo, RoundTripIsBitExact) {
   EXPECT_EQ(r.id, bed_content_id(r));
   // Writing the imported bed again gives the same content, hence the same id.
   write_bed_text(r, path);
-  EXPECT_EQ(read_bed_text(path).id, r.id);
+  EXPECT_EQ(read_bed_text(path, any_overlap()).id, r.id);
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename(), "bed.txt");  // no temp left
   fs::remove_all(dir);
@@ -124,7 +150,7 @@ TEST(BedTextIo, SeparatorsCommentsAndOptionalDiameter) {
 }
 
 TEST(BedTextIo, PositionsAreWrappedIntoTheBox) {
-  const Bed a = parse("box 2 4 8\n-0.25 4 0.5\n2 -4 8\n0.5 1 -8\n");
+  const Bed a = parse("box 2 4 8\n-0.25 4 0.5\n2 -4 8\n0.5 1 -8\n", "t.txt", any_overlap());
   EXPECT_EQ(a.x[0], 1.75);
   EXPECT_EQ(a.y[0], 0);
   EXPECT_EQ(a.z[0], -7.5);
@@ -135,9 +161,6 @@ TEST(BedTextIo, PositionsAreWrappedIntoTheBox) {
 }
 
 TEST(BedTextIo, ErrorsNameFileLineAndProblem) {
-  auto has = [](const std::string& msg, const std::string& needle) {
-    return msg.find(needle) != std::string::npos;
-  };
   std::string m = parse_error("# no box\n1 2 -3\n");
   EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "box")) << m;
   m = parse_error("box 4 4 4\n1 two -3\n");
@@ -161,6 +184,136 @@ TEST(BedTextIo, ErrorsNameFileLineAndProblem) {
   m = parse_error("");
   EXPECT_TRUE(has(m, "no 'box")) << m;
   EXPECT_THROW(read_bed_text("/nonexistent/dir/bed.txt"), InputError);
+}
+
+TEST(BedCheck, OverlapsBeyondTheToleranceAreRefusedNamingBothLines) {
+  // Every sphere d = 2 on a lattice of 1.05 (phi 3.6): refused, a worst pair's lines named.
+  std::string m = parse_error(cubic_text(4, 1.05, 2.0));
+  EXPECT_TRUE(has(m, "bad.txt:") && has(m, "the sphere of line") && has(m, "overlap by 0.95 d_L") &&
+              has(m, "832 pairs") && has(m, "--allow-overlap"))
+      << m;
+  // ... unless the overlaps are accepted by a stated tolerance.
+  BedCheck lenient;
+  lenient.allow_overlap_d_L = 0.96;
+  EXPECT_EQ(parse_error(cubic_text(4, 1.05, 2.0), lenient), "");
+  // The default: 1e-3 of the smaller diameter. Touching spheres and overlaps below it pass.
+  EXPECT_EQ(parse_error(cubic_text(4, 1.0, 1.0)), "");
+  EXPECT_EQ(parse_error(cubic_text(4, 1.0 - 0.9e-3, 1.0)), "");
+  m = parse_error(cubic_text(4, 1.0 - 1.1e-3, 1.0));
+  EXPECT_TRUE(has(m, "0.001 of the smaller diameter") && has(m, "pairs beyond")) << m;
+  // Polydisperse: the smaller diameter sets it (0.1 here: 1e-4 d_L).
+  EXPECT_EQ(parse_error("box 10 10 10\n1 1 -1 1\n1.54992 1 -1 0.1\n"), "");
+  m = parse_error("box 10 10 10\n1 1 -1 1\n1.5498 1 -1 0.1\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "line 3") && has(m, "0.0002 d_L")) << m;
+  // Across the periodic boundary.
+  m = parse_error("box 10 10 10\n# wrapped\n0.1 5 -5\n9.9 5 -5\n");
+  EXPECT_TRUE(has(m, "bad.txt:3:") && has(m, "line 4") && has(m, "overlap by 0.8")) << m;
+  // Coincident centres are never a bed, whatever the tolerance.
+  m = parse_error("box 10 10 10\n1 1 -1\n1 1 -1\n", lenient);
+  EXPECT_TRUE(has(m, "same centre")) << m;
+}
+
+TEST(BedCheck, DiametersAndCoordinatesHaveStatedBounds) {
+  std::string m = parse_error("box 10 10 10\n1 1 -1 1e-300\n3 3 -3\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "1e-300") && has(m, "at least 0.001 d_L")) << m;
+  EXPECT_EQ(parse_error("box 10 10 10\n1 1 -1 0.001\n3 3 -3\n"), "");
+  m = parse_error("box 10 10 10\n1 1 -1\n1e300 3 -3\n");
+  EXPECT_TRUE(has(m, "bad.txt:3:") && has(m, "x = 1e+300") && has(m, "[-10, 20)")) << m;
+  m = parse_error("box 10 10 10\n1 -10.5 -1\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "y = -10.5")) << m;
+  m = parse_error("box 10 10 10\n1 1 20\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "z = 20") && has(m, "[-20, 20)")) << m;
+  m = parse_error("box 10 10 10\n1 1 inf\n");
+  EXPECT_TRUE(has(m, "bad.txt:2:") && has(m, "not finite")) << m;
+  // One box length beyond the box is a periodic image, wrapped; z may be in [0, Lz) too.
+  const Bed b = parse("box 10 10 10\n-9.5 19.5 9.5\n");
+  EXPECT_EQ(b.x[0], 0.5);
+  EXPECT_EQ(b.y[0], 9.5);
+  EXPECT_EQ(b.z[0], -0.5);
+}
+
+TEST(BedCheck, BedFilesAreCheckedByIndexAndProtocolBedsByTheirOwnTolerance) {
+  Bed b = two_spheres(1.0, 1.7);  // overlap 0.3 d_L
+  b.origin = "import:x.txt";
+  try {
+    check_bed(b, BedSource{"bed.h5", {}});
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(has(e.what(), "bed.h5: sphere 0 (indices from 0)") && has(e.what(), "sphere 1"))
+        << e.what();
+  }
+  // Built by the protocol: refused only past half the smaller diameter.
+  b.origin = "protocol";
+  EXPECT_NO_THROW(check_bed(b, BedSource{"bed.h5", {}}));
+  b.x[1] = 1.4;
+  EXPECT_THROW(check_bed(b, BedSource{"bed.h5", {}}), InputError);
+  // Coordinates of a bed file are inside the box, as rodperc writes them.
+  Bed c = two_spheres(1.0, 3.0);
+  c.z[1] = 0.5;
+  try {
+    check_bed(c, BedSource{"bed.h5", {}});
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(has(e.what(), "sphere 1") && has(e.what(), "z = 0.5") && has(e.what(), "[-10, 0)"))
+        << e.what();
+  }
+  c.z[1] = -1, c.d[1] = std::nan("");
+  EXPECT_THROW(check_bed(c, BedSource{"bed.h5", {}}), InputError);
+  c.d[1] = 1, c.box.Ly_d_L = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(check_bed(c, BedSource{"bed.h5", {}}), InputError);
+}
+
+TEST(BedCheck, TheCellGridFindsWhatAllPairsFind) {
+  // A random polydisperse bed (diameters 0.05 to 3) against the O(N^2) count of every pair.
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    Bed b;
+    b.box = PeriodicBox{7, 8, 9};
+    RandomStream rng(seed, StreamKind::Bed, 7);
+    for (int i = 0; i < 400; ++i) {
+      b.x.push_back(rng.uniform() * 7), b.y.push_back(rng.uniform() * 8);
+      b.z.push_back(-rng.uniform() * 9);
+      b.d.push_back(i % 10 == 0 ? 3.0 : 0.05 + 0.5 * rng.uniform());
+    }
+    BedCheck c;
+    c.allow_overlap_d_L = 0.01;
+    long want = 0;
+    double worst = 0;
+    const double L[3] = {7, 8, 9};
+    for (std::size_t i = 0; i < b.size(); ++i)
+      for (std::size_t j = i + 1; j < b.size(); ++j) {
+        const double p[3] = {b.x[j] - b.x[i], b.y[j] - b.y[i], b.z[j] - b.z[i]};
+        double r2 = 0;
+        for (int a = 0; a < 3; ++a) {
+          const double dx = p[a] - L[a] * std::round(p[a] / L[a]);
+          r2 += dx * dx;
+        }
+        const double ov = 0.5 * (b.d[i] + b.d[j]) - std::sqrt(r2);
+        if (ov > 0.01) ++want, worst = std::max(worst, ov);
+      }
+    const OverlapFinding f = find_overlaps(b, c);
+    EXPECT_EQ(f.pairs_beyond, want) << seed;
+    EXPECT_DOUBLE_EQ(f.overlap_d_L, worst) << seed;
+  }
+}
+
+TEST(BedCheck, AMillionSpheresAreCheckedInLinearTime) {
+  // 100^3 touching unit spheres; then one moved into its neighbour.
+  Bed b;
+  b.box = PeriodicBox{100, 100, 100};
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j)
+      for (int k = 0; k < 100; ++k)
+        b.x.push_back(i + 0.5), b.y.push_back(j + 0.5), b.z.push_back(-k - 0.5), b.d.push_back(1);
+  b.origin = "import:big.txt";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_NO_THROW(check_bed(b, BedSource{"big.h5", {}}));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(s, 10.0);  // about 0.3 s here: all pairs would be 5e11
+  b.x[123456] += 0.01;
+  const OverlapFinding f = find_overlaps(b, BedCheck{});
+  EXPECT_EQ(f.pairs_beyond, 1);
+  EXPECT_TRUE(f.i == 123456u || f.j == 123456u) << f.i << " " << f.j;
+  EXPECT_NEAR(f.overlap_d_L, 0.01, 1e-9);
 }
 
 TEST(BedTextIo, FailedWriteLeavesNothing) {

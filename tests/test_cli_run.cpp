@@ -337,7 +337,7 @@ TEST(CliBed, TextImportThenExportGivesTheInputNumbers) {
       << "1.5 1.5 -1.5 0.9\n"
       << "2.5\t2.5  -2.5\n"
       << "3.25 0.125 -4.75 1.1   # trailing comment\n"
-      << "0.1 3.9 -5.4 0.95\n";
+      << "0.1 3.0 -5.4 0.95\n";
   }
   Out r = cli("bed --import " + p("in.txt") + " --out " + p("imp.h5"));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -362,7 +362,7 @@ TEST(CliBed, TextImportThenExportGivesTheInputNumbers) {
   }
   const std::vector<std::vector<double>> want = {
       {4, 4, 5.5},           {0.5, 0.5, -0.5, 1.0},     {1.5, 1.5, -1.5, 0.9},
-      {2.5, 2.5, -2.5, 1.0}, {3.25, 0.125, -4.75, 1.1}, {0.1, 3.9, -5.4, 0.95}};
+      {2.5, 2.5, -2.5, 1.0}, {3.25, 0.125, -4.75, 1.1}, {0.1, 3.0, -5.4, 0.95}};
   ASSERT_EQ(rows.size(), want.size()) << slurp(dir() / "out.txt");
   for (std::size_t i = 0; i < want.size(); ++i) {
     ASSERT_GE(rows[i].size(), 3u);

@@ -12,15 +12,16 @@
 #include <sstream>
 #include <vector>
 
+#include "bed/bed_check.hpp"
 #include "bed/bed_protocol.hpp"  // StableHash
 #include "core/error.hpp"
 
 namespace rodperc {
 namespace {
 
-constexpr double kMaxBoxSide = 1000.0;  // d_L
-constexpr double kMaxBoxVolume = 1e8;   // d_L^3 (about 1e8 spheres)
-constexpr double kMaxDiameter = 100.0;  // d_L
+constexpr double kMaxBoxSide = kMaxBoxSide_d_L;
+constexpr double kMaxBoxVolume = kMaxBoxVolume_d_L3;
+constexpr double kMaxDiameter = kMaxDiameter_d_L;
 
 [[noreturn]] void fail(const std::string& name, long line, const std::string& what) {
   throw InputError(name + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what);
@@ -73,8 +74,9 @@ std::string bed_content_id(const Bed& bed) {
   return h.hex();
 }
 
-Bed read_bed_text_stream(std::istream& in, const std::string& name) {
+Bed read_bed_text_stream(std::istream& in, const std::string& name, const BedCheck& check) {
   Bed bed;
+  BedSource src{name, {}};
   bool have_box = false;
   long lineno = 0;
   static const char* axis[3] = {"Lx", "Ly", "Lz"};
@@ -115,6 +117,10 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
     for (std::size_t k = 0; k < t.size(); ++k)
       v[k] = number(t[k], name, lineno, std::string("column ") + col[k]);
     if (!(v[3] > 0)) fail(name, lineno, "diameter d = " + t[3] + " must be positive");
+    if (!(v[3] >= kMinDiameter_d_L))
+      fail(name, lineno,
+           "diameter d = " + t[3] + " is too small: at least " + shortest(kMinDiameter_d_L) +
+               " d_L");
     // Diameters are in units of d_L (about 1); a sphere wider than the box overlaps its own
     // periodic images, and a huge one makes the neighbour search visit the whole image lattice.
     if (v[3] > kMaxDiameter)
@@ -125,6 +131,18 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
       fail(name, lineno,
            "diameter d = " + t[3] + " does not fit the box: need d < the smallest box side " +
                shortest(min_side));
+    // Wrapping makes any coordinate a position in the box, but one far outside it (1e300) is a
+    // unit or format error, not a periodic image: accept one box length beyond the box (z in
+    // either convention, [0, Lz) or [-Lz, 0)).
+    {
+      const double Lb[3] = {bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L};
+      const double lo[3] = {-Lb[0], -Lb[1], -2 * Lb[2]};
+      const double hi[3] = {2 * Lb[0], 2 * Lb[1], 2 * Lb[2]};
+      for (int a = 0; a < 3; ++a)
+        if (const std::string w = coordinate_problem(col[a], v[a], lo[a], hi[a]); !w.empty())
+          fail(name, lineno, w + " (up to one box length beyond the box)");
+    }
+    src.lines.push_back(lineno);
     bed.x.push_back(into(v[0], bed.box.Lx_d_L, 0.0));
     bed.y.push_back(into(v[1], bed.box.Ly_d_L, 0.0));
     bed.z.push_back(into(v[2], bed.box.Lz_d_L, -bed.box.Lz_d_L));
@@ -148,14 +166,15 @@ Bed read_bed_text_stream(std::istream& in, const std::string& name) {
                  " (in file order) have the same centre: coincident spheres are not a bed");
   }
   bed.origin = "import:" + name;
+  check_bed(bed, src, check);
   bed.id = bed_content_id(bed);
   return bed;
 }
 
-Bed read_bed_text(const std::string& path) {
+Bed read_bed_text(const std::string& path, const BedCheck& check) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open bed file '" + path + "'");
-  return read_bed_text_stream(in, path);
+  return read_bed_text_stream(in, path, check);
 }
 
 void write_bed_text(const Bed& bed, const std::string& path) {

@@ -12,13 +12,16 @@
 #include <string>
 
 #include "bed/bed.hpp"
+#include "bed/bed_check.hpp"
 
 namespace rodperc {
 
-// Throws InputError "<name>:<line>: <what is wrong>" on malformed input. The id is a hash of
-// the parsed box and spheres; origin is "import:<name>".
-Bed read_bed_text_stream(std::istream& in, const std::string& name);
-Bed read_bed_text(const std::string& path);
+// Throws InputError "<name>:<line>: <what is wrong>" on malformed input and on a bed that is
+// not one (check_bed: diameters, coordinates more than one box length outside the box,
+// overlaps beyond check's tolerance). The id is a hash of the parsed box and spheres; origin is
+// "import:<name>".
+Bed read_bed_text_stream(std::istream& in, const std::string& name, const BedCheck& check = {});
+Bed read_bed_text(const std::string& path, const BedCheck& check = {});
 
 // Shortest round-trip decimal for every number (reading it back gives the same doubles).
 // Written to a temporary file beside path and renamed, so a failure leaves no partial file.

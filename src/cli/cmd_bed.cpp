@@ -12,6 +12,7 @@
 #include "bed/bed_stats.hpp"
 #include "bed/bed_text_io.hpp"
 #include "cli/args.hpp"
+#include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
 #include "cli/output_guard.hpp"
 #include "core/error.hpp"
@@ -23,8 +24,8 @@ namespace rodperc::cli {
 
 namespace {
 
-Bed read_any_bed(const std::string& path, const std::string& bed_id) {
-  return store::load_bed_file(path, bed_id);
+Bed read_any_bed(const std::string& path, const std::string& bed_id, const BedCheck& check) {
+  return store::load_bed_file(path, bed_id, check);
 }
 
 void report(const Bed& bed, const std::string& out) {
@@ -53,7 +54,8 @@ int cmd_bed(const std::vector<std::string>& argv) {
       .flag("--boundary-only", "scale the box only, not the positions (default: affine)")
       .option("--import", "FILE", "a text bed or an HDF5 bed/store to convert into a bed file")
       .option("--export", "FILE", "a bed file or store whose bed to write out")
-      .option("--bed-id", "ID", "which bed of a store holding several (for --import/--export)")
+      .option("--bed-id", "ID", "which bed of a store holding several (for --import/--export)");
+  add_allow_overlap_option(a)
       .option("--format", "text|h5", "format written by --export", "text")
       .option("--out", "FILE", "the file to write (--export --format text: - for stdout)")
       .flag("--force", "replace an existing --out file (never a campaign store)")
@@ -67,6 +69,9 @@ int cmd_bed(const std::vector<std::string>& argv) {
       if (a.has(o)) a.fail(std::string(o) + " applies to --seed only");
   }
   if (!a.has("--export") && a.has("--format")) a.fail("--format applies to --export only");
+  if (a.has("--seed") && a.has("--allow-overlap"))
+    a.fail("--allow-overlap applies to --import and --export only");
+  const BedCheck check = bed_check_option(a);
   const std::string out = a.str("--out");
   const bool quiet = a.has("--quiet");
   const Material mat;
@@ -93,7 +98,7 @@ int cmd_bed(const std::vector<std::string>& argv) {
   }
   if (a.has("--import")) {
     store::TempPath probe(out);
-    const Bed bed = read_any_bed(a.str("--import"), a.str("--bed-id", ""));
+    const Bed bed = read_any_bed(a.str("--import"), a.str("--bed-id", ""), check);
     store::write_bed_h5(bed, out);
     if (!quiet) report(bed, out);
     return 0;
@@ -102,7 +107,7 @@ int cmd_bed(const std::vector<std::string>& argv) {
   if (fmt != "text" && fmt != "h5") a.fail("--format must be text or h5, got '" + fmt + "'");
   if (out == "-") {
     if (fmt != "text") a.fail("--out - (stdout) is for --format text only");
-    const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
+    const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""), check);
     // write_bed_text writes files only: go through a temporary file.
     const std::string t =
         (std::filesystem::temp_directory_path() / "rodperc-bed-export.txt").string();
@@ -114,7 +119,7 @@ int cmd_bed(const std::vector<std::string>& argv) {
     return 0;
   }
   store::TempPath tmp(out);
-  const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
+  const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""), check);
   if (fmt == "text") {
     write_bed_text(bed, tmp.path());
     tmp.commit();

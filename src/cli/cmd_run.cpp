@@ -14,6 +14,7 @@
 #include "campaign/execute_task.hpp"
 #include "campaign/resources.hpp"
 #include "cli/args.hpp"
+#include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
 #include "cli/dem_path_option.hpp"
 #include "cli/output_guard.hpp"
@@ -93,6 +94,7 @@ Args run_args() {
           "4 the task failed numerically (recorded in --out as failed, with its reason and no "
           "data)");
   add_dem_path_option(a);
+  add_allow_overlap_option(a);
   return a;
 }
 
@@ -166,6 +168,7 @@ int cmd_run(const std::vector<std::string>& argv) {
   in.dem_path = dem_path_option(a);
   a.forbid_together("--bed", "--n-bed");
   if (a.has("--bed-id") && !a.has("--bed")) a.fail("--bed-id needs --bed");
+  if (a.has("--allow-overlap") && !a.has("--bed")) a.fail("--allow-overlap needs --bed");
   BedProtocol protocol;
   protocol.seed = in.seed;
   protocol.n_bed = static_cast<int>(a.integer("--n-bed", 3000, 1, 100000000));
@@ -180,6 +183,11 @@ int cmd_run(const std::vector<std::string>& argv) {
   } catch (const InputError& e) {
     throw InputError("run: " + std::string(e.what()));
   }
+
+  // The bed of --bed first: one that is not a bed is refused before anything is written.
+  Bed bed;
+  if (a.has("--bed"))
+    bed = store::load_bed_file(a.str("--bed"), a.str("--bed-id", ""), bed_check_option(a));
 
   // What the task will need, before anything is built: memory for its rods and the store's
   // bytes at --out (InputError / RuntimeFailure naming the keys).
@@ -206,10 +214,7 @@ int cmd_run(const std::vector<std::string>& argv) {
   store::TempPath tmp(out);  // InputError when --out cannot be written
 
   // 2. The bed (unreadable file: runtime failure, exit 1).
-  Bed bed;
-  if (a.has("--bed")) {
-    bed = store::load_bed_file(a.str("--bed"), a.str("--bed-id", ""));
-  } else {
+  if (!a.has("--bed")) {
     if (!quiet && stderr_is_tty())
       std::fprintf(stderr, "rodperc run: building the bed of seed %llu (%d spheres)...\n",
                    static_cast<unsigned long long>(in.seed), protocol.n_bed);

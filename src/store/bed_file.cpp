@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bed/bed_check.hpp"
 #include "bed/bed_stats.hpp"
 #include "bed/bed_text_io.hpp"
 #include "core/error.hpp"
@@ -128,7 +129,7 @@ BedStats read_bed_stats_h5(const std::string& path, const std::string& bed_id) {
   return s;
 }
 
-Bed load_bed_file(const std::string& path, const std::string& bed_id) {
+Bed load_bed_file(const std::string& path, const std::string& bed_id, const BedCheck& check) {
   {
     // Missing or a directory: bad input (exit 2); there but unreadable: a failure (exit 1).
     std::error_code ec;
@@ -138,10 +139,15 @@ Bed load_bed_file(const std::string& path, const std::string& bed_id) {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw RuntimeFailure("cannot read bed '" + path + "': " + std::strerror(errno));
   }
-  if (h5::is_hdf5_file(path)) return read_bed_h5(path, bed_id);
+  if (h5::is_hdf5_file(path)) {
+    // A bed file is as foreign as a text bed: any tool can write one.
+    Bed bed = read_bed_h5(path, bed_id);
+    check_bed(bed, BedSource{path, {}}, check);
+    return bed;
+  }
   if (!bed_id.empty())
     throw InputError("--bed-id applies to HDF5 files; '" + path + "' is a text bed");
-  return read_bed_text(path);
+  return read_bed_text(path, check);
 }
 
 }  // namespace rodperc::store

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "bed/bed.hpp"
+#include "bed/bed_check.hpp"
 #include "bed/bed_stats.hpp"
 #include "core/units.hpp"
 
@@ -16,8 +17,9 @@ Bed read_bed_h5(const std::string& path, const std::string& bed_id = "");
 BedStats read_bed_stats_h5(const std::string& path, const std::string& bed_id = "");
 
 // A bed from a bed file, a store (HDF5, by signature) or a text file. RuntimeFailure (exit 1)
-// when the file cannot be read; InputError (exit 2) when it is missing or its content is
-// malformed.
-Bed load_bed_file(const std::string& path, const std::string& bed_id = "");
+// when the file cannot be read; InputError (exit 2) when it is missing, foreign, its content
+// is malformed, or it is not a bed (check_bed: diameters, coordinates, overlaps beyond check).
+Bed load_bed_file(const std::string& path, const std::string& bed_id = "",
+                  const BedCheck& check = {});
 
 }  // namespace rodperc::store
