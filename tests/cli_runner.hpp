@@ -23,11 +23,13 @@ struct CliOut {
   std::string out, err;
 };
 
-// `args` as typed after `rodperc`; stdout and stderr go through files in `dir`.
-inline CliOut run_rodperc(const std::string& args, const std::filesystem::path& dir) {
+// `args` as typed after `rodperc`; stdout and stderr go through files in `dir`; `env`:
+// NAME=VALUE assignments for the command ("" for none).
+inline CliOut run_rodperc(const std::string& args, const std::filesystem::path& dir,
+                          const std::string& env = "") {
   const std::filesystem::path o = dir / "stdout.txt", e = dir / "stderr.txt";
-  const std::string cmd = std::string(RODPERC_BIN) + " " + args + " > '" + o.string() + "' 2> '" +
-                          e.string() + "' < /dev/null";
+  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(RODPERC_BIN) + " " + args +
+                          " > '" + o.string() + "' 2> '" + e.string() + "' < /dev/null";
   const int st = std::system(cmd.c_str());
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
 }

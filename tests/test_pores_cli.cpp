@@ -12,7 +12,9 @@
 
 #include "cli_runner.hpp"
 #include "pores/pore_geometry.hpp"
+#include "pores/pore_network.hpp"
 #include "scratch_dir.hpp"
+#include "store/bed_file.hpp"
 #include "store/pores_io.hpp"
 
 namespace fs = std::filesystem;
@@ -112,14 +114,95 @@ TEST(PoresCli, OverlappingBedIsRefusedWithOneLine) {
   const Out r = cli("pores '" + bed + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(bed), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("--overlap-tol 0.01 d_L"), std::string::npos) << r.err;
-  // A stated larger tolerance accepts it and reports the throats the overlaps close.
-  const Out ok = cli("pores '" + bed + "' --overlap-tol 0.05 --json --trap-R 6");
-  ASSERT_EQ(ok.code, 0) << ok.err;
-  const json j = json::parse(ok.out)[0];
-  EXPECT_GT(j["narrow_throats"].get<int>(), 0);
-  EXPECT_GT(j["max_overlap_d_L"].get<double>(), 0.01);
+  EXPECT_NE(r.err.find(bed + ":"), std::string::npos) << r.err;  // and the line
+  EXPECT_NE(r.err.find("--allow-overlap D"), std::string::npos) << r.err;
+  // Accepted on reading but beyond the pores' own tolerance: refused too.
+  const Out r2 = cli("pores '" + bed + "' --allow-overlap 0.05 --overlap-tol 0.01");
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.err.find("--overlap-tol 0.01 d_L"), std::string::npos) << r2.err;
+  // A stated larger tolerance accepts it and reports the throats the overlaps close (either
+  // option: --overlap-tol alone also lets the bed in).
+  for (const char* opt : {"--overlap-tol 0.05", "--allow-overlap 0.05"}) {
+    const Out ok = cli("pores '" + bed + "' " + opt + " --json --trap-R 6");
+    ASSERT_EQ(ok.code, 0) << ok.err;
+    const json j = json::parse(ok.out)[0];
+    EXPECT_GT(j["narrow_throats"].get<int>(), 0);
+    EXPECT_GT(j["max_overlap_d_L"].get<double>(), 0.01);
+  }
+}
+
+TEST(PoresCli, DegenerateBedsAreBadInputWithOneLine) {
+  // All centres in one plane, on one line, or too few: no pore network, exit 2.
+  const auto write = [](const std::string& name, const std::string& text) {
+    std::ofstream(scratch(name)) << text;
+    return scratch(name).string();
+  };
+  std::string plane = "box 12 12 40\n", line = "box 12 30 40\n";
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j)
+      plane += std::to_string(i * 1.2 + 0.1) + " " + std::to_string(j * 1.2 + 0.1) + " -1\n";
+    line += std::to_string(i * 1.2 + 0.1) + " 1 -1\n";
+  }
+  const std::pair<std::string, std::string> cases[] = {
+      {write("plane.txt", plane), "lie in one plane"},
+      {write("line.txt", line), "lie on one line"},
+      {write("two.txt", "box 10 10 10\n1 1 -1\n3 3 -3\n"), "at least 4"}};
+  for (const auto& [bed, why] : cases) {
+    const Out r = cli("pores '" + bed + "'");
+    EXPECT_EQ(r.code, 2) << bed << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("'" + bed + "'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+  }
+}
+
+TEST(PoresCli, BedFilesAreCheckedOnReadingAndNamedBySphereIndex) {
+  // A bed file any tool could have written (rodperc's writer takes what it is given): one
+  // sphere of d = 1e-300, one pair interpenetrating.
+  Bed b;
+  b.box = PeriodicBox{10, 10, 10};
+  b.x = {1, 3, 5, 7}, b.y = {1, 3, 5, 7}, b.z = {-1, -3, -5, -7}, b.d = {1, 1e-300, 1, 1};
+  b.id = "dust", b.origin = "import:dust.txt";
+  const std::string dust = scratch("dust.h5").string();
+  store::write_bed_h5(b, dust);
+  b.d[1] = 1, b.x[3] = 5.5, b.y[3] = 5, b.z[3] = -5, b.id = "pair";
+  const std::string pair = scratch("pair.h5").string();
+  store::write_bed_h5(b, pair);
+  const std::pair<std::string, std::string> cases[] = {
+      {dust, "sphere 1 (indices from 0): diameter d = 1e-300"},
+      {pair, "sphere 2 (indices from 0): this sphere and sphere 3 overlap by 0.5 d_L"}};
+  for (const auto& [bed, why] : cases)
+    for (const std::string& cmd :
+         {"pores '" + bed + "'", "bed --export '" + bed + "' --out '" + bed + ".txt'",
+          "run --R 7 --A 1 --n 1 --rods 2 --t-end 1 --quiet --bed '" + bed + "' --out '" + bed +
+              ".run.h5'"}) {
+      const Out r = cli(cmd);
+      EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_NE(r.err.find(bed + ": " + why), std::string::npos) << r.err;
+      EXPECT_FALSE(fs::exists(bed + ".txt") || fs::exists(bed + ".run.h5")) << cmd;
+    }
+  // A stated tolerance lets the pair in.
+  const Out ok = cli("bed --export '" + pair + "' --allow-overlap 0.5 --out '" + pair + ".txt'");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+TEST(PoresCli, EstimatesTimeAndMemoryAndReportsProgress) {
+  const std::string bed = fcc_text("fcc_progress.txt");
+  // Progress every 0 s: a line per stage report, on stderr that is not a terminal.
+  const Out r = cli("pores '" + bed + "' --trap-R 6,6.5 --walkers 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("108 spheres, about "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" MB (estimated)"), std::string::npos) << r.err;
+  const Out p = rodperc::testing::run_rodperc("pores '" + bed + "' --trap-R 6,6.5 --walkers 100",
+                                              scratch("stdout.txt").parent_path(),
+                                              "RODPERC_PROGRESS_INTERVAL_S=0");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(p.err.find("downward walks, 50%"), std::string::npos) << p.err;
+  // The estimate grows linearly with the bed: a million spheres take minutes and gigabytes.
+  const pores::PoresCost big = pores::estimate_pores_cost(1000000, 42000);
+  EXPECT_GT(big.seconds, 60);
+  EXPECT_GT(big.megabytes, 1000);
 }
 
 TEST(PoresCli, BadOptionsExitTwo) {

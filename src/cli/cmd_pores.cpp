@@ -1,8 +1,12 @@
 // rodperc pores: the pore network of a bed (issue 13; src/pores, docs/PORES.md): throat and
 // pore sizes, the percolation threshold R_perc from the bottleneck path, and the trap depths
 // of the downward walk.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -12,6 +16,7 @@
 
 #include "bed/bed_stats.hpp"
 #include "cli/args.hpp"
+#include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "pores/percolation.hpp"
@@ -31,6 +36,46 @@ namespace {
 using nlohmann::json;
 
 json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+// A number of the JSON summary for the text output: null (a NaN or infinite quantity, such as
+// the quantiles of an empty or degenerate distribution) prints as "nan" in the field's width.
+std::string fmt(const json& v, const char* f) {
+  char buf[64];
+  if (!v.is_number()) {
+    std::snprintf(buf, sizeof buf, "%s", "nan");
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf, f, v.get<double>());
+  return buf;
+}
+
+// Progress of one bed on stderr (also when it is not a terminal: a batch job's log), at most
+// every RODPERC_PROGRESS_INTERVAL_S seconds (default 10): a large bed takes minutes.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string what) : what_(std::move(what)) {
+    if (const char* e = std::getenv("RODPERC_PROGRESS_INTERVAL_S")) {
+      char* end = nullptr;
+      const double v = std::strtod(e, &end);
+      if (end != e && v >= 0) interval_s_ = v;
+    }
+    start_ = last_ = Clock::now();
+  }
+  void operator()(const char* stage, double fraction) {
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < interval_s_) return;
+    last_ = now;
+    std::fprintf(stderr, "rodperc pores: %s: %s, %.0f%% (%.0f s so far)\n", what_.c_str(), stage,
+                 100 * fraction, std::chrono::duration<double>(now - start_).count());
+    std::fflush(stderr);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string what_;
+  double interval_s_ = 10;
+  Clock::time_point start_, last_;
+};
 
 // "a:b:h" (a, a + h, ... up to b) or "x,y,z".
 std::vector<double> parse_R_list(const Args& a, const std::string& text) {
@@ -91,7 +136,7 @@ struct Options {
 };
 
 json analyse(const Bed& bed, const std::string& input, const Options& o, store::PoresRecord& rec,
-             pores::PoreNetwork& net) {
+             pores::PoreNetwork& net, ProgressLine& progress) {
   const BedStats st = compute_bed_stats(bed);
   if (st.max_overlap > o.overlap_tol_d_L) {
     char buf[400];
@@ -103,7 +148,7 @@ json analyse(const Bed& bed, const std::string& input, const Options& o, store::
                   o.overlap_tol_d_L);
     throw InputError(buf);
   }
-  net = pores::build_pore_network(bed);
+  net = pores::build_pore_network(bed, std::ref(progress));
   rec.network = &net;
   rec.summary = pores::summarise(net);
   rec.bottleneck = pores::bottleneck_threshold(net);
@@ -111,9 +156,11 @@ json analyse(const Bed& bed, const std::string& input, const Options& o, store::
   rec.overlap_tolerance_d_L = o.overlap_tol_d_L;
   rec.walk_seed = o.seed;
   rec.trapping.clear();
-  for (std::size_t k = 0; k < o.trap_R.size(); ++k)
+  for (std::size_t k = 0; k < o.trap_R.size(); ++k) {
+    progress("downward walks", double(k) / double(o.trap_R.size()));
     rec.trapping.push_back(
         pores::predict_trap_depths(net, o.trap_R[k], o.walkers, o.seed + k, o.depth_cap_d_L));
+  }
 
   const pores::PoreSummary& s = rec.summary;
   json j;
@@ -158,7 +205,7 @@ json analyse(const Bed& bed, const std::string& input, const Options& o, store::
 }
 
 void print_text(const json& j) {
-  auto q = [](const json& d, int k) { return d["quantiles_d_L"][k].get<double>(); };
+  auto q = [](const json& d, int k) { return fmt(d["quantiles_d_L"][k], "%.4f"); };
   std::printf("bed %s (%s): %zu spheres, phi %.4f, %s, %zu pores, %zu throats\n",
               j["bed_id"].get<std::string>().c_str(), j["input"].get<std::string>().c_str(),
               j["spheres"].get<std::size_t>(), j["phi"].get<double>(),
@@ -167,10 +214,10 @@ void print_text(const json& j) {
   for (const char* what : {"throat", "pore"}) {
     const json& d = j[what];
     std::printf(
-        "  %-6s d/d_L: mean %.4f  q05 %.4f  q25 %.4f  median %.4f  q75 %.4f  q95 %.4f  (min %.4f, "
-        "max %.4f)\n",
-        what, d["mean_d_L"].get<double>(), q(d, 0), q(d, 1), q(d, 2), q(d, 3), q(d, 4),
-        d["min_d_L"].get<double>(), d["max_d_L"].get<double>());
+        "  %-6s d/d_L: mean %s  q05 %s  q25 %s  median %s  q75 %s  q95 %s  (min %s, max %s)\n",
+        what, fmt(d["mean_d_L"], "%.4f").c_str(), q(d, 0).c_str(), q(d, 1).c_str(), q(d, 2).c_str(),
+        q(d, 3).c_str(), q(d, 4).c_str(), fmt(d["min_d_L"], "%.4f").c_str(),
+        fmt(d["max_d_L"], "%.4f").c_str());
   }
   std::printf(
       "  throats narrower than three touching spheres (R_t = %.3f): %zu (%.3g; largest overlap "
@@ -183,14 +230,15 @@ void print_text(const json& j) {
         "construction): %zu\n",
         j["pores_not_empty"].get<std::size_t>());
   std::printf(
-      "  size ratios: median throat %.3f, mean pore %.3f (paper's R_p = %.1f), median pore %.3f\n",
-      j["median_throat_size_ratio"].get<double>(), j["mean_pore_size_ratio"].get<double>(),
-      j["R_p"].get<double>(), j["median_pore_size_ratio"].get<double>());
+      "  size ratios: median throat %s, mean pore %s (paper's R_p = %.1f), median pore %s\n",
+      fmt(j["median_throat_size_ratio"], "%.3f").c_str(),
+      fmt(j["mean_pore_size_ratio"], "%.3f").c_str(), j["R_p"].get<double>(),
+      fmt(j["median_pore_size_ratio"], "%.3f").c_str());
   if (j["percolates"].get<bool>())
     std::printf(
-        "  bottleneck throat d_max = %.4f d_L: R_perc = %.3f (spheres with R > R_perc can pass for "
+        "  bottleneck throat d_max = %s d_L: R_perc = %s (spheres with R > R_perc can pass for "
         "ever)\n",
-        j["d_max_d_L"].get<double>(), j["R_perc"].get<double>());
+        fmt(j["d_max_d_L"], "%.4f").c_str(), fmt(j["R_perc"], "%.3f").c_str());
   else
     std::printf("  the network never winds in z: no sphere percolates\n");
   const json& t = j["trapping"]["by_R"];
@@ -200,10 +248,10 @@ void print_text(const json& j) {
         "lambda_ml [d_L]\n",
         t[0]["walkers"].get<int>(), j["trapping"]["depth_cap_d_L"].get<double>());
     for (const json& e : t)
-      std::printf("    %6.3f  %6.4f  %8.3f  %8.3f\n", e["R"].get<double>(),
+      std::printf("    %6.3f  %6.4f  %8s  %8s\n", e["R"].get<double>(),
                   e["stopped_fraction"].get<double>(),
-                  e["mean_stop_depth_d_L"].is_null() ? NAN : e["mean_stop_depth_d_L"].get<double>(),
-                  e["lambda_ml_d_L"].is_null() ? INFINITY : e["lambda_ml_d_L"].get<double>());
+                  fmt(e["mean_stop_depth_d_L"], "%8.3f").c_str(),
+                  e["lambda_ml_d_L"].is_null() ? "inf" : fmt(e["lambda_ml_d_L"], "%8.3f").c_str());
   }
 }
 
@@ -228,16 +276,27 @@ int cmd_pores(const std::vector<std::string>& argv) {
           "--write",
           "add /beds/<id>/pores to the HDF5 input itself (bed file, or a store no sweep has open)")
       .flag("--json", "print JSON (one object per bed, in an array) instead of the text summary")
-      .option("--overlap-tol", "D", "largest sphere overlap accepted [d_L]", "0.01")
+      .option("--overlap-tol", "D",
+              "largest sphere overlap accepted [d_L] (a bed read from a file also needs "
+              "--allow-overlap, which this sets when it is not given)",
+              "0.01")
       .option("--trap-R", "FROM:TO:STEP|R1,R2,...", "size ratios of the downward-walk prediction",
               "5:7:0.1")
       .option("--walkers", "N", "walkers per R", "2000")
       .option("--depth-cap", "D", "depth at which a walker counts as passing [d_L]", "50")
       .option("--seed", "S", "seed of the walks", "1");
+  add_allow_overlap_option(a);
   if (!a.parse(argv)) return 0;
   const std::string in = a.str("BED");
   Options o;
-  o.overlap_tol_d_L = a.number("--overlap-tol", 0.01);
+  // One stated tolerance serves both checks: the bed's on reading and the pores' own.
+  BedCheck check = bed_check_option(a);
+  o.overlap_tol_d_L = a.number(
+      "--overlap-tol", a.has("--allow-overlap") ? std::max(0.01, check.allow_overlap_d_L) : 0.01);
+  if (!a.has("--allow-overlap") && a.has("--overlap-tol")) {
+    check.allow_overlap_d_L = o.overlap_tol_d_L;
+    check.option = "--overlap-tol";
+  }
   if (!(o.overlap_tol_d_L >= 0)) a.fail("--overlap-tol must be >= 0 d_L");
   o.trap_R = parse_R_list(a, a.str("--trap-R", "5:7:0.1"));
   o.walkers = static_cast<int>(a.integer("--walkers", 2000, 1, 10000000));
@@ -261,10 +320,38 @@ int cmd_pores(const std::vector<std::string>& argv) {
 
   json all = json::array();
   for (const std::string& id : ids) {
-    const Bed bed = store::load_bed_file(in, id);
+    const Bed bed = store::load_bed_file(in, id, check);
+    // The network's refusals name the bed by id; the user needs the file too.
+    const auto named = [&](const InputError& e) {
+      std::string w = e.what();
+      if (w.rfind("pores: ", 0) == 0) w.erase(0, 7);
+      return InputError("pores: '" + in + "': " + w);
+    };
+    try {
+      pores::check_tetrahedralisable(bed);
+    } catch (const InputError& e) {
+      throw named(e);
+    }
+    {
+      const pores::PoresCost c =
+          pores::estimate_pores_cost(bed.size(), double(o.walkers) * double(o.trap_R.size()));
+      std::fprintf(stderr,
+                   "rodperc pores: %s (bed %s): %zu spheres, about %.0f s and %.0f MB "
+                   "(estimated)\n",
+                   in.c_str(), bed.id.c_str(), bed.size(), std::ceil(c.seconds),
+                   std::ceil(c.megabytes));
+      std::fflush(stderr);
+    }
+    ProgressLine progress(in + " (bed " + bed.id + ")");
     store::PoresRecord rec;
     pores::PoreNetwork net;
-    json j = analyse(bed, in, o, rec, net);
+    json j;
+    try {
+      j = analyse(bed, in, o, rec, net, progress);
+    } catch (const InputError& e) {
+      if (std::string(e.what()).find("'" + in + "'") != std::string::npos) throw;
+      throw named(e);
+    }
     if (a.has("--write")) store::write_pores_group(in, bed.id, rec);
     if (a.has("--out")) {
       probe.reset();

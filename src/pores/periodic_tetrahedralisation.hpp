@@ -16,6 +16,7 @@
 // it), and the network is accepted only when every facet of every kept cell finds its
 // neighbour among the kept cells; otherwise the margin grows and the build is redone.
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "bed/bed.hpp"
@@ -38,9 +39,14 @@ struct PeriodicTetrahedralisation {
   int hidden_spheres = 0;  // spheres that are no vertex (possible only with overlaps)
 };
 
-// Throws InputError for a bed with fewer than 4 spheres or non-positive box sides, and
-// RuntimeFailure when no margin up to the box size gives a closed network (a bed with very
-// large empty regions, or degenerate input).
-PeriodicTetrahedralisation tetrahedralise_periodic(const Bed& bed);
+// Told now and then what is being done and which fraction of it is done (0 to 1), for a
+// progress line on large beds; called from the computing thread, often (every 2^16 points or
+// cells): the callee decides how often to print.
+using Progress = std::function<void(const char* stage, double fraction)>;
+
+// Throws InputError for a bed with fewer than 4 spheres or non-positive box sides, and when no
+// margin up to twice the box gives a closed network: centres that leave empty regions about as
+// large as the box (a layer, a line, a cluster) are not a bed.
+PeriodicTetrahedralisation tetrahedralise_periodic(const Bed& bed, const Progress& progress = {});
 
 }  // namespace rodperc::pores

@@ -72,7 +72,11 @@ std::array<Label, 4> labels(RT::Cell_handle c) {
 double snap(double v) { return std::ldexp(std::nearbyint(std::ldexp(v, 40)), -40); }
 
 // One attempt with a given margin; false when the margin was too small.
-bool build(const Bed& bed, double margin, PeriodicTetrahedralisation& out, std::string& why) {
+bool build(const Bed& bed, double margin, PeriodicTetrahedralisation& out, std::string& why,
+           const Progress& progress) {
+  auto tell = [&](const char* stage, double f) {
+    if (progress) progress(stage, f);
+  };
   const double L[3] = {snap(bed.box.Lx_d_L), snap(bed.box.Ly_d_L), snap(bed.box.Lz_d_L)};
   const double lo[3] = {-margin, -margin, -L[2] - margin};
   const double hi[3] = {L[0] + margin, L[1] + margin, margin};
@@ -104,7 +108,15 @@ bool build(const Bed& bed, double margin, PeriodicTetrahedralisation& out, std::
         }
   }
   RT rt;
-  rt.insert(pts.begin(), pts.end());
+  // In chunks, so that a large bed can report progress: each chunk is spatially sorted and
+  // inserted as one range, as a single insert of all points would be.
+  constexpr std::size_t kChunk = std::size_t(1) << 16;
+  for (std::size_t b = 0; b < pts.size(); b += kChunk) {
+    const std::size_t e = std::min(pts.size(), b + kChunk);
+    rt.insert(pts.begin() + static_cast<std::ptrdiff_t>(b),
+              pts.begin() + static_cast<std::ptrdiff_t>(e));
+    tell("tetrahedralising", double(e) / double(pts.size()));
+  }
   if (rt.dimension() != 3) throw InputError("pores: the bed's centres do not span 3 dimensions");
 
   // Spheres that are no vertex of the original copy (hidden by overlapping neighbours).
@@ -122,7 +134,11 @@ bool build(const Bed& bed, double margin, PeriodicTetrahedralisation& out, std::
   std::map<Key, int> index_of;
   std::vector<RT::Cell_handle> handle;
   out.cells.clear();
+  const double cells_total = static_cast<double>(rt.number_of_finite_cells());
+  std::size_t cells_seen = 0;
   for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
+    if ((++cells_seen & 0xffff) == 0)
+      tell("collecting the periodic cells", double(cells_seen) / cells_total);
     const auto v = labels(c);
     const Normalised n = normalise(v);
     if (n.shift != Image{0, 0, 0}) continue;
@@ -151,6 +167,8 @@ bool build(const Bed& bed, double margin, PeriodicTetrahedralisation& out, std::
     handle.push_back(c);
   }
   for (std::size_t ci = 0; ci < out.cells.size(); ++ci) {
+    if (((ci + 1) & 0xffff) == 0)
+      tell("joining the periodic cells", double(ci + 1) / double(out.cells.size()));
     PeriodicCell& cell = out.cells[ci];
     for (int k = 0; k < 4; ++k) {
       const RT::Cell_handle nb = handle[ci]->neighbor(k);
@@ -188,7 +206,7 @@ bool build(const Bed& bed, double margin, PeriodicTetrahedralisation& out, std::
 
 }  // namespace
 
-PeriodicTetrahedralisation tetrahedralise_periodic(const Bed& bed) {
+PeriodicTetrahedralisation tetrahedralise_periodic(const Bed& bed, const Progress& progress) {
   const double L[3] = {bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L};
   for (double l : L)
     if (!(l > 0) || !std::isfinite(l))
@@ -203,9 +221,15 @@ PeriodicTetrahedralisation tetrahedralise_periodic(const Bed& bed) {
   PeriodicTetrahedralisation out;
   std::string why;
   for (double margin = 2.0 * d_max; margin <= 2.0 * l_max + 4.0 * d_max; margin *= 1.6)
-    if (build(bed, margin, out, why)) return out;
-  throw RuntimeFailure("pores: no closed periodic tetrahedralisation of bed " + bed.id +
-                       " with image margins up to twice the box (last try: " + why + ")");
+    if (build(bed, margin, out, why, progress)) return out;
+  // Every bed whose centres fill the box closes within a few diameters; one that does not
+  // close within twice the box leaves empty regions as large as the box.
+  throw InputError("pores: bed " + bed.id +
+                   " has no closed periodic tetrahedralisation with image margins up to twice "
+                   "the box (last try: " +
+                   why +
+                   "): its centres leave empty regions about as large as the box (a layer, a "
+                   "line, a cluster), which is not a bed");
 }
 
 }  // namespace rodperc::pores

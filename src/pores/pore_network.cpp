@@ -2,14 +2,90 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
+#include "core/error.hpp"
 #include "pores/pore_geometry.hpp"
 
 namespace rodperc::pores {
 
-PoreNetwork build_pore_network(const Bed& bed) {
-  const PeriodicTetrahedralisation tet = tetrahedralise_periodic(bed);
+namespace {
+// Calibration of estimate_pores_cost: rodperc pores (default walks, 21 R values x 2000
+// walkers) on jittered FCC beds of 2916, 32000, 108000 and 296352 spheres on the shared 2-core
+// development machine: 1.2, 5.7, 12.9 and 40.9 s; peak RSS 24, 97, 319 and 819 MB
+// (docs/PORES.md, "Time and memory").
+constexpr double kPoresSecondsPerSphere = 1.35e-4;
+constexpr double kPoresSecondsPerWalk = 2e-5;
+constexpr double kPoresBaseMB = 20;
+constexpr double kPoresMBPerSphere = 2.8e-3;
+}  // namespace
+
+void check_tetrahedralisable(const Bed& bed) {
+  const std::size_t n = bed.size();
+  if (n < 4)
+    throw InputError("pores: bed " + bed.id + " has " + std::to_string(n) +
+                     " spheres: a pore network needs at least 4");
+  const double l_max = std::max({bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L});
+  const double eps = 1e-6 * l_max;
+  using V = std::array<double, 3>;
+  auto at = [&](std::size_t i) { return V{bed.x[i], bed.y[i], bed.z[i]}; };
+  auto sub = [](const V& a, const V& b) { return V{a[0] - b[0], a[1] - b[1], a[2] - b[2]}; };
+  auto dot = [](const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto cross = [](const V& a, const V& b) {
+    return V{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  // The farthest centre from the first, the farthest from their line, the farthest from their
+  // plane: each spread below eps is a degenerate dimension.
+  const V p0 = at(0);
+  std::size_t i1 = 0;
+  double best = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (const double d2 = dot(sub(at(i), p0), sub(at(i), p0)); d2 > best) best = d2, i1 = i;
+  const V u = sub(at(i1), p0);
+  const double lu = std::sqrt(dot(u, u));
+  std::size_t i2 = 0;
+  best = 0;
+  if (lu > eps)
+    for (std::size_t i = 0; i < n; ++i) {
+      const V c = cross(sub(at(i), p0), u);
+      if (const double d = std::sqrt(dot(c, c)) / lu; d > best) best = d, i2 = i;
+    }
+  if (!(best > eps)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "(within %.3g d_L)", eps);
+    throw InputError("pores: bed " + bed.id + ": its " + std::to_string(n) +
+                     " sphere centres lie on one line " + buf +
+                     ": a pore network needs centres that span 3 dimensions");
+  }
+  const V nrm = cross(u, sub(at(i2), p0));
+  const double ln = std::sqrt(dot(nrm, nrm));
+  double thick = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    thick = std::max(thick, std::abs(dot(sub(at(i), p0), nrm)) / ln);
+  if (!(thick > eps)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "(within %.3g d_L)", eps);
+    throw InputError("pores: bed " + bed.id + ": its " + std::to_string(n) +
+                     " sphere centres lie in one plane " + buf +
+                     ": a pore network needs centres that span 3 dimensions");
+  }
+}
+
+PoresCost estimate_pores_cost(std::size_t spheres, double walks) {
+  // Linear in the spheres (the tetrahedralisation and its about 6.5 cells per sphere dominate),
+  // plus the walks, about 20 us per walker.
+  PoresCost c;
+  const double n = static_cast<double>(spheres);
+  c.seconds = kPoresSecondsPerSphere * n + kPoresSecondsPerWalk * walks;
+  c.megabytes = kPoresBaseMB + kPoresMBPerSphere * n;
+  return c;
+}
+
+PoreNetwork build_pore_network(const Bed& bed, const Progress& progress) {
+  check_tetrahedralisable(bed);
+  const PeriodicTetrahedralisation tet = tetrahedralise_periodic(bed, progress);
   PoreNetwork net;
   net.box = bed.box;
   net.hidden_spheres = tet.hidden_spheres;
@@ -34,6 +110,7 @@ PoreNetwork build_pore_network(const Bed& bed) {
   std::vector<Ball> tangent(n);
   std::vector<char> no_tangent(n, 0);
   for (std::size_t c = 0; c < n; ++c) {
+    if (progress && ((c + 1) & 0xffff) == 0) progress("pore sizes", double(c + 1) / double(n));
     const PeriodicCell& cell = tet.cells[c];
     Ball b[4];
     for (int k = 0; k < 4; ++k) b[k] = ball(cell.sphere[k], cell.image[k], {0, 0, 0});

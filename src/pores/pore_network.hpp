@@ -47,7 +47,22 @@ struct PoreNetwork {
   std::size_t pores() const { return pore_diameter_d_L.size(); }
 };
 
-// Throws what tetrahedralise_periodic throws.
-PoreNetwork build_pore_network(const Bed& bed);
+// Throws InputError (naming the bed id) for what no tetrahedralisation of a bed can come from:
+// fewer than 4 spheres, or centres that all lie on one line or one plane (within 1e-6 of the
+// largest box side): a layer is not a bed, and its periodic network would have cells as large as
+// the box. build_pore_network calls it first.
+void check_tetrahedralisable(const Bed& bed);
+
+// Throws what check_tetrahedralisable and tetrahedralise_periodic throw.
+PoreNetwork build_pore_network(const Bed& bed, const Progress& progress = {});
+
+// What `rodperc pores` will take for a bed of `spheres` spheres with `walks` walkers in all
+// (walkers per R times the R values): wall seconds on one core of the machine it was measured on
+// (docs/PORES.md, "Time and memory") and the peak resident memory in MB.
+struct PoresCost {
+  double seconds = 0;
+  double megabytes = 0;
+};
+PoresCost estimate_pores_cost(std::size_t spheres, double walks);
 
 }  // namespace rodperc::pores

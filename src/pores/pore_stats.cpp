@@ -35,7 +35,11 @@ SizeDistribution size_distribution(const std::vector<double>& sizes, double lo, 
     return d;
   }
   std::vector<double> s = sizes;
-  std::sort(s.begin(), s.end());
+  // NaN sizes (a throat between spheres that interpenetrate so far that no circle touches all
+  // three) go last: plain < on NaN is no ordering for std::sort. Quantiles that reach them, the
+  // mean and the max are NaN, printed as such.
+  std::sort(s.begin(), s.end(),
+            [](double a, double b) { return a < b || (!std::isnan(a) && std::isnan(b)); });
   double sum = 0;
   for (double x : s) {
     sum += x;
