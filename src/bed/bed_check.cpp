@@ -95,8 +95,7 @@ OverlapFinding find_overlaps(const Bed& bed, const BedCheck& check) {
             if (!(dj < di || (dj == di && j < i))) continue;
             double r2 = 0;
             for (int a = 0; a < 3; ++a) {
-              double dx = P[a][j] - P[a][i];
-              dx -= L[a] * std::round(dx / L[a]);  // minimum image: the closest copy
+              const double dx = PeriodicBox::min_image(P[a][j] - P[a][i], L[a]);
               r2 += dx * dx;
             }
             const double contact = 0.5 * (di + dj);

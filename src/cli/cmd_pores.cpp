@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "bed/bed_stats.hpp"
+#include "bed/bed_check.hpp"
 #include "cli/args.hpp"
 #include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
@@ -137,7 +137,19 @@ struct Options {
 
 json analyse(const Bed& bed, const std::string& input, const Options& o, store::PoresRecord& rec,
              pores::PoreNetwork& net, ProgressLine& progress) {
-  const BedStats st = compute_bed_stats(bed);
+  // The largest overlap and the overlapping pairs, as compute_bed_stats gives them, from the
+  // O(N) grid: the statistics' g(r) out to 4 d_L took 35 s of a 10^6-sphere bed.
+  struct {
+    double max_overlap;
+    long overlapping_pairs;
+  } st;
+  {
+    BedCheck any;
+    any.allow_overlap_d_L = 0;
+    const OverlapFinding f = find_overlaps(bed, any);
+    st.max_overlap = f.pairs_beyond > 0 ? f.overlap_d_L : 0.0;
+    st.overlapping_pairs = f.pairs_beyond;
+  }
   if (st.max_overlap > o.overlap_tol_d_L) {
     char buf[400];
     std::snprintf(buf, sizeof buf,
@@ -150,7 +162,9 @@ json analyse(const Bed& bed, const std::string& input, const Options& o, store::
   }
   net = pores::build_pore_network(bed, std::ref(progress));
   rec.network = &net;
+  progress("size distributions", 0);
   rec.summary = pores::summarise(net);
+  progress("bottleneck path", 0);
   rec.bottleneck = pores::bottleneck_threshold(net);
   rec.max_overlap_d_L = st.max_overlap;
   rec.overlap_tolerance_d_L = o.overlap_tol_d_L;

@@ -148,6 +148,7 @@ PoreNetwork build_pore_network(const Bed& bed, const Progress& progress) {
     }
   }
   for (std::size_t c = 0; c < n; ++c) {
+    if (progress && ((c + 1) & 0xffff) == 0) progress("throat sizes", double(c + 1) / double(n));
     const PeriodicCell& cell = tet.cells[c];
     for (int k = 0; k < 4; ++k) {
       const std::size_t o = static_cast<std::size_t>(cell.neighbour[k]);
