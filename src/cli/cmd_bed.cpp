@@ -12,6 +12,7 @@
 #include "bed/bed_stats.hpp"
 #include "bed/bed_text_io.hpp"
 #include "cli/args.hpp"
+#include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "store/bed_file.hpp"
@@ -22,8 +23,8 @@ namespace rodperc::cli {
 
 namespace {
 
-Bed read_any_bed(const std::string& path, const std::string& bed_id) {
-  return store::load_bed_file(path, bed_id);
+Bed read_any_bed(const std::string& path, const std::string& bed_id, const BedCheck& check) {
+  return store::load_bed_file(path, bed_id, check);
 }
 
 // The output's rules checked before the work (a build takes minutes): the probe's temporary
@@ -61,7 +62,8 @@ int cmd_bed(const std::vector<std::string>& argv) {
       .flag("--boundary-only", "scale the box only, not the positions (default: affine)")
       .option("--import", "FILE", "a text bed or an HDF5 bed/store to convert into a bed file")
       .option("--export", "FILE", "a bed file or store whose bed to write out")
-      .option("--bed-id", "ID", "which bed of a store holding several (for --import/--export)")
+      .option("--bed-id", "ID", "which bed of a store holding several (for --import/--export)");
+  add_allow_overlap_option(a)
       .option("--format", "text|h5", "format written by --export", "text")
       .option("--out", "FILE", "the file to write (--export --format text: - for stdout)")
       .flag("--force", "replace an existing --out file (never a campaign store)")
@@ -75,6 +77,9 @@ int cmd_bed(const std::vector<std::string>& argv) {
       if (a.has(o)) a.fail(std::string(o) + " applies to --seed only");
   }
   if (!a.has("--export") && a.has("--format")) a.fail("--format applies to --export only");
+  if (a.has("--seed") && a.has("--allow-overlap"))
+    a.fail("--allow-overlap applies to --import and --export only");
+  const BedCheck check = bed_check_option(a);
   const std::string out = a.str("--out");
   const bool quiet = a.has("--quiet");
   const Material mat;
@@ -99,7 +104,7 @@ int cmd_bed(const std::vector<std::string>& argv) {
   }
   if (a.has("--import")) {
     check_output_early(req, true);
-    const Bed bed = read_any_bed(a.str("--import"), a.str("--bed-id", ""));
+    const Bed bed = read_any_bed(a.str("--import"), a.str("--bed-id", ""), check);
     store::write_bed_h5(bed, req);
     if (!quiet) report(bed, out);
     return 0;
@@ -108,13 +113,13 @@ int cmd_bed(const std::vector<std::string>& argv) {
   if (fmt != "text" && fmt != "h5") a.fail("--format must be text or h5, got '" + fmt + "'");
   if (out == "-") {
     if (fmt != "text") a.fail("--out - (stdout) is for --format text only");
-    const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
+    const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""), check);
     std::cout << bed_text(bed);
     std::cout.flush();
     return 0;
   }
   check_output_early(req, fmt != "text");
-  const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""));
+  const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""), check);
   if (fmt == "text")
     write_bed_text(bed, req);
   else

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bed/bed_check.hpp"
 #include "bed/bed_stats.hpp"
 #include "bed/bed_text_io.hpp"
 #include "core/error.hpp"
@@ -40,10 +41,17 @@ OpenBeds open_beds(const std::string& path, const std::string& bed_id) {
   Hid fapl = h5::file_access(false, MPI_COMM_SELF, path);
   o.file = Hid(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl));
   if (!o.file.valid()) h5::fail("opening", path);
-  const std::string fmt =
-      h5::has_attr(o.file, "format") ? h5::attr_string(o.file, "format", path) : "";
+  // Any other HDF5 file, whatever its `format` attribute holds (a number, an array, text in
+  // a type HDF5 cannot convert), is simply not a bed.
+  std::string fmt;
+  try {
+    if (h5::has_attr(o.file, "format")) fmt = h5::attr_string(o.file, "format", path);
+  } catch (const std::exception&) {
+    fmt = "(not a string)";
+  }
   if (fmt != kBedFormat && fmt != kStoreFormat)
-    throw InputError("'" + path + "' is neither a rodperc bed file nor a rodperc store");
+    throw InputError("'" + path + "' is not a rodperc bed or store" +
+                     (fmt.empty() ? "" : " (its format attribute is '" + fmt + "')"));
   // The /beds part is unchanged since format 2 (3 added /trace to stores): beds of version 2
   // files still load.
   constexpr std::int64_t kOldestBedVersion = 2;
@@ -128,7 +136,7 @@ BedStats read_bed_stats_h5(const std::string& path, const std::string& bed_id) {
   return s;
 }
 
-Bed load_bed_file(const std::string& path, const std::string& bed_id) {
+Bed load_bed_file(const std::string& path, const std::string& bed_id, const BedCheck& check) {
   {
     // Missing or a directory: bad input (exit 2); there but unreadable: a failure (exit 1).
     std::error_code ec;
@@ -138,10 +146,15 @@ Bed load_bed_file(const std::string& path, const std::string& bed_id) {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw RuntimeFailure("cannot read bed '" + path + "': " + std::strerror(errno));
   }
-  if (h5::is_hdf5_file(path)) return read_bed_h5(path, bed_id);
+  if (h5::is_hdf5_file(path)) {
+    // A bed file is as foreign as a text bed: any tool can write one.
+    Bed bed = read_bed_h5(path, bed_id);
+    check_bed(bed, BedSource{path, {}}, check);
+    return bed;
+  }
   if (!bed_id.empty())
     throw InputError("--bed-id applies to HDF5 files; '" + path + "' is a text bed");
-  return read_bed_text(path);
+  return read_bed_text(path, check);
 }
 
 }  // namespace rodperc::store
