@@ -446,6 +446,59 @@ TEST(IndexBuild, PoolsSeedsAndRecoversTheCriticalLength) {
   EXPECT_TRUE(listed);
 }
 
+TEST(IndexBuild, ErrorsIncludeTheBedToBedVariance) {
+  // Four beds whose rods fall at 0.17, 0.19, 0.21 and 0.23 V (and trap with lambda 3 to 6):
+  // within a bed 300 rods pin v_p to 3e-4 V, but the pooled v_p is uncertain by the spread of
+  // the beds, sd / sqrt(4) = 0.0129 V, which the delete-one-bed jackknife of an equal-weight
+  // mean gives exactly. A second group of four identical beds keeps its within-bed error, and a
+  // group of one bed says so.
+  std::mt19937_64 rng(11);
+  std::vector<TaskResult> tasks;
+  const double vs[] = {0.17, 0.19, 0.21, 0.23}, lams[] = {3, 4, 5, 6};
+  for (int b = 0; b < 4; ++b) {
+    Synth s;
+    s.v = vs[b];
+    s.v_spread = 0.005;
+    s.noise = 0.002;
+    s.lambda = lams[b] * 4;  // long: most rods percolate through the fitted range
+    tasks.push_back(synthetic_task(7, 1.0, static_cast<std::uint64_t>(b + 1), 300, 60, s, rng));
+    Synth same = s;
+    same.v = 0.2;
+    same.lambda = 16;
+    tasks.push_back(synthetic_task(7, 0.71, static_cast<std::uint64_t>(b + 1), 300, 60, same, rng));
+  }
+  tasks.push_back(synthetic_task(7, 0.86, 9, 300, 60, Synth{}, rng));
+  const StoreIndex idx = build_index(tasks);
+  const Table* g = idx.find("groups");
+  ASSERT_TRUE(g);
+  bool seen_spread = false, seen_same = false, seen_one = false;
+  for (std::size_t i = 0; i < g->rows; ++i) {
+    const double L = g->find("Lstar")->f[i];
+    const double err = g->find("vp_err_V")->f[i], within = g->find("vp_err_V_within_bed")->f[i];
+    const std::string how = g->find("errors")->s[i];
+    if (std::fabs(L - 1.0) < 1e-9) {
+      seen_spread = true;
+      double m = 0, ss = 0;
+      for (double v : vs) m += v / 4;
+      for (double v : vs) ss += (v - m) * (v - m);
+      const double want = std::sqrt(ss / 3) / 2;
+      EXPECT_NEAR(err, want, 0.15 * want) << how;
+      EXPECT_LT(within, 0.1 * want);
+      EXPECT_NE(how.find("jackknife over 4 beds"), std::string::npos) << how;
+      EXPECT_GT(g->find("lambda_err_d_L")->f[i], g->find("lambda_err_d_L_within_bed")->f[i]);
+    } else if (std::fabs(L - 0.71) < 1e-9) {
+      seen_same = true;
+      EXPECT_LT(err, 3 * within) << how;
+      EXPECT_GE(err, within);
+    } else {
+      seen_one = true;
+      EXPECT_EQ(how, "within-bed only (one bed)");
+      EXPECT_EQ(err, within);
+    }
+  }
+  EXPECT_TRUE(seen_spread && seen_same && seen_one);
+}
+
 TEST(IndexBuild, GroupsByFrictionAndNeverPoolsTwoMu) {
   // The campaign twice: as it is (mu = 0) and the same results labelled mu = 0.3. Each mu gets
   // its own rows, in mu order, the mu = 0 rows being exactly those of the frictionless index,

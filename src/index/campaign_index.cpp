@@ -65,6 +65,10 @@ void append_groups(Table& t, const std::vector<Group>& groups, bool per_task, bo
     const std::size_t row = t.rows;
     t.resize(row + 1);
     fill_group_row(t, row, g, per_task, curves, p, key, unfitted);
+    if (per_task)
+      t.set_str("errors", row, "within-bed only (one bed)");
+    else
+      apply_bed_errors(t, row, g, p);
   }
 }
 

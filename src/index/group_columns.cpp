@@ -19,6 +19,9 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
   t.add("n_values", K::Str, "", "the n of the pooled tasks, ';'-separated");
   if (per_task) t.add("seed", K::I64, "1", "seed of the rods' initial conditions");
   t.add("tasks", K::I64, "1", "tasks pooled");
+  t.add("errors", K::Str, "",
+        "what the *_err columns hold: within-bed only (one bed), or the larger of the within-bed "
+        "error and the delete-one-bed jackknife over the beds (docs/index.md)");
   t.add("seeds", K::I64, "1", "distinct seeds pooled");
   t.add("task_rows", K::Str, "", "rows of /tasks pooled, ';'-separated");
   t.add("t_end_T", K::F64, "T", "shortest run of the pooled tasks");
@@ -179,6 +182,24 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
           "speed of the aligned mean, -d(dz)/d(dt) smoothed over smooth_T (NaN: too few points)",
           w3, "stop");
   }
+  if (!per_task)
+    for (const auto& [value, err] : error_columns(t))
+      t.add(err + "_within_bed", K::F64, t.find(err)->units,
+            "within-bed error of " + value + " (the " + err + " of one bed's statistics)");
+}
+
+std::vector<std::pair<std::string, std::string>> error_columns(const Table& t) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const Column& c : t.columns) {
+    const std::size_t at = c.name.find("_err");
+    if (c.kind != K::F64 || c.width != 1 || at == std::string::npos ||
+        c.name.find("_within_bed") != std::string::npos)
+      continue;
+    const std::string value = c.name.substr(0, at) + c.name.substr(at + 4);
+    const Column* v = t.find(value);
+    if (v && v->kind == K::F64 && v->width == 1) out.emplace_back(value, c.name);
+  }
+  return out;
 }
 
 }  // namespace rodperc::index::detail

@@ -341,4 +341,51 @@ void fill_group_row(Table& t, std::size_t row, const Group& g, bool per_task, bo
   if (curves) fill_curves(t, row, tr, zc, sc);
 }
 
+void apply_bed_errors(Table& t, std::size_t row, const Group& g, const IndexParams& p) {
+  std::set<long long> beds;
+  for (const Item* it : g.tasks) beds.insert(static_cast<long long>(it->result->input.seed));
+  const auto pairs = error_columns(t);
+  for (const auto& [value, err] : pairs) t.set(err + "_within_bed", row, t.find(err)->f[row]);
+  if (beds.size() < 2) {
+    t.set_str("errors", row, "within-bed only (one bed)");
+    return;
+  }
+  // The group's quantities again without each bed in turn (no curves, no unfitted list).
+  Table scratch;
+  add_group_columns(scratch, false, false, p);
+  scratch.resize(beds.size());
+  std::vector<Unfitted> ignored;
+  std::size_t b = 0;
+  for (long long bed : beds) {
+    Group without = g;
+    without.tasks.clear();
+    for (const Item* it : g.tasks)
+      if (static_cast<long long>(it->result->input.seed) != bed) without.tasks.push_back(it);
+    fill_group_row(scratch, b++, without, false, false, p, "", ignored);
+  }
+  const double B = static_cast<double>(beds.size());
+  int widened = 0;
+  for (const auto& [value, err] : pairs) {
+    const std::vector<double>& loo = scratch.find(value)->f;
+    double mean = 0;
+    bool all = true;
+    for (double x : loo) {
+      all = all && std::isfinite(x);
+      mean += x / B;
+    }
+    // A bed without which the quantity cannot be computed leaves only the within-bed error.
+    if (!all || !std::isfinite(t.find(value)->f[row])) continue;
+    double ss = 0;
+    for (double x : loo) ss += (x - mean) * (x - mean);
+    const double jack = std::sqrt((B - 1) / B * ss);
+    const double within = t.find(err)->f[row];
+    if (std::isfinite(within) && jack > within) ++widened;
+    t.set(err, row, std::isfinite(within) ? std::fmax(within, jack) : within);
+  }
+  t.set_str("errors", row,
+            "max(within-bed, jackknife over " + std::to_string(beds.size()) + " beds); " +
+                std::to_string(widened) + " of " + std::to_string(pairs.size()) +
+                " errors widened by the beds");
+}
+
 }  // namespace rodperc::index::detail

@@ -6,6 +6,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "index/campaign_index.hpp"
@@ -40,6 +41,15 @@ std::string key_of(const Group& g, bool with_n);
 
 // Columns shared by the tasks, groups_n and groups tables (group_columns.cpp).
 void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& p);
+
+// The (value, error) column pairs of a group table: every scalar "<q>_err<units>" column whose
+// value "<q><units>" exists (vp_err_ols_V has none: it is not an error of a stated value).
+std::vector<std::pair<std::string, std::string>> error_columns(const Table& t);
+
+// Errors across beds: when the group pools two or more bed seeds, each error column becomes
+// max(within-bed error, delete-one-bed jackknife error) and the within-bed one moves to
+// "<err>_within_bed"; the "errors" column says which (group_rows.cpp).
+void apply_bed_errors(Table& t, std::size_t row, const Group& g, const IndexParams& p);
 
 // One row of a group table; the quantities that could not be computed go to `unfitted`
 // (group_rows.cpp).
