@@ -1,0 +1,75 @@
+#!/usr/bin/python3
+"""The trapping sensitivity table (scripts/sensitivity_trapping.sh): one row per variant of
+sweeps/sensitivity_trapping/, from the index CSV that `rodperc index --csv` wrote into
+DIR/<variant>/index/.
+
+    /usr/bin/python3 analysis/trapping_sensitivity_report.py out/sensitivity_trapping > table.md
+
+Columns: L*_c and c of the index's fit (censored lambda, every trapping and undecided point,
+weighted) with chi2/dof; the same the paper's way (its estimator on its grid, unweighted); the
+free exponent nu; lambda (censored) and lambda_paper at L* = 0.54, 0.71 and 1. A variant whose
+grid has too few points says so in its row. Every number comes from those files.
+"""
+import csv
+import math
+import os
+import sys
+
+ORDER = ["default", "t200", "t400", "mass_spheres", "drop0", "drop5", "trap_half", "trap_double", "dt_half",
+         "n5000", "bed_boundary_only"]
+
+
+def rows(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def num(r, k):
+    try:
+        return float(r[k])
+    except (KeyError, TypeError, ValueError):
+        return math.nan
+
+
+def pm(x, e, d=3):
+    if not math.isfinite(x):
+        return "-"
+    return ("%." + str(d) + "f") % x + (("+-%." + str(d) + "f") % e if math.isfinite(e) else "")
+
+
+def at(G, L, col, err):
+    for g in G:
+        if abs(num(g, "R") - 7) < 1e-9 and abs(num(g, "Lstar") - L) < 6e-3:
+            return pm(num(g, col), num(g, err), 1)
+    return "-"
+
+
+def main():
+    base = sys.argv[1]
+    print("| variant | L*_c | c | chi2/dof | L*_c (paper's way) | c (paper's way) | nu | "
+          "lambda 0.54 / 0.71 / 1 [d_L] | lambda_paper 0.54 / 0.71 / 1 [d_L] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    names = [n for n in ORDER if os.path.isdir(os.path.join(base, n))]
+    names += sorted(n for n in os.listdir(base) if os.path.isdir(os.path.join(base, n)) and n not in ORDER)
+    for n in names:
+        ix = os.path.join(base, n, "index")
+        G, C = rows(os.path.join(ix, "groups.csv")), rows(os.path.join(ix, "critical.csv"))
+        c = next((r for r in C if abs(num(r, "R") - 7) < 1e-9), {})
+        if not G:
+            print("| %s | (not run) |||||||| " % n)
+            continue
+        lam = " / ".join(at(G, L, "lambda_d_L", "lambda_err_d_L") for L in (0.54, 0.71, 1.0))
+        lamp = " / ".join(at(G, L, "lambda_paper_d_L", "lambda_paper_err_d_L") for L in (0.54, 0.71, 1.0))
+        lc = pm(num(c, "Lstar_c"), num(c, "Lstar_c_err")) if c else "-"
+        if c and not math.isfinite(num(c, "Lstar_c")):
+            lc = "- (%s)" % c.get("reason", "")
+        print("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            n, lc, pm(num(c, "c"), num(c, "c_err"), 2), pm(num(c, "chi2_dof"), math.nan, 1),
+            pm(num(c, "Lstar_c_paper"), num(c, "Lstar_c_paper_err")), pm(num(c, "c_paper"), num(c, "c_paper_err"), 2),
+            pm(num(c, "nu"), num(c, "nu_err"), 2), lam, lamp))
+
+
+if __name__ == "__main__":
+    main()

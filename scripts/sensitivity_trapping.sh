@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The trapping sensitivity study of docs/VALIDATION.md (not part of CI; about 0.5 core-hours,
+# an upper bound, for 30 tasks of 500 rods and two of 5000): lambda(L*), L*_c and c at R = 7 on
+# bed 1 under each variant of sweeps/sensitivity_trapping/ (run length, mass and inertia model,
+# drop height, trap threshold, time step, 5000 rods, a bed variant), each indexed, then the
+# table of analysis/trapping_sensitivity_report.py. Stores and CSV tables in
+# out/sensitivity_trapping; a finished store is reused, an unfinished one resumed (with the
+# binary that started it: a resume refuses a store of another rodperc version).
+#   scripts/sensitivity_trapping.sh [--table-only]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/study_env.sh
+OUT_ALL=out/sensitivity_trapping
+mkdir -p "$OUT_ALL"
+if [ "${1:-}" != "--table-only" ]; then
+  for sw in sweeps/sensitivity_trapping/*.json; do
+    name=$(basename "$sw" .json)
+    run_study "$OUT_ALL/$name" "$sw"
+  done
+fi
+/usr/bin/python3 analysis/trapping_sensitivity_report.py "$OUT_ALL" > "$OUT_ALL/table.md"
+echo "sensitivity_trapping: stores, tables and $OUT_ALL/table.md (${SECONDS} s)"
