@@ -10,33 +10,19 @@ weighted) with chi2/dof; the same the paper's way (its estimator on its grid, un
 free exponent nu; lambda (censored) and lambda_paper at L* = 0.54, 0.71 and 1. A variant whose
 grid has too few points says so in its row. Every number comes from those files.
 """
-import csv
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from validation_report import num, pm, read_csv  # noqa: E402
 
 ORDER = ["default", "t200", "t400", "mass_spheres", "drop0", "drop5", "trap_half", "trap_double", "dt_half",
          "n5000", "bed_boundary_only"]
 
 
 def rows(path):
-    if not os.path.exists(path):
-        return []
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
-
-
-def num(r, k):
-    try:
-        return float(r[k])
-    except (KeyError, TypeError, ValueError):
-        return math.nan
-
-
-def pm(x, e, d=3):
-    if not math.isfinite(x):
-        return "-"
-    return ("%." + str(d) + "f") % x + (("+-%." + str(d) + "f") % e if math.isfinite(e) else "")
+    return read_csv(path) if os.path.exists(path) else []
 
 
 def at(G, L, col, err):

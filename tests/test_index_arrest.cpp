@@ -97,6 +97,19 @@ TaskResult as_detected(TaskResult r) {
   }
   return r;
 }
+// Two tasks of 150 rods that approach at v = 0.2 V and decelerate over t_d = 4 T with k = 1
+// before they stop 6 d_L + Exp(3) deep.
+std::vector<TaskResult> decelerating_tasks() {
+  Stops p;
+  p.t_d = 4;
+  p.k = 1;
+  p.D0 = 6;
+  p.lambda = 3;
+  p.v_spread = 0.0;
+  std::vector<TaskResult> tasks;
+  for (std::uint64_t seed : {1, 2}) tasks.push_back(stopping_rods(150, 120, p, seed));
+  return tasks;
+}
 }  // namespace
 
 TEST(IndexArrest, VpIsRecoveredWithCagedRodsAndRockingTails) {
@@ -146,14 +159,7 @@ TEST(IndexArrest, StoppingDistanceFromTheAlignedSpeed) {
   // Approach at v = 0.2 V, deceleration over t_d = 4 T with k = 1 (speed falls linearly in
   // time): the departure from the linear approach is at s = v t_d / 2 = 0.4 d_L, and the speed
   // is below 85% of v from h = 0.4 x 0.85^2 = 0.289 d_L down.
-  Stops p;
-  p.t_d = 4;
-  p.k = 1;
-  p.D0 = 6;
-  p.lambda = 3;
-  p.v_spread = 0.0;
-  std::vector<TaskResult> tasks;
-  for (std::uint64_t seed : {1, 2}) tasks.push_back(stopping_rods(150, 120, p, seed));
+  std::vector<TaskResult> tasks = decelerating_tasks();
   const std::vector<const TaskResult*> ptr = {&tasks[0], &tasks[1]};
   StoppingSpeedCurve curve;
   const StoppingSpeedFit f = stopping_distance_speed(ptr, {}, &curve);
@@ -183,14 +189,7 @@ TEST(IndexArrest, AStoppingDistanceThatASpeedDipAboveCannotFool) {
   // speed 7 to 8 T before its arrest, 1.0-1.1 d_L above it: the mean speed dips below the
   // threshold there. Read from the approach range down (the earlier definition) s_d lands on the
   // dip; read from the arrest up, on the deceleration.
-  Stops p;
-  p.t_d = 4;
-  p.k = 1;
-  p.D0 = 6;
-  p.lambda = 3;
-  p.v_spread = 0.0;
-  std::vector<TaskResult> tasks;
-  for (std::uint64_t seed : {1, 2}) tasks.push_back(stopping_rods(150, 120, p, seed));
+  std::vector<TaskResult> tasks = decelerating_tasks();
   for (TaskResult& r : tasks) {
     const int ns = r.n_samples;
     for (std::size_t i = 0; i < r.rods.size(); ++i) {
@@ -199,7 +198,7 @@ TEST(IndexArrest, AStoppingDistanceThatASpeedDipAboveCannotFool) {
       const double t_a = r.rods[i].arrest_time_T, te = r.rods[i].entry_time_T;
       // Before the pause the rod is lower by the distance the pause does not descend (the
       // arrest point stays where it is).
-      const double lift = 0.7 * p.v * 1.0;
+      const double lift = 0.7 * 0.2 * 1.0;
       for (int j = 0; j < ns; ++j) {
         const double t = j * 0.1, dt = t - t_a;
         if (t < te + 0.5 || dt > -7) continue;

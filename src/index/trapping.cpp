@@ -319,6 +319,25 @@ TrapLengthFit fit_trap_length(const std::vector<double>& trap_depths,
   return out;
 }
 
+namespace {
+
+// The (L*, lambda, sigma) points a critical-length fit uses: finite, lambda > 0, and (weighted)
+// a finite positive error; unweighted fits give every point sigma = 1.
+void critical_points(const std::vector<double>& Ls, const std::vector<double>& lams,
+                     const std::vector<double>& errs, bool unweighted, std::vector<double>& L,
+                     std::vector<double>& y, std::vector<double>& s) {
+  for (std::size_t i = 0; i < Ls.size() && i < lams.size() && i < errs.size(); ++i) {
+    if (std::isfinite(Ls[i]) && std::isfinite(lams[i]) && lams[i] > 0 &&
+        (unweighted || (std::isfinite(errs[i]) && errs[i] > 0))) {
+      L.push_back(Ls[i]);
+      y.push_back(lams[i]);
+      s.push_back(unweighted ? 1.0 : errs[i]);
+    }
+  }
+}
+
+}  // namespace
+
 CriticalLengthFit fit_critical_length(const std::vector<double>& Ls,
                                       const std::vector<double>& lams,
                                       const std::vector<double>& errs,
@@ -326,14 +345,7 @@ CriticalLengthFit fit_critical_length(const std::vector<double>& Ls,
   CriticalLengthFit out;
   out.Lstar_c = out.Lstar_c_err = out.c = out.c_err = out.correlation = kNaN;
   std::vector<double> L, y, s;
-  for (std::size_t i = 0; i < Ls.size() && i < lams.size() && i < errs.size(); ++i) {
-    if (std::isfinite(Ls[i]) && std::isfinite(lams[i]) && lams[i] > 0 &&
-        (prm.unweighted || (std::isfinite(errs[i]) && errs[i] > 0))) {
-      L.push_back(Ls[i]);
-      y.push_back(lams[i]);
-      s.push_back(prm.unweighted ? 1.0 : errs[i]);
-    }
-  }
+  critical_points(Ls, lams, errs, prm.unweighted, L, y, s);
   out.points = static_cast<int>(L.size());
   const int need = std::max(2, prm.min_points);
   if (out.points < need) {
@@ -422,13 +434,7 @@ CriticalPowerFit fit_critical_power(const std::vector<double>& Ls, const std::ve
     return out;
   }
   std::vector<double> L, y, s;
-  for (std::size_t i = 0; i < Ls.size() && i < lams.size() && i < errs.size(); ++i)
-    if (std::isfinite(Ls[i]) && std::isfinite(lams[i]) && lams[i] > 0 && std::isfinite(errs[i]) &&
-        errs[i] > 0) {
-      L.push_back(Ls[i]);
-      y.push_back(lams[i]);
-      s.push_back(errs[i]);
-    }
+  critical_points(Ls, lams, errs, false, L, y, s);
   const double Lmin = *std::min_element(L.begin(), L.end());
   const std::size_t n = L.size();
   // Parameters (c, L*_c, nu).
