@@ -224,6 +224,79 @@ def validation_section(vdir, figdir_rel):
     return out, bed, figs
 
 
+def pores_of(store, rodperc):
+    """{bed_id: narrowest throat [d_L]} from `rodperc pores STORE --json` (nothing without a binary)."""
+    if not rodperc:
+        return {}
+    r = subprocess.run([rodperc, "pores", store, "--json", "--walkers", "10"], capture_output=True, text=True)
+    if r.returncode != 0:
+        return {}
+    import json
+    return {b["bed_id"]: float(b["narrowest_throat_d_L"]) for b in json.loads(r.stdout)}
+
+
+def five_beds_section(vdir, rodperc):
+    """Per bed: its sphere threshold against its narrowest throat; at R = 7 and 8 the estimators of lambda side by
+    side, L*_c and c three ways, and s_d at every trapping length, every error including the beds' variance."""
+    ix = os.path.join(vdir, "index")
+    G, T, C = (read_csv(os.path.join(ix, n + ".csv")) for n in ("groups", "tasks", "critical"))
+    store = os.path.join(vdir, "campaign.h5")
+    with h5py.File(store, "r") as f:
+        t = f["tasks"]
+        seed_bed = {int(s): rodperc_h5._text(b) for s, b in zip(t["seed"][()], t["bed_id"][()])}
+        phis = {rodperc_h5._text(b): float(f["beds"][rodperc_h5._text(b)]["phi"][()]) for b in f["beds/ids"][()]}
+    throats = pores_of(store, rodperc)
+    out = ["Beds (the paper's protocol, 3000 spheres): each bed's sphere threshold, where trapping stops on the "
+           "campaign's R grid (the largest R at which a sphere arrested, and the next R of the grid, at which none "
+           "did), against the size ratio d_L / d_throat of its narrowest throat (`rodperc pores`): a sphere of "
+           "larger R fits through every throat of the bed.", "",
+           "| bed seed | bed | phi | spheres arrest up to R | none arrest from R | d_L / narrowest throat |",
+           "|---|---|---|---|---|---|"]
+    for seed in sorted(seed_bed):
+        sph = sorted((num(r, "R"), int(num(r, "arrested"))) for r in T
+                     if int(num(r, "seed")) == seed and int(num(r, "n")) == 1 and same(num(r, "A"), 1))
+        last_trap = max([R for R, a in sph if a > 0], default=math.nan)
+        first_free = min([R for R, a in sph if a == 0 and (not math.isfinite(last_trap) or R > last_trap)],
+                         default=math.nan)
+        b = seed_bed[seed]
+        thr = throats.get(b, math.nan)
+        out.append("| %d | %s | %.4f | %s | %s | %s |" % (seed, b, phis.get(b, math.nan), pm(last_trap, math.nan, 2),
+                                                          pm(first_free, math.nan, 2), pm(1 / thr, math.nan, 3)))
+    out += ["", "Penetration length at R = 7 and 8, three estimators: the index's (censored least squares), the "
+            "maximum-likelihood check, and the paper's own (N_trap/N over all rods, unweighted; docs/index.md); the "
+            "paper's law lambda = 1.1/(L* - 0.52) at R = 7 beside them. Errors include the bed-to-bed variance "
+            "(`errors` column: the larger of within-bed and the delete-one-bed jackknife).", "",
+            "| R | L* | rods | arrested | regime (ours / paper's rule) | lambda | lambda_ml | lambda_paper | "
+            "paper's law (R = 7) | s_d (last crossing) | s_d first crossing | s_d model |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted((r for r in G if int(num(r, "n")) != 1 and (same(num(r, "R"), 7) or same(num(r, "R"), 8))),
+                    key=lambda r: (num(r, "R"), num(r, "Lstar"))):
+        L = num(r, "Lstar")
+        law = 1.1 / (L - 0.52) if same(num(r, "R"), 7) and L > 0.52 else math.nan
+        out.append("| %g | %.3g | %d | %d | %s / %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            num(r, "R"), L, num(r, "rods"), num(r, "arrested"), r["regime"],
+            "passing" if int(num(r, "passing_paper")) == 1 else "trapping",
+            pm(num(r, "lambda_d_L"), num(r, "lambda_err_d_L"), 2),
+            pm(num(r, "lambda_ml_d_L"), num(r, "lambda_ml_err_d_L"), 2),
+            pm(num(r, "lambda_paper_d_L"), num(r, "lambda_paper_err_d_L"), 2), pm(law, math.nan, 2),
+            pm(num(r, "s_d_d_L"), num(r, "s_d_err_d_L"), 2), pm(num(r, "s_d_first_d_L"), num(r, "s_d_first_err_d_L"), 2),
+            pm(num(r, "s_d_model_d_L"), num(r, "s_d_model_err_d_L"), 2)))
+    out += ["", "L*_c and c three ways (paper at R = 7: L*_c ~ 0.52, c ~ 1.1): the index's fit over every trapping and "
+            "undecided length, the paper's way (its estimator on its grid 0.54-1, unweighted), and with a free "
+            "exponent nu (the paper's law: nu = 1).", "",
+            "| R | points | L*_c | c | chi2/dof | L*_c (paper's way) | c (paper's way) | nu | L*_c (free nu) | "
+            "chi2/dof (free nu) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for c in C:
+        if num(c, "R") < 6.5:
+            continue
+        out.append("| %g | %d | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            num(c, "R"), num(c, "points"), pm(num(c, "Lstar_c"), num(c, "Lstar_c_err")), pm(num(c, "c"), num(c, "c_err"), 2),
+            pm(num(c, "chi2_dof"), math.nan, 1), pm(num(c, "Lstar_c_paper"), num(c, "Lstar_c_paper_err")),
+            pm(num(c, "c_paper"), num(c, "c_paper_err"), 2), pm(num(c, "nu"), num(c, "nu_err"), 2),
+            pm(num(c, "Lstar_c_nu"), num(c, "Lstar_c_nu_err")), pm(num(c, "nu_chi2_dof"), math.nan, 1)))
+    return out
+
+
 VARIANTS = [  # (label, predicate on the task's inputs)
     ("baseline: cylinder mass and inertia, dt = t_c/50, unclipped, drop gap 1 d_L", {}),
     ("mass and inertia of the sum of spheres (MercuryDPM's clump tool)", {"mass_sum_of_spheres": 1, "inertia_sum_of_spheres": 1}),
@@ -310,20 +383,33 @@ def main():
     ap.add_argument("--sensitivity")
     ap.add_argument("--figures", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--trapping-sensitivity", help="out/sensitivity_trapping (its table.md)")
+    ap.add_argument("--rodperc", help="the binary, for each bed's narrowest throat (rodperc pores)")
     a = ap.parse_args()
     val, bed, figs = validation_section(a.validation, a.figures)
     sens = sensitivity_section(a.sensitivity)
+    beds = five_beds_section(a.validation, a.rodperc)
+    tsens = ["(not run: scripts/sensitivity_trapping.sh)"]
+    if a.trapping_sensitivity and os.path.exists(os.path.join(a.trapping_sensitivity, "table.md")):
+        with open(os.path.join(a.trapping_sensitivity, "table.md")) as fh:
+            tsens = fh.read().strip().splitlines()
     with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "validation_notes.md")) as fh:
         notes = fh.read()
     rel = os.path.relpath(a.figures, os.path.dirname(os.path.abspath(a.out)))
     lines = ["# Validation against the paper", "",
              "Generated by `scripts/validation.sh` (`analysis/validation_report.py`) at commit %s; validation tasks "
-             "computed by rodperc %s (see Provenance below). Campaign: `sweeps/validation.json` (1000 rods per task, 100 T, one bed of the "
-             "paper's protocol, seed 1); definitions: docs/physics.md and docs/index.md. Errors are one standard "
-             "error (jackknife over rods for v_p and s_d; the fit covariance for lambda, L*_c and c); they do not "
-             "include bed-to-bed variation (one bed)." % (git_head(), bed["code_version"]), "",
+             "computed by rodperc %s (see Provenance below). Campaign: `sweeps/validation.json` (500 rods per task and bed, "
+             "100 T, five beds of the paper's protocol, seeds 1-5, pooled per (R, L*)); definitions: docs/physics.md "
+             "and docs/index.md. Errors are one standard error: the within-bed error (jackknife over rods for v_p and "
+             "s_d; the fit covariance for lambda, L*_c and c) or the delete-one-bed jackknife over the five beds, "
+             "whichever is larger (docs/index.md, Errors at a glance); the bed row below is bed 1." % (
+                 git_head(), bed["code_version"]), "",
              "## The paper's targets", ""] + val + ["", "## Figures", ""]
     lines += ["![%s](%s/%s)" % (f[:-4], rel, f) for f in figs]
+    lines += ["", "## Five beds: trapping, its estimators and the sphere threshold", ""] + beds
+    lines += ["", "## What moves L*_c and c: trapping sensitivity at R = 7", "",
+              "`scripts/sensitivity_trapping.sh`: bed 1, 500 rods per task, 100 T unless the variant says otherwise "
+              "(`sweeps/sensitivity_trapping/`); within-bed errors (one bed).", ""] + tsens
     lines += ["", "## Why v_p at L* = 0.43 is below 0.28: sensitivity", "",
               "`scripts/sensitivity.sh`: 500 rods per task, 60 T, seed 1 (`sweeps/sensitivity/`).", ""] + sens
     lines += ["", notes.strip(), ""]
