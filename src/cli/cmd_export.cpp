@@ -200,7 +200,8 @@ int cmd_export(const std::vector<std::string>& argv) {
       .flag("--force", "replace files of an earlier export in DIR (never a store, nor FILE)")
       .option("--every", "K", "export every K-th sample")
       .option("--frames", "N",
-              "at most N evenly spaced samples (default 201; ignored with --every)")
+              "exactly N evenly spaced samples, first and last included (all of them when there "
+              "are fewer; default 201)")
       .option("--t-max", "T", "last time exported [T]")
       .flag("--wrap-z", "fold the rods' heights into the bed's periodic box [-Lz, 0)")
       .flag("--wrap-xy",
@@ -224,15 +225,29 @@ int cmd_export(const std::vector<std::string>& argv) {
   const RodGeometry geom = task_geometry(lay.input);
   const int ns = res.n_samples;
   const double iv = lay.sample_interval_T;
-  int every = 1;
-  if (a.has("--every")) {
-    every = static_cast<int>(a.integer("--every", 1, 1000000000));
-  } else {
-    const long long frames = a.integer("--frames", 201, 1, 1000000000);
-    every = frames <= 1 ? std::max(1, ns)
-                        : std::max(1, static_cast<int>(std::ceil((ns - 1) / double(frames - 1))));
-  }
   const double t_max = a.number("--t-max", INFINITY);
+  // The samples exported: every K-th, or exactly N evenly spaced from the first to the last
+  // sample up to t_max (all of them when there are fewer).
+  int last = ns - 1;
+  while (last > 0 && last * iv > t_max + 1e-12) --last;
+  std::vector<int> samples;
+  if (a.has("--every")) {
+    const int every = static_cast<int>(a.integer("--every", 1, 1000000000));
+    for (int j = 0; j <= last; j += every) samples.push_back(j);
+  } else {
+    const long long want = a.integer("--frames", 201, 1, 1000000000);
+    if (want >= last + 1) {
+      for (int j = 0; j <= last; ++j) samples.push_back(j);
+    } else if (want == 1) {
+      samples.push_back(0);
+    } else {
+      for (long long k = 0; k < want; ++k)
+        samples.push_back(static_cast<int>(
+            std::llround(static_cast<double>(k) * last / static_cast<double>(want - 1))));
+    }
+  }
+  const double every =
+      samples.size() > 1 ? samples.back() / static_cast<double>(samples.size() - 1) : 1.0;
   const bool wrap = a.has("--wrap-z");
   const bool wrap_xy = a.has("--wrap-xy");
 
@@ -250,7 +265,7 @@ int cmd_export(const std::vector<std::string>& argv) {
   const ExportFiles out{dir, a.has("--force"), path};
   {
     std::vector<std::string> names{"bed.vtp", "task.pvd", "rods.pvd", "README.txt"};
-    for (int j = 0; j < ns && j * iv <= t_max + 1e-12; j += every) names.push_back(frame_name(j));
+    for (int j : samples) names.push_back(frame_name(j));
     out.check(names);
   }
 
@@ -285,9 +300,8 @@ int cmd_export(const std::vector<std::string>& argv) {
                            " approximate after t = 0 (not traced: x, y of t = 0, azimuth "
                            "reconstructed; exact = 0)";
   std::vector<std::pair<double, std::string>> frames;
-  for (int j = 0; j < ns; j += every) {
+  for (int j : samples) {
     const double t = j * iv;
-    if (t > t_max + 1e-12) break;
     PolyFile p;
     p.time = t;
     p.lines = nc > 1;
@@ -399,13 +413,13 @@ int cmd_export(const std::vector<std::string>& argv) {
        << ", n = " << geom.n << ", seed = " << lay.input.seed << ", rods = " << nr << ", bed "
        << bed.id << " (" << bed.size() << " spheres, box " << bed.box.Lx_d_L << " x "
        << bed.box.Ly_d_L << " x " << bed.box.Lz_d_L << " d_L)\nframes: " << frames.size()
-       << ", every " << every << " samples (" << every * iv << " T)\n"
+       << ", every " << every << " samples on average (" << every * iv << " T)\n"
        << exact_note << "\n";
     out.write("README.txt", os.str());
   }
   std::printf(
       "export: %s task %s (row %d): bed of %zu spheres, %zu rods x %d constituents, %zu frames "
-      "(every %d "
+      "(every %.4g "
       "samples, %.4g T) in %s; open %s/task.pvd in ParaView. Exactness: %s%s (see %s/README.txt)\n",
       path.c_str(), lay.id.c_str(), row, bed.size(), nr, nc, frames.size(), every, every * iv,
       dir.string().c_str(), dir.string().c_str(), exact_note.c_str(),

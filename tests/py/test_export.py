@@ -108,6 +108,21 @@ class ExportTest(unittest.TestCase):
         self.assertEqual(int(p.get("NumberOfVerts")), 4)
         self.assertEqual(int(p.get("NumberOfLines")), 0)
 
+    def test_frames_is_exact(self):
+        # --frames N gives N frames, the first and last sample included, evenly spaced; all samples when there are
+        # fewer (it used to give 19 for 20: a stride rounded up).
+        with h5py.File(self.rod, "r") as f:
+            ns = int(f["tasks/n_samples"][0])
+        for n in (2, 7, 20, ns - 1, ns, ns + 5):
+            out, _ = self.export(self.rod, "frames_%d" % n, "--frames", str(n))
+            frames = sorted(glob.glob(os.path.join(out, "rods_*.vtp")))
+            self.assertEqual(len(frames), min(n, ns), n)
+            idx = [int(os.path.basename(x)[5:10]) for x in frames]
+            self.assertEqual(idx[0], 0)
+            self.assertEqual(idx[-1], ns - 1)
+            steps = np.diff(idx)
+            self.assertLessEqual(steps.max() - steps.min(), 1, idx)
+
     def test_multi_task_store_needs_task(self):
         store = os.path.join(self.dir, "tiny.h5")
         r = cu.sweep(2, cu.sweep_file("tiny.json"), store)
