@@ -144,10 +144,29 @@ TEST(IndexCli, RefusesUnfinishedStoresUnlessPartialAndWritesCsv) {
         "groups_zbar.csv", "groups_stop.csv", "groups_trapfrac.csv"})
     EXPECT_TRUE(fs::exists(fs::path(csv) / f)) << f;
   const std::vector<Table> back = store::read_index(path);
-  for (const Table& t : back)
+  std::size_t unfitted_main = 0;
+  for (const Table& t : back) {
     if (t.name == "excluded") {
       ASSERT_EQ(t.rows, 1u);
       EXPECT_EQ(t.find("state")->s[0], "pending");
     }
+    if (t.name == "unfitted")
+      for (std::size_t i = 0; i < t.rows; ++i)
+        unfitted_main += t.find("table")->s[i] == "groups" || t.find("table")->s[i] == "critical";
+  }
+  // What could not be computed: one line by default, every entry with --verbose.
+  ASSERT_GT(unfitted_main, 0u);
+  auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_EQ(run_cli("index " + path + " --partial --csv " + csv + " --force", &out), 0) << out;
+  EXPECT_EQ(count(out, "\n  groups ") + count(out, "\n  critical "), 0u) << out;
+  EXPECT_NE(out.find("--verbose lists them"), std::string::npos) << out;
+  EXPECT_EQ(run_cli("index " + path + " --partial --csv " + csv + " --force --verbose", &out), 0)
+      << out;
+  EXPECT_EQ(count(out, "\n  groups ") + count(out, "\n  critical "), unfitted_main) << out;
 }
 #endif

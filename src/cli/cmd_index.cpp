@@ -151,6 +151,7 @@ int cmd_index(const std::vector<std::string>& argv) {
       .flag("--force",
             "replace an existing --out file or earlier CSV files in --csv DIR (never a campaign "
             "store, nor FILE)")
+      .flag("--verbose", "list every quantity that could not be computed, with its reason")
       .flag("--partial", "index the finished tasks of a store that has pending or corrupt ones")
       .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
       .option("--vp-skip-entry", "T", "v_p: the entry transient left out of the fit [T]", "2")
@@ -301,18 +302,33 @@ int cmd_index(const std::vector<std::string>& argv) {
   for (const auto& [name, text] : csv) write_output_text(csv_request(name), text);
   if (!a.has("--quiet")) {
     print_tables(idx);
+    // A normal store leaves many quantities undefined (no lambda where nothing traps, no v_p
+    // where everything traps at once): one line counts them by quantity, --verbose lists them.
+    std::map<std::string, int> by_quantity;
     std::size_t main_misses = 0;
-    for (const auto& u : idx.unfitted) main_misses += u.table == "groups" || u.table == "critical";
-    std::printf(
-        "\nnot computed (NaN; the reason is in the table's <quantity>_reason column and in "
-        "/index/unfitted):\n");
     for (const auto& u : idx.unfitted)
-      if (u.table == "groups" || u.table == "critical")
-        std::printf("  %s %s: %s: %s\n", u.table.c_str(), u.key.c_str(), u.quantity.c_str(),
-                    u.reason.c_str());
-    if (idx.unfitted.size() > main_misses)
-      std::printf("  and %zu in the groups_n and tasks tables (/index/unfitted)\n",
-                  idx.unfitted.size() - main_misses);
+      if (u.table == "groups" || u.table == "critical") {
+        ++main_misses;
+        ++by_quantity[u.quantity];
+      }
+    if (main_misses > 0) {
+      std::string counts;
+      for (const auto& [q, k] : by_quantity)
+        counts += (counts.empty() ? "" : ", ") + q + " " + std::to_string(k);
+      std::printf(
+          "\nnot computed (NaN) in groups and critical: %s (%s; reasons in the "
+          "<quantity>_reason columns and /index/unfitted)\n",
+          counts.c_str(), a.has("--verbose") ? "below" : "--verbose lists them");
+    }
+    if (a.has("--verbose")) {
+      for (const auto& u : idx.unfitted)
+        if (u.table == "groups" || u.table == "critical")
+          std::printf("  %s %s: %s: %s\n", u.table.c_str(), u.key.c_str(), u.quantity.c_str(),
+                      u.reason.c_str());
+      if (idx.unfitted.size() > main_misses)
+        std::printf("  and %zu in the groups_n and tasks tables (/index/unfitted)\n",
+                    idx.unfitted.size() - main_misses);
+    }
   }
   std::printf(
       "index: %s: %d tasks indexed, %d left out (%d failed, %d pending, %d corrupt), %zu groups, "
