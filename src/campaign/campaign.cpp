@@ -743,8 +743,9 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     if (size > 1 && ds.assignments > 0)
       std::fprintf(
           stderr,
-          "rodperc sweep: master: %lld assignments, %lld messages in %.3f s (%.0f assignments/s), "
-          "%.3f s CPU (%.1f us per assignment)\n",
+          "rodperc sweep: master: %lld assignments, %lld messages in %.3f s (%.3g assignments/s, "
+          "as fast as the workers finish them), %.3f s CPU (%.3g us per assignment, the "
+          "polling of an idle master included)\n",
           static_cast<long long>(ds.assignments), static_cast<long long>(ds.messages), ds.wall_s,
           static_cast<double>(ds.assignments) / ds.wall_s, ds.cpu_s,
           ds.cpu_s / static_cast<double>(ds.assignments) * 1e6);
@@ -758,8 +759,8 @@ Outcome run_campaign(const SweepSpec& spec, const TaskTable& table, const Option
     if (ds.half_assignments > 0)
       std::fprintf(
           stderr,
-          "rodperc sweep: master, second half: %lld assignments in %.3f s (%.0f assignments/s), "
-          "%.3f s CPU (%.1f us per assignment)\n",
+          "rodperc sweep: master, second half: %lld assignments in %.3f s (%.3g assignments/s), "
+          "%.3f s CPU (%.3g us per assignment)\n",
           static_cast<long long>(ds.half_assignments), ds.half_wall_s,
           static_cast<double>(ds.half_assignments) / ds.half_wall_s, ds.half_cpu_s,
           ds.half_cpu_s / static_cast<double>(ds.half_assignments) * 1e6);

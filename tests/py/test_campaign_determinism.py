@@ -48,11 +48,18 @@ class Determinism(unittest.TestCase):
         r = cu.run(cu.mpirun_cmd(3, "sweep", cu.sweep_file("tiny.json"), "--store", path))
         self.assertEqual(r.returncode, 0, r.stderr)
         total = cu.status(path)["total"]
-        m = re.search(r"master: (\d+) assignments, (\d+) messages in [0-9.]+ s \(\d+ assignments/s\), "
-                      r"[0-9.]+ s CPU \([0-9.]+ us per assignment\)", r.stderr)
+        m = re.search(r"master: (\d+) assignments, (\d+) messages in ([0-9.]+) s \(([0-9.e+-]+) assignments/s, "
+                      r"as fast as the workers finish them\), ([0-9.]+) s CPU \(([0-9.e+-]+) us per assignment",
+                      r.stderr)
         self.assertIsNotNone(m, r.stderr)
         self.assertEqual(int(m.group(1)), total)
         self.assertEqual(int(m.group(2)), 2 * total + 2 * 2)
+        # The rates are the counts over the times, with their significant digits on a small campaign (it read
+        # "0 assignments/s" when a few assignments took seconds).
+        self.assertAlmostEqual(float(m.group(4)), total / float(m.group(3)), delta=0.01 * total / float(m.group(3)) + 1e-9)
+        self.assertGreater(float(m.group(4)), 0)
+        self.assertAlmostEqual(float(m.group(6)), float(m.group(5)) / total * 1e6,
+                               delta=0.01 * float(m.group(5)) / total * 1e6 + 0.5)
 
 
 class MasterIdles(unittest.TestCase):
