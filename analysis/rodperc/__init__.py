@@ -10,7 +10,11 @@ imported only by open_store: `rodperc.h5` needs numpy and h5py alone (the figure
 """
 from . import h5  # noqa: F401
 
-__all__ = ["open_store", "Store", "h5"]
+# The one version of rodperc: CMakeLists.txt's project() and analysis/pyproject.toml say the same
+# (tests/py/test_architecture.py checks it).
+__version__ = "0.4.0"
+
+__all__ = ["open_store", "Store", "h5", "__version__"]
 
 
 def open_store(path):

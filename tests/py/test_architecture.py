@@ -91,6 +91,20 @@ class FolderTableTest(unittest.TestCase):
         cls.rows = folder_table(read(os.path.join(SRC, "ARCHITECTURE.md")))
         cls.folders = [f for f, _ in cls.rows]
 
+    def test_one_version_for_the_binary_and_the_python_package(self):
+        import re
+        import subprocess
+        cmake = re.search(r"project\(rodperc VERSION ([0-9.]+)", read(os.path.join(SRC, "CMakeLists.txt"))).group(1)
+        toml = re.search(r'^version = "([0-9.]+)"', read(os.path.join(SRC, "analysis", "pyproject.toml")), re.M).group(1)
+        init = re.search(r'^__version__ = "([0-9.]+)"', read(os.path.join(SRC, "analysis", "rodperc", "__init__.py")),
+                         re.M).group(1)
+        cff = re.search(r'^version: "?([0-9.]+)"?', read(os.path.join(SRC, "CITATION.cff")), re.M).group(1)
+        self.assertEqual({cmake, toml, init, cff}, {cmake}, "CMake %s, pyproject %s, __init__ %s, CITATION.cff %s"
+                         % (cmake, toml, init, cff))
+        out = subprocess.run([os.environ.get("RODPERC_BIN", "build/rodperc"), "--version"], capture_output=True,
+                             text=True).stdout
+        self.assertTrue(out.startswith("rodperc %s+" % cmake), out)
+
     def test_every_folder_of_src_has_a_row(self):
         present = sorted(d for d in os.listdir(os.path.join(SRC, "src"))
                          if os.path.isdir(os.path.join(SRC, "src", d)))
