@@ -25,10 +25,29 @@ fi
 
 work=$(mktemp -d /tmp/rodperc-slurm.XXXXXX)
 pids=()
+munged_started=0
+# On every exit, success or failure: stop what this test started (the daemons, the job steps
+# under its configuration, munged if it was not running before), remove its folder, and fail
+# if anything it started is still alive.
 cleanup() {
+  local rc=$? survivors
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  pkill -f -- "$work" 2>/dev/null || true
+  [ "$munged_started" = 1 ] && { pkill -x munged 2>/dev/null || true; }
   sleep 1
   for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  pkill -9 -f -- "$work" 2>/dev/null || true
+  [ "$munged_started" = 1 ] && { pkill -9 -x munged 2>/dev/null || true; }
+  sleep 0.5
+  survivors=$( { for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && echo "$p"; done
+                 pgrep -f -- "$work" || true
+                 [ "$munged_started" = 1 ] && pgrep -x munged || true; } | sort -u | tr '\n' ' ')
+  if [ -n "${survivors// /}" ]; then
+    echo "slurm test: processes it started survived the cleanup: $survivors" >&2
+    rc=1
+  fi
+  rm -rf "$work"
+  exit "$rc"
 }
 trap cleanup EXIT
 
@@ -37,6 +56,7 @@ install -d -o munge -g munge -m 0755 /run/munge
 [ -s /etc/munge/munge.key ] || { dd if=/dev/urandom bs=1 count=1024 of=/etc/munge/munge.key 2>/dev/null;
   chown munge:munge /etc/munge/munge.key; chmod 0400 /etc/munge/munge.key; }
 if ! pgrep -x munged >/dev/null; then
+  munged_started=1
   su -s /bin/sh munge -c "/usr/sbin/munged --force" || /usr/sbin/munged --force
   pids+=("$(pgrep -x munged | head -n1)")
 fi
