@@ -146,6 +146,41 @@ if(NOT RODPERC_PHYSICS_ONLY)
     target_link_libraries(rodperc PRIVATE rodperc_store rodperc_sweep rodperc_index
       rodperc_campaign rodperc_pores nlohmann_json::nlohmann_json)
     rodperc_warnings(rodperc)
+
+    # cmake --install: the binary, the Python package (where Debian's python3 finds it), the man
+    # pages (help2man, from the same text as --help) and bash completion; cpack -G DEB packs the
+    # same tree (tests/py/test_install.py installs it into a scratch root).
+    include(GNUInstallDirs)
+    install(TARGETS rodperc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    set(RODPERC_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING
+        "where cmake --install puts the Python package rodperc (relative to the prefix)")
+    install(DIRECTORY analysis/rodperc DESTINATION ${RODPERC_PYTHON_DIR}
+            FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+    install(FILES scripts/rodperc-completion.bash RENAME rodperc
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+    install(FILES LICENSE CITATION.cff README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+    find_program(RODPERC_HELP2MAN help2man)
+    if(RODPERC_HELP2MAN)
+      add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/man/rodperc.1
+        COMMAND ${CMAKE_SOURCE_DIR}/scripts/man_pages.sh $<TARGET_FILE:rodperc> ${CMAKE_BINARY_DIR}/man
+        DEPENDS rodperc ${CMAKE_SOURCE_DIR}/scripts/man_pages.sh
+        COMMENT "man pages (help2man)")
+      add_custom_target(man ALL DEPENDS ${CMAKE_BINARY_DIR}/man/rodperc.1)
+      install(DIRECTORY ${CMAKE_BINARY_DIR}/man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1
+              FILES_MATCHING PATTERN "*.1")
+    else()
+      message(WARNING "help2man not found: no man pages (scripts/setup.sh installs it)")
+    endif()
+    set(CPACK_PACKAGE_NAME rodperc)
+    set(CPACK_PACKAGE_CONTACT "the rodperc developers")
+    set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+        "rod percolation through static beds of spheres (DEM) on MPI into parallel HDF5")
+    set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+    set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+    set(CPACK_DEBIAN_PACKAGE_DEPENDS "openmpi-bin, python3-numpy, python3-h5py")
+    set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-pandas, python3-matplotlib, python3-scipy")
+    set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+    include(CPack)
   endif()
 endif()  # NOT RODPERC_PHYSICS_ONLY
 

@@ -5,7 +5,7 @@ set -euo pipefail
 # clang-14 and its runtimes build the fuzz targets (scripts/fuzz.sh): libclang-rt-14-dev holds the
 # sanitizer and libFuzzer runtimes, which clang-14 only recommends (--no-install-recommends below leaves it out).
 pkgs=(build-essential cmake git libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools
-      libeigen3-dev nlohmann-json3-dev libgtest-dev googletest libxxhash-dev libcgal-dev libxsimd-dev clang-format
+      libeigen3-dev nlohmann-json3-dev libgtest-dev googletest libxxhash-dev libcgal-dev libxsimd-dev clang-format help2man bash-completion dpkg-dev
       clang-14 libclang-rt-14-dev libfuzzer-14-dev
       python3 python3-numpy python3-scipy python3-matplotlib python3-h5py
       python3-pandas python3-vtk9)
