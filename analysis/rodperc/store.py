@@ -126,12 +126,27 @@ class Store:
                 rows.append(r)
         return rows
 
-    def rods(self, task=None):
+    # Columns the store fills with a placeholder where they are undefined (docs/store_layout.md):
+    # column -> the flag that makes them defined. rods() gives NaN (floats) or <NA> (integers) there.
+    UNDEFINED_UNLESS = {
+        "trap_time_T": "trapped", "trap_depth_d_L": "trapped", "theta_trap_deg": "trapped",
+        "psi_trap_deg": "trapped", "Z_trap": "trapped", "distinct_trap": "trapped",
+        "arrest_time_T": "arrested", "arrest_depth_d_L": "arrested",
+        "entry_time_T": "entered", "inst_trap_time_T": "inst_trapped", "inst_trap_depth_d_L": "inst_trapped",
+    }
+
+    def rods(self, task=None, raw=False):
         """One row per rod (n_rods_total rows for task=None; rows of failed tasks past rods_done
         and of pending tasks are padding: has_result False): task_row, task_id, rod, has_result
         and every /rods dataset (trapped, trap_time_T, trap_depth_d_L, arrested, arrest_time_T,
         arrest_depth_d_L, caged, ..., contact_polar_trap_deg_0..15). `task`: a row, an id, or a
-        list of them."""
+        list of them.
+
+        Undefined is missing, never a placeholder: a rod that did not trap has NaN trap time,
+        depth and angles and <NA> trap contacts (so R.trap_depth_d_L.mean() is over the trapped
+        rods), one that did not arrest NaN arrest time and depth, one that never entered NaN
+        entry time, one the instantaneous criterion never fired for NaN inst_trap_*; padding rows
+        are missing throughout. raw=True gives the stored values (-1 and 0 placeholders)."""
         T = self.tasks()
         rows = self._rows(task)
         off = T["rod_offset"].to_numpy()
@@ -145,6 +160,19 @@ class Store:
         rod = cols.pop("rod").astype(np.int64)
         has = (T["state"].to_numpy()[task_row] != "pending") & (rod < T["rods_done"].to_numpy()[task_row])
         head = {"task_row": task_row, "task_id": T["task_id"].to_numpy()[task_row], "rod": rod, "has_result": has}
+        if not raw:
+            defined = {"trapped": cols["trapped"] == 1, "arrested": cols["arrested"] == 1,
+                       "entered": cols["entry_time_T"] >= 0, "inst_trapped": cols["inst_trap_time_T"] >= 0}
+            for name, a in list(cols.items()):
+                base = "contact_polar_trap_deg" if name.startswith("contact_polar_trap_deg") else name
+                flag = "trapped" if base == "contact_polar_trap_deg" else self.UNDEFINED_UNLESS.get(base)
+                ok = has & defined[flag] if flag else has
+                if ok.all():
+                    continue
+                if a.dtype.kind == "f":
+                    cols[name] = np.where(ok, a, np.nan)
+                elif a.dtype.kind in "iub":
+                    cols[name] = pd.Series(a.astype(np.int64), dtype="Int64").where(ok, pd.NA).array
         head.update(cols)
         return pd.DataFrame(head)
 

@@ -85,11 +85,26 @@ class PackageTest(unittest.TestCase):
         self.assertEqual(len(R), 30)
         np.testing.assert_array_equal(R.task_row, self.f["rods/task_row"][()])
         np.testing.assert_array_equal(R.rod, self.f["rods/rod"][()])
+        raw = self.s.rods(raw=True)
         for col in ("trapped", "trap_depth_d_L", "trap_time_T", "arrested", "arrest_time_T", "arrest_depth_d_L", "caged",
                     "Z_trap", "final_z_d_L"):
-            self.assertIn(col, R)
-            self.assertEqual(R[col].dtype, self.f["rods"][col].dtype, col)
-            np.testing.assert_array_equal(R[col].to_numpy(), self.f["rods"][col][()], err_msg=col)
+            self.assertIn(col, raw)
+            self.assertEqual(raw[col].dtype, self.f["rods"][col].dtype, col)
+            np.testing.assert_array_equal(raw[col].to_numpy(), self.f["rods"][col][()], err_msg=col)
+        # Undefined is missing, not a placeholder: the stored value where defined, NaN / <NA> elsewhere.
+        trapped, arrested = raw.trapped.to_numpy() == 1, raw.arrested.to_numpy() == 1
+        self.assertTrue(0 < trapped.sum() < len(R), "the store should hold trapped and free rods")
+        for col, ok in (("trap_depth_d_L", trapped), ("trap_time_T", trapped), ("theta_trap_deg", trapped),
+                        ("Z_trap", trapped), ("distinct_trap", trapped), ("arrest_time_T", arrested),
+                        ("arrest_depth_d_L", arrested), ("contact_polar_trap_deg_0", trapped)):
+            v = R[col]
+            self.assertTrue(v[~ok].isna().all(), col)
+            if col != "contact_polar_trap_deg_0":
+                self.assertFalse(v[ok].isna().any(), col)
+                np.testing.assert_array_equal(v[ok].to_numpy(dtype=float), raw[col][ok].to_numpy(dtype=float), col)
+        self.assertAlmostEqual(R.trap_depth_d_L.mean(), raw.trap_depth_d_L[trapped].mean())
+        for col in ("trapped", "arrested", "final_z_d_L"):
+            np.testing.assert_array_equal(R[col].to_numpy(), raw[col].to_numpy(), err_msg=col)
         self.assertTrue(R.has_result.all())
         self.assertIn("contact_polar_trap_deg_15", R)
         T = self.s.tasks()
