@@ -87,6 +87,13 @@ TEST(CliRun, RunThenSummaryJson) {
        {"R", "Lstar", "A", "n", "seed", "rods", "delta", "e", "dt", "steps", "trapped", "Z_trapped",
         "trap_depth_mean", "vp", "vp_err", "vp_reason", "wall_s", "status", "id"})
     EXPECT_TRUE(t.contains(k)) << k;
+  // Every number of a task entry has its unit in task_units.
+  ASSERT_TRUE(j.contains("task_units"));
+  for (const auto& [k, v] : t.items())
+    if (v.is_number() || v.is_object() || (v.is_null() && k != "vp_reason"))
+      EXPECT_TRUE(j["task_units"].contains(k)) << k << " has no unit in task_units";
+  EXPECT_EQ(j["task_units"]["vp"], "V");
+  EXPECT_EQ(j["task_units"]["trap_depth_mean"], "d_L");
   EXPECT_EQ(t["R"].get<double>(), 7.0);
   EXPECT_EQ(t["Lstar"].get<double>(), 0.43);
   EXPECT_EQ(t["A"].get<double>(), 3.01);
