@@ -410,7 +410,8 @@ std::string bed_protocol_id(const BedProtocol& p, const Material& mat) {
   return h.hex();
 }
 
-Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log) {
+Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log,
+              const BedProgress& progress) {
   validate_bed_protocol(p);
   const ContactTiming ct = contact_timing(0.5 * mat.m_L_g(), mat);  // throws if overdamped
   const double dt_s = ct.t_c_s * p.dt_fraction;
@@ -429,10 +430,14 @@ Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log) {
 
   // Scale the box by (1 +- strain) per step; the last step is partial and lands exactly on
   // the target box, so phi reaches its target to round-off.
-  auto scale_to = [&](double phi_target, double factor, bool grow) {
+  auto tell = [&](const char* stage, long steps) {
+    if (progress && steps % 1000 == 0) progress(stage, s.phi(), steps);
+  };
+  auto scale_to = [&](const char* stage, double phi_target, double factor, bool grow) {
     const Vec3 target = box_for_phi(p, phi_target);
     long steps = 0;
     for (;;) {
+      tell(stage, steps);
       Vec3 nb = {s.L[0] * factor, s.L[1] * factor, s.L[2] * factor};
       const bool last = grow ? nb[0] * nb[1] * nb[2] >= target[0] * target[1] * target[2]
                              : nb[0] * nb[1] * nb[2] <= target[0] * target[1] * target[2];
@@ -447,6 +452,7 @@ Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log) {
     Relaxed how;
     while ((how = relaxed(s, p.relax_ke_pe_ratio, e_ref)) == Relaxed::no &&
            steps < p.max_relax_steps) {
+      tell(name, steps);
       s.step(nullptr);
       ++steps;
     }
@@ -455,7 +461,7 @@ Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log) {
     return how;
   };
 
-  record("compress", scale_to(p.phi_max, 1.0 - p.strain_compress, false), true);
+  record("compress", scale_to("compress", p.phi_max, 1.0 - p.strain_compress, false), true);
   // Energy scale where E_pot ~ 0 (an unjammed bed): one m_L g d_L per sphere.
   const double e_unit = static_cast<double>(p.n_bed);
   const Relaxed how = relax("relax_max", e_unit);
@@ -464,7 +470,8 @@ Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log) {
   // the decompression releases); the per-sphere scale if phi_max was not jammed.
   const double e_ref = (how == Relaxed::by_ratio && s.e_pot > 0) ? s.e_pot : e_unit;
   long nd = 0;
-  if (p.phi_final < p.phi_max) nd = scale_to(p.phi_final, 1.0 + p.strain_decompress, true);
+  if (p.phi_final < p.phi_max)
+    nd = scale_to("decompress", p.phi_final, 1.0 + p.strain_decompress, true);
   record("decompress", nd, true);
   relax("relax_final", e_ref);
 

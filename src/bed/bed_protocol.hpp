@@ -3,6 +3,7 @@
 // phi_max, relaxation, slow decompression to phi_final, relaxation with background drag,
 // freeze. Deterministic: the same protocol, seed and material give a bit-identical bed.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,8 +39,14 @@ struct BedBuildLog {
 // Throws InputError naming the offending value and its valid range.
 void validate_bed_protocol(const BedProtocol& p);
 
+// Told every 1000 steps of the build where it is (a stage name of BedStageLog, the packing
+// fraction, the steps of the stage so far); it decides itself how often to report. A 3000-sphere
+// bed takes about a minute: a batch job's log would otherwise be silent.
+using BedProgress = std::function<void(const char* stage, double phi, long steps)>;
+
 // Builds the bed (positions in d_L, d = 1, origin "protocol", id = bed_protocol_id).
-Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log = nullptr);
+Bed build_bed(const BedProtocol& p, const Material& mat, BedBuildLog* log = nullptr,
+              const BedProgress& progress = {});
 
 // Paper defaults with the given seed and number of spheres.
 Bed make_bed_for_seed(std::uint64_t seed, int n_bed, const Material& mat);

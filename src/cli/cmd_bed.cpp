@@ -1,5 +1,6 @@
 // rodperc bed: build a bed with the paper's protocol, import one, or export one.
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "cli/args.hpp"
 #include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
+#include "cli/progress_report.hpp"
 #include "core/error.hpp"
 #include "store/bed_file.hpp"
 #include "store/hdf5_output.hpp"
@@ -67,7 +69,8 @@ int cmd_bed(const std::vector<std::string>& argv) {
       .option("--format", "text|h5", "format written by --export", "text")
       .option("--out", "FILE", "the file to write (--export --format text: - for stdout)")
       .flag("--force", "replace an existing --out file (never a campaign store)")
-      .flag("--quiet", "no final line");
+      .flag("--quiet", "no progress or final line")
+      .option("--log", "FILE", "append the progress of a build to FILE with UTC time stamps");
   if (!a.parse(argv)) return 0;
   const int modes =
       (a.has("--seed") ? 1 : 0) + (a.has("--import") ? 1 : 0) + (a.has("--export") ? 1 : 0);
@@ -97,7 +100,21 @@ int cmd_bed(const std::vector<std::string>& argv) {
       throw InputError("bed: " + std::string(e.what()));
     }
     check_output_early(req, true);  // a refusal before the build, not after it
-    const Bed bed = build_bed(p, mat);
+    ProgressReport progress("rodperc bed", quiet, a.str("--log", ""));
+    const auto t0 = std::chrono::steady_clock::now();
+    progress.line("building the bed of seed " + std::to_string(p.seed) + " (" +
+                  std::to_string(p.n_bed) + " spheres)");
+    const Bed bed = build_bed(p, mat, nullptr, [&](const char* stage, double phi, long steps) {
+      char b[160];
+      std::snprintf(b, sizeof b, "%s, phi %.4f, %ld steps, %.0f s", stage, phi, steps,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      progress.update(b);
+    });
+    progress.line(
+        "built in " +
+        std::to_string(static_cast<long>(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())) +
+        " s");
     store::write_bed_h5(bed, req, &mat);
     if (!quiet) report(bed, out);
     return 0;

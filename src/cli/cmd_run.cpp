@@ -17,6 +17,7 @@
 #include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
 #include "cli/dem_path_option.hpp"
+#include "cli/progress_report.hpp"
 #include "core/error.hpp"
 #include "dem/percolation_run.hpp"
 #include "store/bed_file.hpp"
@@ -87,6 +88,8 @@ Args run_args() {
       .option("--out", "FILE", "the store to write (HDF5); an existing file needs --force")
       .flag("--force", "replace an existing --out file (never a campaign store)")
       .flag("--quiet", "no progress or final line")
+      .option("--log", "FILE",
+              "append the progress lines to FILE with UTC time stamps (also with --quiet)")
       .epilog(
           "exit codes: 0 done, 2 bad input (nothing written), 1 runtime failure (nothing at "
           "--out),\n"
@@ -99,8 +102,6 @@ Args run_args() {
 
 // docs/errors.md: the task failed numerically (the same code as a sweep with a failed task).
 constexpr int kExitTaskFailed = 4;
-
-bool stderr_is_tty() { return isatty(fileno(stderr)) != 0; }
 
 }  // namespace
 
@@ -219,11 +220,22 @@ int cmd_run(const std::vector<std::string>& argv) {
                                       {}});
 
   // 2. The bed (unreadable file: runtime failure, exit 1).
+  ProgressReport report("rodperc run", quiet, a.str("--log", ""));
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto since = [&t0] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   if (!a.has("--bed")) {
-    if (!quiet && stderr_is_tty())
-      std::fprintf(stderr, "rodperc run: building the bed of seed %llu (%d spheres)...\n",
-                   static_cast<unsigned long long>(in.seed), protocol.n_bed);
-    bed = build_bed(task.bed.protocol, in.material);
+    report.line("building the bed of seed " + std::to_string(in.seed) + " (" +
+                std::to_string(protocol.n_bed) + " spheres; about a minute for 3000)");
+    bed = build_bed(task.bed.protocol, in.material, nullptr,
+                    [&](const char* stage, double phi, long steps) {
+                      char b[160];
+                      std::snprintf(b, sizeof b, "bed: %s, phi %.4f, %ld steps, %.0f s", stage, phi,
+                                    steps, since());
+                      report.update(b);
+                    });
+    report.line("bed built in " + std::to_string(static_cast<long>(since())) + " s");
   }
   // The id names the inputs and the bed actually used.
   if (a.has("--bed")) task = on_given_bed(task, bed.id);
@@ -239,19 +251,17 @@ int cmd_run(const std::vector<std::string>& argv) {
   store::reserve_file(tmp.path(), std::filesystem::file_size(tmp.path()), "run: the store " + out);
   w.write_bed(0, bed, stats);
 
-  const bool progress = !quiet && stderr_is_tty();
-  const auto t0 = std::chrono::steady_clock::now();
-  auto last = t0;
   const int n_rods = in.run.n_rods;
+  const double t_rods = since();
   const campaign::Execution ex = campaign::execute_task(w, 0, bed, task.input, 0, [&](int done) {
-    if (!progress) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (done < n_rods && now - last < std::chrono::milliseconds(500)) return;
-    last = now;
-    const double el = std::chrono::duration<double>(now - t0).count();
-    std::fprintf(stderr, "\rrodperc run: %d/%d rods, %.1f s, eta %.0f s   ", done, n_rods, el,
-                 el / done * (n_rods - done));
-    if (done == n_rods) std::fputc('\n', stderr);
+    const double el = since() - t_rods;
+    char b[128];
+    std::snprintf(b, sizeof b, "%d/%d rods, %.1f s, eta %.0f s", done, n_rods, el,
+                  done > 0 ? el / done * (n_rods - done) : 0.0);
+    if (done == n_rods)
+      report.line(b);
+    else
+      report.update(b);
   });
   const store::TaskStatus st = w.verify_task(0);
   w.close();
