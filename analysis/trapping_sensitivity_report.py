@@ -17,7 +17,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from validation_report import num, pm, read_csv  # noqa: E402
 
-ORDER = ["default", "t200", "t400", "mass_spheres", "drop0", "drop5", "trap_half", "trap_double", "dt_half",
+ORDER = ["default", "t200", "t400", "mass_spheres", "drop_low", "drop5", "trap_half", "trap_double", "dt_half",
          "n5000", "bed_boundary_only"]
 
 
@@ -34,9 +34,9 @@ def at(G, L, col, err):
 
 def main():
     base = sys.argv[1]
-    print("| variant | L*_c | c | chi2/dof | L*_c (paper's way) | c (paper's way) | nu | "
-          "lambda 0.54 / 0.71 / 1 [d_L] | lambda_paper 0.54 / 0.71 / 1 [d_L] |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| variant | L*_c | c | chi2/dof | L*_c (paper's way) | c (paper's way) | L*_c, c (instantaneous criterion) | nu | "
+          "lambda 0.54 / 0.71 / 1 [d_L] | lambda_paper 0.54 / 0.71 / 1 [d_L] | lambda_inst 0.54 / 0.71 / 1 [d_L] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     names = [n for n in ORDER if os.path.isdir(os.path.join(base, n))]
     names += sorted(n for n in os.listdir(base) if os.path.isdir(os.path.join(base, n)) and n not in ORDER)
     for n in names:
@@ -48,13 +48,15 @@ def main():
             continue
         lam = " / ".join(at(G, L, "lambda_d_L", "lambda_err_d_L") for L in (0.54, 0.71, 1.0))
         lamp = " / ".join(at(G, L, "lambda_paper_d_L", "lambda_paper_err_d_L") for L in (0.54, 0.71, 1.0))
+        lami = " / ".join(at(G, L, "lambda_inst_d_L", "lambda_inst_err_d_L") for L in (0.54, 0.71, 1.0))
+        inst = "%s, %s" % (pm(num(c, "Lstar_c_inst"), num(c, "Lstar_c_inst_err")), pm(num(c, "c_inst"), num(c, "c_inst_err"), 2))
         lc = pm(num(c, "Lstar_c"), num(c, "Lstar_c_err")) if c else "-"
         if c and not math.isfinite(num(c, "Lstar_c")):
             lc = "- (%s)" % c.get("reason", "")
-        print("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        print("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             n, lc, pm(num(c, "c"), num(c, "c_err"), 2), pm(num(c, "chi2_dof"), math.nan, 1),
             pm(num(c, "Lstar_c_paper"), num(c, "Lstar_c_paper_err")), pm(num(c, "c_paper"), num(c, "c_paper_err"), 2),
-            pm(num(c, "nu"), num(c, "nu_err"), 2), lam, lamp))
+            inst, pm(num(c, "nu"), num(c, "nu_err"), 2), lam, lamp, lami))
 
 
 if __name__ == "__main__":

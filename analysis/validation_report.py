@@ -267,32 +267,34 @@ def five_beds_section(vdir, rodperc):
             "paper's law lambda = 1.1/(L* - 0.52) at R = 7 beside them. Errors include the bed-to-bed variance "
             "(`errors` column: the larger of within-bed and the delete-one-bed jackknife).", "",
             "| R | L* | rods | arrested | regime (ours / paper's rule) | lambda | lambda_ml | lambda_paper | "
-            "paper's law (R = 7) | s_d (last crossing) | s_d first crossing | s_d model |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "lambda_inst (its criterion) | paper's law (R = 7) | s_d (last crossing) | s_d first crossing | s_d model |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted((r for r in G if int(num(r, "n")) != 1 and (same(num(r, "R"), 7) or same(num(r, "R"), 8))),
                     key=lambda r: (num(r, "R"), num(r, "Lstar"))):
         L = num(r, "Lstar")
         law = 1.1 / (L - 0.52) if same(num(r, "R"), 7) and L > 0.52 else math.nan
-        out.append("| %g | %.3g | %d | %d | %s / %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        out.append("| %g | %.3g | %d | %d | %s / %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             num(r, "R"), L, num(r, "rods"), num(r, "arrested"), r["regime"],
             "passing" if int(num(r, "passing_paper")) == 1 else "trapping",
             pm(num(r, "lambda_d_L"), num(r, "lambda_err_d_L"), 2),
             pm(num(r, "lambda_ml_d_L"), num(r, "lambda_ml_err_d_L"), 2),
-            pm(num(r, "lambda_paper_d_L"), num(r, "lambda_paper_err_d_L"), 2), pm(law, math.nan, 2),
+            pm(num(r, "lambda_paper_d_L"), num(r, "lambda_paper_err_d_L"), 2),
+            pm(num(r, "lambda_inst_d_L"), num(r, "lambda_inst_err_d_L"), 2), pm(law, math.nan, 2),
             pm(num(r, "s_d_d_L"), num(r, "s_d_err_d_L"), 2), pm(num(r, "s_d_first_d_L"), num(r, "s_d_first_err_d_L"), 2),
             pm(num(r, "s_d_model_d_L"), num(r, "s_d_model_err_d_L"), 2)))
     out += ["", "L*_c and c three ways (paper at R = 7: L*_c ~ 0.52, c ~ 1.1): the index's fit over every trapping and "
             "undecided length, the paper's way (its estimator on its grid 0.54-1, unweighted), and with a free "
             "exponent nu (the paper's law: nu = 1).", "",
-            "| R | points | L*_c | c | chi2/dof | L*_c (paper's way) | c (paper's way) | nu | L*_c (free nu) | "
-            "chi2/dof (free nu) |", "|---|---|---|---|---|---|---|---|---|---|"]
+            "| R | points | L*_c | c | chi2/dof | L*_c (paper's way) | c (paper's way) | L*_c, c (instantaneous "
+            "criterion) | nu | L*_c (free nu) | chi2/dof (free nu) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in C:
         if num(c, "R") < 6.5:
             continue
-        out.append("| %g | %d | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        out.append("| %g | %d | %s | %s | %s | %s | %s | %s, %s | %s | %s | %s |" % (
             num(c, "R"), num(c, "points"), pm(num(c, "Lstar_c"), num(c, "Lstar_c_err")), pm(num(c, "c"), num(c, "c_err"), 2),
             pm(num(c, "chi2_dof"), math.nan, 1), pm(num(c, "Lstar_c_paper"), num(c, "Lstar_c_paper_err")),
-            pm(num(c, "c_paper"), num(c, "c_paper_err"), 2), pm(num(c, "nu"), num(c, "nu_err"), 2),
+            pm(num(c, "c_paper"), num(c, "c_paper_err"), 2), pm(num(c, "Lstar_c_inst"), num(c, "Lstar_c_inst_err")),
+            pm(num(c, "c_inst"), num(c, "c_inst_err"), 2), pm(num(c, "nu"), num(c, "nu_err"), 2),
             pm(num(c, "Lstar_c_nu"), num(c, "Lstar_c_nu_err")), pm(num(c, "nu_chi2_dof"), math.nan, 1)))
     return out
 

@@ -2,7 +2,7 @@
 # The trapping sensitivity study of docs/VALIDATION.md (not part of CI; about 0.5 core-hours,
 # an upper bound, for 30 tasks of 500 rods and two of 5000): lambda(L*), L*_c and c at R = 7 on
 # bed 1 under each variant of sweeps/sensitivity_trapping/ (run length, mass and inertia model,
-# drop height, trap threshold, time step, 5000 rods, a bed variant), each indexed, then the
+# drop height (0.6 and 5 d_L), trap threshold, time step, 5000 rods, a bed variant), each indexed, then the
 # table of analysis/trapping_sensitivity_report.py. Stores and CSV tables in
 # out/sensitivity_trapping; a finished store is reused, an unfinished one resumed (with the
 # binary that started it: a resume refuses a store of another rodperc version).
@@ -15,7 +15,8 @@ mkdir -p "$OUT_ALL"
 if [ "${1:-}" != "--table-only" ]; then
   for sw in sweeps/sensitivity_trapping/*.json; do
     name=$(basename "$sw" .json)
-    run_study "$OUT_ALL/$name" "$sw"
+    # One variant that fails (its tasks recorded as failed, exit 4) does not stop the others.
+    run_study "$OUT_ALL/$name" "$sw" || echo "sensitivity_trapping: $name did not finish (rodperc status $OUT_ALL/$name/campaign.h5)" >&2
   done
 fi
 /usr/bin/python3 analysis/trapping_sensitivity_report.py "$OUT_ALL" > "$OUT_ALL/table.md"

@@ -499,6 +499,28 @@ TEST(IndexBuild, ErrorsIncludeTheBedToBedVariance) {
   EXPECT_TRUE(seen_spread && seen_same && seen_one);
 }
 
+TEST(IndexBuild, ThePapersInstantaneousCriterionGetsItsOwnLambda) {
+  // Every rod's instantaneous criterion fires at an Exp(2.5) depth (as a bounce's turning point
+  // would, whatever the rod does later): lambda_inst follows those depths, not the arrests.
+  std::mt19937_64 rng(21);
+  std::vector<TaskResult> tasks;
+  Synth s;
+  s.lambda = 8;
+  tasks.push_back(synthetic_task(7, 0.71, 1, 800, 100, s, rng));
+  std::exponential_distribution<double> ex(1 / 2.5);
+  for (RodResult& rr : tasks[0].rods) {
+    rr.inst_trap_time_T = 1;
+    rr.inst_trap_depth_d_L = ex(rng);
+  }
+  tasks[0].rods[0].inst_trap_time_T = -1;  // one rod it never fired for
+  const StoreIndex idx = build_index(tasks);
+  const Table* g = idx.find("groups");
+  ASSERT_TRUE(g && g->rows == 1);
+  EXPECT_EQ(g->find("inst_trapped")->i[0], 799);
+  EXPECT_NEAR(g->find("lambda_inst_d_L")->f[0], 2.5, 4 * 2.5 / std::sqrt(800.0));
+  EXPECT_GT(g->find("lambda_d_L")->f[0], 5.0);  // the arrests' own lambda is the other one
+}
+
 TEST(IndexBuild, GroupsByFrictionAndNeverPoolsTwoMu) {
   // The campaign twice: as it is (mu = 0) and the same results labelled mu = 0.3. Each mu gets
   // its own rows, in mu order, the mu = 0 rows being exactly those of the frictionless index,

@@ -38,6 +38,12 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
   t.add("c_paper", K::F64, "1", "c the paper's way");
   t.add("c_paper_err", K::F64, "1", "its standard error");
   t.add("paper_reason", K::Str, "", "why L*_c the paper's way is NaN");
+  t.add("Lstar_c_inst", K::F64, "1",
+        "L*_c the paper's way with its instantaneous trap criterion (lambda_inst, its grid, "
+        "unweighted)");
+  t.add("Lstar_c_inst_err", K::F64, "1", "its standard error (residual variance)");
+  t.add("c_inst", K::F64, "1", "c the same way");
+  t.add("c_inst_err", K::F64, "1", "its standard error");
   t.add("nu", K::F64, "1", "free exponent of lambda/d_L = c/(L* - L*_c)^nu (the law: nu = 1)");
   t.add("nu_err", K::F64, "1", "its standard error");
   t.add("Lstar_c_nu", K::F64, "1", "L*_c of the free-exponent fit");
@@ -52,6 +58,7 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
   const Column* err = groups.find("lambda_err_d_L");
   const Column* pass = groups.find("passing");
   const Column* lam_p = groups.find("lambda_paper_d_L");
+  const Column* lam_i = groups.find("lambda_inst_d_L");
   // (R, mu) keys in order of mu, then R: a frictionless store gives the table per R it had.
   std::vector<std::pair<double, double>> keys;  // (mu, R)
   for (std::size_t i = 0; i < groups.rows; ++i) {
@@ -65,7 +72,7 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
   for (const auto& key : keys) Rs.push_back(key.second);
   for (std::size_t k = 0; k < keys.size(); ++k) {
     const double mu_k = keys[k].first;
-    std::vector<double> x, y, e, xp, yp;
+    std::vector<double> x, y, e, xp, yp, xi, yi;
     double pass_max = kNaN, trap_min = kNaN;
     std::int64_t n = 0;
     for (std::size_t i = 0; i < groups.rows; ++i) {
@@ -85,8 +92,12 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
         xp.push_back(L->f[i]);
         yp.push_back(lam_p->f[i]);
       }
+      if (pass->i[i] != 1 && on_paper_grid(L->f[i]) && std::isfinite(lam_i->f[i])) {
+        xi.push_back(L->f[i]);
+        yi.push_back(lam_i->f[i]);
+      }
     }
-    CriticalLengthFit f, fp;
+    CriticalLengthFit f, fp, fi;
     CriticalPowerFit fn;
     if (Rs[k] <= p.R_t) {
       f.points = static_cast<int>(x.size());
@@ -94,12 +105,13 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
                  ": spheres trap too, so every length traps and no critical length bounds a "
                  "passing regime";
       f.Lstar_c = f.Lstar_c_err = f.c = f.c_err = kNaN;
-      fp.reason = fn.reason = f.reason;
+      fp.reason = fn.reason = fi.reason = f.reason;
     } else {
       f = fit_critical_length(x, y, e, p.critical);
       CriticalLengthParams unweighted = p.critical;
       unweighted.unweighted = true;
       fp = fit_critical_length(xp, yp, std::vector<double>(xp.size(), 1.0), unweighted);
+      fi = fit_critical_length(xi, yi, std::vector<double>(xi.size(), 1.0), unweighted);
       fn = fit_critical_power(x, y, e, p.critical);
     }
     t.set_int("paper_points", k, static_cast<std::int64_t>(xp.size()));
@@ -110,6 +122,12 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
       t.set("c_paper_err", k, fp.c_err);
     } else {
       t.set_str("paper_reason", k, fp.reason);
+    }
+    if (fi.ok) {
+      t.set("Lstar_c_inst", k, fi.Lstar_c);
+      t.set("Lstar_c_inst_err", k, fi.Lstar_c_err);
+      t.set("c_inst", k, fi.c);
+      t.set("c_inst_err", k, fi.c_err);
     }
     if (fn.ok) {
       t.set("nu", k, fn.nu);

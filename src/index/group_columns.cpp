@@ -70,6 +70,12 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
         "never counted (docs/index.md)");
   t.add("lambda_paper_err_d_L", K::F64, "d_L", "its standard error (residual variance)");
   t.add("lambda_paper_points", K::I64, "1", "trapped rods fitted by the paper's estimator");
+  t.add("lambda_inst_d_L", K::F64, "d_L",
+        "the paper's procedure to the letter: its estimator on the depths where its instantaneous "
+        "criterion (|v_z| below the threshold, one sample) first fired");
+  t.add("lambda_inst_err_d_L", K::F64, "d_L", "its standard error (residual variance)");
+  t.add("inst_trapped", K::I64, "1",
+        "rods the instantaneous criterion fired for (a bounce's turning point counts)");
   t.add("vp_V", K::F64, "V",
         "percolation velocity v_p~ = -slope of z_bar(tau), pooled over the tasks");
   t.add("vp_err_V", K::F64, "V", "standard error of v_p (jackknife over groups of rods)");

@@ -44,13 +44,14 @@ struct Trapping {
 Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskResult*>& res,
                        const IndexParams& p, const Miss& miss) {
   std::int64_t N = 0, entered = 0, false_stops = 0, ndet = 0, ncaged = 0, nunpaused = 0;
-  std::vector<double> trap_d, free_d;
+  std::vector<double> trap_d, free_d, inst_d;
   std::vector<std::int64_t> zh(kMaxZ + 1, 0), dh(kMaxZ + 1, 0), th(kThetaBins, 0),
       ch(kContactAngleBins, 0);
   double zsum = 0, dsum = 0;
   for (const TaskResult* r : res) {
     for (const RodResult& rr : r->rods) {
       ++N;
+      if (rr.inst_trap_time_T >= 0) inst_d.push_back(rr.inst_trap_depth_d_L);
       entered += rr.entry_time_T >= 0;
       false_stops += rr.false_stops;
       ndet += rr.trapped;
@@ -140,6 +141,10 @@ Trapping fill_trapping(Table& t, std::size_t row, const std::vector<const TaskRe
   t.set("lambda_paper_d_L", row, pf.ok ? pf.lambda_d_L : kNaN);
   t.set("lambda_paper_err_d_L", row, pf.ok ? pf.lambda_err_d_L : kNaN);
   t.set_int("lambda_paper_points", row, pf.points);
+  const PaperTrapLengthFit inst = fit_trap_length_paper(inst_d, N, p.trap.min_trapped);
+  t.set("lambda_inst_d_L", row, inst.ok ? inst.lambda_d_L : kNaN);
+  t.set("lambda_inst_err_d_L", row, inst.ok ? inst.lambda_err_d_L : kNaN);
+  t.set_int("inst_trapped", row, static_cast<std::int64_t>(inst_d.size()));
   return Trapping{std::move(trap_d), std::move(free_d), lf, N};
 }
 
