@@ -176,49 +176,78 @@ class Store:
         head.update(cols)
         return pd.DataFrame(head)
 
-    def trajectories(self, tasks, rods=None):
+    TRAJ_COLUMNS = ("z_d_L", "theta_deg", "vz_V")
+    TRACE_COLUMNS = ("x_d_L", "y_d_L", "ux", "uy", "uz")
+
+    def trajectories(self, tasks, rods=None, t_T=None, columns=None):
         """Long form, one row per (task, rod, sample) over the first n_samples samples of each
         task: task_row, task_id, rod, sample, t_T, z_d_L, theta_deg, vz_V, traced; and x_d_L,
         y_d_L, ux, uy, uz (the full state, /trace) when any selected rod is traced (NaN for the
         others). `tasks`: a row, an id, or a list / Series / DataFrame of them; `rods`: rod
-        indices within each task (default all)."""
+        indices within each task (default all); `t_T`: (t_min, t_max), the samples in that time
+        window only; `columns`: the data columns wanted (default all), e.g. ["z_d_L"]. Only the
+        selected slices are read from the file. For a whole campaign's trajectories (gigabytes)
+        iterate with iter_trajectories instead."""
+        parts = list(self.iter_trajectories(tasks, rods, t_T, columns))
+        if not parts:
+            keep = [c for c in self.TRAJ_COLUMNS if columns is None or c in columns]
+            return pd.DataFrame({c: [] for c in ["task_row", "task_id", "rod", "sample", "t_T"] + keep + ["traced"]})
+        df = pd.concat(parts, ignore_index=True)
+        for name in self.TRACE_COLUMNS:  # parts of untraced tasks have none: NaN, kept float32
+            if name in df:
+                df[name] = df[name].astype(np.float32)
+        return df
+
+    def iter_trajectories(self, tasks, rods=None, t_T=None, columns=None, chunk_rods=256):
+        """trajectories(), a DataFrame per chunk of at most chunk_rods rods of one task, read
+        lazily: memory stays at one chunk whatever the store holds."""
         T = self.tasks()
         rows = self._rows(tasks)
         want = None if rods is None else np.atleast_1d(np.asarray(rods, dtype=np.int64))
+        unknown = set(columns or []) - set(self.TRAJ_COLUMNS) - set(self.TRACE_COLUMNS)
+        if unknown:
+            raise KeyError("no trajectory columns %s (there are %s)"
+                           % (sorted(unknown), ", ".join(self.TRAJ_COLUMNS + self.TRACE_COLUMNS)))
+        traj_cols = [c for c in self.TRAJ_COLUMNS if columns is None or c in columns]
+        trace_cols = [c for c in self.TRACE_COLUMNS if columns is None or c in columns]
         g, tr = self.f["traj"], self.f["trace"] if "trace" in self.f else None
-        parts = []
         for r in rows:
             o, n, ns = int(T.rod_offset[r]), int(T.n_rods[r]), int(T.n_samples[r])
-            k = np.arange(n) if want is None else want
-            if len(k) and (k.min() < 0 or k.max() >= n):
-                raise IndexError("rods %s are outside 0..%d of task row %d" % (list(k), n - 1, r))
+            dt = float(T.sample_interval_T[r])
+            j0, j1 = 0, ns
+            if t_T is not None:
+                j0 = max(0, int(np.ceil(t_T[0] / dt - 1e-9)))
+                j1 = min(ns, int(np.floor(t_T[1] / dt + 1e-9)) + 1)
+            k_all = np.arange(n) if want is None else want
+            if len(k_all) and (k_all.min() < 0 or k_all.max() >= n):
+                raise IndexError("rods %s are outside 0..%d of task row %d" % (list(k_all), n - 1, r))
+            if j1 <= j0 or not len(k_all):
+                continue
             ntr = int(T.n_trace[r]) if "n_trace" in T else 0
-            part = {
-                "task_row": np.repeat(np.int64(r), len(k) * ns),
-                "task_id": np.repeat(np.array([T.task_id[r]], dtype=object), len(k) * ns),
-                "rod": np.repeat(k, ns),
-                "sample": np.tile(np.arange(ns, dtype=np.int64), len(k)),
-                "t_T": np.tile(np.arange(ns) * float(T.sample_interval_T[r]), len(k)),
-            }
-            for name in ("z_d_L", "theta_deg", "vz_V"):
-                part[name] = g[name][o:o + n, :ns][k].reshape(-1) if len(k) else np.zeros(0, np.float32)
-            traced = k < ntr
-            part["traced"] = np.repeat(traced, ns)
-            if tr is not None and ntr > 0:
-                to = int(T.trace_offset[r])
-                for name in ("x_d_L", "y_d_L", "ux", "uy", "uz"):
-                    a = np.full((len(k), ns), np.nan, np.float32)
-                    a[traced] = tr[name][to:to + ntr, :ns][k[traced]]
-                    part[name] = a.reshape(-1)
-            parts.append(pd.DataFrame(part))
-        cols = ["task_row", "task_id", "rod", "sample", "t_T", "z_d_L", "theta_deg", "vz_V", "traced"]
-        if not parts:
-            return pd.DataFrame({c: [] for c in cols})
-        df = pd.concat(parts, ignore_index=True)
-        if any(c in df for c in ("x_d_L",)):
-            for name in ("x_d_L", "y_d_L", "ux", "uy", "uz"):
-                df[name] = df[name].astype(np.float32)
-        return df
+            to = int(T.trace_offset[r]) if ntr > 0 else 0
+            m = j1 - j0
+            for c0 in range(0, len(k_all), chunk_rods):
+                k = k_all[c0:c0 + chunk_rods]
+                lo, hi = int(k.min()), int(k.max()) + 1  # one contiguous read per chunk
+                part = {
+                    "task_row": np.repeat(np.int64(r), len(k) * m),
+                    "task_id": np.repeat(np.array([T.task_id[r]], dtype=object), len(k) * m),
+                    "rod": np.repeat(k, m),
+                    "sample": np.tile(np.arange(j0, j1, dtype=np.int64), len(k)),
+                    "t_T": np.tile(np.arange(j0, j1) * dt, len(k)),
+                }
+                for name in traj_cols:
+                    part[name] = g[name][o + lo:o + hi, j0:j1][k - lo].reshape(-1)
+                traced = k < ntr
+                part["traced"] = np.repeat(traced, m)
+                if tr is not None and ntr > 0:
+                    for name in trace_cols:
+                        a = np.full((len(k), m), np.nan, np.float32)
+                        kt = k[traced]
+                        if len(kt):
+                            a[traced] = tr[name][to + int(kt.min()):to + int(kt.max()) + 1, j0:j1][kt - int(kt.min())]
+                        part[name] = a.reshape(-1)
+                yield pd.DataFrame(part)
 
     def has_index(self):
         return "index" in self.f and "complete" in self.f["index"].attrs

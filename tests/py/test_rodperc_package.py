@@ -140,6 +140,30 @@ class PackageTest(unittest.TestCase):
         t = tr[tr.traced]
         np.testing.assert_allclose(np.cos(np.radians(t.theta_deg.astype(float))), np.abs(t.uz), atol=2e-6)
 
+    def test_trajectories_filtered_and_lazy(self):
+        T = self.s.tasks()
+        full = self.s.trajectories(T)
+        row, dt = 1, float(T.sample_interval_T[1])
+        # A time window and one column: only those samples and that column.
+        w = self.s.trajectories(row, rods=[2, 3], t_T=(1.0, 2.0), columns=["z_d_L"])
+        self.assertNotIn("theta_deg", w)
+        self.assertNotIn("x_d_L", w)
+        self.assertTrue(((w.t_T >= 1.0 - 1e-9) & (w.t_T <= 2.0 + 1e-9)).all())
+        ref = full[(full.task_row == row) & full.rod.isin([2, 3]) & (full.t_T >= 1 - 1e-9) & (full.t_T <= 2 + 1e-9)]
+        self.assertEqual(len(w), len(ref))
+        self.assertGreater(len(w), 2 * (1.0 / dt - 2))
+        np.testing.assert_array_equal(w.z_d_L.to_numpy(), ref.z_d_L.to_numpy())
+        # Chunks of 3 rods add up to the whole, in order.
+        chunks = list(self.s.iter_trajectories(T, chunk_rods=3))
+        self.assertGreater(len(chunks), len(T))
+        self.assertTrue(all(c.rod.nunique() <= 3 for c in chunks))
+        import pandas as pd
+        again = pd.concat(chunks, ignore_index=True)
+        np.testing.assert_array_equal(again.z_d_L.to_numpy(), full.z_d_L.to_numpy())
+        np.testing.assert_array_equal(again.rod.to_numpy(), full.rod.to_numpy())
+        with self.assertRaises(KeyError):
+            self.s.trajectories(row, columns=["nosuch"])
+
     def test_index_tables(self):
         names = self.s.index_tables()
         for name in ("tasks", "groups", "groups_n", "critical"):
