@@ -107,6 +107,8 @@ class Store:
             return list(range(self.n_tasks))
         if isinstance(tasks, pd.DataFrame):
             tasks = tasks["task_row"]
+        elif isinstance(tasks, pd.Series) and "task_row" in tasks.index:
+            tasks = [tasks["task_row"]]  # one row of tasks() (e.g. T.iloc[3]), not a column
         if isinstance(tasks, (str, bytes, int, np.integer)):
             tasks = [tasks]
         ids = None
@@ -284,7 +286,10 @@ class Store:
     def bed(self, task):
         """The bed of a task (row or id): a DataFrame x_d_L, y_d_L, z_d_L, diameter_d_L (one row
         per sphere) with the periodic box (Lx, Ly, Lz) in .attrs['box_d_L']."""
-        r = self._rows(task)[0]
+        rows = self._rows(task)
+        if len(rows) != 1:
+            raise ValueError("bed() takes one task (a row, an id or one row of tasks()), got %d" % len(rows))
+        r = rows[0]
         b = self.f["beds"][self.tasks().bed_id[r]]
         p = b["positions_d_L"][()]
         df = pd.DataFrame({"x_d_L": p[:, 0], "y_d_L": p[:, 1], "z_d_L": p[:, 2], "diameter_d_L": b["diameters_d_L"][()]})

@@ -164,6 +164,14 @@ class PackageTest(unittest.TestCase):
         with self.assertRaises(KeyError):
             self.s.trajectories(row, columns=["nosuch"])
 
+    def test_bed_of_a_table_row(self):
+        T = self.s.tasks()
+        a, b = self.s.bed(T.iloc[1]), self.s.bed(int(T.task_row[1]))
+        np.testing.assert_array_equal(a.x_d_L.to_numpy(), b.x_d_L.to_numpy())
+        self.assertEqual(len(self.s.rods(T.iloc[1])), T.n_rods[1])
+        with self.assertRaises(ValueError):
+            self.s.bed(T)
+
     def test_index_tables(self):
         names = self.s.index_tables()
         for name in ("tasks", "groups", "groups_n", "critical"):
