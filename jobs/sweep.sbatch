@@ -23,7 +23,7 @@ export OMPI_MCA_io=${OMPI_MCA_io:-romio321}
 # Stopping: scancel (or the time limit) makes srun send SIGTERM to every rank, a clean stop
 # (running tasks finish if they can within Slurm's KillWait, exit 3); so does
 # `scancel --signal=USR1 JOB`. If you replace srun with mpirun, send SIGUSR1 to mpirun instead:
-# SIGTERM to mpirun kills the ranks (README, "Stopping a sweep"). A second job on the same
+# SIGTERM to mpirun kills the ranks (docs/campaigns.md, "Stopping a sweep"). A second job on the same
 # STORE is refused (exit 1, naming the running one): one writer per store (STORE.lock).
 srun "$RODPERC" sweep "$SWEEP" --store "$STORE" --progress-interval 60
 rc=$?
