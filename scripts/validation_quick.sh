@@ -3,7 +3,7 @@
 # Runs R = 7 with L* = 0.43 (n = 5) and L* = 1 (n = 11), and spheres at R = 6 and R = 7, each on
 # its own bed seed of the paper's protocol (3000 spheres), and prints what it measured beside
 # the paper's values.
-#   scripts/validate.sh [RODS] [T_END]      (defaults 500 rods, 100 T)
+#   scripts/validation.sh --quick [RODS] [T_END]      (defaults 500 rods, 100 T)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROD=${1:-500}
