@@ -58,8 +58,9 @@ class Determinism(unittest.TestCase):
         # "0 assignments/s" when a few assignments took seconds).
         self.assertAlmostEqual(float(m.group(4)), total / float(m.group(3)), delta=0.01 * total / float(m.group(3)) + 1e-9)
         self.assertGreater(float(m.group(4)), 0)
+        # The CPU time is printed to 1 ms: the per-assignment figure agrees to that rounding.
         self.assertAlmostEqual(float(m.group(6)), float(m.group(5)) / total * 1e6,
-                               delta=0.01 * float(m.group(5)) / total * 1e6 + 0.5)
+                               delta=0.01 * float(m.group(6)) + 0.0005 / total * 1e6)
 
 
 class MasterIdles(unittest.TestCase):
