@@ -451,4 +451,24 @@ std::vector<std::string> diff_specs(const SweepSpec& a, const SweepSpec& b) {
   return diff_json(a.to_json(), b.to_json());
 }
 
+namespace {
+template <class S>
+void add_bounds(std::vector<SweepKeyBounds>& out, const std::string& section,
+                const std::vector<Field<S>>& fields) {
+  for (const auto& f : fields) {
+    if (std::holds_alternative<bool S::*>(f.member)) continue;
+    out.push_back({"/" + section + "/" + f.name, std::holds_alternative<int S::*>(f.member),
+                   f.bounds.lo, f.bounds.hi, f.bounds.lo_open, f.bounds.hi_open});
+  }
+}
+}  // namespace
+
+std::vector<SweepKeyBounds> sweep_key_bounds() {
+  std::vector<SweepKeyBounds> out;
+  add_bounds(out, "material", material_fields());
+  add_bounds(out, "run", run_fields());
+  add_bounds(out, "bed", bed_fields());
+  return out;
+}
+
 }  // namespace rodperc

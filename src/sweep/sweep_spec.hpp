@@ -87,4 +87,15 @@ nlohmann::json material_to_json(const Material& m);
 nlohmann::json run_to_json(const RunParams& r);
 nlohmann::json bed_to_json(const BedProtocol& b);
 
+// Read-only view of the bounded numeric keys of the parameter tables above (material, run,
+// bed), as the reader checks them: the JSON path of the key in a sweep file, whether it must
+// be an integer, and its range (an end at +-1e308 is no bound). For tests that walk the table.
+struct SweepKeyBounds {
+  std::string path;  // "/run/n_rods"
+  bool integer = false;
+  double lo = 0, hi = 0;
+  bool lo_open = false, hi_open = false;
+};
+std::vector<SweepKeyBounds> sweep_key_bounds();
+
 }  // namespace rodperc
