@@ -207,5 +207,55 @@ TEST(SweepBounds, AnInfiniteValueIsRefusedForEveryNumberKey) {
     if (!k.integer) expect_refused(k, std::numeric_limits<double>::infinity());
 }
 
+TEST(SweepBounds, TheGridAxesAndRodsPerBlockAtTheirDocumentedEdges) {
+  // Read outside the parameter tables, so listed here from docs/sweep_format.md: R > 1,
+  // L* > 0, A in [1, 64], n an integer in [1, 64], mu in [0, 100], rods_per_block an integer
+  // in [0, 1e8].
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    const char* base;  // the document, the value at `pointer` set on top
+    const char* pointer;
+    json v;
+    bool accepted;
+  };
+  const char* by_lstar = R"({"grid": {"R": 7, "Lstar": 0.43}})";
+  const char* by_a = R"({"grid": {"R": 7, "A": 2}})";
+  const Case cases[] = {
+      {by_lstar, "/grid/R", std::nextafter(1.0, inf), true},
+      {by_lstar, "/grid/R", 1.0, false},
+      {by_lstar, "/grid/Lstar", std::nextafter(0.0, inf), true},
+      {by_lstar, "/grid/Lstar", 0.0, false},
+      {by_a, "/grid/A", 1.0, true},
+      {by_a, "/grid/A", std::nextafter(1.0, 0.0), false},
+      {by_a, "/grid/A", 64.0, true},
+      {by_a, "/grid/A", std::nextafter(64.0, inf), false},
+      {by_lstar, "/grid/n", 1, true},
+      {by_lstar, "/grid/n", 0, false},
+      {by_lstar, "/grid/n", 64, true},
+      {by_lstar, "/grid/n", 65, false},
+      {by_lstar, "/grid/mu", 0.0, true},
+      {by_lstar, "/grid/mu", std::nextafter(0.0, -inf), false},
+      {by_lstar, "/grid/mu", 100.0, true},
+      {by_lstar, "/grid/mu", std::nextafter(100.0, inf), false},
+      {by_lstar, "/run/rods_per_block", 0, true},
+      {by_lstar, "/run/rods_per_block", -1, false},
+      {by_lstar, "/run/rods_per_block", 100'000'000, true},
+      {by_lstar, "/run/rods_per_block", 100'000'001, false},
+  };
+  for (const Case& c : cases) {
+    json j = json::parse(c.base);
+    j[json::json_pointer(c.pointer)] = c.v;
+    SCOPED_TRACE(std::string(c.pointer) + " = " + c.v.dump());
+    try {
+      SweepSpec::from_json(j);
+      EXPECT_TRUE(c.accepted) << "accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_FALSE(c.accepted) << "refused: " << m;
+      EXPECT_EQ(m.rfind(c.pointer, 0), 0u) << m;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rodperc
