@@ -5,7 +5,8 @@
 # that must catch it:
 #   # tests: test_store_checksums test_sweep_bounds:SweepBounds.* py_test_promises mpi_np2
 # (a GoogleTest executable, optionally with a --gtest_filter after ':'; a Python test
-# tests/py/NAME.py as py_NAME; anything else is a ctest name). The second line says what the
+# tests/py/NAME.py as py_NAME, optionally with a unittest -k pattern after ':'; anything else
+# is a ctest name). The second line says what the
 # bug is. Each patch is applied alone to a scratch worktree of HEAD, the targets those tests
 # need are rebuilt incrementally, the tests run with stop-on-first-failure, and the patch is
 # reverted. A mutant is killed when a test fails (or times out), survives when all pass.
@@ -20,7 +21,17 @@
 # survivors; exit 0 only when every mutant is killed. The scratch copy is HEAD: commit first.
 set -euo pipefail
 
-repo=$(git -C "$(dirname "$0")/.." rev-parse --show-toplevel)
+# Bash reads a script while it runs it: run from a copy, so that editing this file during a
+# long run cannot change the run.
+if [ -z "${RODPERC_MUTANTS_COPY:-}" ]; then
+  RODPERC_MUTANTS_REPO=$(git -C "$(dirname "$0")/.." rev-parse --show-toplevel)
+  RODPERC_MUTANTS_COPY=$(mktemp "${TMPDIR:-/tmp}/mutants.XXXXXX")
+  export RODPERC_MUTANTS_REPO RODPERC_MUTANTS_COPY
+  cp "$0" "$RODPERC_MUTANTS_COPY"
+  exec bash "$RODPERC_MUTANTS_COPY" "$@"
+fi
+trap 'rm -f "$RODPERC_MUTANTS_COPY"' EXIT
+repo=$RODPERC_MUTANTS_REPO
 build_dir=${TMPDIR:-/tmp}/rodperc-mutants
 jobs=2
 timeout_s=900
@@ -30,7 +41,7 @@ while [ $# -gt 0 ]; do
     --build-dir) build_dir=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     -*) echo "mutants.sh: unknown option $1" >&2; exit 2 ;;
     *) only+=("$1"); shift ;;
   esac
@@ -64,9 +75,8 @@ else
   git -C "$repo" worktree prune
   git -C "$repo" worktree add --quiet --detach "$src" "$head"
 fi
-if [ ! -f "$bld/CMakeCache.txt" ]; then
-  cmake -S "$src" -B "$bld" -DCMAKE_BUILD_TYPE=Release >/dev/null
-fi
+# Configured every run: a test file added since the last run is a new target.
+cmake -S "$src" -B "$bld" -DCMAKE_BUILD_TYPE=Release >/dev/null
 
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
@@ -101,8 +111,10 @@ run_test() {
         --gtest_filter="$filter" >"$log" 2>&1
       ;;
     py_*)
+      local file=${t%%:*} k=()
+      [ "$file" != "$t" ] && k=(-k "${t#*:}")
       (cd "$src" && RODPERC_BIN="$bld/rodperc" RODPERC_SOURCE_DIR="$src" \
-        timeout "$timeout_s" /usr/bin/python3 "tests/py/${t#py_}.py" -f) >"$log" 2>&1
+        timeout "$timeout_s" /usr/bin/python3 "tests/py/${file#py_}.py" -f "${k[@]}") >"$log" 2>&1
       ;;
     *)
       (cd "$bld" && timeout "$timeout_s" ctest --stop-on-failure -R "^${t}\$") >"$log" 2>&1
