@@ -14,6 +14,7 @@
 
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
+#include "core/error.hpp"
 #include "dem/percolation_run.hpp"
 #include "scratch_dir.hpp"
 #include "store/schema.hpp"
@@ -254,6 +255,81 @@ TEST(StoreChecksums, ATaskFailedWithoutDataCoversItsStatusReasonAndVersion) {
     ++tested;
   }
   EXPECT_EQ(tested, 3);
+}
+
+TEST(StoreChecksums, TheRecordsByteCountIsChecked) {
+  // The record holds the number of bytes its checksum covers; a record whose count disagrees
+  // with the layout is corrupt even when its checksum matches.
+  const Fixture& fx = fixture();
+  const Place p = place_of(fx.path, "tasks/completion");
+  ASSERT_EQ(p.cols, 4u);
+  ASSERT_EQ(p.elem, 8u);
+  const std::uint64_t at = p.offset + (0 * 4 + 3) * 8;  // row 0, bytes (little-endian u64)
+  flip_byte(fx.path, at);
+  EXPECT_EQ(StoreReader(fx.path).verify_task(0).state, TaskState::Corrupt);
+  flip_byte(fx.path, at);
+  EXPECT_EQ(StoreReader(fx.path).verify_task(0).state, TaskState::Done);
+}
+
+TEST(StoreChecksums, RowsOutsideTheStoreAreRefused) {
+  const Fixture& fx = fixture();
+  StoreReader rd(fx.path);
+  const int n = static_cast<int>(rd.info().tasks.size());
+  EXPECT_NO_THROW(rd.verify_task(n - 1));
+  EXPECT_THROW(rd.verify_task(n), InputError);
+  EXPECT_THROW(rd.verify_task(-1), InputError);
+  EXPECT_THROW(rd.verify_rods(n), InputError);
+}
+
+// Every per-rod dataset's rows of task `row`, as bytes.
+std::vector<std::string> rod_rows(const std::string& path, int row) {
+  const StoreInfo info = StoreReader(path).info();
+  const TaskLayout& t = info.tasks[static_cast<std::size_t>(row)];
+  std::vector<std::string> out;
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  EXPECT_GE(fd, 0);
+  for (const schema::Field& f : schema::result_fields()) {
+    if (f.span == Span::Task) continue;
+    if (f.span == Span::Trace && t.n_trace == 0) continue;
+    const Place p = place_of(path, f.path);
+    const Slices s = slices_of(f, p, row, t, static_cast<std::size_t>(info.max_samples), 0);
+    std::string b(s.task.last + 1 - s.task.first, '\0');
+    EXPECT_EQ(::pread(fd, b.data(), b.size(), static_cast<off_t>(s.task.first)),
+              static_cast<ssize_t>(b.size()));
+    out.push_back(f.path + ":" + b);
+  }
+  ::close(fd);
+  return out;
+}
+
+TEST(StoreChecksums, AFailureWithoutDataLeavesTheSameBytesWhetherBlocksWereStoredOrNot) {
+  // docs/store_layout.md: a task failed without data has every per-rod row padding and every
+  // rod checksum zero, whether some of its blocks were stored before or not.
+  const TaskInput in = rodperc::testing::task_input(7, 3.01, 5, 1, 4, 4);
+  StoreLayoutSpec spec;
+  spec.beds.push_back(bed_slot(small_bed()));
+  TaskSlot slot;
+  slot.id = "blocks";
+  slot.input = in;
+  spec.tasks.push_back(slot);
+  const std::string plain = rodperc::testing::scratch_in("checksums", "failed_plain.h5").string();
+  const std::string split = rodperc::testing::scratch_in("checksums", "failed_split.h5").string();
+  {
+    StoreWriter w = StoreWriter::create(plain, spec);
+    w.mark_failed(0, "refused by the test");
+    w.close();
+  }
+  {
+    StoreWriter w = StoreWriter::create(split, spec);
+    w.write_rods(0, 0, run_task(small_bed(), in, 0, 2));
+    ASSERT_EQ(w.verify_rods(0), (std::vector<char>{1, 1, 0, 0}));
+    ASSERT_NE(rod_rows(split, 0), rod_rows(plain, 0));  // the block is in the file
+    w.mark_failed(0, "refused by the test");
+    w.close();
+  }
+  EXPECT_EQ(StoreReader(split).verify_rods(0), std::vector<char>(4, 0));
+  EXPECT_EQ(StoreReader(split).verify_task(0).state, TaskState::Failed);
+  EXPECT_EQ(rod_rows(split, 0), rod_rows(plain, 0));
 }
 
 }  // namespace
