@@ -204,4 +204,38 @@ TEST(WritersLocked, ALockFileThatIsNotARegularFileIsRefused) {
   std::filesystem::remove(lock);
 }
 
+TEST(WritersLocked, ADamagedHdf5FileIsNeverReplacedButASingleTaskStoreIs) {
+  // An HDF5 file rodperc cannot open may be a damaged store: never replaced, not even with
+  // --force. The single-task store of `rodperc run` is an output like a bed file: replaced
+  // with --force.
+  const std::string damaged = scratch("damaged.h5");
+  write_bed_h5(small_bed(), damaged);
+  {
+    std::string b = bytes_of(damaged);
+    b.resize(600);  // the signature and a torn superblock
+    std::ofstream(damaged, std::ios::binary | std::ios::trunc) << b;
+  }
+  const std::string before = bytes_of(damaged);
+  try {
+    write_bed_h5(small_bed(), damaged);
+    ADD_FAILURE() << "a damaged HDF5 file was replaced";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(bytes_of(damaged), before);
+
+  StoreLayoutSpec spec;
+  spec.kind = "task";
+  spec.beds.push_back(bed_slot(small_bed()));
+  TaskSlot s;
+  s.id = "a";
+  s.input = rodperc::testing::task_input(7, 3.01, 5, 1, 2, 3);
+  spec.tasks.push_back(s);
+  const std::string task = scratch("task.h5");
+  StoreWriter::create(task, spec).close();
+  const std::string task_before = bytes_of(task);
+  write_bed_h5(small_bed(), task);  // with --force (the library call)
+  EXPECT_NE(bytes_of(task), task_before);
+}
+
 }  // namespace
