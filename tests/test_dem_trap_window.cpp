@@ -70,6 +70,25 @@ TEST(TrapWindow, APauseOfTheWholeWindowIsConfirmedWhenTheWindowEnds) {
   EXPECT_EQ(v.confirmed_at - v.stopped_at, std::llround(kConfirm / kDt));
 }
 
+TEST(TrapWindow, TheStopIsDatedAtTheStartOfItsQuietWindow) {
+  // Falling at 50 thresholds until t = 3 T (a bin end: bins are 50 steps), then at rest: the
+  // first window whose mean is below the threshold is the 24 quiet bins from t = 3, so the
+  // trap time is 3 T and its depth the depth at 3 T, to the step (a bin later is 0.05 T).
+  TrapDetector td(kDt, kWindow, kConfirm, kThr);
+  double z = -1.0;
+  const double v = -50 * kThr;
+  std::int64_t stopped_at = -1;
+  for (std::int64_t s = 1; s <= 10000 && stopped_at < 0; ++s) {
+    const double vz = s <= 3000 ? v : 0.0;
+    z += vz * kDt;
+    td.feed_vz(s, z, std::fabs(vz));
+    if (td.state() != TrapDetector::State::Moving) stopped_at = s;
+  }
+  ASSERT_EQ(stopped_at, 3000 + 1200);
+  EXPECT_NEAR(td.stop_time_T(), 3.0, 0.5 * kDt);
+  EXPECT_NEAR(td.stop_depth_d_L(), 1.0 - 3000 * v * kDt, 1e-9);
+}
+
 // Feeds a centre moving at `speed` along axis `axis` until t_stop, then at rest until t_end,
 // at 0.01 T ticks; returns the verdict.
 ArrestResult creep_then_rest(int axis, double speed, double t_stop, double t_end) {
