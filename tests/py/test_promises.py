@@ -1,8 +1,10 @@
 """The store's promises (docs/store_layout.md) checked on a real campaign store, each where it can
 break: the contact points the package returns are exactly the used rows of each rod's slot (as
-many as the rods' contact counts say, none of the NaN padding); a task's /perc sums are its
-rods' partial sums added in rod order; the per-task counts are those of its rods; and the
-completion checksum covers the sign byte of a task's last /perc sum and of its last rod's
+many as the rods' contact counts say, none of the NaN padding); the package's trajectories and
+rods have the task's rows and samples, not the store's padding; a task's /perc sums are its
+rods' partial sums added in rod order; the per-task counts are those of its rods; a task that
+fails numerically is recorded with its reason while the others finish (exit 4); and the
+completion checksum covers the sign byte of a task's last /perc sums and of its last rod's
 arrest time (`rodperc status` calls the task corrupt, restoring the byte makes it done)."""
 import json
 import os
@@ -26,15 +28,19 @@ class Promises(unittest.TestCase):
     def setUpClass(cls):
         cls.dir = cu.tmpdir()
         spec = os.path.join(cls.dir, "promises.json")
-        # Rods that trap (contact points in some slots, not all full) and rods that pass.
+        # Rods that trap (contact points in some slots, not all full) and rods that pass; a
+        # task with fewer samples than the store's rows hold (padding past n_samples), and one
+        # that fails numerically (its rods past rods_done are padding).
         with open(spec, "w") as f:
             json.dump({"name": "promises", "bed": {"n_bed": 200},
-                       "run": {"n_rods": 8, "t_end_T": 12, "contact_sample_per_rod": 6},
+                       "run": {"n_rods": 8, "t_end_T": 12, "contact_sample_per_rod": 6, "trace_rods": 3},
                        "grid": {"R": [7], "Lstar": [0.43], "n": "auto", "seeds": [1]},
-                       "tasks": [{"R": 5, "A": 5, "n": 5, "seed": 2}]}, f)
+                       "tasks": [{"R": 5, "A": 5, "n": 5, "seed": 2},
+                                 {"R": 7, "A": 3.01, "n": 5, "seed": 1, "run": {"t_end_T": 6}},
+                                 {"R": 7, "A": 3.01, "n": 5, "seed": 4, "run": {"dt_fraction": 3.0}}]}, f)
         cls.path = os.path.join(cls.dir, "promises.h5")
         r = cu.sweep(2, spec, cls.path)
-        assert r.returncode == 0, r.stderr
+        assert r.returncode == 4, (r.returncode, r.stderr)  # finished, one task failed
 
     @classmethod
     def tearDownClass(cls):
@@ -77,13 +83,54 @@ class Promises(unittest.TestCase):
                     self.assertTrue(np.all(np.isfinite(slot[:c])))
                     self.assertTrue(np.all(np.isnan(slot[c:])))
 
+    def test_the_failed_task_is_recorded_with_its_reason_and_the_others_done(self):
+        st = cu.status(self.path)
+        self.assertEqual((st["done"], st["failed"], st["pending"], st["corrupt"]), (3, 1, 0, 0))
+        failed = [t for t in st["tasks"] if t["state"] == "failed"]
+        self.assertEqual(len(failed), 1)
+        self.assertNotEqual(failed[0]["detail"], "")
+        with h5py.File(self.path, "r") as f:
+            row = failed[0]["row"]
+            self.assertLess(int(f["tasks/rods_done"][row]), int(f["tasks/n_rods"][row]))
+            self.assertEqual(int(f["tasks/status"][row]), 2)
+
+    def test_package_rows_are_the_tasks_rods_and_samples(self):
+        with h5py.File(self.path, "r") as f:
+            T = {k: f["tasks"][k][()] for k in ("n_rods", "rods_done", "n_samples", "rod_offset")}
+            max_samples = f["traj/z_d_L"].shape[1]
+        self.assertGreater(len(set(T["n_samples"].tolist())), 1)  # some rows have padding
+        self.assertLess(int(T["n_samples"].min()), max_samples)
+        s = H5Store(self.path)
+        S = rodperc.open_store(self.path)
+        try:
+            for row in range(len(T["n_rods"])):
+                nr, done, ns = int(T["n_rods"][row]), int(T["rods_done"][row]), int(T["n_samples"][row])
+                z = s.traj(row)
+                self.assertEqual(z.shape, (nr, ns), "task row %d" % row)
+                self.assertTrue(np.all(np.isfinite(z[:done])), "task row %d" % row)
+                self.assertEqual(s.traj(row, rods=[0, nr - 1]).shape, (2, ns))
+                R = S.rods(row)
+                self.assertEqual(len(R), nr)
+                self.assertEqual(int(R.has_result.sum()), done, "task row %d" % row)
+                self.assertEqual(list(R.rod), list(range(nr)))
+                D = S.trajectories(row)
+                self.assertEqual(len(D), nr * ns)
+                self.assertEqual(int(D["sample"].max()), ns - 1)
+            self.assertEqual(len(S.rods()), int(T["n_rods"].sum()))
+        finally:
+            S.close()
+            s.close()
+
     def test_task_sums_are_the_rods_partials_in_rod_order(self):
         with h5py.File(self.path, "r") as f:
             T = f["tasks"]
             names = [k for k in f["rods"].keys() if k.startswith("perc_")]
             self.assertGreater(len(names), 8)
             for row in range(len(T["n_rods"])):
-                ro, nr = int(T["rod_offset"][row]), int(T["n_rods"][row])
+                # A failed task's sums are over the rods it finished (the rest is padding).
+                ro, nr = int(T["rod_offset"][row]), int(T["rods_done"][row])
+                if nr == 0:
+                    continue
                 for name in names:
                     rods = f["rods/" + name][ro:ro + nr]
                     total = np.zeros_like(rods[0])
@@ -93,7 +140,6 @@ class Promises(unittest.TestCase):
                     self.assertEqual(np.asarray(task).tobytes(), np.asarray(total).tobytes(),
                                      "task row %d, %s" % (row, name))
                 self.assertEqual(int(T["trapped"][row]), int(f["rods/trapped"][ro:ro + nr].sum()))
-                self.assertEqual(int(T["rods_done"][row]), nr)
                 self.assertTrue(np.all(f["rods/checksum"][ro:ro + nr] != 0))
 
     def test_the_checksum_covers_the_sign_of_the_last_sum_and_the_last_rods_arrest(self):
