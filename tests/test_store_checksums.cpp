@@ -330,6 +330,21 @@ TEST(StoreChecksums, AFailureWithoutDataLeavesTheSameBytesWhetherBlocksWereStore
   EXPECT_EQ(StoreReader(split).verify_rods(0), std::vector<char>(4, 0));
   EXPECT_EQ(StoreReader(split).verify_task(0).state, TaskState::Failed);
   EXPECT_EQ(rod_rows(split, 0), rod_rows(plain, 0));
+  // The rods' own marks are zero, not merely stale: a stale mark no longer verifies against
+  // the padding, but the bytes of a failure must not depend on the blocks stored before it.
+  for (const std::string& path : {plain, split}) {
+    const Place p = place_of(path, "rods/checksum");
+    const TaskLayout t = StoreReader(path).info().tasks[0];
+    const Range r = rows_range(p, static_cast<std::size_t>(t.rod_offset),
+                               static_cast<std::size_t>(t.rod_offset + t.n_rods), 1);
+    std::string b(r.last + 1 - r.first, '\x01');
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::pread(fd, b.data(), b.size(), static_cast<off_t>(r.first)),
+              static_cast<ssize_t>(b.size()));
+    ::close(fd);
+    EXPECT_EQ(b, std::string(b.size(), '\0')) << path;
+  }
 }
 
 }  // namespace
