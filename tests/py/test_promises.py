@@ -166,5 +166,30 @@ class Promises(unittest.TestCase):
             self.assertEqual(cu.status(work)["tasks"][row]["state"], "done", dset)
 
 
+class RankLimit(unittest.TestCase):
+    """docs/errors.md: a sweep runs on at most one worker per rod, M + 1 ranks for M rods (more
+    workers than tasks is fine: tasks are split into blocks)."""
+
+    def test_rods_plus_one_ranks_run_one_more_is_refused(self):
+        d = cu.tmpdir()
+        try:
+            spec = os.path.join(d, "two_rods.json")
+            with open(spec, "w") as f:
+                json.dump({"name": "ranks", "bed": {"n_bed": 200}, "run": {"n_rods": 1, "t_end_T": 3},
+                           "tasks": [{"R": 7, "A": 3.01, "n": 5, "seed": 1},
+                                     {"R": 7, "A": 3.01, "n": 5, "seed": 2}]}, f)
+            ok = os.path.join(d, "three.h5")
+            r = cu.sweep(3, spec, ok)  # 2 workers for 2 rods
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(cu.status(ok)["done"], 2)
+            refused = os.path.join(d, "four.h5")
+            r = cu.sweep(4, spec, refused)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("4 ranks for 2 rods: use at most 3 ranks", r.stderr)
+            self.assertFalse(os.path.exists(refused))
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+
 if __name__ == "__main__":
     unittest.main()
