@@ -107,8 +107,9 @@ run_test() {
     test_*)
       local exe=${t%%:*} filter='*'
       [ "$exe" != "$t" ] && filter=${t#*:}
-      timeout "$timeout_s" "$bld/tests/$exe" --gtest_fail_fast --gtest_brief=1 \
-        --gtest_filter="$filter" >"$log" 2>&1
+      # In a subshell, so that the note of a crash goes to the log too.
+      (timeout "$timeout_s" "$bld/tests/$exe" --gtest_fail_fast --gtest_brief=1 \
+        --gtest_filter="$filter") >"$log" 2>&1
       ;;
     py_*)
       local file=${t%%:*} k=()
@@ -142,14 +143,14 @@ done
 killed=0
 survived=()
 invalid=()
-printf '%-30s %-9s %6s  %s\n' mutant result secs "caught by"
+printf '%-34s %-9s %6s  %s\n' mutant result secs "caught by"
 for p in "${patches[@]}"; do
   name=$(basename "$p" .patch)
   read -r -a ts <<<"$(tests_of "$p")"
   t0=$(date +%s)
   if ! git -C "$src" apply "$p"; then
     invalid+=("$name (does not apply)")
-    printf '%-30s %-9s %6s  %s\n' "$name" INVALID - "the patch does not apply to HEAD"
+    printf '%-34s %-9s %6s  %s\n' "$name" INVALID - "the patch does not apply to HEAD"
     continue
   fi
   result=SURVIVED
@@ -165,6 +166,7 @@ for p in "${patches[@]}"; do
         result=KILLED
         by=$t
         [ $rc -eq 124 ] && by="$t (timeout)"
+        [ $rc -gt 128 ] && by="$t (crashed)"
         break
       fi
     done
@@ -175,7 +177,7 @@ for p in "${patches[@]}"; do
     SURVIVED) survived+=("$name: $(what_of "$p")") ;;
     INVALID) invalid+=("$name ($by)") ;;
   esac
-  printf '%-30s %-9s %6s  %s\n' "$name" "$result" $(($(date +%s) - t0)) "$by"
+  printf '%-34s %-9s %6s  %s\n' "$name" "$result" $(($(date +%s) - t0)) "$by"
 done
 
 valid=$((killed + ${#survived[@]}))
