@@ -107,9 +107,10 @@ run_test() {
     test_*)
       local exe=${t%%:*} filter='*'
       [ "$exe" != "$t" ] && filter=${t#*:}
-      # In a subshell, so that the note of a crash goes to the log too.
+      # In a subshell that does not exec the test (the command after it), so that the
+      # shell's note of a crash goes to the log too.
       (timeout "$timeout_s" "$bld/tests/$exe" --gtest_fail_fast --gtest_brief=1 \
-        --gtest_filter="$filter") >"$log" 2>&1
+        --gtest_filter="$filter"; exit $?) >"$log" 2>&1
       ;;
     py_*)
       local file=${t%%:*} k=()
