@@ -6,14 +6,16 @@
 #   # tests: test_store_checksums test_sweep_bounds:SweepBounds.* py_test_promises mpi_np2
 # (a GoogleTest executable, optionally with a --gtest_filter after ':'; a Python test
 # tests/py/NAME.py as py_NAME, optionally with a unittest -k pattern after ':'; anything else
-# is a ctest name). The second line says what the
-# bug is. Each patch is applied alone to a scratch worktree of HEAD, the targets those tests
-# need are rebuilt incrementally, the tests run with stop-on-first-failure, and the patch is
-# reverted. A mutant is killed when a test fails (or times out), survives when all pass.
+# is a ctest name). The second line says what the bug is. Each patch is applied alone to a
+# scratch worktree of HEAD, the targets those tests need are rebuilt incrementally, the tests
+# run with stop-on-first-failure, and the patch is reverted. A mutant is killed when a test fails (or times out), survives when all pass.
 # Before any mutant the same tests run on the unmutated tree and must pass: a kill then means
 # the bug, not a broken suite.
 #
 #   scripts/mutants.sh [--build-dir DIR] [--jobs N] [--timeout S] [NAME ...]
+#
+# A new mutant: make the change in a clean checkout, `git diff > scripts/mutants/NAME.patch`,
+# revert it, and put the two header lines above the diff (git apply skips them).
 #
 # DIR (default ${TMPDIR:-/tmp}/rodperc-mutants) keeps the scratch worktree (DIR/src) and its
 # build (DIR/build) between runs, so only the first run builds everything. NAME selects
@@ -41,7 +43,7 @@ while [ $# -gt 0 ]; do
     --build-dir) build_dir=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     -*) echo "mutants.sh: unknown option $1" >&2; exit 2 ;;
     *) only+=("$1"); shift ;;
   esac
