@@ -59,5 +59,42 @@ def main():
             inst, pm(num(c, "nu"), num(c, "nu_err"), 2), lam, lamp, lami))
 
 
+def surface_dead_zone(base, names):
+    """The arrests of long rods near the surface, against the exponential through the origin that
+    every estimator assumes: the share of rods arrested above 0.5 d_L, what that exponential
+    predicts, and a shifted exponential 1 - exp(-(D - D0)/lambda0) fitted the paper's way."""
+    import h5py
+    import numpy as np
+    from scipy.optimize import curve_fit
+    print("")
+    print("| variant | L* | arrested above 0.5 d_L (exponential through 0 predicts) | lambda through 0 | "
+          "shifted: lambda0, offset D0 [d_L] | paper's law |")
+    print("|---|---|---|---|---|---|")
+    for n in names:
+        store = os.path.join(base, n, "campaign.h5")
+        if not os.path.exists(store):
+            continue
+        with h5py.File(store, "r") as f:
+            T, R = f["tasks"], f["rods"]
+            A, Rr, off, cnt = T["A"][()], T["R"][()], T["rod_offset"][()], T["n_rods"][()]
+            done = f["tasks/status"][()] if "status" in T else None
+            for i in range(len(A)):
+                L = A[i] / Rr[i]
+                if abs(Rr[i] - 7) > 1e-9 or min(abs(L - 0.86), abs(L - 1.0)) > 6e-3:
+                    continue
+                s = slice(int(off[i]), int(off[i] + cnt[i]))
+                ar = R["arrested"][s] == 1
+                d = np.sort(np.maximum(R["arrest_depth_d_L"][s][ar], 0))
+                N = int(cnt[i])
+                if len(d) < 20:
+                    continue
+                F = (np.arange(len(d)) + 0.5) / N
+                (l1,), _ = curve_fit(lambda x, l: 1 - np.exp(-x / l), d, F, p0=[3])
+                (l0, d0), _ = curve_fit(lambda x, l, D: np.where(x > D, 1 - np.exp(-(x - D) / l), 0), d, F, p0=[3, 0.3])
+                print("| %s | %.2f | %.3f (%.3f) | %.2f | %.2f, %.2f | %.2f |" % (
+                    n, L, (d < 0.5).sum() / N, 1 - np.exp(-0.5 / l1), l1, l0, d0, 1.1 / (L - 0.52)))
+
+
 if __name__ == "__main__":
     main()
+    surface_dead_zone(sys.argv[1], [n for n in ORDER if os.path.isdir(os.path.join(sys.argv[1], n))])
