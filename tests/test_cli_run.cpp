@@ -216,6 +216,7 @@ TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
        "finite"},
       {"run --R 7 --Lstar 0.43 --rods 2", "missing --out"},
       {"run --R 7 --Lstar 0.43 --mu -0.1 " + ok, "--mu"},
+      {"run --R 7 --Lstar 0.43 --drop-gap 0.3 " + ok, "0.5 <= drop_gap"},
       {"run --R 7 --Lstar 0.43 --mu 0.5 --kt-ratio 0 " + ok, "--kt-ratio"},
       {"run --R 7 --Lstar 0.43 --mu 0.5 --gammat-ratio -1 " + ok, "--gammat-ratio"},
       {"run --R 7 --Lstar 0.43 --n-bed 300 " + ok, "cannot be used together"},

@@ -38,8 +38,10 @@ void check_run_params(const RunParams& p) {
     bad("contact_sample_per_rod", p.contact_sample_per_rod, "need 0..1000");
   if (!(p.max_overlap_fraction > 0))
     bad("max_overlap_fraction", p.max_overlap_fraction, "need > 0");
-  if (!(p.drop_gap_d_L >= 0) || p.drop_gap_d_L > 1000)
-    bad("drop_gap", p.drop_gap_d_L, "need 0 <= drop_gap <= 1000 d_L");
+  if (!(p.drop_gap_d_L >= 0.5) || p.drop_gap_d_L > 1000)
+    bad("drop_gap", p.drop_gap_d_L,
+        "need 0.5 <= drop_gap <= 1000 d_L (the top bed spheres reach 0.5 d_L above z = 0: a "
+        "lower rod starts inside them)");
   if (!(p.eps_arrest_d_L > 0) || p.eps_arrest_d_L > 10)
     bad("eps_arrest", p.eps_arrest_d_L, "need 0 < eps_arrest <= 10 d_L");
   if (!(p.rest_time_T > 0)) bad("rest_time", p.rest_time_T, "need rest_time > 0 (units of T)");

@@ -62,7 +62,9 @@ const std::vector<Field<RunParams>>& run_fields() {
       {"skin_d_L", &RunParams::skin_d_L, ji::closed(0, 10)},
       {"contact_sample_per_rod", &RunParams::contact_sample_per_rod, ji::closed(0, 1'000'000)},
       {"max_overlap_fraction", &RunParams::max_overlap_fraction, ji::positive()},
-      {"drop_gap_d_L", &RunParams::drop_gap_d_L, ji::closed(0, 1000)},
+      // At least 0.5: the top spheres of a bed of d_L reach 0.5 d_L above z = 0, and a rod
+      // dropped lower starts inside them (every task of such a sweep failed).
+      {"drop_gap_d_L", &RunParams::drop_gap_d_L, ji::closed(0.5, 1000)},
       {"eps_arrest_d_L", &RunParams::eps_arrest_d_L, ji::open_closed(0, 10)},
       {"rest_time_T", &RunParams::rest_time_T, ji::positive()},
       {"arrest_resolution_T", &RunParams::arrest_resolution_T, ji::open_closed(0, 0.01)},
