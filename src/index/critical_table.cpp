@@ -115,20 +115,17 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
       fn = fit_critical_power(x, y, e, p.critical);
     }
     t.set_int("paper_points", k, static_cast<std::int64_t>(xp.size()));
-    if (fp.ok) {
-      t.set("Lstar_c_paper", k, fp.Lstar_c);
-      t.set("Lstar_c_paper_err", k, fp.Lstar_c_err);
-      t.set("c_paper", k, fp.c);
-      t.set("c_paper_err", k, fp.c_err);
-    } else {
-      t.set_str("paper_reason", k, fp.reason);
-    }
-    if (fi.ok) {
-      t.set("Lstar_c_inst", k, fi.Lstar_c);
-      t.set("Lstar_c_inst_err", k, fi.Lstar_c_err);
-      t.set("c_inst", k, fi.c);
-      t.set("c_inst_err", k, fi.c_err);
-    }
+    // L*_c and c of a fit into the columns of its suffix ("" for the index's own fit).
+    const auto put = [&](const CriticalLengthFit& fit, const std::string& suffix) {
+      if (!fit.ok) return false;
+      t.set("Lstar_c" + suffix, k, fit.Lstar_c);
+      t.set("Lstar_c" + suffix + "_err", k, fit.Lstar_c_err);
+      t.set("c" + suffix, k, fit.c);
+      t.set("c" + suffix + "_err", k, fit.c_err);
+      return true;
+    };
+    if (!put(fp, "_paper")) t.set_str("paper_reason", k, fp.reason);
+    put(fi, "_inst");
     if (fn.ok) {
       t.set("nu", k, fn.nu);
       t.set("nu_err", k, fn.nu_err);
@@ -145,11 +142,7 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
     t.set_int("points", k, f.points);
     t.set("Lstar_pass_max", k, pass_max);
     t.set("Lstar_trap_min", k, trap_min);
-    if (f.ok) {
-      t.set("Lstar_c", k, f.Lstar_c);
-      t.set("Lstar_c_err", k, f.Lstar_c_err);
-      t.set("c", k, f.c);
-      t.set("c_err", k, f.c_err);
+    if (put(f, "")) {
       t.set("correlation", k, f.correlation);
       t.set("chi2_dof", k, f.dof > 0 ? f.chi2 / f.dof : kNaN);
     } else {
