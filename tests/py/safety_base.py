@@ -81,6 +81,11 @@ class StoreSafetyBase(unittest.TestCase):
         slow = json.loads(json.dumps(cls.tiny))
         slow["run"] = {"n_rods": 96, "t_end_T": 16}
         cls.slow = write_json(os.path.join(cls.dir, "slow.json"), slow)
+        # Three times as long, for the tests where several commands must meet a running sweep
+        # (on an idle machine the slow one can end before the last of them starts).
+        slower = json.loads(json.dumps(cls.tiny))
+        slower["run"] = {"n_rods": 96, "t_end_T": 48}
+        cls.slower = write_json(os.path.join(cls.dir, "slower.json"), slower)
 
     def path(self, name):
         p = os.path.join(self.dir, name)

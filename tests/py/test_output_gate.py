@@ -4,7 +4,6 @@ refused (exit 2, or 1 for a store in use) with one line naming the file and the 
 file that existed before is byte-identical afterwards (sha256 of the whole scratch folder). Each
 case replaced or corrupted a store (or another file) on the code before the gate."""
 import hashlib
-import json
 import os
 import subprocess
 import sys
@@ -15,7 +14,7 @@ import h5py
 
 sys.path.insert(0, os.path.dirname(__file__))
 import campaign_util as cu  # noqa: E402
-from safety_base import StoreSafetyBase, tmpfs, umount, write_json  # noqa: E402
+from safety_base import StoreSafetyBase, tmpfs, umount  # noqa: E402
 
 
 def snapshot(folder):
@@ -170,11 +169,8 @@ class OutputGate(StoreSafetyBase):
         for p in (link, hard):
             if os.path.lexists(p):
                 os.remove(p)
-        # Four writers try while it runs: a sweep three times as long as the others' slow one.
-        slower = json.loads(json.dumps(self.tiny))
-        slower["run"] = {"n_rods": 96, "t_end_T": 48}
-        slower = write_json(os.path.join(self.dir, "slower.json"), slower)
-        p = self.start(3, slower, s)
+        # Four writers try while it runs: the longer of the two slow sweeps.
+        p = self.start(3, self.slower, s)
         self.assertTrue(self.wait_done(s, p), "no task finished")
         os.symlink("s.h5", link)
         os.link(s, hard)

@@ -32,7 +32,7 @@ class StoreWriters(StoreSafetyBase):
     def test_index_and_resume_while_a_sweep_writes(self):
         store = self.path("busy.h5")
         out = self.path("busy_index.h5")
-        p = self.start(3, self.slow, store)
+        p = self.start(3, self.slower, store)
         self.assertTrue(self.wait_done(store, p), "no task finished")
         before = cu.file_digest(store) if p.poll() is not None else None
         r = cu.run([cu.BIN, "index", store, "--partial", "--quiet"])
@@ -41,6 +41,7 @@ class StoreWriters(StoreSafetyBase):
         r = cu.run(cu.mpirun_cmd(2, "sweep", "--resume", store, "--quiet"))
         self.assertEqual(r.returncode, 1, r.stderr)
         self.assert_one_line(r.stderr, "is being written by")
+        self.assertIsNone(p.poll(), "the sweep ended before both writers had tried")
         # Readers stay allowed, and a partial index into its own file leaves the store alone.
         self.assertEqual(cu.run([cu.BIN, "status", store]).returncode, 0)
         r = cu.run([cu.BIN, "index", store, "--partial", "--out", out, "--quiet"])
