@@ -16,7 +16,10 @@ run_sweep() {
   if [ -e "$store" ] && "$BIN" status "$store" | head -1 | grep -q ' 0 pending, 0 failed, 0 corrupt'; then
     echo "$(basename "$0"): $store is complete; drawing the report from it"
   elif [ -e "$store" ]; then
-    mpirun --oversubscribe -n "$ranks" "$BIN" sweep --resume "$store" --progress-interval 60
+    # RODPERC_ALLOW_VERSION_CHANGE=1: resume a store a previous rodperc version started (only
+    # when the physics is known to be the same; the store records both versions).
+    mpirun --oversubscribe -n "$ranks" "$BIN" sweep --resume "$store" --progress-interval 60 \
+      ${RODPERC_ALLOW_VERSION_CHANGE:+--allow-version-change}
   else
     mpirun --oversubscribe -n "$ranks" "$BIN" sweep "$sweep" --store "$store" --progress-interval 60
   fi
