@@ -89,7 +89,7 @@ set_source_files_properties(src/dem/rod_block_sse2.cpp PROPERTIES COMPILE_OPTION
 set_source_files_properties(src/dem/rod_block_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off;-fno-math-errno")
 set_source_files_properties(src/dem/rod_block_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off;-fno-math-errno;-Wno-maybe-uninitialized")
 
-# Pore networks of beds (issue 13): physics + CGAL, no MPI, HDF5 or JSON. CGAL is linked
+# Pore networks of beds: physics + CGAL, no MPI, HDF5 or JSON. CGAL is linked
 # privately: only src/pores/periodic_tetrahedralisation_cgal.cpp includes its headers.
 if(TARGET CGAL::CGAL)
   file(GLOB RODPERC_PORES_SRC CONFIGURE_DEPENDS src/pores/*.cpp)

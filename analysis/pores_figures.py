@@ -1,4 +1,4 @@
-"""Pore-network figures and the geometry-vs-DEM comparison (issue 13; docs/PORES.md).
+"""Pore-network figures and the geometry-vs-DEM comparison (docs/PORES.md).
 
 The pore network of each bed comes from `rodperc pores STORE --write` (the group
 /beds/<id>/pores, docs/store_layout.md); the DEM side from the store's /index (`rodperc index`).

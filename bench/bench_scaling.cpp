@@ -1,4 +1,4 @@
-// How the DEM's cost grows (issue 12, item 3): ns per rod-step against the bed size, against
+// How the DEM's cost grows: ns per rod-step against the bed size, against
 // the number of rods, and across the phases of a task. One core; every figure of a table is
 // measured in the same process, alternating the cases, medians of the repeats, in process CPU
 // time (the machine is shared: wall time counts other processes' slices) and in wall time.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# More ranks than tasks (issue 12, item 4): a sweep of 4 tasks (32 rods, 4 T each) at
+# More ranks than tasks: a sweep of 4 tasks (32 rods, 4 T each) at
 # mpirun -n 2 (one worker: the tasks whole), -n 5 (4 workers, 4 tasks: whole) and -n 9 (8
 # workers: split automatically into blocks). Prints the master's lines (units by kind, how many
 # workers got any and the units per worker), the wall time, and whether the stores are equal

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# How cost grows (issue 12, item 3): prints the tables of bench/RESULTS.md, "How cost grows".
+# How cost grows: prints the tables of bench/RESULTS.md, "How cost grows".
 #   1. ns per rod-step vs bed size: 3000, 12000, 48000 spheres (the paper's bed tiled 2x2, 4x4
 #      in x, y: same phi, same Lz), rods started inside the first tile (bench_scaling bed).
 #   2. ns per rod-step vs the number of rods, 100 .. 10000 (bench_scaling rods).

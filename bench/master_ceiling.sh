@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The master's ceiling (issue 12, item 5): a sweep of TASKS tasks of negligible cost (1 rod,
+# The master's ceiling: a sweep of TASKS tasks of negligible cost (1 rod,
 # t_end_T = 0.001, i.e. 20 steps, on a 300-sphere bed) at mpirun -n 3, 8 and 16, oversubscribed.
 # Prints, from the master's own line ("rodperc sweep: master: ..."): the assignments per second
 # it sustained (dispatch loop wall time) and its CPU time per assignment. The ceiling of the

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The pore network's prediction beside the DEM, for a sphere sweep (issue 13; docs/PORES.md).
+"""The pore network's prediction beside the DEM, for a sphere sweep (docs/PORES.md).
 
     /usr/bin/python3 scripts/pores_vs_dem.py STORE [--out DIR] [--markdown]
 

@@ -168,7 +168,7 @@ TEST(CliRun, FrictionParametersReachTheStore) {
 }
 
 TEST(CliRun, DemPathIsRecordedAndGivesTheSameResults) {
-  // --dem-path (issue 12): the SIMD path (default) and the scalar reference give bitwise the
+  // --dem-path: the SIMD path (default) and the scalar reference give bitwise the
   // same store data; /tasks/dem_lanes says which ran; the task id does not depend on it.
   const std::string common =
       "run --R 7 --Lstar 0.43 --n 5 --seed 1 --rods 11 --t-end 3 --quiet --bed '" + bed_file() +
@@ -241,7 +241,7 @@ TEST(CliRun, BadInputExitsTwoWithOneLineAndNoFile) {
 }
 
 TEST(CliRun, MissingBedExitsTwoUnreadableBedExitsOne) {
-  // A missing --bed is bad input (exit 2, issue 9); a damaged one a runtime failure (exit 1).
+  // A missing --bed is bad input (exit 2); a damaged one a runtime failure (exit 1).
   const Out r = cli("run --R 7 --Lstar 0.43 --rods 2 --t-end 1 --bed " + p("missing_bed.h5") +
                     " --out " + p("nobed.h5"));
   EXPECT_EQ(r.code, 2) << r.err;
@@ -410,7 +410,7 @@ TEST(CliSummary, RefusesWhatIsNotAStore) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(lines(r.err), 1);
   r = cli("summary " + p("nothing_here.h5"));
-  EXPECT_EQ(r.code, 2) << r.err;  // a missing store is bad input (issue 9)
+  EXPECT_EQ(r.code, 2) << r.err;  // a missing store is bad input
   EXPECT_EQ(lines(r.err), 1);
   r = cli("summary '" + bed_file() + "'");  // a bed file is not a store
   EXPECT_EQ(r.code, 2) << r.err;

@@ -1,4 +1,4 @@
-// rodperc pores on every bed format (issue 13): an imported text bed, a bed file and a
+// rodperc pores on every bed format: an imported text bed, a bed file and a
 // single-task store, with --json, --out and --write; and the refusal of overlapping beds.
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -1,4 +1,4 @@
-// Exact pore and throat sizes (issue 13): single configurations with closed-form answers, and
+// Exact pore and throat sizes: single configurations with closed-form answers, and
 // periodic lattices whose every pore and throat is known.
 #include <gtest/gtest.h>
 

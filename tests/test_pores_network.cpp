@@ -1,4 +1,4 @@
-// The periodic pore network as a whole (issue 13): it tiles the box, its throats respect the
+// The periodic pore network as a whole: it tiles the box, its throats respect the
 // three-sphere bound, and the bottleneck path and the downward walk give the known answers on
 // constructed beds.
 #include <gtest/gtest.h>

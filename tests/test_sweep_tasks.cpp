@@ -38,7 +38,7 @@ TEST(SweepTasks, Fnv1aMatchesTheReferenceVectors) {
 // "rodperc_task" in task_canonical_json when the meaning of an input changes).
 TEST(SweepTasks, IdOfTheDefaultTaskIsPinned) {
   const Task t = make_task(TaskInput{}, BedProtocol{});
-  // Store format 4: mu, kt_ratio and gammat_ratio (friction, issue 14) joined the canonical inputs
+  // Store format 4: mu, kt_ratio and gammat_ratio (friction) joined the canonical inputs
   // (3: trace_rods; 2: arrest, drop gap, mass model). The frictionless results are unchanged.
   EXPECT_EQ(t.id, "c815bfcbdd113600");
   EXPECT_EQ(t.id.size(), 16u);
@@ -310,7 +310,7 @@ TEST(SweepTasks, ExplicitTaskRunOverrideChangesOnlyThatTask) {
   }
 }
 
-// Friction (issue 14): mu is a run key, for the whole sweep or per explicit task, and part of the
+// Friction: mu is a run key, for the whole sweep or per explicit task, and part of the
 // task id.
 TEST(SweepTasks, FrictionIsARunKeyOfTheSweepAndOfExplicitTasks) {
   const rodperc::TaskTable t =

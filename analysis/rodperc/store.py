@@ -128,7 +128,7 @@ class Store:
                 rows.append(r)
         return rows
 
-    # Columns the store fills with a placeholder where they are undefined (docs/store_layout.md):
+    # Columns the store fills with a sentinel (-1 or 0) where they are undefined (docs/store_layout.md):
     # column -> the flag that makes them defined. rods() gives NaN (floats) or <NA> (integers) there.
     UNDEFINED_UNLESS = {
         "trap_time_T": "trapped", "trap_depth_d_L": "trapped", "theta_trap_deg": "trapped",
@@ -144,11 +144,11 @@ class Store:
         arrest_depth_d_L, caged, ..., contact_polar_trap_deg_0..15). `task`: a row, an id, or a
         list of them.
 
-        Undefined is missing, never a placeholder: a rod that did not trap has NaN trap time,
+        Undefined is missing, never a sentinel value: a rod that did not trap has NaN trap time,
         depth and angles and <NA> trap contacts (so R.trap_depth_d_L.mean() is over the trapped
         rods), one that did not arrest NaN arrest time and depth, one that never entered NaN
         entry time, one the instantaneous criterion never fired for NaN inst_trap_*; padding rows
-        are missing throughout. raw=True gives the stored values (-1 and 0 placeholders)."""
+        are missing throughout. raw=True gives the stored values (the -1 and 0 sentinels)."""
         T = self.tasks()
         rows = self._rows(task)
         off = T["rod_offset"].to_numpy()

@@ -1,4 +1,4 @@
-// rodperc pores: the pore network of a bed (issue 13; src/pores, docs/PORES.md): throat and
+// rodperc pores: the pore network of a bed (src/pores, docs/PORES.md): throat and
 // pore sizes, the percolation threshold R_perc from the bottleneck path, and the trap depths
 // of the downward walk.
 #include <algorithm>

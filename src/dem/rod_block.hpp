@@ -1,5 +1,5 @@
 #pragma once
-// SIMD across rods (issue 12). Rods never interact, so a block of them, one per lane of a
+// SIMD across rods. Rods never interact, so a block of them, one per lane of a
 // vector register, takes its steps together: the rigid-body update and the capsule filter of
 // the candidate slots run for every lane at once, with masks (src/dem/rod_block_kernel.hpp);
 // a lane whose rod is in free flight just rides along. Lanes are refilled as rods freeze or end.

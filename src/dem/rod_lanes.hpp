@@ -1,5 +1,5 @@
 #pragma once
-// A block of rods integrated together, one rod per lane of a vector register (issue 12): the
+// A block of rods integrated together, one rod per lane of a vector register: the
 // plain structure-of-arrays state the SIMD step kernels work on (src/dem/rod_block_kernel.hpp)
 // and the kernels' entry points. Plain data only: this header is included by the kernels'
 // translation units, which are compiled for specific instruction sets, so it must not bring

@@ -47,7 +47,7 @@ struct RunParams {
   MassModel mass_model() const { return {mass_sum_of_spheres, inertia_sum_of_spheres}; }
 };
 
-// How run_task integrates the rods (issue 12). Scalar: one RodIntegrator, rod after rod (the
+// How run_task integrates the rods. Scalar: one RodIntegrator, rod after rod (the
 // reference). Simd: blocks of rods, one per lane of a vector register (src/dem/rod_block.hpp),
 // with bitwise the same results (each lane does the scalar code's operations, in its order, no
 // fused multiply-add), so the path is not a physics input and stays out of the task id; the store

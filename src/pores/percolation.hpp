@@ -1,5 +1,5 @@
 #pragma once
-// Percolation and trapping of spheres predicted from the pore network alone (issue 13).
+// Percolation and trapping of spheres predicted from the pore network alone.
 //
 // A sphere of diameter d_S = d_L / R goes from a pore to a neighbour when the throat between
 // them is wider: diameter_d_L > d_S.

@@ -1,5 +1,5 @@
 #pragma once
-// The pore network of a bed (issue 13): every cell of the periodic tetrahedralisation is a
+// The pore network of a bed: every cell of the periodic tetrahedralisation is a
 // pore, every triangular facet a throat between the two pores it separates, with the sizes of
 // pore_geometry.hpp. Periodic in x, y and z: the DEM's bed is the box and all its images below
 // the top face, so the network of the box is the network of the bed at every depth; near the top

@@ -1,10 +1,10 @@
-"""Shared fixture of tests/py/test_store_writers.py and test_store_limits.py (issue 9): a store that no command can break. One writer at a time (a second sweep, a resume
+"""Shared fixture of tests/py/test_store_writers.py and test_store_limits.py: a store that no command can break. One writer at a time (a second sweep, a resume
 or an index during a sweep is refused with one line naming the holder), a full disk is a clear
 refusal up front or a clean stop (never failed tasks, a hang or a segfault), run/bed never
 replace files silently, the documented stop signals, and every bad input of the table below
 refused with the documented exit code and one line that names the problem.
 
-Each case here failed on the code before issue 9 (see the issue's before/after table)."""
+Each case here failed on the code before the writer lock and the space checks."""
 import json
 import os
 import shutil

@@ -1,4 +1,4 @@
-"""ARCHITECTURE.md kept true by the code (issue 10).
+"""ARCHITECTURE.md kept true by the code.
 
 1. The table "Folders and what each may use": every `#include` in src/<folder>/ names the
    folder's own headers, a folder of its "may use" column or a library named there; each folder

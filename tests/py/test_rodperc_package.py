@@ -91,7 +91,7 @@ class PackageTest(unittest.TestCase):
             self.assertIn(col, raw)
             self.assertEqual(raw[col].dtype, self.f["rods"][col].dtype, col)
             np.testing.assert_array_equal(raw[col].to_numpy(), self.f["rods"][col][()], err_msg=col)
-        # Undefined is missing, not a placeholder: the stored value where defined, NaN / <NA> elsewhere.
+        # Undefined is missing, not a sentinel: the stored value where defined, NaN / <NA> elsewhere.
         trapped, arrested = raw.trapped.to_numpy() == 1, raw.arrested.to_numpy() == 1
         self.assertTrue(0 < trapped.sum() < len(R), "the store should hold trapped and free rods")
         for col, ok in (("trap_depth_d_L", trapped), ("trap_time_T", trapped), ("theta_trap_deg", trapped),

@@ -1,7 +1,7 @@
-"""Issue 9, limits: full disks (a clear refusal up front or a clean stop: never failed tasks, a
+"""Limits: full disks (a clear refusal up front or a clean stop: never failed tasks, a
 hang or a segfault), run/bed never replace files silently, the table of bad inputs (exit code
 and one line naming the problem; docs/errors.md summarises it), and plan's store size against a
-real store. Each case failed on the code before issue 9."""
+real store. Each case failed on the code before the writer lock and the space checks."""
 import json
 import os
 import shutil

@@ -1,6 +1,6 @@
-"""Issue 9, writers: one writer at a time (a second sweep, a resume or an index during a sweep is
+"""Writers: one writer at a time (a second sweep, a resume or an index during a sweep is
 refused with one line naming the holder; a killed writer leaves no lock), and the documented
-stop signals. Each case failed on the code before issue 9."""
+stop signals. Each case failed on the code before the writer lock and the space checks."""
 import os
 import signal
 import sys
