@@ -11,6 +11,9 @@
 
 namespace rodperc {
 
+// The normal contact law of a task, one choice per task (the step is instantiated per law).
+enum class ContactModel : std::uint8_t { Hooke, Hertz };
+
 struct RunParams {
   int n_rods = 1000;
   double t_end_T = 200.0;
@@ -44,6 +47,10 @@ struct RunParams {
   double mu = 0.0;
   double kt_ratio = 2.0 / 7.0;
   double gammat_ratio = 0.5;
+  // The normal contact law (docs/physics.md section 3): Hooke, the linear spring-dashpot of the
+  // paper, or Hertz (LAMMPS pair gran/hertz/history). Enters the task id only when not Hooke,
+  // so the ids of every store written before the choice existed stay what they were.
+  ContactModel contact = ContactModel::Hooke;
   MassModel mass_model() const { return {mass_sum_of_spheres, inertia_sum_of_spheres}; }
 };
 
