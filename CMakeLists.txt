@@ -76,18 +76,20 @@ add_library(rodperc_physics STATIC ${RODPERC_PHYSICS_SRC})
 target_include_directories(rodperc_physics PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rodperc_physics PUBLIC Eigen3::Eigen)
 rodperc_warnings(rodperc_physics)
-# SIMD across rods (src/dem/rod_block*): xsimd (Debian libxsimd-dev, header-only), one kernel
-# file per instruction set, chosen at run time (rod_block.cpp), so the default build runs on any
-# x86-64. -ffp-contract=off: no fused multiply-add, every lane rounds as the scalar code does.
+# The one rod step (src/dem/rod_step.hpp) per lane type: one rod (rod_step_scalar.cpp) and a
+# vector register of rods with xsimd (Debian libxsimd-dev, header-only), one file per
+# instruction set, chosen at run time (rod_block.cpp), so the default build runs on any x86-64.
+# -ffp-contract=off in every one: no fused multiply-add, every lane rounds as a lone rod does.
 # -fno-math-errno: a square root is the one instruction (the same IEEE result), without the
 # branch to libm that sets errno for a negative argument (nothing reads errno).
 # Its headers only: the exported target also links xtl, which the headers used here do not need.
 find_package(xsimd REQUIRED)
 get_target_property(RODPERC_XSIMD_INCLUDE xsimd INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(rodperc_physics PRIVATE ${RODPERC_XSIMD_INCLUDE})
-set_source_files_properties(src/dem/rod_block_sse2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
-set_source_files_properties(src/dem/rod_block_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off;-fno-math-errno")
-set_source_files_properties(src/dem/rod_block_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off;-fno-math-errno;-Wno-maybe-uninitialized")
+set_source_files_properties(src/dem/rod_step_scalar.cpp src/dem/rod_view.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+set_source_files_properties(src/dem/rod_step_sse2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+set_source_files_properties(src/dem/rod_step_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off;-fno-math-errno")
+set_source_files_properties(src/dem/rod_step_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-ffp-contract=off;-fno-math-errno;-Wno-maybe-uninitialized;-Wno-uninitialized")
 
 # Pore networks of beds: physics + CGAL, no MPI, HDF5 or JSON. CGAL is linked
 # privately: only src/pores/periodic_tetrahedralisation_cgal.cpp includes its headers.

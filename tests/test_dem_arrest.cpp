@@ -9,6 +9,7 @@
 #include "dem/arrest_tracker.hpp"
 #include "dem/percolating_sampler.hpp"
 #include "dem/percolation_run.hpp"
+#include "dem/rod_integrator.hpp"
 
 using namespace rodperc;
 
@@ -116,7 +117,7 @@ TEST(PercolatingSampler, SamplesAtOrAfterTheArrestAreNotCounted) {
   for (int j = 0; j < 20; ++j) {
     s.v[2] = -0.1 - 0.01 * j;
     s.w[0] = 0.5;
-    ps.add(0.5 * j, s, 30.0, integ);
+    ps.add(0.5 * j, s, 30.0, integ.view());
   }
   PercolatingStats all, cut;
   std::vector<float> pts;

@@ -9,16 +9,15 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 }
 
-void PercolatingSampler::add(double t_T, const RodState& s, double theta_deg,
-                             const RodIntegrator& integ) {
+void PercolatingSampler::add(double t_T, const RodState& s, double theta_deg, const RodView& view) {
   Sample smp;
   smp.t_T = t_T;
   smp.theta_bin = histogram_bin(theta_deg, 0, 90, kThetaBins);
   smp.contacts = 0;
   for (int c = 0; c < 3; ++c) smp.v[c] = s.v[c];
   smp.w2 = s.w[0] * s.w[0] + s.w[1] * s.w[1] + s.w[2] * s.w[2];
-  smp.erot = integ.friction() ? integ.rotational_energy() : 0.5 * I_perp_ * smp.w2;
-  integ.for_each_contact([&](const Contact& c) {
+  smp.erot = view.friction() ? view.rotational_energy() : 0.5 * I_perp_ * smp.w2;
+  view.for_each_contact([&](const Contact& c) {
     ++smp.contacts;
     const double polar = std::acos(std::fmax(-1.0, std::fmin(1.0, c.n[2]))) * kRadToDeg;
     contact_bins_.push_back(histogram_bin(polar, 0, 180, kContactAngleBins));

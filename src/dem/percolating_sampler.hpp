@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/random.hpp"
-#include "dem/rod_integrator.hpp"
+#include "dem/rod_view.hpp"
 #include "dem/task.hpp"
 
 namespace rodperc {
@@ -29,7 +29,7 @@ class PercolatingSampler {
   }
 
   // One percolating sample at time t [T] (the caller decides that it is one).
-  void add(double t_T, const RodState& s, double theta_deg, const RodIntegrator& integ);
+  void add(double t_T, const RodState& s, double theta_deg, const RodView& view);
 
   // Adds the samples with t < t_arrest_T to `perc`, and this rod's bounded random sample of
   // contact points (stream (seed, ContactSample, rod)) to `contact_points`.

@@ -11,7 +11,6 @@
 #include "core/random.hpp"
 #include "dem/bed_image_grid.hpp"
 #include "dem/rod_block.hpp"
-#include "dem/rod_integrator.hpp"
 #include "dem/rod_run.hpp"
 
 namespace rodperc {
@@ -67,7 +66,7 @@ TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom) {
 RodGeometry task_geometry(const TaskInput& in) {
   check_run_params(in.run);
   return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
-                             in.run.mass_model());
+                             in.run.mass_model(), in.run.contact);
 }
 
 std::int64_t arrest_tick_steps(const RunParams& run, const RodGeometry& geom) {
@@ -85,46 +84,6 @@ RodState initial_rod_state(const PeriodicBox& box, const RodGeometry& geom, std:
   rs.unit_vector(s.u[0], s.u[1], s.u[2]);
   return s;
 }
-
-namespace {
-
-// Rod after rod with one RodIntegrator: the reference path.
-void run_rods_scalar(const BedImageGrid& grid, const DynamicsParams& dyn, const RodRunTask& task,
-                     const std::function<RodState(std::int64_t)>& start,
-                     const RodProgress& progress) {
-  TaskResult& res = *task.res;
-  const int n_rods = static_cast<int>(res.rods.size());
-  RodIntegrator integ(grid, *task.g, dyn);
-  RodRun run(task);
-  for (int ir = 0; ir < n_rods; ++ir) {
-    integ.reset(start(task.rod_begin + ir));
-    run.begin(ir, integ);
-    while (run.running()) {
-      // Fast path: a stretch of provable free flight in which nothing is recorded but the trap
-      // window's |v_z| sum. Bitwise the same as stepping one at a time: the same free steps, the
-      // same additions in the same order.
-      if (run.entered()) {
-        const std::int64_t k = std::min(integ.free_flight_steps_left(), run.plain_steps());
-        if (k > 0) {
-          integ.free_run(k, run.trap_detector().bin_sum());
-          run.advance_plain(k, 0);
-        }
-      }
-      const bool ok = integ.step();
-      run.after_step(integ, ok);
-    }
-    if (run.failed()) {
-      res.status = "failed";
-      res.failure_reason = run.failure_reason();
-      res.rods.resize(ir + 1);
-      return;
-    }
-    run.commit(run.finish(integ));
-    if (progress) progress(ir + 1);
-  }
-}
-
-}  // namespace
 
 TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_end,
                     const RodProgress& progress, const InitialState& initial) {
@@ -174,22 +133,29 @@ TaskResult run_task(const Bed& bed, const TaskInput& in, int rod_begin, int rod_
     return initial ? initial(rod) : initial_rod_state(bed.box, g, in.seed, rod, rp.drop_gap_d_L);
   };
 
-  // The SIMD path covers the frictionless step; a numerical failure there (rare) reruns the
-  // task on the scalar path, which reports the first failing rod of the range exactly.
-  if (in.dem_path == DemPath::Simd && !(rp.mu > 0)) {
+  // Every width runs the same step (src/dem/rod_step.hpp). A numerical failure on a vector
+  // width (rare) reruns the task on the scalar one, rod after rod, which reports the first
+  // failing rod of the range exactly.
+  if (in.dem_path == DemPath::Simd) {
     int reported = 0;
-    const bool ok = run_rods_block(grid, dyn, task, start, [&](int k) {
-      reported = k;
-      if (progress) progress(k);
-    });
+    const bool ok = run_rods_block(
+        grid, dyn, task, start,
+        [&](int k) {
+          reported = k;
+          if (progress) progress(k);
+        },
+        best_lane_kernel(), false);
     if (!ok) {
       size_result();
-      run_rods_scalar(grid, dyn, task, start, [&](int k) {
-        if (progress && k > reported) progress(k);
-      });
+      run_rods_block(
+          grid, dyn, task, start,
+          [&](int k) {
+            if (progress && k > reported) progress(k);
+          },
+          lane_kernel_scalar(), true);
     }
   } else {
-    run_rods_scalar(grid, dyn, task, start, progress);
+    run_rods_block(grid, dyn, task, start, progress, lane_kernel_scalar(), true);
   }
   combine_rods(res, g.dt_T);  // the task's sums from the rods' own, in rod order
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <string>
 
 namespace rodperc {
 
@@ -16,6 +17,7 @@ constexpr double kFar_d_L = 1e160;
 constexpr double kNeverFree = 1e18;  // free_steps of an empty lane: it never evaluates forces
 // Below this many constituents a candidate in reach of the axis usually reaches them all.
 constexpr int kMinConstituentsToSkip = 7;
+constexpr double kSameImage_d_L = 1e-9;  // images are built as centre + box shifts
 }  // namespace
 
 LaneKernel best_lane_kernel() {
@@ -28,38 +30,61 @@ LaneKernel best_lane_kernel() {
   return lane_kernel_sse2();
 }
 
+LawKind law_kind(const DynamicsParams& dyn) {
+  const bool hertz = dyn.contact == ContactModel::Hertz;
+  if (dyn.friction()) return hertz ? LawKind::HertzFriction : LawKind::HookeFriction;
+  return hertz ? LawKind::HertzFrictionless : LawKind::HookeFrictionless;
+}
+
 RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const DynamicsParams& dyn,
-                   LaneKernel kernel)
-    : kernel_(kernel),
-      n_groups_(std::clamp(kRodsInFlight / std::max(kernel.width, 1), 1, kMaxGroups)) {
-  integ_.reserve(holders());
-  for (int h = 0; h < holders(); ++h) integ_.emplace_back(grid, geom, dyn);
-  // The constants exactly as RodIntegrator computes them in its steps.
-  const RodIntegrator& ri = integ_[0];
-  LaneParams p;
-  p.dt = ri.p_.dt_T;
-  p.hm = 0.5 * p.dt * ri.inv_M_;
-  p.hi = 0.5 * p.dt * ri.inv_I_;
-  p.half_g_dt = ri.half_g_dt_;
-  p.gravity_abs = std::fabs(ri.p_.gravity);
-  p.half_axis = ri.half_axis_;
-  p.skin = ri.p_.skin_d_L;
-  p.max_overlap = ri.p_.max_overlap_d_L;
+                   LaneKernel kernel, int groups)
+    : grid_(grid),
+      kernel_(kernel),
+      n_groups_(groups > 0 ? std::min(groups, kMaxGroups)
+                           : std::clamp(kRodsInFlight / std::max(kernel.width, 1), 1, kMaxGroups)) {
+  const LawKind law = law_kind(dyn);
+  step_ = kernel_.step[static_cast<int>(law)];
+  start_ = kernel_.start[static_cast<int>(law)];
+  friction_ = dyn.friction();
+  d_S_ = geom.d_S_d_L;
+  LaneParams& p = params_;
+  p.dt = dyn.dt_T;
+  p.hm = 0.5 * p.dt * (1.0 / geom.M_m_L);
+  p.hi = 0.5 * p.dt * (1.0 / geom.I_perp_m_L_d_L2);
+  p.half_dt = 0.5 * p.dt;
+  p.I_perp = geom.I_perp_m_L_d_L2;
+  p.inv_I_perp = 1.0 / geom.I_perp_m_L_d_L2;
+  p.I_par = geom.I_par_m_L_d_L2;
+  p.inv_I_par = friction_ ? 1.0 / geom.I_par_m_L_d_L2 : 0.0;
+  p.half_g_dt = 0.5 * dyn.gravity * p.dt;
+  p.gravity_abs = std::fabs(dyn.gravity);
+  p.half_axis = geom.half_axis_d_L;
+  p.skin = dyn.skin_d_L;
+  p.max_overlap = dyn.max_overlap_d_L;
   double max_d = 0;
   for (double d : grid.bed().d) max_d = std::max(max_d, d);
-  p.max_reach = 0.5 * (ri.d_S_ + max_d);
-  p.k_n = ri.p_.law.k_n;
-  p.gamma_n = ri.p_.law.gamma_n;
-  p.clip_attractive = ri.p_.law.clip_attractive;
-  p.skip_free_flight = ri.p_.skip_free_flight;
-  p.n = ri.n_;
-  for (int k = 0; k < ri.n_; ++k) p.s_k[k] = ri.s_k_[k];
-  // Measured (bench/RESULTS.md, n = 11): skipping the constituents out of reach saves
-  // instructions in the free-flight plans (scalar, lane by lane) at any width, and time in the
-  // contact search with 2 and 4 lanes; with 8 (AVX-512) it cost time there, where the ranges of
-  // more touching lanes are merged (measured before the range was a vector square root with a
-  // 1e-6 d_L margin; not measured since, no AVX-512 machine at hand).
-  if (ri.n_ >= kMinConstituentsToSkip) {
+  p.max_reach = 0.5 * (geom.d_S_d_L + max_d);
+  p.radius = 0.5 * geom.d_S_d_L;
+  p.k_n = dyn.law.k_n;
+  p.gamma_n = dyn.law.gamma_n;
+  if (dyn.contact == ContactModel::Hertz) {
+    // alpha R_eff / (alpha_ref R_ref) = hertz_c alpha (reach - r_S) / reach, R_ref the R_eff of
+    // a bed sphere of d_L.
+    const double R_ref = p.radius * 0.5 / (p.radius + 0.5);
+    p.hertz_c = p.radius / (dyn.alpha_ref_d_L * R_ref);
+  }
+  p.k_t = dyn.tangential.k_t;
+  p.gamma_t = dyn.tangential.gamma_t;
+  p.mu = dyn.tangential.mu;
+  p.inv_k_t = friction_ ? 1.0 / dyn.tangential.k_t : 0.0;
+  p.clip_attractive = dyn.law.clip_attractive;
+  p.skip_free_flight = dyn.skip_free_flight;
+  p.n = geom.n;
+  for (int k = 0; k < geom.n; ++k) p.s_k[k] = geom.offsets_d_L[k];
+  // Skipping the constituents out of reach saves instructions in the free-flight plans at any
+  // width, and time in the contact search with 1, 2 and 4 lanes; with 8 (AVX-512) it cost time
+  // there, where the ranges of more touching lanes are merged (bench/RESULTS.md).
+  if (geom.n >= kMinConstituentsToSkip) {
     const double pitch = (p.s_k[p.n - 1] - p.s_k[0]) / (p.n - 1);
     bool uniform = pitch > 0;
     for (int k = 1; k < p.n; ++k)
@@ -69,6 +94,13 @@ RodBlock::RodBlock(const BedImageGrid& grid, const RodGeometry& geom, const Dyna
     p.range_in_contact_search = uniform && kernel_.width <= 4;
   }
   p.rebuild = &RodBlock::rebuild;
+  cand_.resize(holders());
+  views_.reserve(holders());
+  for (int h = 0; h < holders(); ++h) {
+    cand_[h].x.reserve(64);
+    views_.emplace_back(params_, law, geom.M_m_L, dyn.gravity);
+  }
+  saved_.reserve(4 * static_cast<std::size_t>(geom.n));
   for (int g = 0; g < n_groups_; ++g) {
     Group& G = groups_[g];
     G.lanes = std::make_unique<RodLanes>();  // value-initialised: zeros
@@ -89,23 +121,38 @@ void RodBlock::reserve_slots(int g, int slots) {
   if (slots <= G.capacity) return;
   const int cap = std::max(slots, 2 * G.capacity);
   const std::size_t per = static_cast<std::size_t>(cap) * kMaxLanes;
-  std::vector<double> buf(5 * per + 8);
+  // Springs: n per slot (friction only).
+  const std::size_t per_h = friction_ ? per * static_cast<std::size_t>(params_.n) : 0;
+  std::vector<double> buf(5 * per + 4 * per_h + 8);
   double* base = buf.data();
   while (reinterpret_cast<std::uintptr_t>(base) % 64 != 0) ++base;
   RodLanes& L = *G.lanes;
+  const std::size_t old_per = static_cast<std::size_t>(G.capacity) * kMaxLanes;
   double* old[5] = {L.cx, L.cy, L.cz, L.reach, L.reach2};
   const double pad[5] = {kFar_d_L, kFar_d_L, kFar_d_L, 0.0, 0.0};
+  double* arr[5];
   for (int a = 0; a < 5; ++a) {
-    double* dst = base + a * per;
-    std::fill(dst, dst + per, pad[a]);
-    if (old[a]) std::copy(old[a], old[a] + static_cast<std::size_t>(G.capacity) * kMaxLanes, dst);
+    arr[a] = base + a * per;
+    std::fill(arr[a], arr[a] + per, pad[a]);
+    if (old[a]) std::copy(old[a], old[a] + old_per, arr[a]);
+  }
+  double* old_h[4] = {L.hx, L.hy, L.hz, L.hstamp};
+  double* arr_h[4] = {nullptr, nullptr, nullptr, nullptr};
+  for (int a = 0; a < 4 && per_h > 0; ++a) {
+    arr_h[a] = base + 5 * per + a * per_h;
+    std::fill(arr_h[a], arr_h[a] + per_h, a == 3 ? -1.0 : 0.0);
+    if (old_h[a]) std::copy(old_h[a], old_h[a] + old_per * params_.n, arr_h[a]);
   }
   G.slot_buf.swap(buf);
-  L.cx = base;
-  L.cy = base + per;
-  L.cz = base + 2 * per;
-  L.reach = base + 3 * per;
-  L.reach2 = base + 4 * per;
+  L.cx = arr[0];
+  L.cy = arr[1];
+  L.cz = arr[2];
+  L.reach = arr[3];
+  L.reach2 = arr[4];
+  L.hx = arr_h[0];
+  L.hy = arr_h[1];
+  L.hz = arr_h[2];
+  L.hstamp = arr_h[3];
   G.capacity = cap;
 }
 
@@ -116,14 +163,43 @@ void RodBlock::update_slots(int g) {
   L.slots = slots;
 }
 
-void RodBlock::copy_candidates(int g, int lane) {
+void RodBlock::gather(int g, int lane, bool keep_springs) {
+  RodLanes& L = *groups_[g].lanes;
+  CandidateList& c = cand_[holder_[g][lane]];
+  const int n = params_.n;
+  saved_.clear();
+  if (friction_ && keep_springs) {
+    // The springs of the pairs in contact at the last evaluation (the slots of the new list
+    // differ).
+    const int old = static_cast<int>(L.n_cand[lane]);
+    for (int i = 0; i < old; ++i)
+      for (int k = 0; k < n; ++k) {
+        const std::size_t h = (static_cast<std::size_t>(i) * n + k) * kMaxLanes + lane;
+        if (L.hstamp[h] != L.eval[lane]) continue;
+        saved_.push_back({c.sphere[i], k, c.x[i], c.y[i], c.z[i], {L.hx[h], L.hy[h], L.hz[h]}});
+      }
+  }
+  double r[3], u[3];
+  for (int a = 0; a < 3; ++a) {
+    r[a] = L.r[a][lane];
+    u[a] = L.u[a][lane];
+  }
+  grid_.gather(r, u, params_.half_axis, d_S_, params_.skin, c);
+  write_slots(g, lane);
+}
+
+void RodBlock::write_slots(int g, int lane) {
   RodLanes& L = *groups_[g].lanes;
   const int old = static_cast<int>(L.n_cand[lane]);
   if (lane >= kernel_.width) {
     L.n_cand[lane] = 0;
     return;
   }
-  const CandidateList& c = integrator(g, lane).cand_;
+  const CandidateList& c = cand_[holder_[g][lane]];
+  const int n = params_.n;
+  auto spring = [&](int i, int k) {
+    return (static_cast<std::size_t>(i) * n + k) * kMaxLanes + lane;
+  };
   const int nc = static_cast<int>(c.size());
   reserve_slots(g, nc);
   for (int i = 0; i < std::max(nc, old); ++i) {
@@ -134,7 +210,27 @@ void RodBlock::copy_candidates(int g, int lane) {
     L.cz[o] = real ? c.z[i] : kFar_d_L;
     L.reach[o] = real ? c.reach[i] : 0.0;
     L.reach2[o] = real ? c.reach2[i] : 0.0;
+    if (!friction_) continue;
+    for (int k = 0; k < n; ++k) {
+      const std::size_t h = spring(i, k);
+      L.hx[h] = L.hy[h] = L.hz[h] = 0.0;
+      L.hstamp[h] = -1.0;
+    }
   }
+  for (const SavedSpring& sv : saved_) {
+    for (int i = 0; i < nc; ++i) {
+      if (c.sphere[i] != sv.sphere || std::fabs(c.x[i] - sv.x) > kSameImage_d_L ||
+          std::fabs(c.y[i] - sv.y) > kSameImage_d_L || std::fabs(c.z[i] - sv.z) > kSameImage_d_L)
+        continue;
+      const std::size_t h = spring(i, sv.k);
+      L.hx[h] = sv.xi[0];
+      L.hy[h] = sv.xi[1];
+      L.hz[h] = sv.xi[2];
+      L.hstamp[h] = L.eval[lane];
+      break;
+    }
+  }
+  saved_.clear();
   L.n_cand[lane] = nc;
   for (int a = 0; a < 3; ++a) {
     L.r0[a][lane] = c.r0[a];
@@ -145,70 +241,51 @@ void RodBlock::copy_candidates(int g, int lane) {
 
 void RodBlock::rebuild(void* ctx, int lane) {
   auto* G = static_cast<Group*>(ctx);
-  RodBlock* b = G->block;
-  RodIntegrator& ri = b->integrator(G->g, lane);
-  const RodLanes& L = *G->lanes;
-  for (int a = 0; a < 3; ++a) {
-    ri.s_.r[a] = L.r[a][lane];
-    ri.s_.u[a] = L.u[a][lane];
-  }
-  ri.grid_.gather(ri.s_.r, ri.s_.u, ri.half_axis_, ri.d_S_, ri.p_.skin_d_L, ri.cand_);
-  b->copy_candidates(G->g, lane);
+  G->block->gather(G->g, lane, true);
 }
 
-void RodBlock::load(int g, int lane) {
-  const RodIntegrator& ri = integrator(g, lane);
+void RodBlock::start(int g, int lane, const RodState& s) {
   RodLanes& L = *groups_[g].lanes;
+  clear(g, lane);
   for (int a = 0; a < 3; ++a) {
-    L.r[a][lane] = ri.s_.r[a];
-    L.u[a][lane] = ri.s_.u[a];
-    L.v[a][lane] = ri.s_.v[a];
-    L.w[a][lane] = ri.s_.w[a];
-    L.F[a][lane] = ri.F_[a];
-    L.T[a][lane] = ri.T_[a];
+    L.r[a][lane] = s.r[a];
+    L.u[a][lane] = s.u[a];
+    L.v[a][lane] = s.v[a];
+    L.w[a][lane] = s.w[a];
   }
-  L.rot_w2[lane] = ri.rot_w2_;
-  L.rot_c[lane] = ri.rot_c_;
-  L.rot_s[lane] = ri.rot_s_;
-  L.contacts[lane] = ri.contacts_;
-  L.max_alpha[lane] = ri.max_alpha_;
-  L.free_steps[lane] = static_cast<double>(ri.free_steps_);
-  L.plan_wait[lane] = 0.0;
-  L.contact_run[lane] = 0.0;
+  L.free_steps[lane] = 0.0;
   L.active[lane] = 1.0;
-  copy_candidates(g, lane);
+  gather(g, lane, false);
+  start_(L, groups_[g].params, lane);
 }
 
 void RodBlock::clear(int g, int lane) {
   RodLanes& L = *groups_[g].lanes;
   for (int a = 0; a < 3; ++a) {
     L.r[a][lane] = L.v[a][lane] = L.w[a][lane] = L.F[a][lane] = L.T[a][lane] = 0.0;
+    L.Ft[a][lane] = 0.0;
     L.u[a][lane] = L.r0[a][lane] = L.u0[a][lane] = a == 2 ? 1.0 : 0.0;
   }
-  L.rot_w2[lane] = 0.0;
-  L.rot_c[lane] = 1.0;
-  L.rot_s[lane] = 0.0;
+  for (int q = 0; q < kRotationSlots; ++q) L.rot[q][lane] = 0.0;
+  L.rot[kRotC][lane] = 1.0;
+  if (friction_) L.rot[kTopC][lane] = 1.0;
+  L.sliding[lane] = L.eval[lane] = 0.0;
   L.contacts[lane] = L.max_alpha[lane] = 0.0;
   L.free_steps[lane] = kNeverFree;
   L.plan_wait[lane] = 0.0;
   L.contact_run[lane] = 0.0;
   L.active[lane] = 0.0;
   L.bin_sum[lane] = L.entered[lane] = 0.0;
-  if (lane < kernel_.width) integrator(g, lane).cand_.clear();
-  copy_candidates(g, lane);
+  L.entry_iter[lane] = 0;
+  if (lane < kernel_.width) cand_[holder_[g][lane]].clear();
+  saved_.clear();
+  write_slots(g, lane);
 }
 
-void RodBlock::sync(int g, int lane) {
-  RodIntegrator& ri = integrator(g, lane);
-  const RodLanes& L = *groups_[g].lanes;
-  for (int a = 0; a < 3; ++a) {
-    ri.s_.r[a] = L.r[a][lane];
-    ri.s_.u[a] = L.u[a][lane];
-    ri.s_.v[a] = L.v[a][lane];
-    ri.s_.w[a] = L.w[a][lane];
-  }
-  ri.contacts_ = static_cast<int>(L.contacts[lane]);
-  ri.max_alpha_ = L.max_alpha[lane];
+const RodView& RodBlock::sync(int g, int lane) {
+  const int h = holder_[g][lane];
+  views_[h].capture(*groups_[g].lanes, lane, cand_[h]);
+  return views_[h];
 }
 
 void RodBlock::swap_lanes(int ga, int la, int gb, int lb) {
@@ -217,14 +294,17 @@ void RodBlock::swap_lanes(int ga, int la, int gb, int lb) {
   using Vec3 = double(RodLanes::*)[3][kMaxLanes];
   using Lane = double(RodLanes::*)[kMaxLanes];
   using Slots = double* RodLanes::*;
-  static constexpr Vec3 kVec3[] = {&RodLanes::r, &RodLanes::u, &RodLanes::v,  &RodLanes::w,
-                                   &RodLanes::F, &RodLanes::T, &RodLanes::r0, &RodLanes::u0};
+  static constexpr Vec3 kVec3[] = {&RodLanes::r,  &RodLanes::u,  &RodLanes::v,
+                                   &RodLanes::w,  &RodLanes::F,  &RodLanes::T,
+                                   &RodLanes::Ft, &RodLanes::r0, &RodLanes::u0};
   static constexpr Lane kLane[] = {
-      &RodLanes::rot_w2,    &RodLanes::rot_c,      &RodLanes::rot_s,     &RodLanes::contacts,
-      &RodLanes::max_alpha, &RodLanes::free_steps, &RodLanes::plan_wait, &RodLanes::contact_run,
-      &RodLanes::active,    &RodLanes::bin_sum,    &RodLanes::entered,   &RodLanes::n_cand};
+      &RodLanes::sliding,    &RodLanes::eval,      &RodLanes::contacts,    &RodLanes::max_alpha,
+      &RodLanes::free_steps, &RodLanes::plan_wait, &RodLanes::contact_run, &RodLanes::active,
+      &RodLanes::bin_sum,    &RodLanes::entered,   &RodLanes::n_cand};
   static constexpr Slots kSlots[] = {&RodLanes::cx, &RodLanes::cy, &RodLanes::cz, &RodLanes::reach,
                                      &RodLanes::reach2};
+  static constexpr Slots kSprings[] = {&RodLanes::hx, &RodLanes::hy, &RodLanes::hz,
+                                       &RodLanes::hstamp};
   RodLanes& A = *groups_[ga].lanes;
   RodLanes& C = *groups_[gb].lanes;
   const int most = std::max(static_cast<int>(A.n_cand[la]), static_cast<int>(C.n_cand[lb]));
@@ -233,11 +313,18 @@ void RodBlock::swap_lanes(int ga, int la, int gb, int lb) {
   for (const Vec3 f : kVec3)
     for (int a = 0; a < 3; ++a) std::swap((A.*f)[a][la], (C.*f)[a][lb]);
   for (const Lane f : kLane) std::swap((A.*f)[la], (C.*f)[lb]);
+  for (int q = 0; q < kRotationSlots; ++q) std::swap(A.rot[q][la], C.rot[q][lb]);
   std::swap(A.entry_iter[la], C.entry_iter[lb]);
   for (int i = 0; i < most; ++i) {  // past a lane's own list both hold padding
     const std::size_t oa = static_cast<std::size_t>(i) * kMaxLanes + la;
     const std::size_t oc = static_cast<std::size_t>(i) * kMaxLanes + lb;
     for (const Slots f : kSlots) std::swap((A.*f)[oa], (C.*f)[oc]);
+    if (!friction_) continue;
+    for (int k = 0; k < params_.n; ++k) {
+      const std::size_t ha = (static_cast<std::size_t>(i) * params_.n + k) * kMaxLanes + la;
+      const std::size_t hc = (static_cast<std::size_t>(i) * params_.n + k) * kMaxLanes + lb;
+      for (const Slots f : kSprings) std::swap((A.*f)[ha], (C.*f)[hc]);
+    }
   }
   std::swap(holder_[ga][la], holder_[gb][lb]);
   update_slots(ga);
@@ -278,20 +365,20 @@ void RodBlock::sink_resting(int g) {
 }
 
 bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const RodRunTask& task,
-                    const std::function<RodState(std::int64_t)>& start,
-                    const RodProgress& progress) {
+                    const std::function<RodState(std::int64_t)>& start, const RodProgress& progress,
+                    LaneKernel kernel, bool exact_failures) {
   TaskResult& res = *task.res;
   const int n_rods = static_cast<int>(res.rods.size());
-  RodBlock block(grid, *task.g, dyn, best_lane_kernel());
+  RodBlock block(grid, *task.g, dyn, kernel, exact_failures ? 1 : 0);
   const int W = block.width();
-  res.dem_lanes = W;
+  res.dem_lanes = W > 1 ? W : 0;  // 0: the scalar path
   // Per holder: its rod's bookkeeping (the holder moves between lanes with its rod).
   std::vector<RodRun> runs;
   runs.reserve(block.holders());
   for (int h = 0; h < block.holders(); ++h) runs.emplace_back(task);
   std::vector<bool> busy(block.holders(), false);
-  // Percolating samples are summed into the task in rod order, as the scalar path does: a rod
-  // that ends before an earlier one waits here.
+  // Percolating samples are summed into the task in rod order: a rod that ends before an
+  // earlier one waits here.
   struct Waiting {
     double t_arrest_T;
     std::int64_t rod;
@@ -308,15 +395,13 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
       return;
     }
     const int ir = next_rod++;
-    RodIntegrator& ri = block.integrator(g, l);
-    ri.reset(start(task.rod_begin + ir));
-    runs[h].begin(ir, ri);
-    block.load(g, l);
+    block.start(g, l, start(task.rod_begin + ir));
+    runs[h].begin(ir, block.sync(g, l));
     busy[h] = true;
   };
   auto finish_lane = [&](int g, int l) {
     RodRun& run = runs[block.holder(g, l)];
-    const double t_arrest = run.finish(block.integrator(g, l));
+    const double t_arrest = run.finish(block.sync(g, l));
     if (run.index() == next_commit) {
       run.commit(t_arrest);
       ++next_commit;
@@ -329,6 +414,14 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
       ++next_commit;
     }
     if (progress) progress(next_commit);
+  };
+  // The task's failure, with rods 0..ir of the range (one group, rods in order: every earlier
+  // rod is committed).
+  auto fail = [&](const RodRun& run) {
+    res.status = "failed";
+    res.failure_reason = run.failure_reason();
+    res.rods.resize(run.index() + 1);
+    return true;
   };
 
   for (int g = 0; g < block.groups(); ++g)
@@ -357,7 +450,15 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
         }
         // A rod settling into a contact leaves for a lower group at once, if one has room.
         const std::int64_t done = block.step(g, k, true, g > 0 && block.room_below(g));
-        if (L.failed) return false;
+        if (L.failed) {
+          if (!exact_failures) return false;
+          // The failing step is the last one done: the steps before it were plain.
+          const int l = __builtin_ctz(L.failed);
+          RodRun& run = runs[block.holder(g, l)];
+          run.advance_plain(done - 1, 0);
+          run.after_step(block.sync(g, l), false);
+          return fail(run);
+        }
         for (int l = 0; l < W; ++l) {
           RodRun& run = runs[block.holder(g, l)];
           if (!busy[block.holder(g, l)]) continue;
@@ -369,15 +470,18 @@ bool run_rods_block(const BedImageGrid& grid, const DynamicsParams& dyn, const R
           continue;
         }
       }
-      // A step with an event for some lane: every lane's bookkeeping as in the scalar loop.
+      // A step with an event for some lane: every lane's bookkeeping.
       block.step(g, 1, false, false);
-      if (L.failed) return false;
+      const std::uint32_t failed = L.failed;
+      if (failed && !exact_failures) return false;
       for (int l = 0; l < W; ++l) {
         const int h = block.holder(g, l);
         if (!busy[h]) continue;
-        block.sync(g, l);
-        runs[h].after_step(block.integrator(g, l), true);
-        if (runs[h].failed()) return false;
+        runs[h].after_step(block.sync(g, l), !(failed >> l & 1u));
+        if (runs[h].failed()) {
+          if (!exact_failures) return false;
+          return fail(runs[h]);
+        }
         if (runs[h].running()) continue;
         finish_lane(g, l);
         start_lane(g, l);

@@ -38,11 +38,11 @@ struct ContactCount {
 
 // Contacts of the rod as it is; polar angles on the bed spheres into polar_deg (first
 // kTrapContactSlots contacts) when given.
-ContactCount count_contacts(const RodIntegrator& integ, double* polar_deg) {
+ContactCount count_contacts(const RodView& view, double* polar_deg) {
   ContactCount out;
   int last_cand[kMaxConstituents * 8];
   int n_last = 0;
-  integ.for_each_contact([&](const Contact& c) {
+  view.for_each_contact([&](const Contact& c) {
     if (polar_deg && out.Z < kTrapContactSlots)
       polar_deg[out.Z] = std::acos(std::fmax(-1.0, std::fmin(1.0, c.n[2]))) * kRadToDeg;
     ++out.Z;
@@ -56,9 +56,9 @@ ContactCount count_contacts(const RodIntegrator& integ, double* polar_deg) {
   return out;
 }
 
-double energy(const RodIntegrator& integ, const RodGeometry& g) {
+double energy(const RodView& view, const RodGeometry& g) {
   // Elastic energy included: a rod started (or sampled) inside a contact is not a runaway.
-  return integ.kinetic_energy() + g.M_m_L * integ.state().r[2] + integ.elastic_energy();
+  return view.kinetic_energy() + g.M_m_L * view.state().r[2] + view.elastic_energy();
 }
 
 }  // namespace
@@ -71,7 +71,7 @@ RodRun::RodRun(const RodRunTask& task)
       td_(task.g->dt_T, task.in->run.trap_window_T, task.in->run.confirm_window_T,
           task.in->run.trap_threshold_V) {}
 
-void RodRun::begin(int ir, const RodIntegrator& integ) {
+void RodRun::begin(int ir, const RodView& view) {
   const RunParams& rp = task_.in->run;
   TaskResult& res = *task_.res;
   const int n_samples = task_.sampling.n_samples;
@@ -93,9 +93,9 @@ void RodRun::begin(int ir, const RodIntegrator& integ) {
   tu_[0] = traced ? &res.trace_ux[at] : nullptr;
   tu_[1] = traced ? &res.trace_uy[at] : nullptr;
   tu_[2] = traced ? &res.trace_uz[at] : nullptr;
-  sample(integ, 0);
-  arrest_.record(0.0, integ.state().r);
-  energy0_ = energy(integ, *task_.g);
+  sample(view, 0);
+  arrest_.record(0.0, view.state().r);
+  energy0_ = energy(view, *task_.g);
   step_ = 0;
   to_sample_ = task_.sampling.sample_steps;  // countdowns: no integer division per step
   to_tick_ = task_.tick_steps;
@@ -103,9 +103,9 @@ void RodRun::begin(int ir, const RodIntegrator& integ) {
   why_.clear();
 }
 
-void RodRun::sample(const RodIntegrator& integ, int j) {
+void RodRun::sample(const RodView& view, int j) {
   const RunParams& rp = task_.in->run;
-  const RodState& s = integ.state();
+  const RodState& s = view.state();
   double th, psi;
   axis_angles(s.u, th, psi);
   tz_[j] = static_cast<float>(s.r[2]);
@@ -125,7 +125,7 @@ void RodRun::sample(const RodIntegrator& integ, int j) {
   }
   const bool moving = td_.state() == TrapDetector::State::Moving;
   if (moving && s.r[2] < -rp.percolating_depth_d_L && std::fabs(s.v[2]) > rp.percolating_vz_V)
-    perc_.add(t_s, s, th, integ);
+    perc_.add(t_s, s, th, view);
 }
 
 void RodRun::advance_plain(std::int64_t k, std::int64_t entry_iter) {
@@ -136,7 +136,7 @@ void RodRun::advance_plain(std::int64_t k, std::int64_t entry_iter) {
   step_ += k;
 }
 
-void RodRun::after_event(const RodIntegrator& integ, bool ok) {
+void RodRun::after_event(const RodView& view, bool ok) {
   const RunParams& rp = task_.in->run;
   const RodGeometry& g = *task_.g;
   const double dt = g.dt_T;
@@ -145,13 +145,13 @@ void RodRun::after_event(const RodIntegrator& integ, bool ok) {
     failed_ = true;
     std::ostringstream os;
     os << "rod " << rod_ << " at t = " << static_cast<double>(step) * dt << " T: runaway overlap "
-       << integ.max_overlap_d_L() / g.d_S_d_L
+       << view.max_overlap_d_L() / g.d_S_d_L
        << " d_S exceeds max_overlap_fraction = " << rp.max_overlap_fraction
        << " (time step too large or forces non-physical)";
     why_ = os.str();
     return;
   }
-  const RodState& s = integ.state();
+  const RodState& s = view.state();
   RodResult& rr = *rr_;
   if (rr.entry_time_T < 0 && s.r[2] < 0) rr.entry_time_T = static_cast<double>(step) * dt;
   if (td_.state() == TrapDetector::State::Stopped) {
@@ -167,7 +167,7 @@ void RodRun::after_event(const RodIntegrator& integ, bool ok) {
   }
   if (--to_sample_ == 0) {
     to_sample_ = task_.sampling.sample_steps;
-    const double e = energy(integ, g);
+    const double e = energy(view, g);
     if (!finite_state(s) || e > energy0_ + kEnergyGrowthLimit * g.M_m_L) {
       failed_ = true;
       std::ostringstream os;
@@ -180,17 +180,17 @@ void RodRun::after_event(const RodIntegrator& integ, bool ok) {
       why_ = os.str();
       return;
     }
-    sample(integ, static_cast<int>(step / task_.sampling.sample_steps));
+    sample(view, static_cast<int>(step / task_.sampling.sample_steps));
   }
   if (td_.state() == TrapDetector::State::Confirmed) confirmed_ = true;
 }
 
-double RodRun::finish(const RodIntegrator& integ) {
+double RodRun::finish(const RodView& view) {
   const RunParams& rp = task_.in->run;
   RodResult& rr = *rr_;
   const std::int64_t last = step_;
   rr.steps = last;  // the task's steps and rod_steps: combine_rods
-  const RodState& s = integ.state();
+  const RodState& s = view.state();
   const double t_last = static_cast<double>(last) * task_.g->dt_T;
   if (arrest_.last_time_T() < t_last) arrest_.record(t_last, s.r);
   if (td_.stopped_or_confirmed()) {
@@ -199,7 +199,7 @@ double RodRun::finish(const RodIntegrator& integ) {
     rr.trap_time_T = td_.stop_time_T();
     rr.trap_depth_d_L = td_.stop_depth_d_L();
     axis_angles(s.u, rr.theta_trap_deg, rr.psi_trap_deg);
-    const ContactCount cc = count_contacts(integ, rr.contact_polar_trap_deg);
+    const ContactCount cc = count_contacts(view, rr.contact_polar_trap_deg);
     rr.Z_trap = cc.Z;
     rr.distinct_trap = cc.distinct;
     // A frozen rod stays where it is: its remaining samples repeat the frozen state (the
@@ -221,7 +221,7 @@ double RodRun::finish(const RodIntegrator& integ) {
   {
     double psi_end;
     axis_angles(s.u, rr.theta_end_deg, psi_end);
-    const ContactCount cc = count_contacts(integ, nullptr);
+    const ContactCount cc = count_contacts(view, nullptr);
     rr.Z_end = cc.Z;
     rr.distinct_end = cc.distinct;
   }

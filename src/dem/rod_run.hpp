@@ -1,9 +1,9 @@
 #pragma once
 // The bookkeeping of one rod in run_task (docs/physics.md sections 6-8), apart from the
 // integration: after every step it feeds the TrapDetector, the ArrestTracker ticks, the
-// trajectory samples and the PercolatingSampler, and checks for numerical failure. The scalar
-// path (one RodIntegrator, rod after rod) and the SIMD path (a block of rods, src/dem/rod_block)
-// both drive it, so a rod's result is the same whichever path integrated it.
+// trajectory samples and the PercolatingSampler, and checks for numerical failure, reading the
+// rod through its RodView. Every width of the step drives it (src/dem/rod_block.hpp), so a rod's
+// result is the same whichever width integrated it.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -12,7 +12,7 @@
 #include "dem/arrest_tracker.hpp"
 #include "dem/percolating_sampler.hpp"
 #include "dem/percolation_run.hpp"
-#include "dem/rod_integrator.hpp"
+#include "dem/rod_view.hpp"
 #include "dem/trap_detector.hpp"
 
 namespace rodperc {
@@ -37,8 +37,8 @@ class RodRun {
  public:
   explicit RodRun(const RodRunTask& task);
 
-  // Starts rod rod_begin + ir: `integ` has just been reset to its initial state.
-  void begin(int ir, const RodIntegrator& integ);
+  // Starts rod rod_begin + ir: `view` shows it at its initial state.
+  void begin(int ir, const RodView& view);
 
   // The rod integrates another step (not failed, not frozen, steps left).
   bool running() const { return !failed_ && !confirmed_ && step_ < task_.sampling.n_steps; }
@@ -54,16 +54,16 @@ class RodRun {
   // k plain steps were taken (their |v_z| already added to trap_detector().bin_sum());
   // entry_iter: the one (1..k) after which the centre first went below z = 0, 0 if none.
   void advance_plain(std::int64_t k, std::int64_t entry_iter);
-  // The bookkeeping of the step just taken (`ok`: RodIntegrator::step's result). Inline for the
+  // The bookkeeping of the step just taken (`ok`: false after a runaway overlap). Inline for the
   // common step (the scalar path calls it every step): moving, no bin end, tick or sample; it
   // does what after_event does for such a step, in the same order.
-  void after_step(const RodIntegrator& integ, bool ok) {
+  void after_step(const RodView& view, bool ok) {
     if (!ok || td_.state() != TrapDetector::State::Moving || td_.steps_to_bin_end() <= 1 ||
         to_tick_ <= 1 || to_sample_ <= 1) {
-      after_event(integ, ok);
+      after_event(view, ok);
       return;
     }
-    const RodState& s = integ.state();
+    const RodState& s = view.state();
     const std::int64_t step = ++step_;
     if (rr_->entry_time_T < 0 && s.r[2] < 0)
       rr_->entry_time_T = static_cast<double>(step) * task_.g->dt_T;
@@ -79,13 +79,13 @@ class RodRun {
 
   // The rod's results once it stopped running (not failed); returns its arrest time, before
   // which its percolating samples count (commit them in rod order: commit()).
-  double finish(const RodIntegrator& integ);
+  double finish(const RodView& view);
   void commit(double t_arrest_T) { commit_rod(perc_, t_arrest_T, task_, rod_, ir_); }
   PercolatingSampler& sampler() { return perc_; }
 
  private:
-  void after_event(const RodIntegrator& integ, bool ok);
-  void sample(const RodIntegrator& integ, int j);
+  void after_event(const RodView& view, bool ok);
+  void sample(const RodView& view, int j);
 
   RodRunTask task_;
   ArrestTracker arrest_;

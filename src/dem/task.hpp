@@ -11,9 +11,6 @@
 
 namespace rodperc {
 
-// The normal contact law of a task, one choice per task (the step is instantiated per law).
-enum class ContactModel : std::uint8_t { Hooke, Hertz };
-
 struct RunParams {
   int n_rods = 1000;
   double t_end_T = 200.0;
@@ -54,11 +51,11 @@ struct RunParams {
   MassModel mass_model() const { return {mass_sum_of_spheres, inertia_sum_of_spheres}; }
 };
 
-// How run_task integrates the rods. Scalar: one RodIntegrator, rod after rod (the
-// reference). Simd: blocks of rods, one per lane of a vector register (src/dem/rod_block.hpp),
-// with bitwise the same results (each lane does the scalar code's operations, in its order, no
-// fused multiply-add), so the path is not a physics input and stays out of the task id; the store
-// records which one ran (TaskResult::dem_lanes). Friction (mu > 0) always runs scalar.
+// How run_task integrates the rods: both take the one step (src/dem/rod_step.hpp). Scalar: rod
+// after rod (the reference). Simd: blocks of rods, one per lane of a vector register
+// (src/dem/rod_block.hpp), bitwise the same results by construction (each lane does the scalar
+// step's operations, in its order, no fused multiply-add), so the path is not a physics input
+// and stays out of the task id; the store records which one ran (TaskResult::dem_lanes).
 enum class DemPath : std::uint8_t { Scalar, Simd };
 
 struct TaskInput {

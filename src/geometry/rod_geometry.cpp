@@ -26,17 +26,17 @@ int auto_constituents(double A) {
 }
 
 RodGeometry RodGeometry::from_Lstar(double R, double Lstar, int n, const Material& mat,
-                                    double dt_fraction, MassModel mass) {
+                                    double dt_fraction, MassModel mass, ContactModel contact) {
   if (!std::isfinite(Lstar) || !(Lstar > 0.0)) {
     std::ostringstream os;
     os << "L* = " << Lstar << " is invalid: L* must be finite and > 0 (L* >= 1/R)";
     throw InputError(os.str());
   }
-  return from_A(R, Lstar * R, n, mat, dt_fraction, mass);
+  return from_A(R, Lstar * R, n, mat, dt_fraction, mass, contact);
 }
 
 RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat, double dt_fraction,
-                                MassModel mass) {
+                                MassModel mass, ContactModel contact) {
   if (!std::isfinite(R) || !(R > 1.0)) {
     std::ostringstream os;
     os << "size ratio R = " << R << " is invalid: R must be finite and > 1";
@@ -116,8 +116,9 @@ RodGeometry RodGeometry::from_A(double R, double A, int n, const Material& mat, 
   g.I_perp_m_L_d_L2 = g.I_perp_g_cm2 / (m_L * mat.d_L_cm * mat.d_L_cm);
   g.I_par_m_L_d_L2 = g.I_par_g_cm2 / (m_L * mat.d_L_cm * mat.d_L_cm);
 
-  g.contact = contact_timing(m_L * m_S / (m_L + m_S), mat);
-  g.dt_s = g.contact.t_c_s * dt_fraction;
+  g.contact_model = contact;
+  g.contact = contact_timing(m_L * m_S / (m_L + m_S), mat, contact);
+  g.dt_s = g.contact.t_c_dt_s * dt_fraction;
   g.dt_T = g.dt_s / mat.T_s();
   return g;
 }

@@ -41,17 +41,21 @@ struct RodGeometry {
   double I_par_g_cm2;
   double I_par_m_L_d_L2;
 
+  ContactModel contact_model = ContactModel::Hooke;
   ContactTiming contact;  // constituent vs bed sphere (m_eff of m_S and m_L)
-  double dt_s;            // t_c * dt_fraction
+  double dt_s;            // ContactTiming::t_c_dt_s * dt_fraction
   double dt_T;            // dt in units of T
 
   bool is_sphere() const { return n == 1; }
 
   // Throws InputError naming the value and the valid range.
+  // contact: the normal law, which sets t_c, e and dt (docs/physics.md sections 1, 3.2).
   static RodGeometry from_A(double R, double A, int n, const Material& mat,
-                            double dt_fraction = 1.0 / 50.0, MassModel mass = {});
+                            double dt_fraction = 1.0 / 50.0, MassModel mass = {},
+                            ContactModel contact = ContactModel::Hooke);
   static RodGeometry from_Lstar(double R, double Lstar, int n, const Material& mat,
-                                double dt_fraction = 1.0 / 50.0, MassModel mass = {});
+                                double dt_fraction = 1.0 / 50.0, MassModel mass = {},
+                                ContactModel contact = ContactModel::Hooke);
 };
 
 // The paper's rule (docs/physics.md section 2): 1 for A = 1, 5 for 1 < A < 5, 11 for A >= 5.

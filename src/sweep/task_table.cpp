@@ -76,7 +76,7 @@ namespace {
 
 RodGeometry geometry_of(const TaskInput& in) {
   return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
-                             in.run.mass_model());
+                             in.run.mass_model(), in.run.contact);
 }
 
 // The task of inputs whose zeros are canonical, with its geometry; the id is left to the
@@ -313,7 +313,7 @@ TaskTable expand(const SweepSpec& spec) {
     in.run = apply_run_override(spec.run, e);
     try {  // explicit tasks are never skipped: the user asked for this one
       RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
-                          in.run.mass_model());
+                          in.run.mass_model(), in.run.contact);
     } catch (const InputError& err) {
       throw InputError(e.path + ": " + err.what());
     }

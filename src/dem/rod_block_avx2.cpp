@@ -1,5 +1,0 @@
-// The lane step compiled for avx2: CMakeLists.txt gives this file its instruction-set flags
-// and -ffp-contract=off.
-#include "dem/rod_block_kernel.hpp"
-
-RODPERC_LANE_KERNEL(avx2, avx2)
