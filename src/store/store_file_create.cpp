@@ -328,8 +328,7 @@ void StoreFile::read_info() {
     // Scalars as stored; the constituent offsets follow from (R, A, n).
     const RodGeometry g =
         RodGeometry::from_A(t.input.size_ratio, t.input.A, t.input.n, info.material,
-                            t.input.run.dt_fraction, t.input.run.mass_model(),
-                            t.input.run.contact);
+                            t.input.run.dt_fraction, t.input.run.mass_model(), t.input.run.contact);
     t.geometry.size_ratio = g.size_ratio;
     t.geometry.A = g.A;
     t.geometry.n = g.n;
