@@ -2,6 +2,7 @@
 // Hand-made beds and one-rod drivers for the DEM tests.
 #include <array>
 #include <cstring>
+#include <ostream>
 #include <vector>
 
 #include "bed/bed.hpp"
@@ -27,6 +28,25 @@ inline TaskInput task_r7(int rods, double t_end_T, double Lstar, std::uint64_t s
   in.run.n_rods = rods;
   in.run.t_end_T = t_end_T;
   return in;
+}
+
+}  // namespace rodperc::testing
+
+namespace rodperc {
+// gtest prints a kernel parameter by its instruction set.
+inline void PrintTo(const LaneKernel& k, std::ostream* os) { *os << k.isa; }
+}  // namespace rodperc
+
+namespace rodperc::testing {
+
+// Every width of the step this CPU runs: the scalar kernel and each instruction set's. Tests
+// written once on RodIntegrator or run_task run on each (TEST_P over these).
+inline std::vector<LaneKernel> lane_kernels() {
+  __builtin_cpu_init();
+  std::vector<LaneKernel> k = {lane_kernel_scalar(), lane_kernel_sse2()};
+  if (__builtin_cpu_supports("avx2")) k.push_back(lane_kernel_avx2());
+  if (__builtin_cpu_supports("avx512f")) k.push_back(lane_kernel_avx512());
+  return k;
 }
 
 // Bitwise, NaN padding included.

@@ -3,8 +3,8 @@
 namespace rodperc {
 
 RodIntegrator::RodIntegrator(const BedImageGrid& grid, const RodGeometry& geom,
-                             const DynamicsParams& p)
-    : block_(grid, geom, p, lane_kernel_scalar(), 1) {
+                             const DynamicsParams& p, LaneKernel kernel)
+    : block_(grid, geom, p, kernel, 1) {
   view_ = &block_.sync(0, 0);
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // One rod against a frozen bed, a step at a time: the DEM of a rod in a few lines for tests and
-// cross-checks (docs/physics.md sections 3, 4). It is a RodBlock of one lane of the scalar
-// kernel, so it takes exactly the steps every run takes (src/dem/rod_step.hpp).
+// cross-checks (docs/physics.md sections 3, 4). It is a RodBlock of one group of `kernel` with
+// the rod in lane 0 (the scalar kernel by default; a vector one runs the rod beside empty lanes),
+// so it takes exactly the steps every run takes (src/dem/rod_step.hpp), and a test written on it
+// runs on every width.
 #include <array>
 #include <cstdint>
 
@@ -16,7 +18,8 @@ namespace rodperc {
 
 class RodIntegrator {
  public:
-  RodIntegrator(const BedImageGrid& grid, const RodGeometry& geom, const DynamicsParams& p);
+  RodIntegrator(const BedImageGrid& grid, const RodGeometry& geom, const DynamicsParams& p,
+                LaneKernel kernel = lane_kernel_scalar());
 
   // Sets the state, builds the candidate list and evaluates the forces at the new state (a new
   // rod: no spring history).
