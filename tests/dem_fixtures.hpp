@@ -1,8 +1,11 @@
 #pragma once
 // Hand-made beds and one-rod drivers for the DEM tests.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstring>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include "bed/bed.hpp"
@@ -49,6 +52,21 @@ inline std::vector<LaneKernel> lane_kernels() {
   return k;
 }
 
+// The width a test's RodIntegrators run on: the scalar kernel, or the parameter of an
+// OnEveryWidth fixture (set in SetUp), so one test body runs on every width.
+inline LaneKernel& current_kernel() {
+  static LaneKernel k = lane_kernel_scalar();
+  return k;
+}
+class OnEveryWidth : public ::testing::TestWithParam<LaneKernel> {
+ protected:
+  void SetUp() override { current_kernel() = GetParam(); }
+  void TearDown() override { current_kernel() = lane_kernel_scalar(); }
+};
+inline std::string kernel_name(const ::testing::TestParamInfo<LaneKernel>& info) {
+  return info.param.isa;
+}
+
 // Bitwise, NaN padding included.
 inline bool same_rod(const RodResult& a, const RodResult& b) {
   return std::memcmp(&a, &b, sizeof(RodResult)) == 0;
@@ -83,7 +101,7 @@ inline Collision head_on(double R, bool clip, double phase = 0.5) {
   const BedImageGrid grid(bed);
   DynamicsParams p = make_dynamics(g, mat, clip, 0.08, 0.5);
   p.gravity = 0;
-  RodIntegrator integ(grid, g, p);
+  RodIntegrator integ(grid, g, p, rodperc::testing::current_kernel());
   RodState s;
   s.r[0] = 5;
   s.r[1] = 5;

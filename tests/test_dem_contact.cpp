@@ -10,6 +10,9 @@
 #include "dem_fixtures.hpp"
 
 using namespace rodperc;
+
+// These tests run on every width of the step (rodperc::testing::lane_kernels()).
+class IntegratorOnEveryWidth : public rodperc::testing::OnEveryWidth {};
 using rodperc::testing::bed_of;
 using rodperc::testing::head_on;
 
@@ -69,12 +72,13 @@ TEST(ContactLaw, ContactDurationIsTcWithinTwoSteps) {
   }
 }
 
-TEST(Integrator, FreeFallIsExactToRoundOff) {
+TEST_P(IntegratorOnEveryWidth, FreeFallIsExactToRoundOff) {
   const Material mat;
   const RodGeometry g = RodGeometry::from_A(7, 3, 5, mat);
   const Bed bed = bed_of({10, 10, 10}, {{{5, 5, -5}}});
   const BedImageGrid grid(bed);
-  RodIntegrator integ(grid, g, make_dynamics(g, mat, false, 0.08, 0.5));
+  RodIntegrator integ(grid, g, make_dynamics(g, mat, false, 0.08, 0.5),
+                      rodperc::testing::current_kernel());
   RodState s;
   s.r[2] = 100.0;
   s.w[0] = 3.0;  // spinning does not change the fall
@@ -104,7 +108,7 @@ double oblique_energy_error(double dt_scale) {
   const BedImageGrid grid(bed);
   DynamicsParams p = make_dynamics(g, mat, false, 0.08, 0.5);
   p.gravity = 0;
-  RodIntegrator integ(grid, g, p);
+  RodIntegrator integ(grid, g, p, rodperc::testing::current_kernel());
   RodState s;
   const double c = std::cos(0.7), sn = std::sin(0.7);
   s.u[0] = sn;
@@ -125,7 +129,7 @@ double oblique_energy_error(double dt_scale) {
 }
 }  // namespace
 
-TEST(Integrator, UndampedEnergyErrorIsSecondOrderInDt) {
+TEST_P(IntegratorOnEveryWidth, UndampedEnergyErrorIsSecondOrderInDt) {
   const double e1 = oblique_energy_error(1.0);
   const double e2 = oblique_energy_error(0.5);
   EXPECT_GT(e1, 0);
@@ -133,13 +137,14 @@ TEST(Integrator, UndampedEnergyErrorIsSecondOrderInDt) {
   EXPECT_NEAR(e1 / e2, 4.0, 1.2) << e1 << " " << e2;
 }
 
-TEST(Integrator, UndampedRodInABedConservesEnergyWithoutDriftOver1e6Steps) {
+TEST_P(IntegratorOnEveryWidth, UndampedRodInABedConservesEnergyWithoutDriftOver1e6Steps) {
   Material mat;
   mat.gamma_n_g_s = 0;
   const Bed bed = make_bed_for_seed(2, 300, Material{});
   const BedImageGrid grid(bed);
   const RodGeometry g = RodGeometry::from_A(7, 3.01, 5, mat);
-  RodIntegrator integ(grid, g, make_dynamics(g, mat, false, 0.08, 0.5));
+  RodIntegrator integ(grid, g, make_dynamics(g, mat, false, 0.08, 0.5),
+                      rodperc::testing::current_kernel());
   integ.reset(initial_rod_state(bed.box, g, 1, 0));
   const double e0 = total_energy(integ, g, 1.0);
   const int steps = 1000000, chunk = 100000;
@@ -164,12 +169,13 @@ TEST(Integrator, UndampedRodInABedConservesEnergyWithoutDriftOver1e6Steps) {
   EXPECT_LT(std::fabs(last - first) / (chunk / 100) / scale, 5e-3);
 }
 
-TEST(Integrator, NoSpinAboutTheAxisThroughContacts) {
+TEST_P(IntegratorOnEveryWidth, NoSpinAboutTheAxisThroughContacts) {
   const Bed bed = make_bed_for_seed(2, 300, Material{});
   const BedImageGrid grid(bed);
   const Material mat;
   const RodGeometry g = RodGeometry::from_A(7, 4, 5, mat);
-  RodIntegrator integ(grid, g, make_dynamics(g, mat, false, 0.08, 0.5));
+  RodIntegrator integ(grid, g, make_dynamics(g, mat, false, 0.08, 0.5),
+                      rodperc::testing::current_kernel());
   integ.reset(initial_rod_state(bed.box, g, 3, 7));
   double worst_spin = 0, worst_torque = 0;
   int contacts = 0;
@@ -248,3 +254,7 @@ TEST(Integrator, FreeFlightSkippingChangesNothing) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryWidth, IntegratorOnEveryWidth,
+                         ::testing::ValuesIn(rodperc::testing::lane_kernels()),
+                         rodperc::testing::kernel_name);

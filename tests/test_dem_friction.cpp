@@ -12,6 +12,9 @@
 #include "dem_fixtures.hpp"
 
 using namespace rodperc;
+
+// These tests run on every width of the step (rodperc::testing::lane_kernels()).
+class FrictionOnEveryWidth : public rodperc::testing::OnEveryWidth {};
 using rodperc::testing::bed_of;
 
 namespace {
@@ -76,7 +79,8 @@ struct Rest {
 Rest rest_in_grooves(const Groove& gr, double mu, double t_T, double skin_d_L = 0.08) {
   const Material mat;
   const BedImageGrid grid(gr.bed);
-  RodIntegrator integ(grid, gr.g, make_dynamics(gr.g, mat, false, skin_d_L, 0.5, mu));
+  RodIntegrator integ(grid, gr.g, make_dynamics(gr.g, mat, false, skin_d_L, 0.5, mu),
+                      rodperc::testing::current_kernel());
   integ.reset(gr.s);
   const auto steps = static_cast<std::int64_t>(t_T / gr.g.dt_T);
   for (std::int64_t i = 0; i < steps; ++i) integ.step();
@@ -113,7 +117,7 @@ Bounce drop_on_sphere(double theta, double mu, double V = 1.0) {
   const BedImageGrid grid(bed);
   DynamicsParams p = make_dynamics(g, mat, false, 0.08, 0.5, mu, 2.0 / 7.0, 0.0);
   p.gravity = 0;
-  RodIntegrator integ(grid, g, p);
+  RodIntegrator integ(grid, g, p, rodperc::testing::current_kernel());
   const double reach = 0.5 * (1 + g.d_S_d_L);
   RodState s;
   s.r[0] = 5 + reach * std::sin(theta);
@@ -167,7 +171,7 @@ TEST(Friction, AxialInertiaOfBothMassModels) {
   EXPECT_EQ(ball.I_par_m_L_d_L2, ball.I_perp_m_L_d_L2);
 }
 
-TEST(Friction, RodInGroovesSticksAboveTheComputedThresholdAndSlidesBelow) {
+TEST_P(FrictionOnEveryWidth, RodInGroovesSticksAboveTheComputedThresholdAndSlidesBelow) {
   const Material mat;
   for (const auto& [phi_deg, beta_deg] : {std::pair{20.0, 30.0}, std::pair{12.0, 45.0}}) {
     const Groove gr = groove(phi_deg * kPi / 180, beta_deg * kPi / 180, mat);
@@ -185,7 +189,7 @@ TEST(Friction, RodInGroovesSticksAboveTheComputedThresholdAndSlidesBelow) {
   }
 }
 
-TEST(Friction, SpringHistorySurvivesCandidateListRebuilds) {
+TEST_P(FrictionOnEveryWidth, SpringHistorySurvivesCandidateListRebuilds) {
   // A sliding rod crosses the skin many times with a small skin: the springs carried across the
   // rebuilds give the same motion as one list that never needs rebuilding (to round-off; a lost
   // spring would restart from zero and stick for a step).
@@ -200,7 +204,7 @@ TEST(Friction, SpringHistorySurvivesCandidateListRebuilds) {
   EXPECT_NEAR(small.slide_d_L, large.slide_d_L, 1e-12 * std::fabs(large.slide_d_L));
 }
 
-TEST(Friction, OffCentreBounceMatchesTheLinearSpringAnalysis) {
+TEST_P(FrictionOnEveryWidth, OffCentreBounceMatchesTheLinearSpringAnalysis) {
   for (double theta_deg : {20.0, 35.0}) {
     const double th = theta_deg * kPi / 180;
     const double mu_star = 2.0 / 7.0 * std::tan(th);  // stick / slide limit
@@ -224,7 +228,7 @@ TEST(Friction, OffCentreBounceMatchesTheLinearSpringAnalysis) {
   }
 }
 
-TEST(Friction, EnergyNeverGrowsInAFrictionalCollision) {
+TEST_P(FrictionOnEveryWidth, EnergyNeverGrowsInAFrictionalCollision) {
   // Oblique hits of a spinning, tilted rod on one bed sphere, no gravity: the energy after the
   // contact is below the energy before, damped or not (undamped: friction alone dissipates; the
   // tolerance is the velocity-Verlet shadow-energy error, measured 1e-5 here).
@@ -240,7 +244,7 @@ TEST(Friction, EnergyNeverGrowsInAFrictionalCollision) {
       const double mu = 0.1 + 0.9 * (trial % 4) / 3.0;
       DynamicsParams p = make_dynamics(g, mat, false, 0.08, 0.5, mu, 2.0 / 7.0, damped ? 0.5 : 0.0);
       p.gravity = 0;
-      RodIntegrator integ(grid, g, p);
+      RodIntegrator integ(grid, g, p, rodperc::testing::current_kernel());
       RodState s;
       const double tilt = 0.3 + 0.5 * (U(rng) + 1);
       s.u[0] = std::sin(tilt);
@@ -278,7 +282,7 @@ TEST(Friction, EnergyNeverGrowsInAFrictionalCollision) {
   }
 }
 
-TEST(Friction, FreeRotationConservesEnergyAndTheAxisNormOver1e6Steps) {
+TEST_P(FrictionOnEveryWidth, FreeRotationConservesEnergyAndTheAxisNormOver1e6Steps) {
   // A spinning and tumbling rod far from the bed: the exact symmetric-top rotor keeps |u| = 1
   // (one Newton step a step), L, omega_par and the rotational energy, on the fast free-flight
   // path and on the full step alike.
@@ -290,7 +294,7 @@ TEST(Friction, FreeRotationConservesEnergyAndTheAxisNormOver1e6Steps) {
     DynamicsParams p = make_dynamics(g, mat, false, 0.08, 0.5, 0.5);
     p.gravity = 0;
     p.skip_free_flight = fast;
-    RodIntegrator integ(grid, g, p);
+    RodIntegrator integ(grid, g, p, rodperc::testing::current_kernel());
     RodState s;
     s.r[0] = 5;
     s.r[1] = 5;
@@ -391,3 +395,7 @@ TEST(Friction, AFrictionalTaskRunsAndDiffersFromTheFrictionlessOne) {
   // Before any contact the two are the same free fall.
   EXPECT_EQ(f.traj_z_d_L[1], a.traj_z_d_L[1]);
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryWidth, FrictionOnEveryWidth,
+                         ::testing::ValuesIn(rodperc::testing::lane_kernels()),
+                         rodperc::testing::kernel_name);

@@ -148,6 +148,6 @@ TEST_P(Hertz, StoredTimingIsTheCollisionAtTheReferenceSpeed) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryWidth, Hertz, ::testing::ValuesIn(rodperc::testing::lane_kernels()),
-                         kernel_name);
+                         rodperc::testing::kernel_name);
 
 }  // namespace
