@@ -15,9 +15,13 @@
 //     --mu MU > 0: the LAMMPS input has friction (docs/physics.md 3.1: pair gran/hooke/history
 //     with the same k_t, gamma_t, mu; the full inertia in the infile); the equilibration stays
 //     frictionless, so the state is the frictionless case's.
+//     --contact hertz: both codes use the Hertz law (docs/physics.md 3.2; LAMMPS pair
+//     gran/hertz/history with Kn = k_n / sqrt(alpha_ref R_ref), the dampings over M
+//     sqrt(alpha_ref R_ref)), the equilibration included (the state is the Hertz case's).
 //
 //   bench_peer_lammps run --state DIR/state.bin --steps N --sample S [--rods K] [--repeat R]
-//                         [--traj PREFIX] [--mu MU] [--dem-path simd|scalar]
+//                         [--traj PREFIX] [--mu MU] [--contact hooke|hertz]
+//                         [--dem-path simd|scalar]
 //     Runs run_task from that state (rods never frozen, so every rod-step is work, as in
 //     LAMMPS) for N steps, sampling every S steps; prints
 //       rodperc_ns_per_rod_step <wall> rodperc_cpu_ns_per_rod_step <cpu> rod_steps <n> wall_s <s>
@@ -155,8 +159,14 @@ Bed load_or_build_bed(const std::string& cache_dir) {
 struct Case {
   double R = 7, Lstar = 0.43;
   int n = 5;
-  double mu = 0;  // friction: from --mu, not stored in the state file
+  double mu = 0;                               // friction: from --mu, not stored in the state file
+  ContactModel contact = ContactModel::Hooke;  // from --contact, likewise
 };
+
+ContactModel contact_option(const std::string& v) {
+  if (v != "hooke" && v != "hertz") die("--contact must be hooke or hertz");
+  return v == "hertz" ? ContactModel::Hertz : ContactModel::Hooke;
+}
 
 TaskInput task_input(const Case& c, int rods) {
   TaskInput in;
@@ -166,6 +176,7 @@ TaskInput task_input(const Case& c, int rods) {
   in.run.n_rods = rods;
   in.run.confirm_window_T = 1e9;  // never freeze: every rod-step is work, as in LAMMPS
   in.run.mu = c.mu;
+  in.run.contact = c.contact;
   return in;
 }
 
@@ -295,13 +306,22 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
       << "group           rods type 2\n"
       << "# linear spring-dashpot; gran/hooke(/history) damps with meff * gamma * v and meff =\n"
       << "# the rod's body mass (bed frozen), so gamma_n / M and gamma_t / M here.\n";
+    // Hertz (docs/physics.md 3.2): LAMMPS multiplies the Hooke forces by sqrt(alpha R_eff);
+    // rodperc by sqrt(alpha R_eff / (alpha_ref R_ref)), so every coefficient over
+    // sqrt(alpha_ref R_ref) [cm] (R_ref: a constituent against a bed sphere of d_L).
+    const bool hertz = run.contact == ContactModel::Hertz;
+    const double r_S = 0.5 * d_S, r_L = 0.5 * dL;
+    const double c_h =
+        hertz ? 1.0 / std::sqrt(g.contact.alpha_ref_cm * r_S * r_L / (r_S + r_L)) : 1.0;
+    const std::string style = hertz ? "gran/hertz/history" : "gran/hooke";
     if (run.mu > 0)  // Cundall-Strack: Kt = k_t, gamma_t, xmu = mu, dampflag 1 (section 3.1)
-      f << "pair_style      gran/hooke/history " << g17(mat.k_n_dyn_cm) << " "
-        << g17(run.kt_ratio * mat.k_n_dyn_cm) << " " << g17(mat.gamma_n_g_s / M) << " "
-        << g17(run.gammat_ratio * mat.gamma_n_g_s / M) << " " << g17(run.mu) << " 1\n";
+      f << "pair_style      " << (hertz ? style : "gran/hooke/history") << " "
+        << g17(c_h * mat.k_n_dyn_cm) << " " << g17(c_h * run.kt_ratio * mat.k_n_dyn_cm) << " "
+        << g17(c_h * mat.gamma_n_g_s / M) << " "
+        << g17(c_h * run.gammat_ratio * mat.gamma_n_g_s / M) << " " << g17(run.mu) << " 1\n";
     else  // normal only: Kt = 0, gamma_t = 0, xmu = 0
-      f << "pair_style      gran/hooke " << g17(mat.k_n_dyn_cm) << " 0.0 "
-        << g17(mat.gamma_n_g_s / M) << " 0.0 0.0 0\n";
+      f << "pair_style      " << style << " " << g17(c_h * mat.k_n_dyn_cm) << " 0.0 "
+        << g17(c_h * mat.gamma_n_g_s / M) << " 0.0 0.0 0\n";
     f << "pair_coeff      * *\n"
       << "neighbor        " << g17(skin) << " bin\n"
       << "neigh_modify    every 1 delay 0 check yes exclude type 1 1 exclude type 2 2\n"
@@ -327,7 +347,8 @@ void write_lammps(const std::string& dir, const Bed& bed, const RodGeometry& g, 
       << "\nd_S_d_L = " << g.d_S_d_L
       << "\nsample_steps = " << std::max<long long>(1, std::llround(0.05 / g.dt_T))
       << "\nskin_d_L = " << skin_d_L << "\ngamma_n_lammps_per_s = " << mat.gamma_n_g_s / M
-      << "\nmu = " << run.mu << "\n";
+      << "\nmu = " << run.mu
+      << "\ncontact = " << (run.contact == ContactModel::Hertz ? "hertz" : "hooke") << "\n";
   }
 }
 
@@ -369,6 +390,7 @@ int cmd_prepare(const Args& args) {
   c.Lstar = std::atof(args.get("--Lstar", "0.43").c_str());
   c.n = std::atoi(args.get("--n", "5").c_str());
   c.mu = std::atof(args.get("--mu", "0").c_str());
+  c.contact = contact_option(args.get("--contact", "hooke"));
   const int rods = std::atoi(args.get("--rods", "1000").c_str());
   const long equil = std::atol(args.get("--equil-steps", "40000").c_str());
   const std::string out = args.get("--out");
@@ -420,6 +442,7 @@ int cmd_run(const Args& args) {
   std::vector<RodState> states;
   read_state(args.get("--state"), bed, c, states);
   c.mu = std::atof(args.get("--mu", "0").c_str());
+  c.contact = contact_option(args.get("--contact", "hooke"));
   const long steps = std::atol(args.get("--steps", "0").c_str());
   const long sample = std::atol(args.get("--sample", "0").c_str());
   if (steps <= 0 || sample <= 0 || steps % sample != 0)

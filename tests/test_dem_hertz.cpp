@@ -147,6 +147,40 @@ TEST_P(Hertz, StoredTimingIsTheCollisionAtTheReferenceSpeed) {
   EXPECT_LT(g.dt_s, hooke.dt_s);
 }
 
+TEST_P(Hertz, ForcesOfOneContactAreTheLawWithItsFactorOnBothComponents) {
+  // A sphere pressed alpha into a bed sphere of d (R_eff / R_ref = 1 for d = d_L), moving along
+  // the tangent plane at v_t, no gravity: at that state (a new contact, no spring yet) the normal
+  // force is sqrt(alpha R_eff / (alpha_ref R_ref)) k_n alpha and the tangential one the same
+  // factor times -gamma_t v_t.
+  const Material mat;
+  for (double d : {1.0, 1.4}) {
+    const RodGeometry g = RodGeometry::from_A(7, 1, 1, mat, 0.02, {}, ContactModel::Hertz);
+    const Bed bed = bed_of({10, 10, 10}, {{{5, 5, -5}}}, d);
+    const BedImageGrid grid(bed);
+    DynamicsParams p = make_dynamics(g, mat, false, 0.08, 0.5, 0.5);
+    p.gravity = 0;
+    RodIntegrator integ(grid, g, p, GetParam());
+    const double alpha = 2e-3, v_t = 0.3;
+    const double reach = 0.5 * (d + g.d_S_d_L);
+    RodState s;
+    s.r[0] = 5;
+    s.r[1] = 5;
+    s.r[2] = -5 + reach - alpha;
+    s.v[0] = v_t;
+    integ.reset(s);
+    ASSERT_EQ(integ.contacts(), 1);
+    const double r_S = 0.5 * g.d_S_d_L, r_j = 0.5 * d;
+    const double R_eff = r_S * r_j / (r_S + r_j), R_ref = r_S * 0.5 / (r_S + 0.5);
+    const double alpha_ref = std::sqrt((g.contact.m_eff_g / mat.m_L_g()) / mat.k_n_reduced());
+    const double scale = std::sqrt(alpha * R_eff / (alpha_ref * R_ref));
+    EXPECT_NEAR(integ.force()[2] / (scale * mat.k_n_reduced() * alpha), 1.0, 1e-12) << d;
+    const double gamma_t = TangentialSpringDashpot::kDefaultGammatRatio * mat.gamma_n_reduced();
+    EXPECT_NEAR(integ.tangential_force()[0] / (-scale * gamma_t * v_t), 1.0, 1e-12) << d;
+    EXPECT_NEAR(integ.elastic_energy() / (0.4 * scale * mat.k_n_reduced() * alpha * alpha), 1.0,
+                1e-12);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryWidth, Hertz, ::testing::ValuesIn(rodperc::testing::lane_kernels()),
                          rodperc::testing::kernel_name);
 

@@ -3,7 +3,7 @@
 #
 #   bench/peers/lammps/run.sh [--rods N] [--samples M] [--repeats K] [--equil-steps E]
 #                             [--build DIR] [--work DIR] [--jobs J] [--clock cpu|wall] [--mu MU]
-#                             [--dem-path simd|scalar]
+#                             [--contact hooke|hertz] [--dem-path simd|scalar]
 #
 # Defaults: 1000 rods, M = 20 samples of 1006 steps (20120 steps = 1.0 T), K = 3 repeats,
 # E = 40240 equilibration steps (2 T), build dir <repo>/build-peer, work dir <build>/peer-lammps.
@@ -12,6 +12,8 @@
 # time also counts the time slices other processes take.
 # --mu MU > 0: friction in both codes over the window, from the same frictionless equilibration
 # (bench/peers/lammps/friction.sh); work dir <build>/peer-lammps-mu<MU> by default.
+# --contact hertz: the Hertz law in both codes (docs/physics.md 3.2; LAMMPS pair
+# gran/hertz/history), the equilibration included; work dir <build>/peer-lammps-hertz[-mu<MU>].
 # --dem-path: run_task's path (default simd, several rods per vector register; scalar: rod
 # after rod), bitwise the same results.
 # Not part of CI. Installs Debian's lammps with apt when `lmp` is missing, builds
@@ -43,6 +45,7 @@ JOBS=2
 DEM_PATH=simd
 CLOCK=cpu
 MU=0
+CONTACT=hooke
 while [ $# -gt 0 ]; do
   case "$1" in
     --rods) RODS=$2; shift 2 ;;
@@ -55,11 +58,13 @@ while [ $# -gt 0 ]; do
     --dem-path) DEM_PATH=$2; shift 2 ;;
     --clock) CLOCK=$2; shift 2 ;;
     --mu) MU=$2; shift 2 ;;
-    -h|--help) sed -n '2,31p' "$0"; exit 0 ;;
+    --contact) CONTACT=$2; shift 2 ;;
+    -h|--help) sed -n '2,34p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
-WORK=${WORK:-$BUILD/peer-lammps$([ "$MU" = 0 ] || echo "-mu$MU")}
+case "$CONTACT" in hooke|hertz) ;; *) echo "run.sh: --contact must be hooke or hertz" >&2; exit 2 ;; esac
+WORK=${WORK:-$BUILD/peer-lammps$([ "$CONTACT" = hooke ] || echo "-$CONTACT")$([ "$MU" = 0 ] || echo "-mu$MU")}
 export OMP_NUM_THREADS=1
 log() { echo "[peer-lammps $(date +%H:%M:%S)] $*" >&2; }
 
@@ -86,7 +91,7 @@ for c in n5 n11; do
   rm -rf "${WORK:?}/$c"
   log "prepare $c (R = 7, L* = ${LSTAR[$c]}, n = ${NCON[$c]}, $RODS rods)"
   "$DRV" prepare --R 7 --Lstar "${LSTAR[$c]}" --n "${NCON[$c]}" --rods "$RODS" --equil-steps "$EQUIL" \
-    --bed-cache "$BUILD/peer-beds" --mu "$MU" --out "$WORK/$c" >&2
+    --bed-cache "$BUILD/peer-beds" --mu "$MU" --contact "$CONTACT" --out "$WORK/$c" >&2
 done
 
 for rep in $(seq 1 "$REPEATS"); do
@@ -102,12 +107,12 @@ for rep in $(seq 1 "$REPEATS"); do
     run_rp() {
       local traj=()
       [ "$rep" -eq 1 ] && traj=(--traj "$d/rp")
-      "$DRV" run --state "$d/state.bin" --steps "$N" --sample "$S" --repeat 3 --mu "$MU" --dem-path "$DEM_PATH" "${traj[@]}" > "$d/rp_$rep.out"
+      "$DRV" run --state "$d/state.bin" --steps "$N" --sample "$S" --repeat 3 --mu "$MU" --contact "$CONTACT" --dem-path "$DEM_PATH" "${traj[@]}" > "$d/rp_$rep.out"
       log "$c repeat $rep: rodperc $(cat "$d/rp_$rep.out")"
     }
     if [ $((rep % 2)) -eq 1 ]; then run_lmp; run_rp; else run_rp; run_lmp; fi
   done
 done
 
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?'); rodperc $(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo nogit), dem path $DEM_PATH"
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc --all) cores; LAMMPS $(dpkg-query -W -f='${Version}' lammps 2>/dev/null || echo '?'); rodperc $(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo nogit), dem path $DEM_PATH, contact $CONTACT, mu $MU"
 /usr/bin/python3 "$HERE/compare.py" "$WORK" --clock "$CLOCK"
