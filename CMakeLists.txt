@@ -132,10 +132,11 @@ if(NOT RODPERC_PHYSICS_ONLY)
   add_library(rodperc_xxhash INTERFACE)
   target_include_directories(rodperc_xxhash INTERFACE ${XXHASH_INCLUDE_DIR})
   target_link_libraries(rodperc_xxhash INTERFACE ${XXHASH_LIBRARY})
-  # The store knows task inputs and results (physics), the index's tables and the pore types;
-  # not sweeps: a task table reaches it as a StoreLayoutSpec.
+  # The store knows task inputs and results (physics; the index's tables are core's plain
+  # Table, so not the index library) and the pore types; not sweeps: a task table reaches it
+  # as a StoreLayoutSpec.
   rodperc_library(rodperc_store GLOBS src/store/*.cpp
-    DEPS rodperc_physics rodperc_pores rodperc_index rodperc_hdf5 rodperc_xxhash)
+    DEPS rodperc_physics rodperc_pores rodperc_hdf5 rodperc_xxhash)
 
   # Master/worker campaigns.
   rodperc_library(rodperc_campaign GLOBS src/campaign/*.cpp DEPS rodperc_store rodperc_sweep MPI::MPI_C)

@@ -15,7 +15,7 @@
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
 #include "core/error.hpp"
-#include "index/table.hpp"
+#include "core/table.hpp"
 #include "pores/pore_network.hpp"
 #include "scratch_dir.hpp"
 #include "store/bed_file.hpp"
@@ -60,11 +60,11 @@ std::string make_store(const std::string& name) {
   return path;
 }
 
-std::vector<index::Table> one_table() {
-  index::Table t;
+std::vector<rodperc::Table> one_table() {
+  rodperc::Table t;
   t.name = "groups";
   t.description = "a table of the test";
-  t.add("x", index::Column::Kind::F64, "1", "a value");
+  t.add("x", rodperc::Column::Kind::F64, "1", "a value");
   t.resize(2);
   t.set("x", 0, 1.5);
   t.set("x", 1, 2.5);

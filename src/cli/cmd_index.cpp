@@ -49,9 +49,9 @@ std::string pm(double x, double e, const char* fmt = "%.3f") {
 }
 
 void print_tables(const index::StoreIndex& idx) {
-  const index::Table* g = idx.find("groups");
-  const index::Table* c = idx.find("critical");
-  auto col = [](const index::Table* t, const char* n) { return t->find(n); };
+  const Table* g = idx.find("groups");
+  const Table* c = idx.find("critical");
+  auto col = [](const Table* t, const char* n) { return t->find(n); };
   std::printf(
       "per (R, L*), pooled over seeds, at the paper's n when present (lengths d_L, velocities V = "
       "sqrt(g d_L)):\n");
@@ -105,13 +105,13 @@ void check_csv_dir(const std::filesystem::path& dir) {
 // The CSV files of the index, by name.
 std::vector<std::pair<std::string, std::string>> csv_files(const index::StoreIndex& idx) {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const index::Table& t : idx.tables) {
+  for (const Table& t : idx.tables) {
     std::ostringstream os;
-    index::write_csv(t, os);
+    write_csv(t, os);
     out.emplace_back(t.name + ".csv", os.str());
-    for (const std::string& fam : index::families(t)) {
+    for (const std::string& fam : families(t)) {
       std::ostringstream f;
-      index::write_csv_family(t, fam, f);
+      write_csv_family(t, fam, f);
       out.emplace_back(t.name + "_" + fam + ".csv", f.str());
     }
   }

@@ -25,11 +25,11 @@
 #include <string>
 #include <vector>
 
+#include "core/table.hpp"
 #include "dem/task.hpp"
 #include "index/percolation_velocity.hpp"
 #include "index/stopping.hpp"
 #include "index/stopping_speed.hpp"
-#include "index/table.hpp"
 #include "index/trapping.hpp"
 
 namespace rodperc::index {

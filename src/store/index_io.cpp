@@ -22,8 +22,8 @@ namespace rodperc::store {
 namespace {
 
 using h5::Hid;
-using index::Column;
-using index::Table;
+using rodperc::Column;
+using rodperc::Table;
 
 constexpr const char* kIndexGroup = "index";
 constexpr const char* kTmpGroup = "index.tmp";
@@ -245,14 +245,14 @@ bool has_index(const std::string& path) {
   return h5::has_attr(g, "complete") && h5::attr_int(g, "complete", path) == 1;
 }
 
-std::vector<index::Table> read_index(const std::string& path) {
+std::vector<Table> read_index(const std::string& path) {
   Hid f = open_store(path, false);
   if (!h5::exists(f, kIndexGroup))
     throw InputError("store '" + path + "' has no index (run rodperc index " + path + ")");
   Hid g = h5::open_group(f, kIndexGroup, path);
   if (!h5::has_attr(g, "complete"))
     throw InputError("store '" + path + "': its /index is incomplete");
-  std::vector<index::Table> out;
+  std::vector<Table> out;
   for (const std::string& n : split(h5::attr_string(g, "tables", path)))
     out.push_back(read_table(g, n, path));
   return out;

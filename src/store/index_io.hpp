@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "core/output_file.hpp"
-#include "index/table.hpp"
+#include "core/table.hpp"
 
 namespace rodperc::store {
 
@@ -37,21 +37,21 @@ struct IndexSummary {
 
 // Replaces /index of the store at `path`. InputError when the file is not a rodperc store;
 // RuntimeFailure (H5Error) when it cannot be written or another process holds the lock.
-void write_index(const std::string& path, const std::vector<index::Table>& tables,
+void write_index(const std::string& path, const std::vector<Table>& tables,
                  const IndexSummary& summary, const IndexAttributes& attrs = {});
 
 // The same /index group into a new file `out` (format "rodperc-index-file", attribute "store"),
 // through the output gate (hdf5_output.hpp: never onto a campaign store or the store itself);
 // the store is only read.
 void write_index_file(const OutputRequest& out, const std::string& store_path,
-                      const std::vector<index::Table>& tables, const IndexSummary& summary,
+                      const std::vector<Table>& tables, const IndexSummary& summary,
                       const IndexAttributes& attrs = {});
 
 // True when the store has a complete /index.
 bool has_index(const std::string& path);
 
 // The tables of /index (InputError when there is none), in the order they were written.
-std::vector<index::Table> read_index(const std::string& path);
+std::vector<Table> read_index(const std::string& path);
 // A string or number attribute of /index ("" / NaN when absent).
 std::string index_attr_string(const std::string& path, const std::string& name);
 double index_attr_number(const std::string& path, const std::string& name);

@@ -1,13 +1,14 @@
 #pragma once
-// A column table: what `rodperc index` computes, independent of how it is stored. The store
-// writes a table as one HDF5 group with one dataset per column (src/store/index_io.hpp); the
-// CSV writer below writes the same columns as text. Physics-free, no HDF5.
+// A column table: what `rodperc index` computes (src/index), independent of how it is stored.
+// It lives in core, below both, so that the store writes a table as one HDF5 group with one
+// dataset per column (src/store/index_io.hpp) without depending on the index library; the CSV
+// writer below writes the same columns as text. Physics-free, no HDF5.
 #include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
 
-namespace rodperc::index {
+namespace rodperc {
 
 struct Column {
   enum class Kind { F64, I64, Str };
@@ -53,4 +54,4 @@ void write_csv(const Table& t, std::ostream& os);
 void write_csv_family(const Table& t, const std::string& family, std::ostream& os);
 std::vector<std::string> families(const Table& t);
 
-}  // namespace rodperc::index
+}  // namespace rodperc

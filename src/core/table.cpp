@@ -1,11 +1,11 @@
-#include "index/table.hpp"
+#include "core/table.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
 
-namespace rodperc::index {
+namespace rodperc {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -188,4 +188,4 @@ void write_csv_family(const Table& t, const std::string& family, std::ostream& o
   }
 }
 
-}  // namespace rodperc::index
+}  // namespace rodperc
