@@ -144,11 +144,17 @@ if(NOT RODPERC_PHYSICS_ONLY)
   # One task of a store as VTK files (rodperc export).
   rodperc_library(rodperc_export GLOBS src/export/*.cpp DEPS rodperc_store)
 
+  # What each subcommand does, as one function the CLI calls (status, summary, index, plan, bed,
+  # pores).
+  rodperc_library(rodperc_app GLOBS src/app/*.cpp
+    DEPS rodperc_store rodperc_sweep rodperc_index rodperc_campaign rodperc_pores
+    nlohmann_json::nlohmann_json)
+
   file(GLOB RODPERC_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
   if(RODPERC_CLI_SRC)
     add_executable(rodperc ${RODPERC_CLI_SRC})
     target_link_libraries(rodperc PRIVATE rodperc_store rodperc_sweep rodperc_index
-      rodperc_campaign rodperc_pores rodperc_export nlohmann_json::nlohmann_json)
+      rodperc_campaign rodperc_pores rodperc_export rodperc_app nlohmann_json::nlohmann_json)
     rodperc_warnings(rodperc)
 
     # cmake --install: the binary, the Python package (where Debian's python3 finds it), the man

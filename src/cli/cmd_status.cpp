@@ -1,18 +1,13 @@
 // rodperc status: per (R, L*) done / pending / failed / corrupt of a store, also while a sweep
 // writes it; --pending-manifest writes the unfinished tasks as a manifest for resubmission.
-#include <algorithm>
 #include <cstdio>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "app/store_status.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "core/output_file.hpp"
-#include "store/store.hpp"
-#include "sweep/manifest.hpp"
-#include "sweep/sweep_spec.hpp"
-#include "sweep/task_table.hpp"
 
 namespace rodperc::cli {
 
@@ -36,89 +31,25 @@ int cmd_status(const std::vector<std::string>& argv) {
   if (a.has("--pending-manifest"))
     manifest.emplace(OutputRequest{
         a.str("--pending-manifest"), "status", "--pending-manifest", a.has("--force"), {path}, {}});
-  store::StoreReader r(path);
-  const auto& info = r.info();
-  const std::vector<store::TaskStatus> st = r.verify_all();
-  const std::vector<std::int32_t> attempts = r.attempts();
-  struct Count {
-    int done = 0, pending = 0, failed = 0, corrupt = 0;
-  };
-  std::map<std::pair<double, double>, Count> groups;
-  Count all;
-  // Tasks in blocks (docs/store_layout.md): the rods an unfinished task has stored already.
-  std::vector<int> rods_stored(info.tasks.size(), 0);
-  int partial = 0;
-  std::int64_t partial_rods = 0, partial_stored = 0;
-  for (std::size_t i = 0; i < info.tasks.size(); ++i) {
-    if (st[i].state == store::TaskState::Done || st[i].state == store::TaskState::Failed) {
-      rods_stored[i] = st[i].state == store::TaskState::Done ? info.tasks[i].n_rods : 0;
-      continue;
-    }
-    const std::vector<char> ok = r.verify_rods(static_cast<int>(i));
-    rods_stored[i] = static_cast<int>(std::count(ok.begin(), ok.end(), 1));
-    if (rods_stored[i] > 0) {
-      ++partial;
-      partial_rods += info.tasks[i].n_rods;
-      partial_stored += rods_stored[i];
-    }
-  }
-  for (std::size_t i = 0; i < info.tasks.size(); ++i) {
-    const auto& t = info.tasks[i];
-    Count& c = groups[{t.input.size_ratio, Lstar_key(t.input.A, t.input.size_ratio)}];
-    for (Count* k : {&c, &all}) {
-      switch (st[i].state) {
-        case store::TaskState::Done:
-          ++k->done;
-          break;
-        case store::TaskState::Pending:
-          ++k->pending;
-          break;
-        case store::TaskState::Failed:
-          ++k->failed;
-          break;
-        case store::TaskState::Corrupt:
-          ++k->corrupt;
-          break;
-      }
-    }
-  }
-  if (a.has("--pending-manifest")) {
-    const std::string sweep = r.meta("sweep");
-    if (sweep.empty())
-      throw InputError("status: " + path + " records no sweep (a single-task store?)");
-    const SweepSpec spec = SweepSpec::parse(sweep, path + ":/meta/sweep");
-    const TaskTable full = expand(spec);
-    const auto by_id = full.id_index();  // one look-up per row, not a scan of the table
-    TaskTable pending;
-    for (std::size_t i = 0; i < info.tasks.size(); ++i) {
-      if (st[i].state == store::TaskState::Done) continue;
-      const auto found = by_id.find(info.tasks[i].id);
-      const Task* t = found == by_id.end() ? nullptr : &full.tasks[found->second];
-      if (!t)
-        throw RuntimeFailure("status: task " + info.tasks[i].id + " of " + path +
-                             " is not in its sweep");
-      pending.tasks.push_back(*t);
-    }
-    manifest->write(manifest_text(spec, pending));
-    manifest->commit();
+  const app::StoreStatus s = app::store_status(path, manifest ? &*manifest : nullptr);
+  if (manifest)
     std::fprintf(stderr, "wrote %s: %zu tasks not done\n", a.str("--pending-manifest").c_str(),
-                 pending.tasks.size());
-  }
+                 s.manifest_tasks);
   if (a.has("--json")) {
     nlohmann::json j;
     j["store"] = path;
-    j["kind"] = info.kind;
-    j["code_version"] = info.code_version;
-    j["total"] = info.tasks.size();
-    j["done"] = all.done;
-    j["pending"] = all.pending;
-    j["failed"] = all.failed;
-    j["corrupt"] = all.corrupt;
-    j["partial"] = partial;  // unfinished tasks with some rods stored (blocks)
-    j["partial_rods_stored"] = partial_stored;
-    j["partial_rods"] = partial_rods;
+    j["kind"] = s.kind;
+    j["code_version"] = s.code_version;
+    j["total"] = s.tasks.size();
+    j["done"] = s.all.done;
+    j["pending"] = s.all.pending;
+    j["failed"] = s.all.failed;
+    j["corrupt"] = s.all.corrupt;
+    j["partial"] = s.partial;  // unfinished tasks with some rods stored (blocks)
+    j["partial_rods_stored"] = s.partial_stored;
+    j["partial_rods"] = s.partial_rods;
     j["groups"] = nlohmann::json::array();
-    for (const auto& [k, c] : groups)
+    for (const auto& [k, c] : s.groups)
       j["groups"].push_back({{"R", k.first},
                              {"Lstar", k.second},
                              {"done", c.done},
@@ -126,37 +57,38 @@ int cmd_status(const std::vector<std::string>& argv) {
                              {"failed", c.failed},
                              {"corrupt", c.corrupt}});
     j["tasks"] = nlohmann::json::array();
-    for (std::size_t i = 0; i < info.tasks.size(); ++i) {
-      const auto& t = info.tasks[i];
+    for (std::size_t i = 0; i < s.tasks.size(); ++i) {
+      const app::TaskStatusRow& t = s.tasks[i];
       j["tasks"].push_back({{"row", i},
                             {"id", t.id},
-                            {"R", t.input.size_ratio},
-                            {"Lstar", Lstar_key(t.input.A, t.input.size_ratio)},
-                            {"n", t.input.n},
-                            {"seed", t.input.seed},
-                            {"state", store::to_string(st[i].state)},
-                            {"attempts", attempts.empty() ? 0 : attempts[i]},
-                            {"rods", t.n_rods},
-                            {"rods_stored", rods_stored[i]},
-                            {"detail", st[i].detail}});
+                            {"R", t.R},
+                            {"Lstar", t.Lstar},
+                            {"n", t.n},
+                            {"seed", t.seed},
+                            {"state", store::to_string(t.status.state)},
+                            {"attempts", t.attempts},
+                            {"rods", t.rods},
+                            {"rods_stored", t.rods_stored},
+                            {"detail", t.status.detail}});
     }
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
   std::printf("%s: %zu tasks: %d done, %d pending, %d failed, %d corrupt\n", path.c_str(),
-              info.tasks.size(), all.done, all.pending, all.failed, all.corrupt);
-  if (partial > 0)
+              s.tasks.size(), s.all.done, s.all.pending, s.all.failed, s.all.corrupt);
+  if (s.partial > 0)
     std::printf(
         "%d unfinished tasks have %lld of their %lld rods stored (blocks; resume keeps them)\n",
-        partial, static_cast<long long>(partial_stored), static_cast<long long>(partial_rods));
+        s.partial, static_cast<long long>(s.partial_stored),
+        static_cast<long long>(s.partial_rods));
   std::printf("%8s %8s %6s %8s %7s %8s\n", "R", "L*", "done", "pending", "failed", "corrupt");
-  for (const auto& [k, c] : groups)
+  for (const auto& [k, c] : s.groups)
     std::printf("%8g %8g %6d %8d %7d %8d\n", k.first, k.second, c.done, c.pending, c.failed,
                 c.corrupt);
-  for (std::size_t i = 0; i < info.tasks.size(); ++i)
-    if (st[i].state == store::TaskState::Failed || st[i].state == store::TaskState::Corrupt)
-      std::printf("  %s %s: %s\n", info.tasks[i].id.c_str(), store::to_string(st[i].state),
-                  st[i].detail.c_str());
+  for (const app::TaskStatusRow& t : s.tasks)
+    if (t.status.state == store::TaskState::Failed || t.status.state == store::TaskState::Corrupt)
+      std::printf("  %s %s: %s\n", t.id.c_str(), store::to_string(t.status.state),
+                  t.status.detail.c_str());
   return 0;
 }
 
