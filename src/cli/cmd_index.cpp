@@ -1,39 +1,19 @@
 // rodperc index: the derived results of docs/physics.md section 8 into the store's /index group
 // (docs/index.md), optionally as CSV. Serial, after the sweep; re-runnable.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "app/index_store.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
-#include "core/output_file.hpp"
-#include "index/campaign_index.hpp"
-#include "store/hdf5_output.hpp"
-#include "store/index_io.hpp"
-#include "store/store.hpp"
-#include "store/store_lock.hpp"
-#include "sweep/sweep_spec.hpp"
+#include "core/table.hpp"
 
 namespace rodperc::cli {
 
 namespace {
-
-store::IndexSummary index_summary(const index::StoreIndex& idx) {
-  store::IndexSummary s;
-  s.index_version = index::kIndexVersion;
-  s.tasks_used = idx.tasks_used;
-  s.tasks_excluded = idx.tasks_excluded;
-  s.unfitted = static_cast<std::int64_t>(idx.unfitted.size());
-  s.R_p = idx.params.R_p;
-  return s;
-}
 
 std::string f(double x, const char* fmt = "%.3f") {
   if (!std::isfinite(x)) return "-";
@@ -84,38 +64,6 @@ void print_tables(const index::StoreIndex& idx) {
                 f(F("chi2_dof"), "%.2f").c_str(), f(F("Lstar_pass_max"), "%.3g").c_str(),
                 f(F("Lstar_trap_min"), "%.3g").c_str());
   }
-}
-
-// --csv DIR: created up front, so that an unwritable folder fails before anything is computed.
-// Its files go through the output gate (an existing one only with --force).
-void check_csv_dir(const std::filesystem::path& dir) {
-  std::error_code ec;
-  if (std::filesystem::is_symlink(dir, ec))
-    throw InputError("index: --csv '" + dir.string() +
-                     "' is a symbolic link: rodperc never writes through one (give the real "
-                     "folder)");
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError("index: --csv " + dir.string() + ": cannot create the folder" +
-                     (ec ? ": " + ec.message() : ""));
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw InputError("index: --csv " + dir.string() + ": the folder is not writable");
-}
-
-// The CSV files of the index, by name.
-std::vector<std::pair<std::string, std::string>> csv_files(const index::StoreIndex& idx) {
-  std::vector<std::pair<std::string, std::string>> out;
-  for (const Table& t : idx.tables) {
-    std::ostringstream os;
-    write_csv(t, os);
-    out.emplace_back(t.name + ".csv", os.str());
-    for (const std::string& fam : families(t)) {
-      std::ostringstream f;
-      write_csv_family(t, fam, f);
-      out.emplace_back(t.name + "_" + fam + ".csv", f.str());
-    }
-  }
-  return out;
 }
 
 }  // namespace
@@ -188,118 +136,16 @@ int cmd_index(const std::vector<std::string>& argv) {
   if (!(prm.stop_speed.speed_fraction > 0 && prm.stop_speed.speed_fraction < 1))
     a.fail("--stop-speed-fraction = " + a.str("--stop-speed-fraction") +
            " is invalid: need 0 < F < 1");
+  app::IndexRequest req;
+  req.store_path = path;
+  req.params = prm;
+  req.out_path = a.str("--out", "");
+  req.csv_dir = a.str("--csv", "");
+  req.force = a.has("--force");
+  req.partial = a.has("--partial");
+  const app::IndexOutcome o = app::index_store(req);
+  const index::StoreIndex& idx = o.index;
   const bool to_file = a.has("--out");
-  // Every output is checked before anything is computed or written.
-  const OutputRequest out_req{a.str("--out", ""), "index", "--out", a.has("--force"), {path}, {}};
-  if (to_file) store::Hdf5Output probe(out_req);
-  if (!to_file) {
-    const std::string who = store::StoreLock::holder(path);
-    if (!who.empty())
-      throw RuntimeFailure(
-          "index: store '" + path + "' is being written by " + who +
-          ": index it after that ends, or into its own file with --partial --out FILE");
-  }
-  if (a.has("--csv")) check_csv_dir(a.str("--csv"));
-  std::vector<index::IndexTask> tasks;
-  int pending = 0, corrupt = 0, failed = 0;
-  index::StoreIndex idx;
-  store::IndexAttributes attrs;
-  {
-    store::StoreReader rd(path);  // closed at the end of this block, before the index is written
-    const store::StoreInfo& info = rd.info();
-    const std::vector<store::TaskStatus> st = rd.verify_all();
-    for (std::size_t row = 0; row < info.tasks.size(); ++row) {
-      const store::TaskLayout& t = info.tasks[row];
-      index::IndexTask it;
-      it.row = static_cast<int>(row);
-      it.id = t.id;
-      it.state = store::to_string(st[row].state);
-      it.detail = st[row].detail;
-      it.R = t.input.size_ratio;
-      it.Lstar = Lstar_key(t.input.A, t.input.size_ratio);
-      it.n = t.input.n;
-      it.mu = t.input.run.mu;
-      pending += st[row].state == store::TaskState::Pending;
-      corrupt += st[row].state == store::TaskState::Corrupt;
-      failed += st[row].state == store::TaskState::Failed;
-      tasks.push_back(it);
-    }
-    if ((pending || corrupt) && !a.has("--partial"))
-      throw InputError(
-          "index: " + path + " has " + std::to_string(pending + corrupt) + " unfinished tasks (" +
-          std::to_string(pending) + " pending, " + std::to_string(corrupt) +
-          " corrupt): a sweep may still be writing it. Index it after the sweep has ended (rodperc "
-          "status " +
-          path +
-          "), or pass --partial to index the finished tasks (with --out FILE while a sweep runs)");
-    idx = index::build_index(
-        tasks,
-        [&](const index::IndexTask& t) {
-          TaskResult r = rd.read_task(t.row);
-          // The index reads the z trajectories only.
-          std::vector<float>().swap(r.traj_theta_deg);
-          std::vector<float>().swap(r.traj_vz_V);
-          return r;
-        },
-        prm);
-    if (idx.tasks_used == 0)
-      throw InputError("index: " + path + " has no finished task to index (" +
-                       std::to_string(failed) + " failed, " + std::to_string(pending) +
-                       " pending, " + std::to_string(corrupt) + " corrupt)");
-    attrs.text["store_code_version"] = info.code_version;
-    attrs.text["store_kind"] = info.kind;
-  }
-  attrs.numbers["vp_skip_after_entry_T"] = prm.vp.skip_after_entry_T;
-  attrs.numbers["vp_min_depth_d_L"] = prm.vp.min_depth_d_L;
-  attrs.numbers["vp_min_rods_per_point"] = prm.vp.min_rods_per_point;
-  attrs.numbers["vp_jackknife_groups"] = prm.vp.jackknife_groups;
-  attrs.numbers["R_t"] = prm.R_t;
-  attrs.numbers["trap_min_trapped"] = prm.trap.min_trapped;
-  attrs.numbers["trap_min_at_risk"] = prm.trap.min_at_risk;
-  attrs.numbers["critical_min_points"] = prm.critical.min_points;
-  attrs.numbers["stop_fit_window_T"] = prm.stop.fit_window_T;
-  attrs.numbers["stop_fit_min_fraction"] = prm.stop.fit_min_fraction;
-  attrs.numbers["stop_skip_after_entry_T"] = prm.stop.skip_after_entry_T;
-  attrs.numbers["stop_before_T"] = prm.stop.before_T;
-  attrs.numbers["stop_after_T"] = prm.stop.after_T;
-  attrs.numbers["vp_min_rod_fraction"] = prm.vp.min_rod_fraction;
-  attrs.numbers["regime_depth_multiple"] = prm.regime.depth_multiple;
-  attrs.numbers["regime_confidence"] = prm.regime.confidence;
-  attrs.numbers["stop_speed_eps_d_L"] = prm.stop_speed.stop_eps_d_L;
-  attrs.numbers["stop_speed_fraction"] = prm.stop_speed.speed_fraction;
-  attrs.numbers["stop_speed_approach_lo_d_L"] = prm.stop_speed.approach_lo_d_L;
-  attrs.numbers["stop_speed_approach_hi_d_L"] = prm.stop_speed.approach_hi_d_L;
-  attrs.numbers["stop_speed_smooth_T"] = prm.stop_speed.smooth_T;
-  attrs.numbers["stop_speed_before_T"] = prm.stop_speed.before_T;
-  attrs.numbers["stop_speed_min_fraction"] = prm.stop_speed.min_fraction;
-  attrs.numbers["stop_speed_skip_after_entry_T"] = prm.stop_speed.skip_after_entry_T;
-  attrs.numbers["stop_speed_min_rods"] = prm.stop_speed.min_rods;
-  attrs.numbers["stop_speed_min_approach_points"] = prm.stop_speed.min_approach_points;
-  attrs.numbers["stop_speed_jackknife_groups"] = prm.stop_speed.jackknife_groups;
-  attrs.numbers["stop_min_rods"] = prm.stop.min_rods;
-  attrs.numbers["stop_min_fit_points"] = prm.stop.min_fit_points;
-  attrs.numbers["stop_jackknife_groups"] = prm.stop.jackknife_groups;
-  attrs.numbers["trap_min_points"] = prm.trap.min_points;
-  attrs.numbers["trap_max_points"] = prm.trap.max_points;
-  // The CSV files' rules are checked before the store's /index is replaced.
-  std::vector<std::pair<std::string, std::string>> csv;
-  const auto csv_request = [&](const std::string& name) {
-    return OutputRequest{(std::filesystem::path(a.str("--csv")) / name).string(),
-                         "index",
-                         "--csv",
-                         a.has("--force"),
-                         {path},
-                         {}};
-  };
-  if (a.has("--csv")) {
-    csv = csv_files(idx);
-    for (const auto& [name, text] : csv) OutputFile probe(csv_request(name));
-  }
-  if (to_file)
-    store::write_index_file(out_req, path, idx.tables, index_summary(idx), attrs);
-  else
-    store::write_index(path, idx.tables, index_summary(idx), attrs);
-  for (const auto& [name, text] : csv) write_output_text(csv_request(name), text);
   if (!a.has("--quiet")) {
     print_tables(idx);
     // A normal store leaves many quantities undefined (no lambda where nothing traps, no v_p
@@ -334,7 +180,7 @@ int cmd_index(const std::vector<std::string>& argv) {
       "index: %s: %d tasks indexed, %d left out (%d failed, %d pending, %d corrupt), %zu groups, "
       "%zu quantities "
       "not computed%s\n",
-      path.c_str(), idx.tasks_used, idx.tasks_excluded, failed, pending, corrupt,
+      path.c_str(), idx.tasks_used, idx.tasks_excluded, o.failed, o.pending, o.corrupt,
       idx.find("groups")->rows, idx.unfitted.size(),
       ((to_file ? ", written to " + a.str("--out") : std::string()) +
        (a.has("--csv") ? ", CSV in " + a.str("--csv") : std::string()))
