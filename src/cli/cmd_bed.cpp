@@ -1,16 +1,11 @@
 // rodperc bed: build a bed with the paper's protocol, import one, or export one.
-#include <cerrno>
-#include <chrono>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "bed/bed_protocol.hpp"
-#include "bed/bed_stats.hpp"
+#include "app/bed_file_job.hpp"
 #include "bed/bed_text_io.hpp"
 #include "cli/args.hpp"
 #include "cli/bed_check_option.hpp"
@@ -18,25 +13,10 @@
 #include "cli/progress_report.hpp"
 #include "core/error.hpp"
 #include "store/bed_file.hpp"
-#include "store/hdf5_output.hpp"
-#include "store/store.hpp"
 
 namespace rodperc::cli {
 
 namespace {
-
-Bed read_any_bed(const std::string& path, const std::string& bed_id, const BedCheck& check) {
-  return store::load_bed_file(path, bed_id, check);
-}
-
-// The output's rules checked before the work (a build takes minutes): the probe's temporary
-// file and lock go when it does.
-void check_output_early(const OutputRequest& req, bool hdf5) {
-  if (hdf5)
-    store::Hdf5Output probe(req);
-  else
-    OutputFile probe(req);
-}
 
 void report(const Bed& bed, const std::string& out) {
   std::printf("rodperc bed: wrote %s: bed %s, %zu spheres, box %.6g x %.6g x %.6g d_L, phi %.6f\n",
@@ -85,62 +65,44 @@ int cmd_bed(const std::vector<std::string>& argv) {
   const BedCheck check = bed_check_option(a);
   const std::string out = a.str("--out");
   const bool quiet = a.has("--quiet");
-  const Material mat;
   const OutputRequest req{
       out, "bed", "--out", a.has("--force"), {a.str("--import", ""), a.str("--export", "")}, {}};
+  app::BedJob job;
+  job.input = a.str("--import", a.str("--export", ""));
+  job.bed_id = a.str("--bed-id", "");
+  job.check = check;
+  job.out = req;
   if (a.has("--seed")) {
-    BedProtocol p;
-    p.seed = a.u64("--seed", 1);
-    p.n_bed = static_cast<int>(a.integer("--n-bed", 3000, 1, 100000000));
-    p.phi_final = a.number("--phi-final", p.phi_final);
-    p.affine = !a.has("--boundary-only");
-    try {
-      validate_bed_protocol(p);
-    } catch (const InputError& e) {
-      throw InputError("bed: " + std::string(e.what()));
+    job.source = app::BedJob::Source::Build;
+    job.protocol.seed = a.u64("--seed", 1);
+    job.protocol.n_bed = static_cast<int>(a.integer("--n-bed", 3000, 1, 100000000));
+    job.protocol.phi_final = a.number("--phi-final", job.protocol.phi_final);
+    job.protocol.affine = !a.has("--boundary-only");
+  } else if (a.has("--import")) {
+    job.source = app::BedJob::Source::Import;
+  } else {
+    job.source = app::BedJob::Source::Export;
+    const std::string fmt = a.str("--format", "text");
+    if (fmt != "text" && fmt != "h5") a.fail("--format must be text or h5, got '" + fmt + "'");
+    if (out == "-") {
+      if (fmt != "text") a.fail("--out - (stdout) is for --format text only");
+      std::cout << bed_text(store::load_bed_file(job.input, job.bed_id, check));
+      std::cout.flush();
+      return 0;
     }
-    check_output_early(req, true);  // a refusal before the build, not after it
-    ProgressReport progress("rodperc bed", quiet, a.str("--log", ""));
-    const auto t0 = std::chrono::steady_clock::now();
-    progress.line("building the bed of seed " + std::to_string(p.seed) + " (" +
-                  std::to_string(p.n_bed) + " spheres)");
-    const Bed bed = build_bed(p, mat, nullptr, [&](const char* stage, double phi, long steps) {
-      char b[160];
-      std::snprintf(b, sizeof b, "%s, phi %.4f, %ld steps, %.0f s", stage, phi, steps,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      progress.update(b);
-    });
-    progress.line(
-        "built in " +
-        std::to_string(static_cast<long>(
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())) +
-        " s");
-    store::write_bed_h5(bed, req, &mat);
-    if (!quiet) report(bed, out);
-    return 0;
+    job.text = fmt == "text";
   }
-  if (a.has("--import")) {
-    check_output_early(req, true);
-    const Bed bed = read_any_bed(a.str("--import"), a.str("--bed-id", ""), check);
-    store::write_bed_h5(bed, req);
-    if (!quiet) report(bed, out);
-    return 0;
-  }
-  const std::string fmt = a.str("--format", "text");
-  if (fmt != "text" && fmt != "h5") a.fail("--format must be text or h5, got '" + fmt + "'");
-  if (out == "-") {
-    if (fmt != "text") a.fail("--out - (stdout) is for --format text only");
-    const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""), check);
-    std::cout << bed_text(bed);
-    std::cout.flush();
-    return 0;
-  }
-  check_output_early(req, fmt != "text");
-  const Bed bed = read_any_bed(a.str("--export"), a.str("--bed-id", ""), check);
-  if (fmt == "text")
-    write_bed_text(bed, req);
-  else
-    store::write_bed_h5(bed, req);
+  // Opened at the build's first line, after the protocol and the output were checked (a
+  // refusal leaves no log behind); an import or export reports nothing before its last line.
+  std::unique_ptr<ProgressReport> progress;
+  const auto report_to = [&]() -> ProgressReport& {
+    if (!progress)
+      progress = std::make_unique<ProgressReport>("rodperc bed", quiet, a.str("--log", ""));
+    return *progress;
+  };
+  const app::BedProgress shown{[&](const std::string& s) { report_to().line(s); },
+                               [&](const std::string& s) { report_to().update(s); }};
+  const Bed bed = app::write_bed_file(job, shown);
   if (!quiet) report(bed, out);
   return 0;
 }
