@@ -1,6 +1,6 @@
 // rodperc pores: the pore network of a bed (src/pores, docs/PORES.md): throat and
 // pore sizes, the percolation threshold R_perc from the bottleneck path, and the trap depths
-// of the downward walk.
+// of the downward walk, computed by app::analyse_pores (src/app/pore_analysis.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,28 +14,21 @@
 #include <string>
 #include <vector>
 
-#include "bed/bed_check.hpp"
+#include "app/pore_analysis.hpp"
 #include "cli/args.hpp"
 #include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "pores/percolation.hpp"
-#include "pores/pore_geometry.hpp"
 #include "pores/pore_network.hpp"
-#include "pores/pore_stats.hpp"
-#include "store/bed_file.hpp"
 #include "store/h5.hpp"
 #include "store/hdf5_output.hpp"
 #include "store/pores_io.hpp"
-#include "store/store.hpp"
 
 namespace rodperc::cli {
 
 namespace {
 
 using nlohmann::json;
-
-json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 // A number of the JSON summary for the text output: null (a NaN or infinite quantity, such as
 // the quantiles of an empty or degenerate distribution) prints as "nan" in the field's width.
@@ -101,121 +94,6 @@ std::vector<double> parse_R_list(const Args& a, const std::string& text) {
     if (!(R > 1))
       a.fail("--trap-R values must be > 1 (size ratios d_L / d_S), got " + std::to_string(R));
   return out;
-}
-
-json distribution_json(const pores::SizeDistribution& s) {
-  json j;
-  j["count"] = s.count;
-  j["mean_d_L"] = num(s.mean_d_L);
-  j["min_d_L"] = num(s.min_d_L);
-  j["max_d_L"] = num(s.max_d_L);
-  j["quantile_levels"] = s.quantile_levels;
-  json q = json::array(), r = json::array();
-  for (double v : s.quantiles_d_L) {
-    q.push_back(num(v));
-    r.push_back(num(1 / v));
-  }
-  j["quantiles_d_L"] = q;
-  j["quantiles_size_ratio"] = r;  // d_L / size at the same levels (decreasing)
-  j["hist_lo_d_L"] = s.hist_lo_d_L;
-  j["hist_width_d_L"] = s.hist_width_d_L;
-  j["hist"] = s.hist;
-  j["mean_size_ratio"] = num(s.mean_size_ratio);
-  j["ratio_hist_lo"] = s.ratio_hist_lo;
-  j["ratio_hist_width"] = s.ratio_hist_width;
-  j["ratio_hist"] = s.ratio_hist;
-  return j;
-}
-
-struct Options {
-  double overlap_tol_d_L = 0.01;
-  std::vector<double> trap_R;
-  int walkers = 2000;
-  double depth_cap_d_L = 50;
-  std::uint64_t seed = 1;
-};
-
-json analyse(const Bed& bed, const std::string& input, const Options& o, store::PoresRecord& rec,
-             pores::PoreNetwork& net, ProgressLine& progress) {
-  // The largest overlap and the overlapping pairs, as compute_bed_stats gives them, from the
-  // O(N) grid: the statistics' g(r) out to 4 d_L took 35 s of a 10^6-sphere bed.
-  struct {
-    double max_overlap;
-    long overlapping_pairs;
-  } st;
-  {
-    BedCheck any;
-    any.allow_overlap_d_L = 0;
-    const OverlapFinding f = find_overlaps(bed, any);
-    st.max_overlap = f.pairs_beyond > 0 ? f.overlap_d_L : 0.0;
-    st.overlapping_pairs = f.pairs_beyond;
-  }
-  if (st.max_overlap > o.overlap_tol_d_L) {
-    char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "pores: bed '%s' (%s): spheres overlap by up to %.4g d_L (%ld pairs), beyond the "
-                  "tolerance --overlap-tol %.4g d_L; throats are not defined between "
-                  "interpenetrating spheres",
-                  input.c_str(), bed.id.c_str(), st.max_overlap, st.overlapping_pairs,
-                  o.overlap_tol_d_L);
-    throw InputError(buf);
-  }
-  net = pores::build_pore_network(bed, std::ref(progress));
-  rec.network = &net;
-  progress("size distributions", 0);
-  rec.summary = pores::summarise(net);
-  progress("bottleneck path", 0);
-  rec.bottleneck = pores::bottleneck_threshold(net);
-  rec.max_overlap_d_L = st.max_overlap;
-  rec.overlap_tolerance_d_L = o.overlap_tol_d_L;
-  rec.walk_seed = o.seed;
-  rec.trapping.clear();
-  for (std::size_t k = 0; k < o.trap_R.size(); ++k) {
-    progress("downward walks", double(k) / double(o.trap_R.size()));
-    rec.trapping.push_back(
-        pores::predict_trap_depths(net, o.trap_R[k], o.walkers, o.seed + k, o.depth_cap_d_L));
-  }
-
-  const pores::PoreSummary& s = rec.summary;
-  json j;
-  j["input"] = input;
-  j["bed_id"] = bed.id;
-  j["spheres"] = bed.size();
-  j["phi"] = bed.packing_fraction();
-  j["box_d_L"] = {bed.box.Lx_d_L, bed.box.Ly_d_L, bed.box.Lz_d_L};
-  j["construction"] = net.polydisperse ? "regular" : "delaunay";
-  j["pores"] = s.n_pores;
-  j["throats"] = s.n_throats;
-  j["hidden_spheres"] = net.hidden_spheres;
-  j["pores_not_empty"] = net.pores_not_empty;
-  j["max_overlap_d_L"] = st.max_overlap;
-  j["overlapping_pairs"] = st.overlapping_pairs;
-  j["throat"] = distribution_json(s.throats);
-  j["pore"] = distribution_json(s.pores);
-  j["R_t"] = pores::kR_t;
-  j["R_p"] = pores::kR_p;
-  j["narrow_throats"] = s.narrow_throats;
-  j["narrow_throat_fraction"] = s.narrow_throat_fraction;
-  j["narrowest_throat_d_L"] = num(s.narrowest_throat_d_L);
-  j["median_throat_size_ratio"] = num(s.throat_size_ratio_median);
-  j["mean_pore_size_ratio"] = num(s.mean_pore_size_ratio);
-  j["median_pore_size_ratio"] = num(s.median_pore_size_ratio);
-  j["percolates"] = rec.bottleneck.percolates;
-  j["d_max_d_L"] = num(rec.bottleneck.d_max_d_L);
-  j["R_perc"] = num(rec.bottleneck.R_perc);
-  json t = json::array();
-  for (const pores::TrapDepthPrediction& p : rec.trapping) {
-    json e;
-    e["R"] = p.R;
-    e["walkers"] = p.walkers;
-    e["stopped"] = p.stopped;
-    e["stopped_fraction"] = p.stopped_fraction;
-    e["mean_stop_depth_d_L"] = num(p.mean_stop_depth_d_L);
-    e["lambda_ml_d_L"] = num(p.lambda_ml_d_L);
-    t.push_back(e);
-  }
-  j["trapping"] = {{"depth_cap_d_L", o.depth_cap_d_L}, {"seed", o.seed}, {"by_R", t}};
-  return j;
 }
 
 void print_text(const json& j) {
@@ -303,7 +181,7 @@ int cmd_pores(const std::vector<std::string>& argv) {
   add_allow_overlap_option(a);
   if (!a.parse(argv)) return 0;
   const std::string in = a.str("BED");
-  Options o;
+  app::PoresRequest o;
   // One stated tolerance serves both checks: the bed's on reading and the pores' own.
   BedCheck check = bed_check_option(a);
   o.overlap_tol_d_L = a.number(
@@ -334,50 +212,31 @@ int cmd_pores(const std::vector<std::string>& argv) {
   // The rules of --out checked before the tetrahedralisation (minutes on a large bed).
   if (a.has("--out")) store::Hdf5Output probe(out_req);
 
+  o.input = in;
+  o.bed_ids = ids;
+  o.check = check;
+  o.write_in_place = a.has("--write");
+  o.out = out_req;
   json all = json::array();
-  for (const std::string& id : ids) {
-    const Bed bed = store::load_bed_file(in, id, check);
-    // The network's refusals name the bed by id; the user needs the file too.
-    const auto named = [&](const InputError& e) {
-      std::string w = e.what();
-      if (w.rfind("pores: ", 0) == 0) w.erase(0, 7);
-      return InputError("pores: '" + in + "': " + w);
-    };
-    try {
-      pores::check_tetrahedralisable(bed);
-    } catch (const InputError& e) {
-      throw named(e);
-    }
-    {
-      const pores::PoresCost c =
-          pores::estimate_pores_cost(bed.size(), double(o.walkers) * double(o.trap_R.size()));
-      std::fprintf(stderr,
-                   "rodperc pores: %s (bed %s): %zu spheres, about %.0f s and %.0f MB "
-                   "(estimated)\n",
-                   in.c_str(), bed.id.c_str(), bed.size(), std::ceil(c.seconds),
-                   std::ceil(c.megabytes));
-      std::fflush(stderr);
-    }
-    ProgressLine progress(in + " (bed " + bed.id + ")");
-    store::PoresRecord rec;
-    pores::PoreNetwork net;
-    json j;
-    try {
-      j = analyse(bed, in, o, rec, net, progress);
-    } catch (const InputError& e) {
-      if (std::string(e.what()).find("'" + in + "'") != std::string::npos) throw;
-      throw named(e);
-    }
-    if (a.has("--write")) store::write_pores_group(in, bed.id, rec);
-    if (a.has("--out"))
-      store::write_bed_h5(bed, out_req, nullptr, [&](const std::string& tmp) {
-        store::add_pores_group(tmp, bed.id, rec);
-      });
+  app::PoresObserver observer;
+  std::unique_ptr<ProgressLine> progress;
+  observer.starting = [&](const Bed& bed, const pores::PoresCost& c) -> pores::Progress {
+    std::fprintf(stderr,
+                 "rodperc pores: %s (bed %s): %zu spheres, about %.0f s and %.0f MB "
+                 "(estimated)\n",
+                 in.c_str(), bed.id.c_str(), bed.size(), std::ceil(c.seconds),
+                 std::ceil(c.megabytes));
+    std::fflush(stderr);
+    progress = std::make_unique<ProgressLine>(in + " (bed " + bed.id + ")");
+    return std::ref(*progress);
+  };
+  observer.done = [&](const json& j) {
     if (a.has("--json"))
       all.push_back(j);
     else
       print_text(j);
-  }
+  };
+  app::analyse_pores(o, observer);
   if (a.has("--json")) std::cout << all.dump(1) << "\n";
   return 0;
 }
