@@ -5,7 +5,9 @@
 // forward to it.
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "store/h5.hpp"
@@ -64,6 +66,28 @@ class StoreFile {
   void require_writable() const;
 
  private:
+  // ---- the steps of create, in order (store_file_create.cpp) ----
+  // The datasets of /rods that only creation writes (the rod checksums stay open).
+  struct RodIndexDatasets {
+    h5::Hid task_row, rod;
+  };
+  void create_file(const std::string& p, const StoreLayoutSpec& spec, MPI_Comm comm);
+  void write_root_attributes();
+  std::vector<h5::Hid> create_task_table(hid_t g_tasks);  // the columns, in table order
+  void create_result_datasets();
+  void write_bin_edges(hid_t dataset, const schema::Field& f) const;  // histograms only
+  RodIndexDatasets create_rod_datasets(hid_t g_rods);
+  h5::Hid create_bed_groups();  // returns /beds/ids
+  std::vector<std::pair<h5::Hid, std::string>> create_meta(
+      hid_t g_meta, const std::map<std::string, std::string>& meta);
+  // Rank 0 only: the contents known at creation.
+  void write_task_columns(const std::vector<h5::Hid>& columns);
+  void write_pending_state();  // attempts 0, rank -1, every task record and result zero
+  void write_rod_index(const RodIndexDatasets& rods);
+  void write_bed_ids(hid_t ids);
+  void write_pending_beds();  // every bed's record: not written
+  void write_meta(const std::vector<std::pair<h5::Hid, std::string>>& metas);
+
   void read_info();
   void open_datasets();
 

@@ -41,6 +41,36 @@ int rank_of(MPI_Comm comm, bool parallel) {
 }  // namespace
 
 void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Comm comm) {
+  create_file(p, spec, comm);
+  write_root_attributes();
+  const std::string& F = path;
+  Hid g_tasks = h5::create_group(file, "tasks", F);
+  Hid g_rods = h5::create_group(file, "rods", F);
+  h5::create_group(file, "traj", F);
+  h5::create_group(file, "perc", F);
+  h5::create_group(file, "contacts", F);
+  h5::create_group(file, "trace", F);
+  beds_group = h5::create_group(file, "beds", F);
+  Hid g_meta = h5::create_group(file, "meta", F);
+  // Every dataset is created on every rank (creation is collective in parallel HDF5); only
+  // rank 0 writes their first contents.
+  const std::vector<Hid> columns = create_task_table(g_tasks);
+  create_result_datasets();
+  const RodIndexDatasets rods = create_rod_datasets(g_rods);
+  const Hid bed_ids = create_bed_groups();
+  const std::vector<std::pair<Hid, std::string>> metas = create_meta(g_meta, spec.meta);
+  if (rank == 0) {
+    write_task_columns(columns);
+    write_pending_state();
+    write_rod_index(rods);
+    write_bed_ids(bed_ids);
+    write_pending_beds();
+    write_meta(metas);
+  }
+  h5::check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flushing after creation", F);
+}
+
+void StoreFile::create_file(const std::string& p, const StoreLayoutSpec& spec, MPI_Comm comm) {
   h5::init();
   path = p;
   info = plan_layout(spec);
@@ -55,16 +85,15 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
     throw InputError("cannot create store '" + path + "'" + (why.empty() ? "" : ": " + why) +
                      " (is the directory writable?)");
   }
-  const std::string& F = path;
-  const std::size_t nt = info.tasks.size();
-  const hsize_t ntasks = nt;
+}
 
-  // Root attributes.
+void StoreFile::write_root_attributes() {
+  const std::string& F = path;
   h5::attr(file, "format", kStoreFormat, F);
   h5::attr(file, "format_version", kStoreFormatVersion, F);
   h5::attr(file, "code_version", kCodeVersion, F);
   h5::attr(file, "kind", info.kind, F);
-  h5::attr(file, "n_tasks", static_cast<std::int64_t>(nt), F);
+  h5::attr(file, "n_tasks", static_cast<std::int64_t>(info.tasks.size()), F);
   h5::attr(file, "n_beds", static_cast<std::int64_t>(info.beds.size()), F);
   h5::attr(file, "n_rods_total", info.n_rods_total, F);
   h5::attr(file, "max_samples", info.max_samples, F);
@@ -82,20 +111,13 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
            "dataset slice of the task, in the order of docs/store_layout.md",
            F);
   h5::attr(file, "layout_doc", "docs/store_layout.md of rodperc", F);
+}
 
-  Hid g_tasks = h5::create_group(file, "tasks", F);
-  Hid g_rods = h5::create_group(file, "rods", F);
-  Hid g_traj = h5::create_group(file, "traj", F);
-  Hid g_perc = h5::create_group(file, "perc", F);
-  Hid g_cont = h5::create_group(file, "contacts", F);
-  Hid g_trace = h5::create_group(file, "trace", F);
-  beds_group = h5::create_group(file, "beds", F);
-  Hid g_meta = h5::create_group(file, "meta", F);
-
-  // Task table columns.
-  const auto& cols = table_columns();
+std::vector<Hid> StoreFile::create_task_table(hid_t g_tasks) {
+  const std::string& F = path;
+  const hsize_t ntasks = info.tasks.size();
   std::vector<Hid> col_dsets;
-  for (const Column& c : cols) {
+  for (const Column& c : table_columns()) {
     TypePair tp = types_of(c.ty, c.strw);
     col_dsets.push_back(h5::create_dataset(g_tasks, c.name, tp.file, {ntasks}, c.units, c.desc, F));
   }
@@ -108,13 +130,17 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
                          "completion record [magic, checksum, state (1 done, 2 failed with data, 3 "
                          "failed without data), bytes hashed]; all 0: pending",
                          F);
-  // Result datasets.
+  return col_dsets;
+}
+
+void StoreFile::create_result_datasets() {
+  const std::string& F = path;
   for (const Field& f : result_fields()) {
     TypePair tp = types_of(f.ty, f.strw);
     std::vector<hsize_t> dims;
     switch (f.span) {
       case Span::Task:
-        dims = {ntasks};
+        dims = {static_cast<hsize_t>(info.tasks.size())};
         break;
       case Span::Rod:
       case Span::Traj:
@@ -129,39 +155,54 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
     }
     if (two_d(f)) dims.push_back(width(f));
     Hid d = h5::create_dataset(file, f.path, tp.file, dims, f.units, f.desc, F);
-    if (f.path == "perc/theta_hist" || f.path == "perc/vz_sum_by_theta_V") {
-      std::vector<double> e;
-      for (int i = 0; i <= kThetaBins; ++i) e.push_back(90.0 * i / kThetaBins);
-      h5::attr(d, "bin_edges_deg", e, F);
-    } else if (f.path == "perc/contact_angle_hist") {
-      std::vector<double> e;
-      for (int i = 0; i <= kContactAngleBins; ++i) e.push_back(180.0 * i / kContactAngleBins);
-      h5::attr(d, "bin_edges_deg", e, F);
-    }
+    write_bin_edges(d, f);
     field_dsets.push_back(std::move(d));
   }
-  Hid rod_task = h5::create_dataset(g_rods, "task_row", H5T_STD_I32LE,
-                                    {static_cast<hsize_t>(info.n_rods_total)}, "1",
-                                    "row of /tasks of each rod", F);
-  Hid rod_index =
-      h5::create_dataset(g_rods, "rod", H5T_STD_I32LE, {static_cast<hsize_t>(info.n_rods_total)},
-                         "1", "index of the rod within its task (its random stream)", F);
+}
+
+void StoreFile::write_bin_edges(hid_t d, const Field& f) const {
+  std::vector<double> e;
+  if (f.path == "perc/theta_hist" || f.path == "perc/vz_sum_by_theta_V") {
+    for (int i = 0; i <= kThetaBins; ++i) e.push_back(90.0 * i / kThetaBins);
+  } else if (f.path == "perc/contact_angle_hist") {
+    for (int i = 0; i <= kContactAngleBins; ++i) e.push_back(180.0 * i / kContactAngleBins);
+  } else {
+    return;
+  }
+  h5::attr(d, "bin_edges_deg", e, path);
+}
+
+StoreFile::RodIndexDatasets StoreFile::create_rod_datasets(hid_t g_rods) {
+  const std::string& F = path;
+  const hsize_t n = static_cast<hsize_t>(info.n_rods_total);
+  RodIndexDatasets r;
+  r.task_row = h5::create_dataset(g_rods, "task_row", H5T_STD_I32LE, {n}, "1",
+                                  "row of /tasks of each rod", F);
+  r.rod = h5::create_dataset(g_rods, "rod", H5T_STD_I32LE, {n}, "1",
+                             "index of the rod within its task (its random stream)", F);
   rod_checksum = h5::create_dataset(
-      g_rods, "checksum", H5T_STD_U64LE, {static_cast<hsize_t>(info.n_rods_total)}, "1",
+      g_rods, "checksum", H5T_STD_U64LE, {n}, "1",
       "XXH64 of the rod's results (its rows of every per-rod dataset, the task id and the rod "
       "index; never 0); 0: not written. Not covered by the task checksum",
       F);
-  // Beds.
-  std::vector<std::string> bed_ids;
-  for (const BedSlot& b : info.beds) bed_ids.push_back(b.id);
+  return r;
+}
+
+Hid StoreFile::create_bed_groups() {
+  const std::string& F = path;
   Hid ids_type = h5::string_type(kIdWidth);
-  Hid bed_ids_d =
-      h5::create_dataset(beds_group, "ids", ids_type, {static_cast<hsize_t>(bed_ids.size())}, "",
+  Hid ids =
+      h5::create_dataset(beds_group, "ids", ids_type, {static_cast<hsize_t>(info.beds.size())}, "",
                          "bed ids; bed b lives in /beds/<ids[b]>", F);
   for (const BedSlot& b : info.beds) detail::create_bed_group(beds_group, b, F);
-  // Meta text.
+  return ids;
+}
+
+std::vector<std::pair<Hid, std::string>> StoreFile::create_meta(
+    hid_t g_meta, const std::map<std::string, std::string>& meta) {
+  const std::string& F = path;
   std::vector<std::pair<Hid, std::string>> metas;
-  for (const auto& [name, text] : spec.meta) {
+  for (const auto& [name, text] : meta) {
     if (name.empty() || name.find('/') != std::string::npos)
       throw InputError("meta name '" + name + "' is invalid");
     Hid st = h5::string_type(text.size());
@@ -171,84 +212,99 @@ void StoreFile::create(const std::string& p, const StoreLayoutSpec& spec, MPI_Co
                     "creating /meta/" + name, F));
     metas.emplace_back(std::move(d), text);
   }
+  return metas;
+}
 
-  // Rank 0 writes the static content.
-  if (rank == 0) {
-    for (std::size_t c = 0; c < cols.size(); ++c) {
-      const std::size_t es = elem_size(cols[c].ty, cols[c].strw);
-      std::vector<unsigned char> buf(es * nt, 0);
-      for (std::size_t i = 0; i < nt; ++i) cols[c].get(info.tasks[i], buf.data() + es * i);
-      TypePair tp = types_of(cols[c].ty, cols[c].strw);
-      if (nt)
-        h5::check_status(H5Dwrite(col_dsets[c], tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
-                         "writing /tasks/" + cols[c].name, F);
-    }
-    if (nt) {
-      std::vector<std::int32_t> zeros(nt, 0);
-      std::vector<std::uint64_t> rec(4 * nt, 0);
-      h5::check_status(
-          H5Dwrite(attempts, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()),
-          "writing /tasks/attempts", F);
-      std::vector<std::int32_t> minus(nt, -1);
-      h5::check_status(
-          H5Dwrite(rank_dset, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, minus.data()),
-          "writing /tasks/rank", F);
-      h5::check_status(
-          H5Dwrite(completion, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, rec.data()),
-          "writing /tasks/completion", F);
-      // Per-task result columns start as zeros (status 0 = pending).
-      const auto& fields = result_fields();
-      for (std::size_t fi = 0; fi < fields.size(); ++fi) {
-        if (fields[fi].span != Span::Task) continue;
-        const std::size_t es = elem_size(fields[fi].ty, fields[fi].strw);
-        std::vector<unsigned char> buf(es * nt * static_cast<std::size_t>(fields[fi].width), 0);
-        TypePair tp = types_of(fields[fi].ty, fields[fi].strw);
-        h5::check_status(
-            H5Dwrite(field_dsets[fi], tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
-            "writing /" + fields[fi].path, F);
-      }
-    }
-    if (info.n_rods_total > 0) {
-      std::vector<std::int32_t> tr, ri;
-      tr.reserve(static_cast<std::size_t>(info.n_rods_total));
-      ri.reserve(static_cast<std::size_t>(info.n_rods_total));
-      for (std::size_t i = 0; i < nt; ++i)
-        for (int k = 0; k < info.tasks[i].n_rods; ++k) {
-          tr.push_back(static_cast<std::int32_t>(i));
-          ri.push_back(k);
-        }
-      h5::check_status(
-          H5Dwrite(rod_task, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, tr.data()),
-          "writing /rods/task_row", F);
-      h5::check_status(
-          H5Dwrite(rod_index, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, ri.data()),
-          "writing /rods/rod", F);
-      const std::vector<std::uint64_t> none(static_cast<std::size_t>(info.n_rods_total), 0);
-      h5::check_status(
-          H5Dwrite(rod_checksum, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, none.data()),
-          "writing /rods/checksum", F);
-    }
-    if (!bed_ids.empty()) {
-      auto buf = h5::pack_strings(bed_ids, kIdWidth, "bed id");
-      h5::check_status(H5Dwrite(bed_ids_d, ids_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
-                       "writing /beds/ids", F);
-    }
-    for (const BedSlot& b : info.beds) {
-      Hid g = h5::open_group(beds_group, b.id, F);
-      Hid rec = h5::open_dataset(g, "completion", F);
-      const std::uint64_t z[4] = {0, 0, 0, 0};
-      h5::write_slab(rec, H5T_NATIVE_UINT64, {0}, {4}, z, F);
-    }
-    for (auto& [d, text] : metas) {
-      Hid st = h5::string_type(text.size());
-      std::string buf = text.empty() ? std::string(1, '\0') : text;
-      h5::check_status(H5Dwrite(d, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "writing /meta",
-                       F);
-    }
+void StoreFile::write_task_columns(const std::vector<Hid>& columns) {
+  const std::string& F = path;
+  const std::size_t nt = info.tasks.size();
+  if (nt == 0) return;
+  const auto& cols = table_columns();
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    const std::size_t es = elem_size(cols[c].ty, cols[c].strw);
+    std::vector<unsigned char> buf(es * nt, 0);
+    for (std::size_t i = 0; i < nt; ++i) cols[c].get(info.tasks[i], buf.data() + es * i);
+    TypePair tp = types_of(cols[c].ty, cols[c].strw);
+    h5::check_status(H5Dwrite(columns[c], tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+                     "writing /tasks/" + cols[c].name, F);
   }
-  col_dsets.clear();
-  metas.clear();
-  h5::check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flushing after creation", F);
+}
+
+void StoreFile::write_pending_state() {
+  const std::string& F = path;
+  const std::size_t nt = info.tasks.size();
+  if (nt == 0) return;
+  const std::vector<std::int32_t> zeros(nt, 0), minus(nt, -1);
+  const std::vector<std::uint64_t> rec(4 * nt, 0);
+  h5::check_status(
+      H5Dwrite(attempts, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()),
+      "writing /tasks/attempts", F);
+  h5::check_status(
+      H5Dwrite(rank_dset, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, minus.data()),
+      "writing /tasks/rank", F);
+  h5::check_status(
+      H5Dwrite(completion, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, rec.data()),
+      "writing /tasks/completion", F);
+  // Per-task result columns start as zeros (status 0 = pending).
+  const auto& fields = result_fields();
+  for (std::size_t fi = 0; fi < fields.size(); ++fi) {
+    if (fields[fi].span != Span::Task) continue;
+    const std::size_t es = elem_size(fields[fi].ty, fields[fi].strw);
+    std::vector<unsigned char> buf(es * nt * static_cast<std::size_t>(fields[fi].width), 0);
+    TypePair tp = types_of(fields[fi].ty, fields[fi].strw);
+    h5::check_status(H5Dwrite(field_dsets[fi], tp.mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+                     "writing /" + fields[fi].path, F);
+  }
+}
+
+void StoreFile::write_pending_beds() {
+  const std::uint64_t z[4] = {0, 0, 0, 0};
+  for (const BedSlot& b : info.beds) {
+    Hid g = h5::open_group(beds_group, b.id, path);
+    Hid rec = h5::open_dataset(g, "completion", path);
+    h5::write_slab(rec, H5T_NATIVE_UINT64, {0}, {4}, z, path);
+  }
+}
+
+void StoreFile::write_rod_index(const RodIndexDatasets& rods) {
+  const std::string& F = path;
+  if (info.n_rods_total <= 0) return;
+  std::vector<std::int32_t> tr, ri;
+  tr.reserve(static_cast<std::size_t>(info.n_rods_total));
+  ri.reserve(static_cast<std::size_t>(info.n_rods_total));
+  for (std::size_t i = 0; i < info.tasks.size(); ++i)
+    for (int k = 0; k < info.tasks[i].n_rods; ++k) {
+      tr.push_back(static_cast<std::int32_t>(i));
+      ri.push_back(k);
+    }
+  h5::check_status(
+      H5Dwrite(rods.task_row, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, tr.data()),
+      "writing /rods/task_row", F);
+  h5::check_status(H5Dwrite(rods.rod, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, ri.data()),
+                   "writing /rods/rod", F);
+  const std::vector<std::uint64_t> none(static_cast<std::size_t>(info.n_rods_total), 0);
+  h5::check_status(
+      H5Dwrite(rod_checksum, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, none.data()),
+      "writing /rods/checksum", F);
+}
+
+void StoreFile::write_bed_ids(hid_t ids) {
+  if (info.beds.empty()) return;
+  std::vector<std::string> bed_ids;
+  for (const BedSlot& b : info.beds) bed_ids.push_back(b.id);
+  Hid ids_type = h5::string_type(kIdWidth);
+  auto buf = h5::pack_strings(bed_ids, kIdWidth, "bed id");
+  h5::check_status(H5Dwrite(ids, ids_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()),
+                   "writing /beds/ids", path);
+}
+
+void StoreFile::write_meta(const std::vector<std::pair<Hid, std::string>>& metas) {
+  for (const auto& [d, text] : metas) {
+    Hid st = h5::string_type(text.size());
+    std::string buf = text.empty() ? std::string(1, '\0') : text;
+    h5::check_status(H5Dwrite(d, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "writing /meta",
+                     path);
+  }
 }
 
 void StoreFile::open(const std::string& p, bool write, MPI_Comm comm) {
