@@ -334,7 +334,7 @@ TEST(SweepSpec, MinusZeroIsZeroAndSeedMessagesAgreeWithTheirCheck) {
 }
 
 // A value refused must break the rule the message states: an upper limit nobody is told about
-// (1e308 for "R must be > 1", "must be > 0") is no longer part of the checks.
+// (1e308 for "R must be > 1", "must be > 0") is not part of the checks.
 TEST(SweepSpec, BoundMessagesAgreeWithTheirChecks) {
   EXPECT_EQ(SweepSpec::parse(R"({"grid": {"R": [1e308], "Lstar": [0.43]}})").grids[0].R[0], 1e308);
   EXPECT_EQ(SweepSpec::parse(with(R"("material": {"k_n_dyn_cm": 1.7e308})")).material.k_n_dyn_cm,

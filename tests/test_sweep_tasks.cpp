@@ -268,7 +268,7 @@ TEST(SweepTasks, ExpandedIdsAreTheIdsOfTheirInputs) {
 }
 
 // The validator's largest seed count: beds(), the unique-id check and the expansion use sets,
-// never a scan per task (10^6 seeds took more than three minutes in `plan`). 10^5 here.
+// never a scan per task (quadratic: minutes for 10^6 seeds in `plan`). 10^5 here.
 TEST(SweepTasks, ManySeedsExpandWithOneBedEach) {
   const TaskTable t = table_of(
       R"({"bed": {"n_bed": 30}, "grid": {"R": [7], "Lstar": [0.43], "seeds": {"count": 100000}}})");

@@ -110,7 +110,7 @@ class ExportTest(unittest.TestCase):
 
     def test_frames_is_exact(self):
         # --frames N gives N frames, the first and last sample included, evenly spaced; all samples when there are
-        # fewer (it used to give 19 for 20: a stride rounded up).
+        # fewer (a stride rounded up would give 19 for 20).
         with h5py.File(self.rod, "r") as f:
             ns = int(f["tasks/n_samples"][0])
         for n in (2, 7, 20, ns - 1, ns, ns + 5):

@@ -122,7 +122,7 @@ class HostileSweeps(unittest.TestCase):
 
     def test_plan_of_100000_seeds_is_fast_and_states_its_memory(self):
         # 10^6 (the validator's maximum, about 16 s and 2.2 GB) is in bench/plan_scaling.sh;
-        # 10^5 here keeps the suite short. Before, 3 x 10^4 took 107 s.
+        # 10^5 here keeps the suite short.
         sweep = self.write("many.json", '{"bed": {"n_bed": 30}, "run": {"n_rods": 1, "t_end_T": 1},'
                                         ' "grid": {"R": [7], "Lstar": [0.43],'
                                         ' "seeds": {"count": 100000}}}')
