@@ -6,9 +6,11 @@
    up); and, the other way, every folder and library named is included somewhere in the folder,
    so the table never claims a dependency that is gone. `everything above` (cli) may use every
    row above it and its libraries.
-2. The recipe "How to add an observable": every path in backquotes exists (a glob matches a
-   file), every `/dataset` is in docs/store_layout.md, and every identifier occurs, as a word, in
-   a file of the paths named in the same step (a folder: any file under it).
+2. The recipes, every `## How to add ...` section (check_recipes): every path in backquotes
+   exists (a glob or a `<name>` placeholder matches a file), every `/dataset` is in
+   docs/store_layout.md, every `--option` is defined in src/, and every identifier (or word of a
+   code token) occurs, as a word, in src/ or a file of the paths its paragraph names; in the
+   observable and sweep-parameter recipes, in a file of the paths named in its own step.
 
 Reads the source tree only (RODPERC_SOURCE_DIR, else the checkout this file is in).
 """
@@ -160,83 +162,197 @@ class FolderTableTest(unittest.TestCase):
 
 
 IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(::[A-Za-z_][A-Za-z0-9_]*)*$")
+CODE_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(?:<[^>]*>[A-Za-z0-9_]*)*(?:::[A-Za-z_][A-Za-z0-9_]*)*")
+RECIPE = "How to add"
+# The recipes whose identifiers must occur in a file of the paths named in their own step (the
+# others: in src/ or in the paths of their paragraph).
+STRICT_RECIPES = ("How to add an observable", "How to add a sweep parameter")
+# Words of a code token (a signature, an expression) that are the language's, not the code's.
+CPP_WORDS = set("""alignas auto bool char const constexpr double else enum false float for if
+inline int int32_t int64_t long noexcept nullptr override return short signed size_t static std
+string struct template true typename uint32_t uint64_t uint8_t unsigned vector void""".split())
 
 
-def recipe_steps(doc):
-    """[(step text)] of the numbered list of the observable recipe."""
-    text = section(doc, "How to add an observable")
-    steps = re.split(r"^\d+\.\s", text, flags=re.M)[1:]
-    if len(steps) < 3:
-        raise AssertionError("the recipe 'How to add an observable' has fewer than 3 numbered steps")
-    return steps
+def recipe_sections(doc):
+    """[(title, text)] of every `## How to add ...` section, fenced code blocks left out."""
+    out = []
+    for m in re.finditer(r"^## (%s[^\n]*)\n(.*?)(?=^## |\Z)" % re.escape(RECIPE), doc, re.M | re.S):
+        out.append((m.group(1).strip(), re.sub(r"^```.*?^```", "", m.group(2), flags=re.M | re.S)))
+    return out
+
+
+def chunks(text):
+    """[(label, text)]: the numbered steps of a recipe (what comes before step 1 is its
+    introduction), or its paragraphs when it has no numbered list."""
+    steps = re.split(r"^\d+\.\s", text, flags=re.M)
+    if len(steps) > 1:
+        return [("introduction" if k == 0 else "step %d" % k, c) for k, c in enumerate(steps) if c.strip()]
+    paragraphs = [c for c in re.split(r"\n\s*\n", text) if c.strip()]
+    return [("paragraph %d" % k, c) for k, c in enumerate(paragraphs, 1)]
 
 
 def is_path(tok):
-    return "/" in tok and not tok.startswith("/") and " " not in tok
+    return "/" in tok and not tok.startswith(("/", "-")) and " " not in tok
 
 
-def files_of(tok):
-    """The files a path token names (a folder: every file under it; a glob: its matches)."""
-    full = os.path.join(SRC, tok)
-    if any(ch in tok for ch in "*?["):
-        return sorted(p for p in glob.glob(full) if os.path.isfile(p))
+def glob_of(tok):
+    """A path with placeholders (`src/cli/cmd_<name>.cpp`) as a glob."""
+    return re.sub(r"<[^>]*>", "*", tok)
+
+
+def files_of(tok, root=None):
+    """The files a path token names (a folder: every file under it; a glob or a placeholder: its
+    matches)."""
+    root = root or SRC
+    pattern = glob_of(tok)
+    full = os.path.join(root, pattern)
+    if any(ch in pattern for ch in "*?["):
+        out = []
+        for p in glob.glob(full):
+            out += files_of(os.path.relpath(p, root), root) if os.path.isdir(p) else [p]
+        return sorted(out)
     if os.path.isdir(full):
         out = []
-        for root, _, files in os.walk(full):
-            out += [os.path.join(root, f) for f in files if not f.endswith((".pyc",))]
+        for base, _, files in os.walk(full):
+            out += [os.path.join(base, f) for f in files if not f.endswith((".pyc",))]
         return sorted(out)
     return [full] if os.path.isfile(full) else []
 
 
-class ObservableRecipeTest(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.steps = recipe_steps(read(os.path.join(SRC, "ARCHITECTURE.md")))
-        cls.layout = read(os.path.join(SRC, "docs", "store_layout.md"))
+def word_pattern(word):
+    """A word of the code, its placeholders (`cmd_<name>`) matching any identifier part."""
+    parts = re.split(r"<[^>]*>", word)
+    return r"(?<![A-Za-z0-9_])%s(?![A-Za-z0-9_])" % r"[A-Za-z0-9_]+".join(re.escape(p) for p in parts)
 
-    def test_named_paths_exist_and_identifiers_occur_in_them(self):
-        problems, checked = [], 0
-        for n, step in enumerate(self.steps, 1):
-            toks = re.findall(r"`([^`]+)`", step)
-            paths = [t for t in toks if is_path(t)]
-            scope = []
-            for p in paths:
-                f = files_of(p)
-                if not f:
-                    problems.append("step %d names `%s`, which does not exist" % (n, p))
-                scope += f
-            texts = {}
+
+class Texts:
+    """File contents read once."""
+
+    def __init__(self):
+        self.cache = {}
+
+    def __call__(self, path):
+        if path not in self.cache:
+            try:
+                self.cache[path] = read(path)
+            except (UnicodeDecodeError, OSError):
+                self.cache[path] = ""
+        return self.cache[path]
+
+
+def check_recipes(doc, root=None, layout=None, strict=STRICT_RECIPES):
+    """Problems with the `## How to add` sections of `doc` and the number of tokens checked.
+
+    Every backquoted token is checked: a path exists (a folder, a file or a glob's match:
+    `<name>` placeholders match anything); a `/dataset` is in docs/store_layout.md; an `--option`
+    is a quoted string of src/; an identifier (`Name`, `Class::member`: every part in one file)
+    occurs as a word in a file of the paths of its step (strict recipes) or, for the others, in
+    such a file or anywhere in src/; a code token (a signature, an expression) has each of its
+    own words found as an identifier is. A token none of these can check is a problem too."""
+    root = root or SRC
+    if layout is None:
+        layout = read(os.path.join(root, "docs", "store_layout.md"))
+    texts = Texts()
+    src_files = files_of("src", root)
+    problems, checked = [], 0
+    for title, text in recipe_sections(doc):
+        for label, chunk in chunks(text):
+            where = "'%s', %s" % (title, label)
+            toks = re.findall(r"`([^`\n]+)`", chunk)
+            scope, paths = [], []
+            for t in toks:
+                if is_path(t):
+                    checked += 1
+                    paths.append(t)
+                    f = files_of(t, root)
+                    if not f:
+                        problems.append("%s names `%s`, which does not exist" % (where, t))
+                    scope += f
+            wide = scope if title in strict else scope + src_files
+
+            def found(word):
+                parts = word.split("::")
+                return any(all(re.search(word_pattern(p), texts(f)) for p in parts) for f in wide)
+
             for t in toks:
                 if is_path(t):
                     continue
                 checked += 1
                 if t.startswith("/"):
-                    if "`%s" % t not in self.layout and "`%s/" % t not in self.layout:
-                        problems.append("step %d names the dataset `%s`, not in docs/store_layout.md" % (n, t))
+                    base = re.sub(r"<[^>]*>.*$", "", t).rstrip("/")
+                    if "`%s" % base not in layout:
+                        problems.append("%s names the dataset `%s`, not in docs/store_layout.md" % (where, t))
                     continue
-                if not IDENT.match(t):
-                    problems.append("step %d: `%s` is neither a path, a /dataset nor an identifier (the test "
-                                    "cannot check it)" % (n, t))
+                if t.startswith("--"):
+                    opt = t.split()[0].split("=")[0]
+                    if not any('"%s"' % opt in texts(f) for f in src_files):
+                        problems.append("%s names the option `%s`, which no file of src/ defines" % (where, opt))
                     continue
-                if not scope:
-                    problems.append("step %d names `%s` but no path to find it in" % (n, t))
+                if title in strict and not scope:
+                    problems.append("%s names `%s` but no path to find it in" % (where, t))
                     continue
-                parts = t.split("::")
-                ok = False
-                for f in scope:
-                    if f not in texts:
-                        try:
-                            texts[f] = read(f)
-                        except (UnicodeDecodeError, OSError):
-                            texts[f] = ""
-                    if all(re.search(r"\b%s\b" % re.escape(p), texts[f]) for p in parts):
-                        ok = True
-                        break
-                if not ok:
-                    problems.append("step %d names `%s`, found in none of %s" % (n, t, ", ".join(paths)))
+                searched = ", ".join(paths) if title in strict else ", ".join(["src/"] + paths)
+                if IDENT.match(re.sub(r"<[^>]*>", "x", t)):
+                    if not found(t):
+                        problems.append("%s names `%s`, found in none of %s" % (where, t, searched))
+                    continue
+                # A code token: its words, `<name>` placeholders kept inside a word, template
+                # arguments (`<std::string>`) dropped.
+                code = re.sub(r"<(?![A-Za-z_]+>)[^>]*>", " ", t)
+                words = [w for w in re.findall(CODE_WORD, code) if w not in CPP_WORDS]
+                if not words:
+                    problems.append("%s: `%s` is neither a path, a /dataset, an option nor code the test can "
+                                    "check" % (where, t))
+                    continue
+                missing = [w for w in words if w.split("::")[-1] not in CPP_WORDS and not found(w)]
+                if missing:
+                    problems.append("%s: `%s` names %s, found in none of %s" % (
+                        where, t, ", ".join(missing), searched))
+    return problems, checked
+
+
+class RecipeTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.doc = read(os.path.join(SRC, "ARCHITECTURE.md"))
+
+    def test_the_recipes_exist(self):
+        titles = [t for t, _ in recipe_sections(self.doc)]
+        for t in STRICT_RECIPES + ("How to add a contact law",):
+            self.assertIn(t, titles)
+        for t in STRICT_RECIPES:
+            steps = [c for c in re.split(r"^\d+\.\s", section(self.doc, t), flags=re.M)[1:]]
+            self.assertGreaterEqual(len(steps), 3, "the recipe '%s' has fewer than 3 numbered steps" % t)
+
+    def test_every_path_and_name_of_the_recipes_exists(self):
+        problems, checked = check_recipes(self.doc)
         if problems:
-            self.fail("\n" + "\n".join(problems) + "\n(ARCHITECTURE.md's recipe is out of date)")
-        self.assertGreater(checked, 10)
+            self.fail("\n" + "\n".join(problems) + "\n(ARCHITECTURE.md's recipes are out of date)")
+        self.assertGreater(checked, 40)
+
+    def test_the_checker_fails_on_a_missing_file_or_name(self):
+        # A recipe naming what does not exist must fail, in a strict recipe and in any other.
+        good = "## How to add a thing\n\nEdit `src/store/schema.cpp` (`result_fields`, `RP_ROD`).\n"
+        self.assertEqual(check_recipes(good)[0], [])
+        cases = {
+            "`src/store/no_such_file.cpp`": "does not exist",
+            "`NoSuchSymbolAnywhereInSrc`": "found in none",
+            "`StoreFile::no_such_member_anywhere`": "found in none",
+            "`double no_such_function_anywhere(int x) const`": "no_such_function_anywhere",
+            "`--no-such-option-anywhere`": "no file of src/ defines",
+            "`/no_such_dataset_anywhere`": "not in docs/store_layout.md",
+            "`src/cli/cmd_<name>.hpp`": "does not exist",
+        }
+        for tok, why in cases.items():
+            for title in ("How to add a thing", STRICT_RECIPES[0]):
+                doc = "## %s\n\n1. In `src/store/schema.cpp`: %s.\n" % (title, tok)
+                problems = check_recipes(doc)[0]
+                self.assertTrue(problems and why in problems[0], "%s in '%s': %s" % (tok, title, problems))
+        # In a strict recipe a name must be in its step's paths, not merely somewhere in src/.
+        doc = "## %s\n\n1. In `src/store/schema.cpp`: `RodIntegrator`.\n" % STRICT_RECIPES[0]
+        self.assertTrue(check_recipes(doc)[0])
+        doc = "## How to add a thing\n\n1. In `src/store/schema.cpp`: `RodIntegrator`.\n"
+        self.assertEqual(check_recipes(doc)[0], [])
 
 
 if __name__ == "__main__":
