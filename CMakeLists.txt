@@ -134,19 +134,29 @@ if(NOT RODPERC_PHYSICS_ONLY)
   add_library(rodperc_xxhash INTERFACE)
   target_include_directories(rodperc_xxhash INTERFACE ${XXHASH_INCLUDE_DIR})
   target_link_libraries(rodperc_xxhash INTERFACE ${XXHASH_LIBRARY})
-  # The store knows task inputs and results (physics), the index's tables and the pore types;
-  # not sweeps: a task table reaches it as a StoreLayoutSpec.
+  # The store knows task inputs and results (physics; the index's tables are core's plain
+  # Table, so not the index library) and the pore types; not sweeps: a task table reaches it
+  # as a StoreLayoutSpec.
   rodperc_library(rodperc_store GLOBS src/store/*.cpp
-    DEPS rodperc_physics rodperc_pores rodperc_index rodperc_hdf5 rodperc_xxhash)
+    DEPS rodperc_physics rodperc_pores rodperc_hdf5 rodperc_xxhash)
 
   # Master/worker campaigns.
   rodperc_library(rodperc_campaign GLOBS src/campaign/*.cpp DEPS rodperc_store rodperc_sweep MPI::MPI_C)
+
+  # One task of a store as VTK files (rodperc export).
+  rodperc_library(rodperc_export GLOBS src/export/*.cpp DEPS rodperc_store)
+
+  # What each subcommand does, as one function the CLI calls (status, summary, index, plan, bed,
+  # pores).
+  rodperc_library(rodperc_app GLOBS src/app/*.cpp
+    DEPS rodperc_store rodperc_sweep rodperc_index rodperc_campaign rodperc_pores
+    nlohmann_json::nlohmann_json)
 
   file(GLOB RODPERC_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
   if(RODPERC_CLI_SRC)
     add_executable(rodperc ${RODPERC_CLI_SRC})
     target_link_libraries(rodperc PRIVATE rodperc_store rodperc_sweep rodperc_index
-      rodperc_campaign rodperc_pores nlohmann_json::nlohmann_json)
+      rodperc_campaign rodperc_pores rodperc_export rodperc_app nlohmann_json::nlohmann_json)
     rodperc_warnings(rodperc)
 
     # cmake --install: the binary, the Python package (where Debian's python3 finds it), the man
