@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "dem/percolation_run.hpp"
+#include "geometry/rod_geometry.hpp"
 
 namespace rodperc::store {
 
@@ -103,6 +104,7 @@ StoreInfo plan_layout(const StoreLayoutSpec& spec) {
       throw InputError(who + ": " + e.what());
     }
     t.input.n = t.geometry.n;
+    t.Lstar = Lstar_key(t.input.A, t.input.size_ratio);
     const TaskSampling smp = task_sampling(s.input.run, t.geometry);
     // In doubles first: n_samples is an int and overflows before it can be compared.
     const double approx_samples =

@@ -60,6 +60,10 @@ struct TaskLayout {
   int bed_index = 0;
   std::string bed_id;
   RodGeometry geometry;
+  // /tasks/Lstar: Lstar_key(A, R) when planned, the stored value when read, so that whatever
+  // groups or shows tasks by L* uses the key a join on /tasks meets (geometry.Lstar is A / R,
+  // unrounded).
+  double Lstar = 0;
   std::int64_t rod_offset = 0;  // first row of the task in /rods and /traj
   int n_rods = 0;
   int n_samples = 0;                  // trajectory samples per rod

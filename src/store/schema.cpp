@@ -82,10 +82,8 @@ const std::vector<Column>& table_columns() {
                               &TaskLayout::id));
     c.push_back(RP_COL(double, "R", "1", "size ratio R = d_L / d_S", input.size_ratio));
     c.push_back(RP_COL(double, "A", "1", "aspect ratio A = l / d_S", input.A));
-    c.push_back(column<double>(
-        "Lstar", "1", "scaled length L* = l / d_L = A / R (rounded to 12 digits)",
-        [](const TaskLayout& t) { return Lstar_key(t.input.A, t.input.size_ratio); },
-        [](TaskLayout&, double) {}));
+    c.push_back(RP_COL(double, "Lstar", "1",
+                       "scaled length L* = l / d_L = A / R (rounded to 12 digits)", Lstar));
     c.push_back(
         RP_COL(std::int32_t, "n", "1", "constituent spheres (resolved, never auto)", input.n));
     c.push_back(RP_COL(std::uint64_t, "seed", "1",
