@@ -216,7 +216,7 @@ int cmd_index(const std::vector<std::string>& argv) {
       it.state = store::to_string(st[row].state);
       it.detail = st[row].detail;
       it.R = t.input.size_ratio;
-      it.Lstar = Lstar_key(t.input.A, t.input.size_ratio);
+      it.Lstar = t.Lstar;  // the stored key: /index joins /tasks on it
       it.n = t.input.n;
       it.mu = t.input.run.mu;
       pending += st[row].state == store::TaskState::Pending;

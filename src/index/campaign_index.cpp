@@ -20,14 +20,14 @@ std::vector<Group> make_groups(const std::vector<const Item*>& tasks, bool by_n,
   std::vector<Group> out;
   for (const Item* it : tasks) {
     const TaskResult& r = *it->result;
-    const double R = r.geometry.size_ratio, L = r.geometry.Lstar;
+    const double R = it->R, L = it->Lstar;
     const int n = r.geometry.n;
     // Callers hand one (R, L*, mu) at a time; mu is part of the test all the same.
     const double mu = r.input.run.mu;
     Group* g = nullptr;
     if (!by_task)
       for (Group& c : out)
-        if (same(c.R, R) && same(c.Lstar, L) && c.mu == mu && (!by_n || c.n == n)) g = &c;
+        if (c.R == R && c.Lstar == L && c.mu == mu && (!by_n || c.n == n)) g = &c;
     if (!g) {
       out.push_back(Group{R, L, r.geometry.A, n, mu, {}});
       g = &out.back();
@@ -37,8 +37,8 @@ std::vector<Group> make_groups(const std::vector<const Item*>& tasks, bool by_n,
   }
   std::stable_sort(out.begin(), out.end(), [](const Group& a, const Group& b) {
     if (a.mu != b.mu) return a.mu < b.mu;
-    if (!same(a.R, b.R)) return a.R < b.R;
-    if (!same(a.Lstar, b.Lstar)) return a.Lstar < b.Lstar;
+    if (a.R != b.R) return a.R < b.R;
+    if (a.Lstar != b.Lstar) return a.Lstar < b.Lstar;
     return a.n < b.n;
   });
   return out;
@@ -115,7 +115,10 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     ex.set_str("reason", r, t.detail);
   };
   // (mu, R, L*) super-groups of the done tasks, in order of mu, R, then L*; within one, n then
-  // row. mu = 0 first: a frictionless store's tables are those of an index without mu.
+  // row. mu = 0 first: a frictionless store's tables are those of an index without mu. The keys
+  // are compared exactly: they are the task table's own values (L* the rounded key of
+  // /tasks/Lstar), so every row of /index joins /tasks on equality, and a tolerance would only
+  // merge points the sweep kept apart.
   std::vector<std::vector<const IndexTask*>> supers;
   for (const IndexTask& t : all) {
     if (t.state != "done") {
@@ -124,8 +127,7 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
     }
     std::vector<const IndexTask*>* s = nullptr;
     for (auto& c : supers)
-      if (c.front()->mu == t.mu && same(c.front()->R, t.R) && same(c.front()->Lstar, t.Lstar))
-        s = &c;
+      if (c.front()->mu == t.mu && c.front()->R == t.R && c.front()->Lstar == t.Lstar) s = &c;
     if (!s) {
       supers.emplace_back();
       s = &supers.back();
@@ -134,7 +136,7 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
   }
   std::sort(supers.begin(), supers.end(), [](const auto& a, const auto& b) {
     if (a.front()->mu != b.front()->mu) return a.front()->mu < b.front()->mu;
-    if (!same(a.front()->R, b.front()->R)) return a.front()->R < b.front()->R;
+    if (a.front()->R != b.front()->R) return a.front()->R < b.front()->R;
     return a.front()->Lstar < b.front()->Lstar;
   });
   Table tasks = group_table("tasks", "per finished task", true, false, p);
@@ -167,7 +169,7 @@ StoreIndex build_index(const std::vector<IndexTask>& all, const TaskLoader& load
         exclude(*s[i], "done (no rods)");
         continue;
       }
-      items.push_back(Item{s[i]->row, s[i]->id, &results[i]});
+      items.push_back(Item{s[i]->row, s[i]->id, &results[i], s[i]->R, s[i]->Lstar});
     }
     if (items.empty()) continue;
     std::vector<const Item*> ptrs;
@@ -248,8 +250,9 @@ StoreIndex build_index(const std::vector<TaskResult>& results, const IndexParams
     IndexTask t;
     t.row = static_cast<int>(i);
     t.id = "task" + std::to_string(i);
+    // The keys a store's task table would hold for these inputs.
     t.R = results[i].geometry.size_ratio;
-    t.Lstar = results[i].geometry.Lstar;
+    t.Lstar = Lstar_key(results[i].geometry.A, results[i].geometry.size_ratio);
     t.n = results[i].geometry.n;
     t.mu = results[i].input.run.mu;
     tasks.push_back(t);

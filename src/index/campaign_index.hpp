@@ -58,7 +58,9 @@ struct IndexTask {
   std::string id;
   std::string state = "done";  // "done", "failed", "pending", "corrupt": only "done" is indexed
   std::string detail;          // failure / corruption reason
-  double R = 0, Lstar = 0;     // grouping keys (L* rounded as in /tasks/Lstar)
+  // Grouping keys, compared exactly and written to /index as given: /tasks/R and /tasks/Lstar
+  // (Lstar_key(A, R)) as stored, so that /index joins /tasks on equality.
+  double R = 0, Lstar = 0;
   int n = 0;
   double mu = 0;  // sliding friction coefficient, a grouping key
 };

@@ -63,7 +63,7 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
   std::vector<std::pair<double, double>> keys;  // (mu, R)
   for (std::size_t i = 0; i < groups.rows; ++i) {
     bool seen = false;
-    for (const auto& [mu, r] : keys) seen = seen || (mu == MU->f[i] && same(r, R->f[i]));
+    for (const auto& [mu, r] : keys) seen = seen || (mu == MU->f[i] && r == R->f[i]);
     if (!seen) keys.emplace_back(MU->f[i], R->f[i]);
   }
   std::sort(keys.begin(), keys.end());
@@ -76,7 +76,7 @@ Table critical_table(const Table& groups, const IndexParams& p, std::vector<Unfi
     double pass_max = kNaN, trap_min = kNaN;
     std::int64_t n = 0;
     for (std::size_t i = 0; i < groups.rows; ++i) {
-      if (!same(R->f[i], Rs[k]) || MU->f[i] != mu_k) continue;
+      if (R->f[i] != Rs[k] || MU->f[i] != mu_k) continue;
       ++n;
       if (pass->i[i] == 1) pass_max = std::isnan(pass_max) ? L->f[i] : std::fmax(pass_max, L->f[i]);
       if (pass->i[i] == 0) trap_min = std::isnan(trap_min) ? L->f[i] : std::fmin(trap_min, L->f[i]);

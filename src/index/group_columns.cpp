@@ -12,7 +12,7 @@ void add_group_columns(Table& t, bool per_task, bool curves, const IndexParams& 
     t.add("id", K::Str, "", "task id");
   }
   t.add("R", K::F64, "1", "size ratio d_L / d_S");
-  t.add("Lstar", K::F64, "1", "L* = l / d_L");
+  t.add("Lstar", K::F64, "1", "L* = l / d_L as /tasks/Lstar stores it (A / R to 12 digits)");
   t.add("A", K::F64, "1", "aspect ratio l / d_S");
   t.add("n", K::I64, "1", "constituent spheres (-1: several n pooled, see n_values)");
   t.add("mu", K::F64, "1", "sliding friction coefficient (0: frictionless)");

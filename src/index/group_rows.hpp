@@ -13,11 +13,13 @@
 
 namespace rodperc::index::detail {
 
-// A loaded task.
+// A loaded task with the keys it was grouped by: R and L* as the task table gave them
+// (IndexTask), never recomputed from its geometry (A / R is not the stored, rounded L*).
 struct Item {
   int row = 0;
   std::string id;
   const TaskResult* result = nullptr;
+  double R = 0, Lstar = 0;
 };
 
 struct Group {
@@ -31,10 +33,6 @@ inline std::string num(double x, int digits = 4) {
   char b[40];
   std::snprintf(b, sizeof b, "%.*g", digits, x);
   return b;
-}
-
-inline bool same(double a, double b) {
-  return std::fabs(a - b) <= 1e-9 * std::fmax(1.0, std::fabs(a) + std::fabs(b));
 }
 
 std::string key_of(const Group& g, bool with_n);
