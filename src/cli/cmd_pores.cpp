@@ -28,6 +28,7 @@
 #include "store/hdf5_output.hpp"
 #include "store/pores_io.hpp"
 #include "store/store.hpp"
+#include "sweep/grid_axis.hpp"
 
 namespace rodperc::cli {
 
@@ -90,8 +91,9 @@ std::vector<double> parse_R_list(const Args& a, const std::string& text) {
              "'");
     const long n = std::lround(std::floor((p[1] - p[0]) / p[2] + 1e-9));
     if (n > 1000) a.fail("--trap-R gives more than 1000 values");
-    for (long k = 0; k <= n; ++k)
-      out.push_back(std::round((p[0] + double(k) * p[2]) * 1e12) / 1e12);
+    // The sweep's rule for a range, so that the R of a prediction are those a sweep's
+    // {"from", "to", "step"} gives its tasks.
+    out = expand_range(p[0], p[1], p[2]);
   } else {
     std::stringstream ss(text);
     std::string item;

@@ -12,6 +12,7 @@
 
 #include "bed/bed_protocol.hpp"
 #include "core/error.hpp"
+#include "sweep/grid_axis.hpp"
 #include "sweep/json_reader.hpp"
 
 namespace rodperc {
@@ -173,17 +174,10 @@ std::vector<double> read_axis(const json& v, const std::string& path, const std:
       const double step = ji::read_number(o["step"], o.at("step"), "step", ji::positive());
       const double span = (to - from) / step;
       if (span >= kMaxPoints) ji::fail(o.at("step"), "the range has more than 100000 points");
-      const auto k =
-          static_cast<long long>(std::floor(span + 1e-9));  // to itself, despite round-off
-      for (long long i = 0; i <= k; ++i)
-        out.push_back(round12(from + static_cast<double>(i) * step));
+      out = expand_range(from, to, step);
     } else {
       const auto count = ji::read_integer(o["count"], o.at("count"), "count", 1, kMaxPoints);
-      for (long long i = 0; i < count; ++i)
-        out.push_back(i == count - 1 && count > 1
-                          ? to
-                          : round12(from + (to - from) * static_cast<double>(i) /
-                                               static_cast<double>(std::max(count - 1, 1LL))));
+      out = expand_range_count(from, to, static_cast<std::size_t>(count));
     }
     for (double x : out)
       if (!b.contains(x)) refuse_value(path, name, x, name + " must be " + b.describe());
