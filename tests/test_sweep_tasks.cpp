@@ -9,6 +9,7 @@
 #include "bed/bed_protocol.hpp"
 #include "core/error.hpp"
 #include "geometry/rod_geometry.hpp"
+#include "sweep/grid_axis.hpp"
 #include "sweep/task_table.hpp"
 
 namespace rodperc {
@@ -246,6 +247,109 @@ TEST(SweepTasks, MinusZeroGivesTheIdOfZero) {
   b0.gamma_b_fraction = 0.0;
   EXPECT_EQ(make_task(TaskInput{}, bz).id, make_task(TaskInput{}, b0).id);
   EXPECT_EQ(make_task(TaskInput{}, bz).bed.id, make_task(TaskInput{}, b0).bed.id);
+}
+
+// Every floating-point input that can be 0 enters the id as 0 when it is -0: each such key of the
+// parameter tables (walked from sweep_key_bounds, so a new key is covered by itself) in a
+// sweep's section and, for run keys, in an explicit task's override; then each double of the
+// three structs set to -0 in code, as `rodperc run` and the manifest reader build them.
+TEST(SweepTasks, MinusZeroInEveryIdInputGivesTheIdOfZero) {
+  int keys = 0;
+  for (const SweepKeyBounds& k : sweep_key_bounds()) {
+    const bool zero_allowed =
+        (k.lo < 0 || (k.lo == 0 && !k.lo_open)) && (k.hi > 0 || (k.hi == 0 && !k.hi_open));
+    if (k.integer || !zero_allowed) continue;
+    ++keys;
+    const std::string section = k.path.substr(1, k.path.find('/', 1) - 1);
+    const std::string key = k.path.substr(k.path.find('/', 1) + 1);
+    auto ids = [&](const char* value) {
+      std::vector<std::string> out;
+      const std::string grid =
+          R"("skip_invalid": true, "grid": {"R": [7, 3.3], "Lstar": [0.54, 2.9], "seeds": [0, 1]})";
+      for (const Task& t :
+           table_of("{\"" + section + "\": {\"" + key + "\": " + value + "}, " + grid + "}").tasks)
+        out.push_back(t.id);
+      if (section == "run")
+        out.push_back(table_of(std::string(R"({"tasks": [{"R": 7, "Lstar": 0.43, "run": {)") +
+                               "\"" + key + "\": " + value + "}}]}")
+                          .tasks.at(0)
+                          .id);
+      return out;
+    };
+    EXPECT_EQ(ids("-0.0"), ids("0.0")) << k.path;
+  }
+  EXPECT_GE(keys, 5);  // mu, gamma_n_g_s, confirm_window_T, skin_d_L, gamma_b_fraction, ...
+
+  // In code: every double of the inputs, one at a time.
+  auto same_id = [](auto set) {
+    TaskInput in, in0;
+    BedProtocol bed, bed0;
+    set(in, bed, -0.0);
+    set(in0, bed0, 0.0);
+    // make_task refuses some zeros (a material of zero density has no geometry): both alike.
+    auto made = [](const TaskInput& i, const BedProtocol& b) {
+      try {
+        return make_task(i, b).id;
+      } catch (const InputError& e) {
+        return std::string("refused: ") + e.what();
+      }
+    };
+    return task_id(in, bed) == task_id(in0, bed0) && made(in, bed) == made(in0, bed0) &&
+           task_canonical_json(in, bed).dump().find("-0.0") == std::string::npos;
+  };
+#define RP_ZERO(expr)                                                 \
+  EXPECT_TRUE(same_id([](TaskInput& in, BedProtocol& bed, double z) { \
+    (void)in, (void)bed;                                              \
+    expr = z;                                                         \
+  })) << #expr
+  RP_ZERO(in.material.d_L_cm);
+  RP_ZERO(in.material.rho_g_cm3);
+  RP_ZERO(in.material.k_n_dyn_cm);
+  RP_ZERO(in.material.gamma_n_g_s);
+  RP_ZERO(in.material.g_cm_s2);
+  RP_ZERO(in.run.t_end_T);
+  RP_ZERO(in.run.sample_dt_T);
+  RP_ZERO(in.run.trap_window_T);
+  RP_ZERO(in.run.trap_threshold_V);
+  RP_ZERO(in.run.confirm_window_T);
+  RP_ZERO(in.run.percolating_vz_V);
+  RP_ZERO(in.run.percolating_depth_d_L);
+  RP_ZERO(in.run.skin_d_L);
+  RP_ZERO(in.run.max_overlap_fraction);
+  RP_ZERO(in.run.eps_arrest_d_L);
+  RP_ZERO(in.run.rest_time_T);
+  RP_ZERO(in.run.arrest_resolution_T);
+  RP_ZERO(in.run.unpause_descent_d_L);
+  RP_ZERO(in.run.mu);
+  RP_ZERO(in.run.kt_ratio);
+  RP_ZERO(in.run.gammat_ratio);
+  RP_ZERO(bed.phi_initial);
+  RP_ZERO(bed.aspect_x);
+  RP_ZERO(bed.aspect_y);
+  RP_ZERO(bed.aspect_z);
+  RP_ZERO(bed.strain_compress);
+  RP_ZERO(bed.phi_max);
+  RP_ZERO(bed.strain_decompress);
+  RP_ZERO(bed.phi_final);
+  RP_ZERO(bed.dt_fraction);
+  RP_ZERO(bed.gamma_b_fraction);
+  RP_ZERO(bed.relax_ke_pe_ratio);
+#undef RP_ZERO
+}
+
+// One expansion of a range serves every reader (the sweep's grid axes, `rodperc pores
+// --trap-R`): each point rounded to 12 significant digits, `to` reached despite round-off.
+TEST(SweepTasks, RangesExpandToRoundedPoints) {
+  EXPECT_EQ(expand_range(5.5, 7.0, 0.1).size(), 16u);
+  EXPECT_EQ(expand_range(5.5, 7.0, 0.1)[6], 6.1);  // 5.5 + 6 * 0.1 = 6.1000000000000005
+  EXPECT_EQ(expand_range(0.1, 0.5, 0.1), (std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5}));
+  EXPECT_EQ(expand_range(6.464101615137754, 6.7, 0.1),
+            (std::vector<double>{6.46410161514, 6.56410161514, 6.66410161514}));
+  EXPECT_EQ(expand_range_count(0.1, 1.0, 4), (std::vector<double>{0.1, 0.4, 0.7, 1.0}));
+  EXPECT_EQ(expand_range_count(2.5, 9.0, 1), (std::vector<double>{2.5}));
+  const SweepSpec s = SweepSpec::parse(
+      R"({"grid": {"R": {"from": 5.5, "to": 7.0, "step": 0.1}, "A": [1], "n": [1]}})");
+  EXPECT_EQ(s.grids.at(0).R, expand_range(5.5, 7.0, 0.1));
 }
 
 // expand() serialises a task's canonical JSON once per combination and splices each seed in:
