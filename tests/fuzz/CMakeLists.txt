@@ -45,6 +45,7 @@ add_library(rodperc_fuzz_readers STATIC
   ${RODPERC_ROOT}/src/bed/bed.cpp
   ${RODPERC_ROOT}/src/bed/bed_protocol.cpp
   ${RODPERC_ROOT}/src/bed/bed_text_io.cpp
+  ${RODPERC_ROOT}/src/sweep/grid_axis.cpp
   ${RODPERC_ROOT}/src/sweep/json_reader.cpp
   ${RODPERC_ROOT}/src/sweep/sweep_spec.cpp
   ${RODPERC_ROOT}/src/sweep/task_table.cpp
