@@ -54,7 +54,9 @@ void expect_refused(const BedProtocol& p, const std::string& needle) {
   } catch (const InputError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-    EXPECT_NE(msg.find("valid range"), std::string::npos) << msg;
+    // The form of every parameter check: "bed.<name> = <value> is invalid: need <condition>".
+    EXPECT_NE(msg.find("bed." + needle + " = "), std::string::npos) << msg;
+    EXPECT_NE(msg.find(" is invalid: need "), std::string::npos) << msg;
   }
 }
 

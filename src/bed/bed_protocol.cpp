@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "bed/bed_parameters.hpp"
 #include "core/error.hpp"
 #include "core/random.hpp"
 
@@ -68,7 +69,7 @@ Vec3 box_for_phi(const BedProtocol& p, double phi) {
 [[noreturn]] void refuse(const std::string& name, double value, const std::string& range) {
   std::ostringstream os;
   os.precision(17);
-  os << "bed protocol: " << name << " = " << value << " is invalid; valid range: " << range;
+  os << "bed." << name << " = " << value << " is invalid: need " << range;
   throw InputError(os.str());
 }
 
@@ -359,36 +360,19 @@ Relaxed relaxed(const BedSim& s, double ratio, double e_ref) {
 }  // namespace
 
 void validate_bed_protocol(const BedProtocol& p) {
-  auto finite_pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (p.n_bed < 1) refuse("n_bed", p.n_bed, "n_bed >= 1");
-  for (auto [name, v] : {std::pair<const char*, double>{"aspect_x", p.aspect_x},
-                         {"aspect_y", p.aspect_y},
-                         {"aspect_z", p.aspect_z}})
-    if (!finite_pos(v)) refuse(name, v, "> 0 and finite");
-  if (!(finite_pos(p.phi_initial) && p.phi_initial <= 0.3))
-    refuse("phi_initial", p.phi_initial, "0 < phi_initial <= 0.3 (random placement)");
-  if (!(std::isfinite(p.phi_max) && p.phi_max > p.phi_initial && p.phi_max < 0.74))
-    refuse("phi_max", p.phi_max, "phi_initial < phi_max < 0.74");
-  if (!(finite_pos(p.phi_final) && p.phi_final <= p.phi_max))
-    refuse("phi_final", p.phi_final, "0 < phi_final <= phi_max");
-  if (!(finite_pos(p.strain_compress) && p.strain_compress <= 0.1))
-    refuse("strain_compress", p.strain_compress, "0 < strain_compress <= 0.1 per step");
-  if (!(finite_pos(p.strain_decompress) && p.strain_decompress <= 0.1))
-    refuse("strain_decompress", p.strain_decompress, "0 < strain_decompress <= 0.1 per step");
-  if (!(finite_pos(p.dt_fraction) && p.dt_fraction <= 0.2))
-    refuse("dt_fraction", p.dt_fraction, "0 < dt_fraction <= 0.2 (of t_c)");
-  if (!(std::isfinite(p.gamma_b_fraction) && p.gamma_b_fraction >= 0.0))
-    refuse("gamma_b_fraction", p.gamma_b_fraction, ">= 0 and finite");
-  if (!(finite_pos(p.relax_ke_pe_ratio) && p.relax_ke_pe_ratio < 1.0))
-    refuse("relax_ke_pe_ratio", p.relax_ke_pe_ratio, "0 < relax_ke_pe_ratio < 1");
-  if (p.max_relax_steps < 0) refuse("max_relax_steps", p.max_relax_steps, ">= 0");
+  check_ranges(p, bed_parameters(), "bed.");
+  // The ends the table gives as other parameters.
+  if (!(p.phi_max > p.phi_initial))
+    refuse("phi_max", p.phi_max,
+           "phi_initial = " + param_number_text(p.phi_initial) + " < phi_max < 0.74");
+  if (!(p.phi_final <= p.phi_max))
+    refuse("phi_final", p.phi_final, "0 < phi_final <= phi_max = " + param_number_text(p.phi_max));
   const Vec3 b = box_for_phi(p, p.phi_max);
   const double side = std::min({b[0], b[1], b[2]});
   if (side <= kMinSide) {
     std::ostringstream os;
-    os << "bed protocol: n_bed = " << p.n_bed << " gives a smallest box side of " << side
-       << " d_L at phi_max; valid range: a smallest side above " << kMinSide
-       << " d_L (raise n_bed)";
+    os << "bed.n_bed = " << p.n_bed << " is invalid: need a smallest box side above " << kMinSide
+       << " d_L at phi_max, it gives " << side << " d_L (raise n_bed)";
     throw InputError(os.str());
   }
 }

@@ -4,28 +4,11 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/material_parameters.hpp"
 
 namespace rodperc {
 
-void validate_material(const Material& m) {
-  auto bad = [](const char* key, const char* flag, double v, const char* need) {
-    std::ostringstream os;
-    os << "material " << key << " = " << v << " is invalid (" << flag << "): need " << need;
-    throw InputError(os.str());
-  };
-  auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-  if (!positive(m.d_L_cm)) bad("d_L_cm", "sweep key material.d_L_cm", m.d_L_cm, "0 < d_L_cm < inf");
-  if (!positive(m.rho_g_cm3))
-    bad("rho_g_cm3", "sweep key material.rho_g_cm3", m.rho_g_cm3, "0 < rho_g_cm3 < inf");
-  if (!positive(m.k_n_dyn_cm))
-    bad("k_n_dyn_cm", "--k-n, sweep key material.k_n_dyn_cm", m.k_n_dyn_cm, "0 < k_n < inf dyn/cm");
-  // A negative dashpot feeds energy in: the bed protocol never settles (it ran for minutes).
-  if (!(m.gamma_n_g_s >= 0) || !std::isfinite(m.gamma_n_g_s))
-    bad("gamma_n_g_s", "--gamma-n, sweep key material.gamma_n_g_s", m.gamma_n_g_s,
-        "0 <= gamma_n < inf g/s");
-  if (!positive(m.g_cm_s2))
-    bad("g_cm_s2", "sweep key material.g_cm_s2", m.g_cm_s2, "0 < g < inf cm/s^2");
-}
+void validate_material(const Material& m) { check_ranges(m, material_parameters(), "material."); }
 
 ContactTiming contact_timing(double m_eff_g, const Material& mat) {
   validate_material(mat);

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <sstream>
 
 #include "core/error.hpp"
 #include "core/random.hpp"
@@ -13,46 +12,9 @@
 #include "dem/rod_block.hpp"
 #include "dem/rod_integrator.hpp"
 #include "dem/rod_run.hpp"
+#include "dem/run_parameters.hpp"
 
 namespace rodperc {
-
-namespace {
-
-void check_run_params(const RunParams& p) {
-  auto bad = [](const std::string& name, double v, const std::string& range) {
-    std::ostringstream os;
-    os << name << " = " << v << " is invalid: " << range;
-    throw InputError(os.str());
-  };
-  if (p.n_rods < 1 || p.n_rods > 100000000) bad("rods", p.n_rods, "need 1 <= rods <= 1e8");
-  if (!(p.t_end_T > 0) || !(p.t_end_T <= 1e7))
-    bad("t_end", p.t_end_T, "need 0 < t_end <= 1e7 (units of T)");
-  if (!(p.sample_dt_T > 0) || !(p.sample_dt_T <= p.t_end_T))
-    bad("sample_dt", p.sample_dt_T, "need 0 < sample_dt <= t_end");
-  if (!(p.trap_window_T > 0)) bad("trap_window", p.trap_window_T, "need > 0");
-  if (!(p.trap_threshold_V > 0)) bad("trap_threshold", p.trap_threshold_V, "need > 0");
-  if (!(p.confirm_window_T >= 0)) bad("confirm_window", p.confirm_window_T, "need >= 0");
-  if (!(p.percolating_vz_V >= 0)) bad("percolating_vz", p.percolating_vz_V, "need >= 0");
-  if (!(p.skin_d_L > 0) || p.skin_d_L > 1) bad("skin", p.skin_d_L, "need 0 < skin <= 1 d_L");
-  if (p.contact_sample_per_rod < 0 || p.contact_sample_per_rod > 1000)
-    bad("contact_sample_per_rod", p.contact_sample_per_rod, "need 0..1000");
-  if (!(p.max_overlap_fraction > 0))
-    bad("max_overlap_fraction", p.max_overlap_fraction, "need > 0");
-  if (!(p.drop_gap_d_L >= 0.5) || p.drop_gap_d_L > 1000)
-    bad("drop_gap", p.drop_gap_d_L,
-        "need 0.5 <= drop_gap <= 1000 d_L (the top bed spheres reach 0.5 d_L above z = 0: a "
-        "lower rod starts inside them)");
-  if (!(p.eps_arrest_d_L > 0) || p.eps_arrest_d_L > 10)
-    bad("eps_arrest", p.eps_arrest_d_L, "need 0 < eps_arrest <= 10 d_L");
-  if (!(p.rest_time_T > 0)) bad("rest_time", p.rest_time_T, "need rest_time > 0 (units of T)");
-  if (!(p.arrest_resolution_T > 0) || p.arrest_resolution_T > 0.01)
-    bad("arrest_resolution", p.arrest_resolution_T, "need 0 < arrest_resolution <= 0.01 T");
-  if (!(p.unpause_descent_d_L > 0)) bad("unpause_descent", p.unpause_descent_d_L, "need > 0 d_L");
-  if (p.trace_rods < 0 || p.trace_rods > 100000000)
-    bad("trace_rods", p.trace_rods, "need 0 <= trace_rods <= 1e8");
-}
-
-}  // namespace
 
 TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom) {
   TaskSampling s;
@@ -65,7 +27,7 @@ TaskSampling task_sampling(const RunParams& run, const RodGeometry& geom) {
 }
 
 RodGeometry task_geometry(const TaskInput& in) {
-  check_run_params(in.run);
+  validate_run_params(in.run);  // the parameter table's ranges (dem/run_parameters.hpp)
   return RodGeometry::from_A(in.size_ratio, in.A, in.n, in.material, in.run.dt_fraction,
                              in.run.mass_model());
 }
