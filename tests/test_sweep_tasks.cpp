@@ -6,8 +6,11 @@
 #include <set>
 #include <string>
 
+#include "bed/bed_parameters.hpp"
 #include "bed/bed_protocol.hpp"
 #include "core/error.hpp"
+#include "core/material_parameters.hpp"
+#include "dem/run_parameters.hpp"
 #include "geometry/rod_geometry.hpp"
 #include "sweep/task_table.hpp"
 
@@ -46,16 +49,21 @@ TEST(SweepTasks, IdOfTheDefaultTaskIsPinned) {
   EXPECT_EQ(again.id, t.id);  // the id does not depend on the position
 }
 
-// The sweep reads, writes and hashes exactly the fields of its tables in sweep_spec.cpp. A field
-// added to one of these structs but not to its table would be silently left at its default and
-// left out of the task id: this size check catches that (update it together with the table).
+// The sweep reads, writes and hashes exactly the fields of the parameter tables
+// (material_parameters, run_parameters, bed_parameters). A field added to one of these structs
+// but not to its table would be silently left at its default and left out of the task id: this
+// size check catches that (update it together with the table).
 TEST(SweepTasks, ParameterTablesCoverTheStructs) {
-  EXPECT_EQ(sizeof(Material), 40u) << "add the new Material field to material_fields()";
-  EXPECT_EQ(sizeof(RunParams), 176u) << "add the new RunParams field to run_fields()";
-  EXPECT_EQ(sizeof(BedProtocol), 120u) << "add the new BedProtocol field to bed_fields()";
+  EXPECT_EQ(sizeof(Material), 40u) << "add the new Material field to material_parameters()";
+  EXPECT_EQ(sizeof(RunParams), 184u) << "add the new RunParams field to run_parameters()";
+  EXPECT_EQ(sizeof(BedProtocol), 120u) << "add the new BedProtocol field to bed_parameters()";
+  EXPECT_EQ(material_parameters().size(), 5u);
+  EXPECT_EQ(run_parameters().size(), 25u);  // 24 + contact
+  EXPECT_EQ(bed_parameters().size(), 14u);  // all but the seed
   EXPECT_EQ(material_to_json(Material{}).size(), 5u);
-  EXPECT_EQ(run_to_json(RunParams{}).size(), 24u);    // 21 + mu, kt_ratio, gammat_ratio
-  EXPECT_EQ(bed_to_json(BedProtocol{}).size(), 14u);  // all but the seed
+  // contact (Hooke by default) enters only when not Hooke: the ids of older stores stay.
+  EXPECT_EQ(run_to_json(RunParams{}).size(), 24u);  // 21 + mu, kt_ratio, gammat_ratio
+  EXPECT_EQ(bed_to_json(BedProtocol{}).size(), 14u);
 }
 
 // Grid order: R outermost, then L* (or A), then n, then seed; explicit tasks after.

@@ -10,8 +10,11 @@
 #include <unordered_set>
 #include <variant>
 
+#include "bed/bed_parameters.hpp"
 #include "bed/bed_protocol.hpp"
 #include "core/error.hpp"
+#include "core/material_parameters.hpp"
+#include "dem/run_parameters.hpp"
 #include "sweep/json_reader.hpp"
 
 namespace rodperc {
@@ -21,103 +24,49 @@ namespace ji = json_input;
 
 namespace {
 
-// One table per parameter struct: reading, writing and the list of known keys come from the
-// same lines, so a field added to the struct needs one line here and nothing else.
-// (The struct defaults are those of docs/physics.md section 1; the bounds are what the physics
-// allows.)
-template <class S>
-struct Field {
-  const char* name;
-  std::variant<double S::*, int S::*, bool S::*> member;
-  ji::Bounds bounds;  // ints: bounds.lo and bounds.hi as inclusive integer limits
-};
+// The parameter tables of the physics layer (core/material_parameters.hpp,
+// dem/run_parameters.hpp, bed/bed_parameters.hpp) give the keys, their ranges and which of them
+// enter the canonical form: reading, writing and the list of known keys come from the same
+// lines, so a field added to a struct needs one line in its table and nothing here.
+ji::Bounds bounds_of(const ParamRange& r) { return {r.lo, r.hi, r.lo_open, r.hi_open}; }
 
-const std::vector<Field<Material>>& material_fields() {
-  static const std::vector<Field<Material>> f = {
-      {"d_L_cm", &Material::d_L_cm, ji::positive()},
-      {"rho_g_cm3", &Material::rho_g_cm3, ji::positive()},
-      {"k_n_dyn_cm", &Material::k_n_dyn_cm, ji::positive()},
-      {"gamma_n_g_s", &Material::gamma_n_g_s, ji::non_negative()},
-      {"g_cm_s2", &Material::g_cm_s2, ji::positive()},
-  };
-  return f;
-}
-
-// Sliding friction: the run key "mu" and the grid axis of the same name.
-const ji::Bounds kMuBounds = ji::closed(0, 100);
-
-const std::vector<Field<RunParams>>& run_fields() {
-  static const std::vector<Field<RunParams>> f = {
-      {"n_rods", &RunParams::n_rods, ji::closed(1, 10'000'000)},
-      {"t_end_T", &RunParams::t_end_T, ji::open_closed(0, 1e7)},
-      {"sample_dt_T", &RunParams::sample_dt_T, ji::positive()},
-      // Up to 100 as in RodGeometry: absurd steps are how tests force numerical failures.
-      {"dt_fraction", &RunParams::dt_fraction, ji::open_closed(0, 100)},
-      {"trap_window_T", &RunParams::trap_window_T, ji::positive()},
-      {"trap_threshold_V", &RunParams::trap_threshold_V, ji::positive()},
-      {"confirm_window_T", &RunParams::confirm_window_T, ji::non_negative()},
-      {"percolating_vz_V", &RunParams::percolating_vz_V, ji::positive()},
-      {"percolating_depth_d_L", &RunParams::percolating_depth_d_L, ji::non_negative()},
-      {"clip_attractive", &RunParams::clip_attractive, {}},
-      {"skin_d_L", &RunParams::skin_d_L, ji::closed(0, 10)},
-      {"contact_sample_per_rod", &RunParams::contact_sample_per_rod, ji::closed(0, 1'000'000)},
-      {"max_overlap_fraction", &RunParams::max_overlap_fraction, ji::positive()},
-      // At least 0.5: the top spheres of a bed of d_L reach 0.5 d_L above z = 0, and a rod
-      // dropped lower starts inside them (every task of such a sweep failed).
-      {"drop_gap_d_L", &RunParams::drop_gap_d_L, ji::closed(0.5, 1000)},
-      {"eps_arrest_d_L", &RunParams::eps_arrest_d_L, ji::open_closed(0, 10)},
-      {"rest_time_T", &RunParams::rest_time_T, ji::positive()},
-      {"arrest_resolution_T", &RunParams::arrest_resolution_T, ji::open_closed(0, 0.01)},
-      {"unpause_descent_d_L", &RunParams::unpause_descent_d_L, ji::positive()},
-      {"mass_sum_of_spheres", &RunParams::mass_sum_of_spheres, {}},
-      {"inertia_sum_of_spheres", &RunParams::inertia_sum_of_spheres, {}},
-      {"trace_rods", &RunParams::trace_rods, ji::closed(0, 10'000'000)},
-      {"mu", &RunParams::mu, kMuBounds},
-      {"kt_ratio", &RunParams::kt_ratio, ji::open_closed(0, 100)},
-      {"gammat_ratio", &RunParams::gammat_ratio, ji::closed(0, 100)},
-  };
-  return f;
-}
-
-const std::vector<Field<BedProtocol>>& bed_fields() {
-  static const std::vector<Field<BedProtocol>> f = {
-      {"n_bed", &BedProtocol::n_bed, ji::closed(10, 100'000'000)},
-      {"phi_initial", &BedProtocol::phi_initial, ji::open_closed(0, 0.3)},
-      {"aspect_x", &BedProtocol::aspect_x, ji::positive()},
-      {"aspect_y", &BedProtocol::aspect_y, ji::positive()},
-      {"aspect_z", &BedProtocol::aspect_z, ji::positive()},
-      {"strain_compress", &BedProtocol::strain_compress, ji::open_closed(0, 0.1)},
-      {"phi_max", &BedProtocol::phi_max, ji::open(0, 0.74)},
-      {"strain_decompress", &BedProtocol::strain_decompress, ji::open_closed(0, 0.1)},
-      {"phi_final", &BedProtocol::phi_final, ji::open(0, 0.74)},
-      {"dt_fraction", &BedProtocol::dt_fraction, ji::open_closed(0, 0.2)},
-      {"gamma_b_fraction", &BedProtocol::gamma_b_fraction, ji::non_negative()},
-      {"affine", &BedProtocol::affine, {}},
-      {"relax_ke_pe_ratio", &BedProtocol::relax_ke_pe_ratio, ji::open(0, 1)},
-      {"max_relax_steps", &BedProtocol::max_relax_steps, ji::closed(0, 2'000'000'000)},
-  };
-  return f;
-}
+// The grid axis "mu" takes the values the run key "mu" takes.
+ji::Bounds mu_bounds() { return bounds_of(find_parameter(run_parameters(), "mu").range); }
 
 template <class S>
-json fields_to_json(const S& s, const std::vector<Field<S>>& fields) {
+json fields_to_json(const S& s, const std::vector<Parameter<S>>& fields) {
   json j = json::object();
-  for (const auto& f : fields)
+  for (const auto& f : fields) {
+    if (!enters_id(f, s)) continue;  // a parameter added later, at its default
     std::visit(
-        [&](auto m) {
-          if constexpr (std::is_same_v<decltype(m), double S::*>)
+        [&](const auto& m) {
+          using M = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<M, double S::*>)
             j[f.name] = ji::canonical_zero(s.*m);  // nlohmann writes -0 as "-0.0"
+          else if constexpr (std::is_same_v<M, EnumMember<S>>)
+            j[f.name] = choice_word(f, m.get(s));
           else
             j[f.name] = s.*m;
         },
         f.member);
+  }
   return j;
 }
 
 template <class S>
-void zeros_of_fields(S& s, const std::vector<Field<S>>& fields) {
+void zeros_of_fields(S& s, const std::vector<Parameter<S>>& fields) {
   for (const auto& f : fields)
     if (auto* d = std::get_if<double S::*>(&f.member)) s.*(*d) = ji::canonical_zero(s.*(*d));
+}
+
+// One of the words of an enumerated parameter.
+template <class S>
+int read_choice(const json& v, const std::string& path, const Parameter<S>& f) {
+  const std::string w = ji::read_string(v, path);
+  for (const ParamChoice& c : f.choices)
+    if (w == c.word) return c.value;
+  ji::fail(path, std::string(f.name) + " = " + ji::brief(v) + " is invalid: " + f.name +
+                     " must be " + describe_valid(f));
 }
 
 std::vector<double> canonical_zeros(std::vector<double> v) {
@@ -127,7 +76,7 @@ std::vector<double> canonical_zeros(std::vector<double> v) {
 
 template <class S>
 void fields_from_json(S& s, const json& j, const std::string& path,
-                      const std::vector<Field<S>>& fields) {
+                      const std::vector<Parameter<S>>& fields) {
   std::vector<std::string> names;
   for (const auto& f : fields) names.emplace_back(f.name);
   const ji::Object obj(j, path, names);
@@ -135,13 +84,22 @@ void fields_from_json(S& s, const json& j, const std::string& path,
     if (!obj.has(f.name)) continue;
     const json& v = obj[f.name];
     const std::string p = obj.at(f.name);
-    if (auto* d = std::get_if<double S::*>(&f.member)) {
-      s.*(*d) = ji::read_number(v, p, f.name, f.bounds);
-    } else if (auto* i = std::get_if<int S::*>(&f.member)) {
-      s.*(*i) = static_cast<int>(ji::read_integer(v, p, f.name, static_cast<long long>(f.bounds.lo),
-                                                  static_cast<long long>(f.bounds.hi)));
-    } else {
-      s.*std::get<bool S::*>(f.member) = ji::read_bool(v, p);
+    switch (kind_of(f)) {
+      case ParamKind::Real:
+        set_param(f, s, ji::read_number(v, p, f.name, bounds_of(f.range)));
+        break;
+      case ParamKind::Integer:
+        set_param(
+            f, s,
+            static_cast<double>(ji::read_integer(v, p, f.name, static_cast<long long>(f.range.lo),
+                                                 static_cast<long long>(f.range.hi))));
+        break;
+      case ParamKind::Boolean:
+        set_param(f, s, ji::read_bool(v, p) ? 1.0 : 0.0);
+        break;
+      case ParamKind::Choice:
+        set_param(f, s, read_choice(v, p, f));
+        break;
     }
   }
 }
@@ -280,7 +238,7 @@ GridSpec read_grid(const json& v, const std::string& path) {
   g.values = g.by_Lstar ? read_axis(o["Lstar"], o.at("Lstar"), "Lstar", kLstarBounds)
                         : read_axis(o["A"], o.at("A"), "A", kABounds);
   g.n = o.has("n") ? read_n(o["n"], o.at("n")) : std::vector<int>{kAutoN};
-  if (o.has("mu")) g.mu = read_axis(o["mu"], o.at("mu"), "mu", kMuBounds);
+  if (o.has("mu")) g.mu = read_axis(o["mu"], o.at("mu"), "mu", mu_bounds());
   g.seeds = o.has("seeds") ? read_seeds(o["seeds"], o.at("seeds")) : std::vector<std::uint64_t>{1};
   return g;
 }
@@ -297,7 +255,7 @@ ExplicitTask read_task(const json& v, const std::string& path) {
   t.seed = o.has("seed") ? ji::read_u64(o["seed"], o.at("seed"), "seed") : 1;
   if (o.has("run")) {
     RunParams probe;
-    fields_from_json(probe, o["run"], o.at("run"), run_fields());  // validates names and ranges
+    fields_from_json(probe, o["run"], o.at("run"), run_parameters());  // validates names and ranges
     // As given, but -0 written as 0: the override is part of the canonical form.
     t.run_override = o["run"];
     for (auto& item : t.run_override.items())
@@ -318,6 +276,23 @@ void check_cross_fields(const SweepSpec& s, const std::string& base) {
   if (s.run.sample_dt_T > s.run.t_end_T)
     refuse_value(base + "/run/sample_dt_T", "sample_dt_T", s.run.sample_dt_T,
                  "need sample_dt_T <= t_end_T = " + ji::number_text(s.run.t_end_T));
+  // An explicit task's run: its overrides on top of the sweep's, under the same rule.
+  for (const auto& t : s.tasks) {
+    if (t.run_override.empty()) continue;
+    const RunParams r = apply_run_override(s.run, t);
+    if (r.sample_dt_T > r.t_end_T) {
+      const bool own = t.run_override.contains("sample_dt_T");
+      refuse_value(t.path + "/run/" + (own ? "sample_dt_T" : "t_end_T"),
+                   own ? "sample_dt_T" : "t_end_T", own ? r.sample_dt_T : r.t_end_T,
+                   "need sample_dt_T = " + ji::number_text(r.sample_dt_T) +
+                       " <= t_end_T = " + ji::number_text(r.t_end_T));
+    }
+  }
+  try {  // the check run_task applies, as a backstop: what plan accepts runs
+    validate_run_params(s.run);
+  } catch (const InputError& e) {
+    ji::fail(base + "/run", e.what());
+  }
   try {  // the bed builder's own checks (box size against n_bed, ...), as a backstop
     validate_bed_protocol(b);
   } catch (const InputError& e) {
@@ -333,24 +308,25 @@ void check_cross_fields(const SweepSpec& s, const std::string& base) {
 
 }  // namespace
 
-json material_to_json(const Material& m) { return fields_to_json(m, material_fields()); }
+json material_to_json(const Material& m) { return fields_to_json(m, material_parameters()); }
 
 void canonicalise_zeros(TaskInput& in) {
   in.size_ratio = ji::canonical_zero(in.size_ratio);
   in.A = ji::canonical_zero(in.A);
-  zeros_of_fields(in.material, material_fields());
-  zeros_of_fields(in.run, run_fields());
+  zeros_of_fields(in.material, material_parameters());
+  zeros_of_fields(in.run, run_parameters());
 }
 
-void canonicalise_zeros(BedProtocol& b) { zeros_of_fields(b, bed_fields()); }
-json run_to_json(const RunParams& r) { return fields_to_json(r, run_fields()); }
+void canonicalise_zeros(BedProtocol& b) { zeros_of_fields(b, bed_parameters()); }
+json run_to_json(const RunParams& r) { return fields_to_json(r, run_parameters()); }
 
 RunParams apply_run_override(const RunParams& base, const ExplicitTask& t) {
   RunParams r = base;
-  if (!t.run_override.empty()) fields_from_json(r, t.run_override, t.path + "/run", run_fields());
+  if (!t.run_override.empty())
+    fields_from_json(r, t.run_override, t.path + "/run", run_parameters());
   return r;
 }
-json bed_to_json(const BedProtocol& b) { return fields_to_json(b, bed_fields()); }
+json bed_to_json(const BedProtocol& b) { return fields_to_json(b, bed_parameters()); }
 
 json SweepSpec::to_json() const {
   json j;
@@ -415,7 +391,7 @@ SweepSpec SweepSpec::from_json_at(const json& j, const std::string& source,
     if (o.has("skip_invalid"))
       s.skip_invalid = ji::read_bool(o["skip_invalid"], o.at("skip_invalid"));
     if (o.has("material"))
-      fields_from_json(s.material, o["material"], o.at("material"), material_fields());
+      fields_from_json(s.material, o["material"], o.at("material"), material_parameters());
     if (o.has("run")) {
       // rods_per_block is read here, not from the field table: it is dispatch, not a run
       // parameter of the tasks (no task id, no RunParams member).
@@ -426,14 +402,14 @@ SweepSpec SweepSpec::from_json_at(const json& j, const std::string& source,
                              "rods_per_block", 0, 100'000'000));
         run.erase("rods_per_block");
       }
-      fields_from_json(s.run, run, o.at("run"), run_fields());
+      fields_from_json(s.run, run, o.at("run"), run_parameters());
     }
     if (o.has("bed")) {
       if (o["bed"].is_object() && o["bed"].contains("seed"))
         ji::fail(ji::join(o.at("bed"), "seed"),
                  "not allowed: each task's bed is built with the task's own seed (one bed per "
                  "seed); set seeds in \"grid\" or \"tasks\"");
-      fields_from_json(s.bed, o["bed"], o.at("bed"), bed_fields());
+      fields_from_json(s.bed, o["bed"], o.at("bed"), bed_parameters());
     }
     if (o.has("grid")) {
       const json& g = o["grid"];
@@ -500,21 +476,46 @@ std::vector<std::string> diff_specs(const SweepSpec& a, const SweepSpec& b) {
 namespace {
 template <class S>
 void add_bounds(std::vector<SweepKeyBounds>& out, const std::string& section,
-                const std::vector<Field<S>>& fields) {
+                const std::vector<Parameter<S>>& fields) {
   for (const auto& f : fields) {
-    if (std::holds_alternative<bool S::*>(f.member)) continue;
-    out.push_back({"/" + section + "/" + f.name, std::holds_alternative<int S::*>(f.member),
-                   f.bounds.lo, f.bounds.hi, f.bounds.lo_open, f.bounds.hi_open});
+    const ParamKind k = kind_of(f);
+    if (k == ParamKind::Boolean || k == ParamKind::Choice) continue;
+    out.push_back({"/" + section + "/" + f.name, k == ParamKind::Integer, f.range.lo, f.range.hi,
+                   f.range.lo_open, f.range.hi_open});
   }
 }
 }  // namespace
 
 std::vector<SweepKeyBounds> sweep_key_bounds() {
   std::vector<SweepKeyBounds> out;
-  add_bounds(out, "material", material_fields());
-  add_bounds(out, "run", run_fields());
-  add_bounds(out, "bed", bed_fields());
+  add_bounds(out, "material", material_parameters());
+  add_bounds(out, "run", run_parameters());
+  add_bounds(out, "bed", bed_parameters());
   return out;
+}
+
+namespace {
+template <class S>
+std::string markdown_table(const std::vector<Parameter<S>>& table) {
+  std::string t =
+      "| key | default | valid | unit | in the task id | `rodperc run` | meaning |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const auto& p : table) {
+    const std::string cli = cli_option(p);
+    t += "| `" + std::string(p.name) + "` | " + default_text(p) + " | " + describe_valid(p) +
+         " | " + p.unit + " | " +
+         (p.id == IdRule::Always ? std::string("yes") : "unless " + default_text(p)) + " | " +
+         (cli.empty() ? std::string("") : "`" + cli + "`") + " | " + p.help + " |\n";
+  }
+  return t;
+}
+}  // namespace
+
+std::string parameter_table_markdown(const std::string& section) {
+  if (section == "material") return markdown_table(material_parameters());
+  if (section == "run") return markdown_table(run_parameters());
+  if (section == "bed") return markdown_table(bed_parameters());
+  throw InputError("parameter table '" + section + "' is not known: use material, run or bed");
 }
 
 }  // namespace rodperc

@@ -102,4 +102,8 @@ struct SweepKeyBounds {
 };
 std::vector<SweepKeyBounds> sweep_key_bounds();
 
+// The key table of docs/sweep_format.md for a section ("material", "run" or "bed"), generated
+// from its parameter table (`rodperc parameters SECTION` prints it; a test compares the docs).
+std::string parameter_table_markdown(const std::string& section);
+
 }  // namespace rodperc
