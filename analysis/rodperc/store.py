@@ -21,6 +21,10 @@ from .h5 import _text
 
 _STATES = {0: "pending", 1: "done", 2: "failed", 3: "failed"}
 
+# /tasks/contact, the normal contact law of a task (RunParams::contact): its stored value -> the
+# sweep key's word (`run.contact`).
+CONTACT_MODELS = {0: "hooke", 1: "hertz"}
+
 
 def _strings(a):
     if a.dtype.kind == "S":
@@ -76,7 +80,8 @@ class Store:
     # ---- tables ----
     def tasks(self):
         """One row per task (N rows): task_row, task_id, the inputs, geometry and layout of
-        /tasks, the per-task results (status, rods_done, trapped, arrested, caged, unpaused,
+        /tasks (contact: 0 hooke, 1 hertz, see CONTACT_MODELS; 0 for a store written before the
+        column existed), the per-task results (status, rods_done, trapped, arrested, caged, unpaused,
         trap_depth_mean_d_L, ...), state ('pending', 'done', 'failed'), the fractions
         trapped_fraction, arrested_fraction, caged_fraction (of rods_done; NaN if none) and
         the /perc scalars as perc_<name>."""
@@ -89,6 +94,8 @@ class Store:
             for k in ("completion_0", "completion_1", "completion_2", "completion_3"):
                 t.pop(k, None)
             cols.update(t)
+            if "contact" not in cols:  # a store written before the column: every task was Hooke
+                cols["contact"] = np.zeros(n, dtype=np.uint8)
             status = np.asarray(cols["status"], dtype=np.int64)
             cols["state"] = np.array([_STATES[int(s)] if c != 0 else "pending" for s, c in zip(status, comp[:, 0])],
                                      dtype=object)

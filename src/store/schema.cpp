@@ -8,6 +8,7 @@
 
 #include "core/version.hpp"
 #include "dem/percolation_run.hpp"
+#include "dem/run_parameters.hpp"
 #include "geometry/rod_geometry.hpp"
 #include "store/h5.hpp"
 
@@ -65,6 +66,46 @@ Column column(const char* name, const char* units, const char* desc, G g, S s) {
       name, units, desc, [](const TaskLayout& t) { return t.member; }, \
       [](TaskLayout& t, T v) { t.member = static_cast<decltype(t.member)>(v); })
 
+// A run parameter's column: f64 for a number, i32 for an integer, u8 for a boolean (0/1) or an
+// enumeration (the value of its enumerator, e.g. contact: 0 hooke, 1 hertz). A parameter that
+// enters the task id only when not at its default came after stores existed: its column may
+// be absent from an older store, whose tasks then all had the default.
+Column run_column(const Parameter<RunParams>& p) {
+  const Parameter<RunParams>* pp = &p;  // the table is static
+  const ParamKind k = kind_of(p);
+  const Ty ty = k == ParamKind::Real ? Ty::F64 : k == ParamKind::Integer ? Ty::I32 : Ty::U8;
+  Column c{p.name, ty, 0, p.unit, p.help, {}, {}};
+  c.absent_is_default = p.id == IdRule::UnlessDefault;
+  c.get = [pp, ty](const TaskLayout& t, unsigned char* d) {
+    const double v = param_value(*pp, t.input.run);
+    if (ty == Ty::F64) {
+      std::memcpy(d, &v, sizeof v);
+    } else if (ty == Ty::I32) {
+      const auto i = static_cast<std::int32_t>(v);
+      std::memcpy(d, &i, sizeof i);
+    } else {
+      const auto u = static_cast<std::uint8_t>(v);
+      std::memcpy(d, &u, sizeof u);
+    }
+  };
+  c.set = [pp, ty](TaskLayout& t, const unsigned char* d) {
+    double v = 0;
+    if (ty == Ty::F64) {
+      std::memcpy(&v, d, sizeof v);
+    } else if (ty == Ty::I32) {
+      std::int32_t i = 0;
+      std::memcpy(&i, d, sizeof i);
+      v = i;
+    } else {
+      std::uint8_t u = 0;
+      std::memcpy(&u, d, sizeof u);
+      v = u;
+    }
+    set_param(*pp, t.input.run, v);
+  };
+  return c;
+}
+
 Column string_column(const char* name, std::size_t w, const char* desc,
                      std::string TaskLayout::*member) {
   Column c{name, Ty::Str, w, "", desc, {}, {}};
@@ -94,64 +135,8 @@ const std::vector<Column>& table_columns() {
     c.push_back(RP_COL(std::int32_t, "bed_index", "1", "row of /beds/ids", bed_index));
     c.push_back(string_column("bed_id", kIdWidth, "id of the bed (group /beds/<bed_id>)",
                               &TaskLayout::bed_id));
-    // Run parameters.
-    c.push_back(RP_COL(std::int32_t, "n_rods", "1", "rods of the task", input.run.n_rods));
-    c.push_back(RP_COL(double, "t_end_T", "T", "end of the run", input.run.t_end_T));
-    c.push_back(RP_COL(double, "sample_dt_T", "T", "requested trajectory sample interval",
-                       input.run.sample_dt_T));
-    c.push_back(
-        RP_COL(double, "dt_fraction", "1", "dt = t_c * dt_fraction", input.run.dt_fraction));
-    c.push_back(RP_COL(double, "trap_window_T", "T", "window of the mean |v_z| trap criterion",
-                       input.run.trap_window_T));
-    c.push_back(RP_COL(double, "trap_threshold_V", "V", "|v_z| trap threshold",
-                       input.run.trap_threshold_V));
-    c.push_back(RP_COL(double, "confirm_window_T", "T",
-                       "whole-motion confirmation window before freezing",
-                       input.run.confirm_window_T));
-    c.push_back(RP_COL(double, "percolating_vz_V", "V",
-                       "|v_z| above which a rod in the bed is percolating",
-                       input.run.percolating_vz_V));
-    c.push_back(RP_COL(double, "percolating_depth_d_L", "d_L",
-                       "percolating: centre below z = -this", input.run.percolating_depth_d_L));
-    c.push_back(RP_COL(std::uint8_t, "clip_attractive", "1",
-                       "1: spring-dashpot force clipped at zero", input.run.clip_attractive));
-    c.push_back(RP_COL(double, "skin_d_L", "d_L", "candidate-list skin", input.run.skin_d_L));
-    c.push_back(RP_COL(std::int32_t, "contact_sample_per_rod", "1",
-                       "bounded sample of contact points per rod",
-                       input.run.contact_sample_per_rod));
-    c.push_back(RP_COL(double, "max_overlap_fraction", "1",
-                       "overlap / d_S beyond which the task fails",
-                       input.run.max_overlap_fraction));
-    c.push_back(RP_COL(double, "drop_gap_d_L", "d_L", "initial centre height z = drop_gap + l/2",
-                       input.run.drop_gap_d_L));
-    c.push_back(RP_COL(double, "eps_arrest_d_L", "d_L",
-                       "arrest: the centre stays within this of its final position",
-                       input.run.eps_arrest_d_L));
-    c.push_back(RP_COL(double, "rest_time_T", "T",
-                       "caged: at rest (within eps_arrest) this long at the end of the run",
-                       input.run.rest_time_T));
-    c.push_back(RP_COL(double, "arrest_resolution_T", "T",
-                       "interval of the centre positions the arrest time is computed from",
-                       input.run.arrest_resolution_T));
-    c.push_back(RP_COL(double, "unpause_descent_d_L", "d_L",
-                       "unpaused: descent after a rest of rest_time",
-                       input.run.unpause_descent_d_L));
-    c.push_back(RP_COL(std::uint8_t, "mass_sum_of_spheres", "1",
-                       "1: M = n m_S (MercuryDPM clump tool); 0: uniform cylinder",
-                       input.run.mass_sum_of_spheres));
-    c.push_back(RP_COL(std::uint8_t, "inertia_sum_of_spheres", "1",
-                       "1: I_perp = m_S (sum s_k^2 + n d_S^2/10); 0: uniform cylinder",
-                       input.run.inertia_sum_of_spheres));
-    c.push_back(RP_COL(std::int32_t, "trace_rods", "1",
-                       "rods with index < this store their full trajectory in /trace/*",
-                       input.run.trace_rods));
-    c.push_back(
-        RP_COL(double, "mu", "1", "sliding friction coefficient (0: frictionless)", input.run.mu));
-    c.push_back(RP_COL(double, "kt_ratio", "1", "tangential stiffness k_t / k_n (used when mu > 0)",
-                       input.run.kt_ratio));
-    c.push_back(RP_COL(double, "gammat_ratio", "1",
-                       "tangential damping gamma_t / gamma_n (used when mu > 0)",
-                       input.run.gammat_ratio));
+    // Run parameters: one column per line of the parameter table (dem/run_parameters.hpp).
+    for (const Parameter<RunParams>& p : run_parameters()) c.push_back(run_column(p));
     // Geometry and contact timing.
     c.push_back(RP_COL(double, "d_S_d_L", "d_L", "constituent diameter d_S", geometry.d_S_d_L));
     c.push_back(RP_COL(double, "l_d_L", "d_L", "rod length l (end to end)", geometry.l_d_L));

@@ -55,6 +55,9 @@ struct Column {
   std::string units, desc;
   std::function<void(const TaskLayout&, unsigned char*)> get;
   std::function<void(TaskLayout&, const unsigned char*)> set;
+  // A column added after stores existed: a store without it is read as if every task had the
+  // default (the struct's) value.
+  bool absent_is_default = false;
 };
 const std::vector<Column>& table_columns();
 

@@ -314,6 +314,7 @@ void StoreFile::read_info() {
   info.tasks.assign(static_cast<std::size_t>(nt), TaskLayout{});
   for (TaskLayout& t : info.tasks) t.input.material = info.material;
   for (const Column& c : table_columns()) {
+    if (c.absent_is_default && !h5::exists(g_tasks, c.name)) continue;
     Hid d = h5::open_dataset(g_tasks, c.name, F);
     const std::size_t es = elem_size(c.ty, c.strw);
     std::vector<unsigned char> buf(es * static_cast<std::size_t>(nt));
