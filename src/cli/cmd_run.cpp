@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "bed/bed_parameters.hpp"
 #include "bed/bed_protocol.hpp"
 #include "bed/bed_stats.hpp"
 #include "campaign/campaign.hpp"
@@ -17,9 +20,12 @@
 #include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
 #include "cli/dem_path_option.hpp"
+#include "cli/parameter_options.hpp"
 #include "cli/progress_report.hpp"
 #include "core/error.hpp"
+#include "core/material_parameters.hpp"
 #include "dem/percolation_run.hpp"
+#include "dem/run_parameters.hpp"
 #include "store/bed_file.hpp"
 #include "store/hdf5_output.hpp"
 #include "store/space.hpp"
@@ -30,6 +36,10 @@
 namespace rodperc::cli {
 
 namespace {
+
+// Read with a form of their own: --trace-rods takes "all" (the campaign default is 0, a single
+// task is traced by default).
+const std::set<std::string> kRunByHand = {"trace_rods"};
 
 Args run_args() {
   Args a("run",
@@ -48,44 +58,19 @@ Args run_args() {
       .option("--n", "N|auto",
               "constituent spheres, 1..64, or auto (1 for A = 1, 5 below A = 5, else 11)", "auto")
       .option("--seed", "S", "seed of the rods' initial conditions and of the default bed", "1")
-      .option("--rods", "N", "rods in the task", "1000")
-      .option("--t-end", "T", "end of the run [T]", "200")
-      .option("--sample-dt", "T", "trajectory sample interval [T]", "0.05")
-      .flag("--clip-attractive", "clip the spring-dashpot force at zero (default: unclipped)")
       .option("--bed", "FILE",
               "bed to use: a bed or store .h5 file, or a text bed (box line, x y z [d])")
-      .option("--bed-id", "ID", "which bed of a --bed file holding several (a campaign store)")
-      .option("--n-bed", "N", "spheres of the bed built when --bed is not given", "3000")
-      .option("--dt-fraction", "F", "time step as a fraction of the contact time t_c", "0.02")
-      .option("--trap-window", "T", "window of the mean |v_z| trap criterion [T]", "1.2")
-      .option("--trap-threshold", "V", "|v_z| trap threshold [V]", "2.2e-4")
-      .option("--confirm-window", "T", "whole-motion confirmation before freezing a rod [T]", "5")
-      .option("--contact-samples", "N", "contact points sampled per rod", "8")
-      .option("--trace-rods", "N|all",
-              "rods (the first N) that also store x, y and the axis per sample, "
-              "for rodperc export (20 B per rod and sample; campaigns default to 0)",
-              "all")
-      .option("--drop-gap", "D", "initial centre height z = D + l/2 [d_L]", "1")
-      .option("--eps-arrest", "D", "arrest: the centre stays within D of its final position [d_L]",
-              "0.05")
-      .option("--rest-time", "T",
-              "caged: not trapped but at rest this long at the end of the run [T]", "10")
-      .option("--arrest-resolution", "T",
-              "interval of the positions the arrest time is computed from [T], <= 0.01", "0.01")
-      .option("--unpause-descent", "D", "unpaused: descent after a rest of --rest-time [d_L]",
-              "0.5")
-      .option("--mass", "cylinder|spheres",
-              "rod mass: uniform cylinder, or n m_S (MercuryDPM's clump tool)", "cylinder")
-      .option("--inertia", "cylinder|spheres",
-              "rod inertia I_perp: uniform cylinder, or sum of the spheres", "cylinder")
-      .option("--mu", "MU",
-              "sliding friction coefficient; 0 is the frictionless model (docs/physics.md 3.1)",
-              "0")
-      .option("--kt-ratio", "K", "tangential stiffness k_t / k_n (with --mu > 0)", "2/7")
-      .option("--gammat-ratio", "G", "tangential damping gamma_t / gamma_n (with --mu > 0)", "0.5")
-      .option("--k-n", "DYN_CM", "normal spring constant [dyn/cm]", "1e5")
-      .option("--gamma-n", "G_S", "normal dashpot [g/s]", "0.47")
-      .option("--out", "FILE", "the store to write (HDF5); an existing file needs --force")
+      .option("--bed-id", "ID", "which bed of a --bed file holding several (a campaign store)");
+  // The run, material and bed parameters: one option per line of their tables, with the
+  // tables' names, defaults and ranges (a sweep takes the same values).
+  add_parameter_options(a, run_parameters(), kRunByHand);
+  a.option("--trace-rods", "N|all",
+           "rods (the first N) that also store x, y and the axis per sample, for rodperc export "
+           "(20 B per rod and sample; campaigns default to 0)",
+           "all");
+  add_parameter_options(a, material_parameters());
+  add_parameter_options(a, bed_parameters());
+  a.option("--out", "FILE", "the store to write (HDF5); an existing file needs --force")
       .flag("--force", "replace an existing --out file (never a campaign store)")
       .flag("--quiet", "no progress or final line")
       .option("--log", "FILE",
@@ -111,8 +96,7 @@ int cmd_run(const std::vector<std::string>& argv) {
 
   // 1. Inputs (usage errors, exit 2) before any work.
   TaskInput in;
-  in.material.k_n_dyn_cm = a.number("--k-n", in.material.k_n_dyn_cm);
-  in.material.gamma_n_g_s = a.number("--gamma-n", in.material.gamma_n_g_s);
+  read_parameter_options(a, material_parameters(), in.material);
   in.size_ratio = a.number("--R");
   a.require_one_of("--Lstar", "--A");
   if (a.has("--Lstar")) {
@@ -126,52 +110,26 @@ int cmd_run(const std::vector<std::string>& argv) {
   const std::string nstr = a.str("--n", "auto");
   in.n = nstr == "auto" ? kAutoN : static_cast<int>(a.integer("--n", 1, kMaxConstituents));
   in.seed = a.u64("--seed", 1);
-  in.run.n_rods = static_cast<int>(a.integer("--rods", 1000, 1, 100000000));
-  in.run.t_end_T = a.number("--t-end", in.run.t_end_T);
-  in.run.sample_dt_T = a.number("--sample-dt", in.run.sample_dt_T);
-  in.run.clip_attractive = a.has("--clip-attractive");
-  in.run.dt_fraction = a.number("--dt-fraction", in.run.dt_fraction);
-  in.run.trap_window_T = a.number("--trap-window", in.run.trap_window_T);
-  in.run.trap_threshold_V = a.number("--trap-threshold", in.run.trap_threshold_V);
-  in.run.confirm_window_T = a.number("--confirm-window", in.run.confirm_window_T);
-  in.run.contact_sample_per_rod = static_cast<int>(a.integer("--contact-samples", 8, 0, 1000));
+  read_parameter_options(a, run_parameters(), in.run, kRunByHand);
   // Traced by default: a single task is what one watches in ParaView. "all" is stored as the
   // rod count, so the task id is the same as with --trace-rods N for N = --rods.
   const std::string trace = a.str("--trace-rods", "all");
-  in.run.trace_rods =
-      trace == "all"
-          ? in.run.n_rods
-          : std::min(in.run.n_rods, static_cast<int>(a.integer("--trace-rods", 0, 0, 100000000)));
-  in.run.drop_gap_d_L = a.number("--drop-gap", in.run.drop_gap_d_L);
-  in.run.eps_arrest_d_L = a.number("--eps-arrest", in.run.eps_arrest_d_L);
-  in.run.rest_time_T = a.number("--rest-time", in.run.rest_time_T);
-  in.run.arrest_resolution_T = a.number("--arrest-resolution", in.run.arrest_resolution_T);
-  in.run.unpause_descent_d_L = a.number("--unpause-descent", in.run.unpause_descent_d_L);
-  auto model = [&](const char* opt) {
-    const std::string v = a.str(opt, "cylinder");
-    if (v != "cylinder" && v != "spheres")
-      a.fail(std::string(opt) + " = " + v + " is invalid: use cylinder or spheres");
-    return v == "spheres";
-  };
-  in.run.mass_sum_of_spheres = model("--mass");
-  in.run.inertia_sum_of_spheres = model("--inertia");
-  in.run.mu = a.number("--mu", in.run.mu);
-  in.run.kt_ratio = a.number("--kt-ratio", in.run.kt_ratio);
-  in.run.gammat_ratio = a.number("--gammat-ratio", in.run.gammat_ratio);
-  if (!(in.run.mu >= 0 && in.run.mu <= 100))
-    a.fail("--mu = " + a.str("--mu") + " is invalid: need 0 <= mu <= 100");
-  if (!(in.run.kt_ratio > 0 && in.run.kt_ratio <= 100))
-    a.fail("--kt-ratio = " + a.str("--kt-ratio") + " is invalid: need 0 < k_t/k_n <= 100");
-  if (!(in.run.gammat_ratio >= 0 && in.run.gammat_ratio <= 100))
-    a.fail("--gammat-ratio = " + a.str("--gammat-ratio") +
-           " is invalid: need 0 <= gamma_t/gamma_n <= 100");
+  if (trace == "all") {
+    in.run.trace_rods = in.run.n_rods;
+  } else {
+    const Parameter<RunParams>& p = find_parameter(run_parameters(), "trace_rods");
+    const auto n = static_cast<double>(a.integer("--trace-rods", INT_MIN, INT_MAX));
+    if (!p.range.contains(n))
+      a.fail(out_of_range_message("--trace-rods", n, p.name, p.unit, p.range));
+    in.run.trace_rods = std::min(in.run.n_rods, static_cast<int>(n));
+  }
   in.dem_path = dem_path_option(a);
   a.forbid_together("--bed", "--n-bed");
   if (a.has("--bed-id") && !a.has("--bed")) a.fail("--bed-id needs --bed");
   if (a.has("--allow-overlap") && !a.has("--bed")) a.fail("--allow-overlap needs --bed");
   BedProtocol protocol;
   protocol.seed = in.seed;
-  protocol.n_bed = static_cast<int>(a.integer("--n-bed", 3000, 1, 100000000));
+  read_parameter_options(a, bed_parameters(), protocol);
   const std::string out = a.str("--out");
   const bool quiet = a.has("--quiet");
 
