@@ -39,6 +39,10 @@ set(RODPERC_SAN_FLAGS -fsanitize=${RODPERC_SANITIZE} -fno-sanitize-recover=all
 # the bed text format, and the core, geometry and bed sources they call.
 add_library(rodperc_fuzz_readers STATIC
   ${RODPERC_ROOT}/src/core/units.cpp
+  ${RODPERC_ROOT}/src/core/parameter_table.cpp
+  ${RODPERC_ROOT}/src/core/material_parameters.cpp
+  ${RODPERC_ROOT}/src/bed/bed_parameters.cpp
+  ${RODPERC_ROOT}/src/dem/run_parameters.cpp
   ${RODPERC_ROOT}/src/core/output_file.cpp
   ${RODPERC_ROOT}/src/bed/bed_check.cpp
   ${RODPERC_ROOT}/src/geometry/rod_geometry.cpp
