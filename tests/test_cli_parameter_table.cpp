@@ -25,6 +25,7 @@
 #include "core/material_parameters.hpp"
 #include "dem/percolation_run.hpp"
 #include "dem/run_parameters.hpp"
+#include "index/index_parameters.hpp"
 #include "store/schema.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
@@ -363,28 +364,59 @@ DocBlock find_block(const std::string& doc, const std::string& section) {
   return b;
 }
 
-TEST(ParameterTable, DocsSweepFormatShowsEachTableAsGenerated) {
-  const fs::path path = fs::path(RODPERC_SOURCE_DIR) / "docs" / "sweep_format.md";
+// Each block of the doc is the generated table; with RODPERC_UPDATE_DOCS set, rewrites them.
+void expect_generated_blocks(const std::string& doc_name,
+                             const std::vector<std::pair<std::string, std::string>>& blocks) {
+  const fs::path path = fs::path(RODPERC_SOURCE_DIR) / "docs" / doc_name;
   std::string doc = rodperc::testing::slurp(path);
-  ASSERT_FALSE(doc.empty());
+  ASSERT_FALSE(doc.empty()) << path;
   const bool update = std::getenv("RODPERC_UPDATE_DOCS") != nullptr;
-  for (const std::string section : {"material", "bed", "run"}) {
-    SCOPED_TRACE(section);
+  for (const auto& [section, want] : blocks) {
+    SCOPED_TRACE(doc_name + ": " + section);
     const DocBlock b = find_block(doc, section);
     ASSERT_NE(b.begin, std::string::npos) << "no <!-- parameters " << section << ": --> block";
     ASSERT_NE(b.end, std::string::npos) << "no <!-- end parameters --> after it";
-    const std::string want = parameter_table_markdown(section);
     if (update)
       doc.replace(b.begin, b.end - b.begin, want);
     else
       EXPECT_EQ(doc.substr(b.begin, b.end - b.begin), want)
-          << "docs/sweep_format.md differs from the parameter table; rewrite it with "
-             "RODPERC_UPDATE_DOCS=1 build/tests/test_cli_parameter_table";
+          << "docs/" << doc_name << " differs from the parameter table; rewrite it with "
+          << "RODPERC_UPDATE_DOCS=1 build/tests/test_cli_parameter_table";
   }
-  if (update) {
-    std::ofstream(path) << doc;
-    GTEST_SKIP() << "rewrote " << path;
+  if (update) std::ofstream(path) << doc;
+}
+
+TEST(ParameterTable, DocsShowEachTableAsGenerated) {
+  expect_generated_blocks("sweep_format.md", {{"material", parameter_table_markdown("material")},
+                                              {"bed", parameter_table_markdown("bed")},
+                                              {"run", parameter_table_markdown("run")}});
+  expect_generated_blocks("index.md", {{"index", index::index_parameter_markdown()}});
+  if (std::getenv("RODPERC_UPDATE_DOCS")) GTEST_SKIP() << "rewrote the docs";
+}
+
+TEST(ParameterTable, RodpercIndexHasAnOptionForEachIndexParameterWithOneAndRefusesEachEnd) {
+  const rodperc::testing::CliOut help = rodperc::testing::run_rodperc("index --help", dir());
+  ASSERT_EQ(help.code, 0) << help.err;
+  int options = 0;
+  for (const auto& p : index::index_parameters()) {
+    const std::string opt = cli_option(p);
+    if (opt.empty()) continue;
+    ++options;
+    SCOPED_TRACE(opt);
+    EXPECT_NE(help.out.find("  " + opt + " "), std::string::npos) << "rodperc index has no " << opt;
+    for (const Probe& pr : probes(p)) {
+      if (pr.inside) continue;
+      // Refused before the store is opened: no store is needed.
+      const rodperc::testing::CliOut r = rodperc::testing::run_rodperc(
+          "index '" + (dir() / "none.h5").string() + "' " + opt + " " + param_number_text(pr.value),
+          dir());
+      EXPECT_EQ(r.code, 2) << r.err;
+      EXPECT_NE(r.err.find(opt + " = "), std::string::npos) << r.err;
+    }
   }
+  EXPECT_EQ(options, 6);
+  // Every parameter's default passes the index's own check.
+  EXPECT_NO_THROW(index::validate_index_params(index::IndexParams{}));
 }
 
 TEST(ParameterTable, ContactEntersTheTaskIdOnlyWhenNotHooke) {

@@ -13,8 +13,10 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/parameter_options.hpp"
 #include "core/output_file.hpp"
 #include "index/campaign_index.hpp"
+#include "index/index_parameters.hpp"
 #include "store/hdf5_output.hpp"
 #include "store/index_io.hpp"
 #include "store/store.hpp"
@@ -153,41 +155,18 @@ int cmd_index(const std::vector<std::string>& argv) {
             "store, nor FILE)")
       .flag("--verbose", "list every quantity that could not be computed, with its reason")
       .flag("--partial", "index the finished tasks of a store that has pending or corrupt ones")
-      .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
-      .option("--vp-skip-entry", "T", "v_p: the entry transient left out of the fit [T]", "2")
-      .option("--vp-min-rod-fraction", "F",
-              "z_bar(tau) bins holding fewer than F x entered rods are not fitted", "0.1")
-      .option("--regime-multiple", "M",
-              "passing/trapping: lambda's 95% interval against M x the depth percolated", "10")
-      .option(
-          "--stop-eps", "D",
-          "stopping: alignment at the sample from which z stays within D of its last value [d_L]",
-          "0.02")
-      .option("--stop-speed-fraction", "F",
-              "stopping: s_d where the aligned mean speed falls below F x the approach speed",
-              "0.85")
       .flag("--quiet", "print only the summary line");
+  // The index parameters with an option: names, defaults and ranges from their table.
+  add_parameter_options(a, index::index_parameters());
   if (!a.parse(argv)) return 0;
   const std::string path = a.str("FILE");
   index::IndexParams prm;
-  prm.R_p = a.number("--R-p", 4.5);
-  prm.vp.min_rod_fraction = a.number("--vp-min-rod-fraction", prm.vp.min_rod_fraction);
-  prm.vp.skip_after_entry_T = a.number("--vp-skip-entry", prm.vp.skip_after_entry_T);
-  if (!(prm.vp.skip_after_entry_T >= 0))
-    a.fail("--vp-skip-entry = " + a.str("--vp-skip-entry") + " is invalid: need T >= 0");
-  prm.regime.depth_multiple = a.number("--regime-multiple", prm.regime.depth_multiple);
-  prm.stop_speed.stop_eps_d_L = a.number("--stop-eps", prm.stop_speed.stop_eps_d_L);
-  prm.stop_speed.speed_fraction = a.number("--stop-speed-fraction", prm.stop_speed.speed_fraction);
-  if (!(prm.vp.min_rod_fraction >= 0 && prm.vp.min_rod_fraction < 1))
-    a.fail("--vp-min-rod-fraction = " + a.str("--vp-min-rod-fraction") +
-           " is invalid: need 0 <= F < 1");
-  if (!(prm.regime.depth_multiple > 0))
-    a.fail("--regime-multiple = " + a.str("--regime-multiple") + " is invalid: need M > 0");
-  if (!(prm.stop_speed.stop_eps_d_L > 0))
-    a.fail("--stop-eps = " + a.str("--stop-eps") + " is invalid: need D > 0");
-  if (!(prm.stop_speed.speed_fraction > 0 && prm.stop_speed.speed_fraction < 1))
-    a.fail("--stop-speed-fraction = " + a.str("--stop-speed-fraction") +
-           " is invalid: need 0 < F < 1");
+  read_parameter_options(a, index::index_parameters(), prm);
+  try {
+    index::validate_index_params(prm);
+  } catch (const InputError& e) {
+    a.fail(e.what());
+  }
   const bool to_file = a.has("--out");
   // Every output is checked before anything is computed or written.
   const OutputRequest out_req{a.str("--out", ""), "index", "--out", a.has("--force"), {path}, {}};
@@ -249,38 +228,9 @@ int cmd_index(const std::vector<std::string>& argv) {
     attrs.text["store_code_version"] = info.code_version;
     attrs.text["store_kind"] = info.kind;
   }
-  attrs.numbers["vp_skip_after_entry_T"] = prm.vp.skip_after_entry_T;
-  attrs.numbers["vp_min_depth_d_L"] = prm.vp.min_depth_d_L;
-  attrs.numbers["vp_min_rods_per_point"] = prm.vp.min_rods_per_point;
-  attrs.numbers["vp_jackknife_groups"] = prm.vp.jackknife_groups;
-  attrs.numbers["R_t"] = prm.R_t;
-  attrs.numbers["trap_min_trapped"] = prm.trap.min_trapped;
-  attrs.numbers["trap_min_at_risk"] = prm.trap.min_at_risk;
-  attrs.numbers["critical_min_points"] = prm.critical.min_points;
-  attrs.numbers["stop_fit_window_T"] = prm.stop.fit_window_T;
-  attrs.numbers["stop_fit_min_fraction"] = prm.stop.fit_min_fraction;
-  attrs.numbers["stop_skip_after_entry_T"] = prm.stop.skip_after_entry_T;
-  attrs.numbers["stop_before_T"] = prm.stop.before_T;
-  attrs.numbers["stop_after_T"] = prm.stop.after_T;
-  attrs.numbers["vp_min_rod_fraction"] = prm.vp.min_rod_fraction;
-  attrs.numbers["regime_depth_multiple"] = prm.regime.depth_multiple;
-  attrs.numbers["regime_confidence"] = prm.regime.confidence;
-  attrs.numbers["stop_speed_eps_d_L"] = prm.stop_speed.stop_eps_d_L;
-  attrs.numbers["stop_speed_fraction"] = prm.stop_speed.speed_fraction;
-  attrs.numbers["stop_speed_approach_lo_d_L"] = prm.stop_speed.approach_lo_d_L;
-  attrs.numbers["stop_speed_approach_hi_d_L"] = prm.stop_speed.approach_hi_d_L;
-  attrs.numbers["stop_speed_smooth_T"] = prm.stop_speed.smooth_T;
-  attrs.numbers["stop_speed_before_T"] = prm.stop_speed.before_T;
-  attrs.numbers["stop_speed_min_fraction"] = prm.stop_speed.min_fraction;
-  attrs.numbers["stop_speed_skip_after_entry_T"] = prm.stop_speed.skip_after_entry_T;
-  attrs.numbers["stop_speed_min_rods"] = prm.stop_speed.min_rods;
-  attrs.numbers["stop_speed_min_approach_points"] = prm.stop_speed.min_approach_points;
-  attrs.numbers["stop_speed_jackknife_groups"] = prm.stop_speed.jackknife_groups;
-  attrs.numbers["stop_min_rods"] = prm.stop.min_rods;
-  attrs.numbers["stop_min_fit_points"] = prm.stop.min_fit_points;
-  attrs.numbers["stop_jackknife_groups"] = prm.stop.jackknife_groups;
-  attrs.numbers["trap_min_points"] = prm.trap.min_points;
-  attrs.numbers["trap_max_points"] = prm.trap.max_points;
+  // Every parameter of the table, under its name; R_p is written with the index's summary.
+  for (const auto& p : index::index_parameters())
+    if (std::string(p.name) != "R_p") attrs.numbers[p.name] = param_value(p, prm);
   // The CSV files' rules are checked before the store's /index is replaced.
   std::vector<std::pair<std::string, std::string>> csv;
   const auto csv_request = [&](const std::string& name) {

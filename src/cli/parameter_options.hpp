@@ -29,7 +29,10 @@ inline std::string metavar_of(ParamKind kind, const std::string& unit) {
 template <class S>
 std::string words_of(const Parameter<S>& p) {
   std::string w;
-  for (const ParamChoice& c : p.choices) w += (w.empty() ? "" : "|") + std::string(c.word);
+  for (const ParamChoice& c : p.choices) {
+    if (!w.empty()) w += '|';
+    w += c.word;
+  }
   return w;
 }
 

@@ -59,8 +59,19 @@ struct EnumMember {
   void (*set)(S&, int);
 };
 
+enum class ParamKind : unsigned char { Real, Integer, Boolean, Choice };
+
+// A member of a member (IndexParams::vp.min_rod_fraction), a real or an integer, through
+// functions: a member pointer cannot name it.
 template <class S>
-using ParamMember = std::variant<double S::*, int S::*, bool S::*, EnumMember<S>>;
+struct NestedMember {
+  ParamKind kind;  // Real or Integer
+  double (*get)(const S&);
+  void (*set)(S&, double);
+};
+
+template <class S>
+using ParamMember = std::variant<double S::*, int S::*, bool S::*, EnumMember<S>, NestedMember<S>>;
 
 // The option of `rodperc run` a parameter has when its `cli` is left out: "--" and the name
 // without its unit suffix, '_' as '-' (kt_ratio -> --kt-ratio, t_end_T -> --t-end).
@@ -89,8 +100,6 @@ struct Parameter {
   const char* default_text = nullptr;
 };
 
-enum class ParamKind : unsigned char { Real, Integer, Boolean, Choice };
-
 template <class S>
 ParamKind kind_of(const Parameter<S>& p) {
   switch (p.member.index()) {
@@ -100,8 +109,10 @@ ParamKind kind_of(const Parameter<S>& p) {
       return ParamKind::Integer;
     case 2:
       return ParamKind::Boolean;
-    default:
+    case 3:
       return ParamKind::Choice;
+    default:
+      return std::get<NestedMember<S>>(p.member).kind;
   }
 }
 
@@ -111,7 +122,7 @@ double param_value(const Parameter<S>& p, const S& s) {
   return std::visit(
       [&](const auto& m) -> double {
         using M = std::decay_t<decltype(m)>;
-        if constexpr (std::is_same_v<M, EnumMember<S>>)
+        if constexpr (std::is_same_v<M, EnumMember<S>> || std::is_same_v<M, NestedMember<S>>)
           return m.get(s);
         else
           return static_cast<double>(s.*m);
@@ -128,6 +139,8 @@ void set_param(const Parameter<S>& p, S& s, double v) {
         using M = std::decay_t<decltype(m)>;
         if constexpr (std::is_same_v<M, EnumMember<S>>)
           m.set(s, static_cast<int>(v));
+        else if constexpr (std::is_same_v<M, NestedMember<S>>)
+          m.set(s, v);
         else if constexpr (std::is_same_v<M, bool S::*>)
           s.*m = v != 0;
         else if constexpr (std::is_same_v<M, int S::*>)

@@ -45,6 +45,8 @@ json fields_to_json(const S& s, const std::vector<Parameter<S>>& fields) {
             j[f.name] = ji::canonical_zero(s.*m);  // nlohmann writes -0 as "-0.0"
           else if constexpr (std::is_same_v<M, EnumMember<S>>)
             j[f.name] = choice_word(f, m.get(s));
+          else if constexpr (std::is_same_v<M, NestedMember<S>>)
+            j[f.name] = ji::canonical_zero(m.get(s));
           else
             j[f.name] = s.*m;
         },
