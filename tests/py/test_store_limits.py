@@ -173,7 +173,7 @@ class StoreLimits(StoreSafetyBase):
         missing = os.path.join(d, "missing.h5")
         # (command, expected exit code, message fragments): docs/errors.md summarises this table.
         table = [
-            (run + [o, "--gamma-n", "-1", "--n-bed", "400"], 2, ["gamma_n", "0 <= gamma_n"]),
+            (run + [o, "--gamma-n", "-1", "--n-bed", "400"], 2, ["--gamma-n", "gamma_n_g_s >= 0"]),
             (run + [o, "--bed", os.path.join(d, "huge_sphere.txt")], 2, ["huge_sphere.txt:2", "diameter", "at most"]),
             (run + [o, "--bed", os.path.join(d, "huge_box.txt")], 2, ["box side Lx", "at most 1000"]),
             (run + [o, "--bed", os.path.join(d, "small_box.txt")], 2, ["does not fit the box"]),
