@@ -36,9 +36,8 @@ std::string unit_suffix(const char* unit) {
 }
 }  // namespace
 
-std::string describe_valid(const char* name, ParamKind kind, const ParamRange& r, const char* lo_is,
+std::string describe_valid(ParamKind kind, const ParamRange& r, const char* lo_is,
                            const char* hi_is) {
-  (void)name;
   if (kind == ParamKind::Boolean) return "boolean";
   const std::string prefix = kind == ParamKind::Integer ? "integer " : "";
   const bool has_lo = lo_is || std::isfinite(r.lo), has_hi = hi_is || std::isfinite(r.hi);

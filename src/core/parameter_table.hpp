@@ -176,8 +176,8 @@ std::string param_number_text(double x);
 
 // The range as the docs write it: "(0, 1]", "> 0", ">= 0", "integer in [1, 1e8]", "integer
 // >= 0", with lo_is / hi_is in place of their ends; "boolean"; "\"hooke\" or \"hertz\"".
-std::string describe_valid(const char* name, ParamKind kind, const ParamRange& r,
-                           const char* lo_is = nullptr, const char* hi_is = nullptr);
+std::string describe_valid(ParamKind kind, const ParamRange& r, const char* lo_is = nullptr,
+                           const char* hi_is = nullptr);
 template <class S>
 std::string describe_valid(const Parameter<S>& p) {
   if (kind_of(p) == ParamKind::Choice) {
@@ -189,7 +189,7 @@ std::string describe_valid(const Parameter<S>& p) {
            "\"" + p.choices[i].word + "\"";
     return t;
   }
-  return describe_valid(p.name, kind_of(p), p.range, p.lo_is, p.hi_is);
+  return describe_valid(kind_of(p), p.range, p.lo_is, p.hi_is);
 }
 
 // The condition a value must meet, as refusals state it: "0 < skin_d_L <= 1 d_L",
