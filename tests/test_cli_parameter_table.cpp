@@ -6,6 +6,7 @@
 // docs/sweep_format.md shows each table as generated. A consumer that misses a field, or a
 // bound moved in one place only, fails here.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -27,6 +28,7 @@
 #include "dem/run_parameters.hpp"
 #include "index/index_parameters.hpp"
 #include "store/schema.hpp"
+#include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
 
@@ -349,6 +351,36 @@ TEST(ParameterTable, ATaskAtTheUpperEndsOfTheListsAndTheSkinRuns) {
       dir());
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(out));
+}
+
+TEST(ParameterTable, TheContactLawIsStoredAndAStoreWithoutItsColumnReadsAsHooke) {
+  const fs::path out = dir() / "hertz.h5";
+  const rodperc::testing::CliOut r = rodperc::testing::run_rodperc(
+      "run --R 7 --Lstar 0.43 --rods 2 --t-end 0.5 --n-bed 300 --contact hertz --quiet --out '" +
+          out.string() + "'",
+      dir());
+  ASSERT_EQ(r.code, 0) << r.err;
+  {
+    store::StoreReader rd(out.string());
+    EXPECT_EQ(rd.info().tasks[0].input.run.contact, ContactModel::Hertz);
+  }
+  // A store written before /tasks/contact existed: the same file without that dataset opens,
+  // its task verifies and reads as Hooke.
+  const fs::path old = dir() / "before_contact.h5";
+  const rodperc::testing::CliOut h = rodperc::testing::run_rodperc(
+      "run --R 7 --Lstar 0.43 --rods 2 --t-end 0.5 --n-bed 300 --quiet --out '" + old.string() +
+          "'",
+      dir());
+  ASSERT_EQ(h.code, 0) << h.err;
+  {
+    const hid_t f = H5Fopen(old.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    EXPECT_GE(H5Ldelete(f, "/tasks/contact", H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  store::StoreReader rd(old.string());
+  EXPECT_EQ(rd.info().tasks[0].input.run.contact, ContactModel::Hooke);
+  EXPECT_EQ(rd.verify_task(0).state, store::TaskState::Done);
 }
 
 // The generated table between "<!-- parameters SECTION: ... -->" and "<!-- end parameters -->".
