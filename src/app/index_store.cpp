@@ -9,7 +9,9 @@
 
 #include "core/error.hpp"
 #include "core/output_file.hpp"
+#include "core/parameter_table.hpp"
 #include "core/table.hpp"
+#include "index/index_parameters.hpp"
 #include "geometry/rod_geometry.hpp"
 #include "store/hdf5_output.hpp"
 #include "store/index_io.hpp"
@@ -131,38 +133,9 @@ IndexOutcome index_store(const IndexRequest& req) {
     attrs.text["store_code_version"] = info.code_version;
     attrs.text["store_kind"] = info.kind;
   }
-  attrs.numbers["vp_skip_after_entry_T"] = prm.vp.skip_after_entry_T;
-  attrs.numbers["vp_min_depth_d_L"] = prm.vp.min_depth_d_L;
-  attrs.numbers["vp_min_rods_per_point"] = prm.vp.min_rods_per_point;
-  attrs.numbers["vp_jackknife_groups"] = prm.vp.jackknife_groups;
-  attrs.numbers["R_t"] = prm.R_t;
-  attrs.numbers["trap_min_trapped"] = prm.trap.min_trapped;
-  attrs.numbers["trap_min_at_risk"] = prm.trap.min_at_risk;
-  attrs.numbers["critical_min_points"] = prm.critical.min_points;
-  attrs.numbers["stop_fit_window_T"] = prm.stop.fit_window_T;
-  attrs.numbers["stop_fit_min_fraction"] = prm.stop.fit_min_fraction;
-  attrs.numbers["stop_skip_after_entry_T"] = prm.stop.skip_after_entry_T;
-  attrs.numbers["stop_before_T"] = prm.stop.before_T;
-  attrs.numbers["stop_after_T"] = prm.stop.after_T;
-  attrs.numbers["vp_min_rod_fraction"] = prm.vp.min_rod_fraction;
-  attrs.numbers["regime_depth_multiple"] = prm.regime.depth_multiple;
-  attrs.numbers["regime_confidence"] = prm.regime.confidence;
-  attrs.numbers["stop_speed_eps_d_L"] = prm.stop_speed.stop_eps_d_L;
-  attrs.numbers["stop_speed_fraction"] = prm.stop_speed.speed_fraction;
-  attrs.numbers["stop_speed_approach_lo_d_L"] = prm.stop_speed.approach_lo_d_L;
-  attrs.numbers["stop_speed_approach_hi_d_L"] = prm.stop_speed.approach_hi_d_L;
-  attrs.numbers["stop_speed_smooth_T"] = prm.stop_speed.smooth_T;
-  attrs.numbers["stop_speed_before_T"] = prm.stop_speed.before_T;
-  attrs.numbers["stop_speed_min_fraction"] = prm.stop_speed.min_fraction;
-  attrs.numbers["stop_speed_skip_after_entry_T"] = prm.stop_speed.skip_after_entry_T;
-  attrs.numbers["stop_speed_min_rods"] = prm.stop_speed.min_rods;
-  attrs.numbers["stop_speed_min_approach_points"] = prm.stop_speed.min_approach_points;
-  attrs.numbers["stop_speed_jackknife_groups"] = prm.stop_speed.jackknife_groups;
-  attrs.numbers["stop_min_rods"] = prm.stop.min_rods;
-  attrs.numbers["stop_min_fit_points"] = prm.stop.min_fit_points;
-  attrs.numbers["stop_jackknife_groups"] = prm.stop.jackknife_groups;
-  attrs.numbers["trap_min_points"] = prm.trap.min_points;
-  attrs.numbers["trap_max_points"] = prm.trap.max_points;
+  // Every parameter of the table, under its name; R_p is written with the index's summary.
+  for (const auto& p : index::index_parameters())
+    if (std::string(p.name) != "R_p") attrs.numbers[p.name] = param_value(p, prm);
   // The CSV files' rules are checked before the store's /index is replaced.
   std::vector<std::pair<std::string, std::string>> csv;
   const auto csv_request = [&](const std::string& name) {

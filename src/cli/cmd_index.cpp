@@ -9,7 +9,9 @@
 #include "app/index_store.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/parameter_options.hpp"
 #include "core/table.hpp"
+#include "index/index_parameters.hpp"
 
 namespace rodperc::cli {
 
@@ -101,41 +103,18 @@ int cmd_index(const std::vector<std::string>& argv) {
             "store, nor FILE)")
       .flag("--verbose", "list every quantity that could not be computed, with its reason")
       .flag("--partial", "index the finished tasks of a store that has pending or corrupt ones")
-      .option("--R-p", "R", "R_p of the collapse v_p / sqrt(R - R_p)", "4.5")
-      .option("--vp-skip-entry", "T", "v_p: the entry transient left out of the fit [T]", "2")
-      .option("--vp-min-rod-fraction", "F",
-              "z_bar(tau) bins holding fewer than F x entered rods are not fitted", "0.1")
-      .option("--regime-multiple", "M",
-              "passing/trapping: lambda's 95% interval against M x the depth percolated", "10")
-      .option(
-          "--stop-eps", "D",
-          "stopping: alignment at the sample from which z stays within D of its last value [d_L]",
-          "0.02")
-      .option("--stop-speed-fraction", "F",
-              "stopping: s_d where the aligned mean speed falls below F x the approach speed",
-              "0.85")
       .flag("--quiet", "print only the summary line");
+  // The index parameters with an option: names, defaults and ranges from their table.
+  add_parameter_options(a, index::index_parameters());
   if (!a.parse(argv)) return 0;
   const std::string path = a.str("FILE");
   index::IndexParams prm;
-  prm.R_p = a.number("--R-p", 4.5);
-  prm.vp.min_rod_fraction = a.number("--vp-min-rod-fraction", prm.vp.min_rod_fraction);
-  prm.vp.skip_after_entry_T = a.number("--vp-skip-entry", prm.vp.skip_after_entry_T);
-  if (!(prm.vp.skip_after_entry_T >= 0))
-    a.fail("--vp-skip-entry = " + a.str("--vp-skip-entry") + " is invalid: need T >= 0");
-  prm.regime.depth_multiple = a.number("--regime-multiple", prm.regime.depth_multiple);
-  prm.stop_speed.stop_eps_d_L = a.number("--stop-eps", prm.stop_speed.stop_eps_d_L);
-  prm.stop_speed.speed_fraction = a.number("--stop-speed-fraction", prm.stop_speed.speed_fraction);
-  if (!(prm.vp.min_rod_fraction >= 0 && prm.vp.min_rod_fraction < 1))
-    a.fail("--vp-min-rod-fraction = " + a.str("--vp-min-rod-fraction") +
-           " is invalid: need 0 <= F < 1");
-  if (!(prm.regime.depth_multiple > 0))
-    a.fail("--regime-multiple = " + a.str("--regime-multiple") + " is invalid: need M > 0");
-  if (!(prm.stop_speed.stop_eps_d_L > 0))
-    a.fail("--stop-eps = " + a.str("--stop-eps") + " is invalid: need D > 0");
-  if (!(prm.stop_speed.speed_fraction > 0 && prm.stop_speed.speed_fraction < 1))
-    a.fail("--stop-speed-fraction = " + a.str("--stop-speed-fraction") +
-           " is invalid: need 0 < F < 1");
+  read_parameter_options(a, index::index_parameters(), prm);
+  try {
+    index::validate_index_params(prm);
+  } catch (const InputError& e) {
+    a.fail(e.what());
+  }
   app::IndexRequest req;
   req.store_path = path;
   req.params = prm;

@@ -42,7 +42,10 @@ def read_info(path):
     for line in open(path):
         if " = " in line:
             k, v = line.strip().split(" = ", 1)
-            info[k] = float(v)
+            try:
+                info[k] = float(v)
+            except ValueError:  # a word, e.g. contact = hertz
+                info[k] = v
     return info
 
 
