@@ -167,6 +167,31 @@ TEST(CliRun, FrictionParametersReachTheStore) {
   EXPECT_NE(f.info().tasks[0].id, n.info().tasks[0].id);
 }
 
+TEST(CliRun, ContactHertzRunsTheHertzLaw) {
+  // rodperc run --contact hertz (docs/physics.md 3.2): the task runs the Hertz step (its own dt
+  // and contact timing, other rods), records the law, and is another task; a typo is refused.
+  const std::string common =
+      "run --R 7 --Lstar 0.43 --n 5 --seed 1 --rods 6 --t-end 3 --quiet --bed '" + bed_file() +
+      "' --out ";
+  ASSERT_EQ(cli(common + p("hertz.h5") + " --contact hertz").code, 0);
+  ASSERT_EQ(cli(common + p("hooke.h5") + " --contact hooke").code, 0);
+  const rodperc::testing::CliOut bad = cli(common + p("typo.h5") + " --contact herz");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--contact"), std::string::npos) << bad.err;
+  rodperc::store::StoreReader h((dir() / "hertz.h5").string());
+  rodperc::store::StoreReader k((dir() / "hooke.h5").string());
+  const rodperc::TaskResult a = h.read_task(0), b = k.read_task(0);
+  EXPECT_EQ(a.input.run.contact, rodperc::ContactModel::Hertz);
+  EXPECT_EQ(b.input.run.contact, rodperc::ContactModel::Hooke);
+  const rodperc::RodGeometry g = rodperc::RodGeometry::from_A(
+      7, a.input.A, 5, rodperc::Material{}, 0.02, {}, rodperc::ContactModel::Hertz);
+  EXPECT_EQ(a.geometry.dt_T, g.dt_T);
+  EXPECT_EQ(a.geometry.contact.t_c_s, g.contact.t_c_s);
+  EXPECT_LT(a.geometry.dt_T, b.geometry.dt_T);
+  EXPECT_NE(a.traj_z_d_L, b.traj_z_d_L);
+  EXPECT_NE(h.info().tasks[0].id, k.info().tasks[0].id);
+}
+
 TEST(CliRun, DemPathIsRecordedAndGivesTheSameResults) {
   // --dem-path: the SIMD path (default) and the scalar reference give bitwise the
   // same store data; /tasks/dem_lanes says which ran; the task id does not depend on it.

@@ -13,8 +13,8 @@ namespace rodperc::cli {
 inline Args& add_dem_path_option(Args& a) {
   return a.option("--dem-path", "simd|scalar",
                   "integrate several rods per vector register (simd) or rod after rod (scalar, "
-                  "the reference): bitwise the same results, recorded in /tasks/dem_lanes; "
-                  "friction (--mu > 0) always runs scalar",
+                  "the reference): the same step at two widths, bitwise the same results for "
+                  "every contact law and with friction, recorded in /tasks/dem_lanes",
                   "simd");
 }
 
