@@ -27,6 +27,7 @@
 #include "dem/percolation_run.hpp"
 #include "dem/run_parameters.hpp"
 #include "index/index_parameters.hpp"
+#include "scratch_dir.hpp"
 #include "store/schema.hpp"
 #include "store/store.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -40,20 +41,8 @@ using nlohmann::json;
 
 const double kInf = std::numeric_limits<double>::infinity();
 
-fs::path dir() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("rodperc_test_params_" + std::to_string(getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  static const struct Cleanup {
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(d, ec);
-    }
-  } cleanup;
-  return d;
-}
+// The scratch folder of this test program (removed at its end).
+fs::path dir() { return rodperc::testing::scratch_in("params", ""); }
 
 // The values just inside and just outside each finite end of a parameter's range. Ends given
 // as another key (lo_is / hi_is) are rules across keys, tested with those keys.
