@@ -5,6 +5,7 @@ frictional rods of n = 5 and 11, 480 rods, 334 of them trapped). Every width of 
 every dataset of /rods, /traj, /perc, /contacts and /trace, and the task table's physics columns.
 A change that alters a frictionless or frictional result by one bit fails here; a deliberate
 change of the physics must bump the store format and regenerate the reference."""
+import json
 import os
 import shutil
 import subprocess
@@ -50,19 +51,28 @@ class DemReference(unittest.TestCase):
         cls.ref.close()
         shutil.rmtree(cls.dir, ignore_errors=True)
 
-    def run_width(self, label, path, isa=None):
+    def run_width(self, label, path, isa=None, rods_per_block=0):
         store = os.path.join(self.dir, label + ".h5")
-        env = dict(os.environ)
+        env = dict(cu.ENV)
         if isa:
             env["RODPERC_SIMD_ISA"] = isa
-        r = subprocess.run([cu.BIN, "sweep", os.path.join(DATA, "dem_reference.json"),
-                            "--store", store, "--dem-path", path],
-                           capture_output=True, text=True, env=env, timeout=600)
+        spec = os.path.join(DATA, "dem_reference.json")
+        cmd = [cu.BIN, "sweep", spec, "--store", store, "--dem-path", path]
+        if rods_per_block:
+            # The same sweep with its tasks run in blocks of rods by a master and two workers.
+            with open(spec) as f:
+                sweep = json.load(f)
+            sweep["run"]["rods_per_block"] = rods_per_block
+            spec = os.path.join(self.dir, label + ".json")
+            with open(spec, "w") as f:
+                json.dump(sweep, f)
+            cmd = cu.mpirun_cmd(3, "sweep", spec, "--store", store, "--dem-path", path)
+        r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
         self.assertEqual(r.returncode, 0, r.stderr)
         return h5py.File(store, "r")
 
-    def check_same(self, label, path, isa=None):
-        with self.run_width(label, path, isa) as f:
+    def check_same(self, label, path, isa=None, rods_per_block=0):
+        with self.run_width(label, path, isa, rods_per_block) as f:
             self.assertEqual(f["tasks/n_rods"].shape, self.ref["tasks/n_rods"].shape)
             for group in GROUPS:
                 ref, got = datasets(self.ref, group), datasets(f, group)
@@ -88,6 +98,10 @@ class DemReference(unittest.TestCase):
     def test_scalar_step_is_the_reference(self):
         lanes = self.check_same("scalar", "scalar")
         self.assertTrue((lanes == 0).all())
+
+    def test_tasks_run_in_blocks_are_the_reference(self):
+        # Blocks of 17 rods (the last shorter), on two workers, combined: the same bytes.
+        self.check_same("blocks", "simd", rods_per_block=17)
 
     def test_every_instruction_set_is_the_reference(self):
         flags = cpu_flags()
