@@ -108,6 +108,17 @@ IndexOutcome index_store(const IndexRequest& req) {
       failed += st[row].state == store::TaskState::Failed;
       tasks.push_back(it);
     }
+    // The index pools tasks over seeds within (R, L*, n, mu); tasks of two contact laws are two
+    // physics and must never share a group: one law per indexed store.
+    for (const store::TaskLayout& t : info.tasks)
+      if (t.input.run.contact != info.tasks.front().input.run.contact)
+        throw InputError("index: " + path +
+                         " holds tasks of both contact laws (hooke and hertz; /tasks/contact), "
+                         "which the index would pool: index each law's tasks in a store of "
+                         "their own");
+    if (!info.tasks.empty())
+      attrs.text["contact"] =
+          info.tasks.front().input.run.contact == ContactModel::Hertz ? "hertz" : "hooke";
     if ((pending || corrupt) && !req.partial)
       throw InputError(
           "index: " + path + " has " + std::to_string(pending + corrupt) + " unfinished tasks (" +
