@@ -1,21 +1,17 @@
 // rodperc run: one task into a single-task store (the 1-task case of the campaign layout).
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <climits>
 #include <cstdio>
-#include <filesystem>
+#include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "app/run_one_task.hpp"
 #include "bed/bed_parameters.hpp"
 #include "bed/bed_protocol.hpp"
-#include "bed/bed_stats.hpp"
-#include "campaign/campaign.hpp"
 #include "campaign/execute_task.hpp"
-#include "campaign/resources.hpp"
 #include "cli/args.hpp"
 #include "cli/bed_check_option.hpp"
 #include "cli/commands.hpp"
@@ -26,11 +22,6 @@
 #include "core/material_parameters.hpp"
 #include "dem/percolation_run.hpp"
 #include "dem/run_parameters.hpp"
-#include "store/bed_file.hpp"
-#include "store/hdf5_output.hpp"
-#include "store/space.hpp"
-#include "store/store.hpp"
-#include "sweep/sweep_spec.hpp"
 #include "sweep/task_table.hpp"
 
 namespace rodperc::cli {
@@ -142,103 +133,39 @@ int cmd_run(const std::vector<std::string>& argv) {
     throw InputError("run: " + std::string(e.what()));
   }
 
-  // The bed of --bed first: one that is not a bed is refused before anything is written.
-  Bed bed;
-  if (a.has("--bed"))
-    bed = store::load_bed_file(a.str("--bed"), a.str("--bed-id", ""), bed_check_option(a));
-
-  // What the task will need, before anything is built: memory for its rods and the store's
-  // bytes at --out (InputError / RuntimeFailure naming the keys).
-  {
-    store::BedSlot bs;  // the bed's size before it is loaded: 1 sphere stands for a --bed file
-    bs.id = task.bed.id;
-    bs.n_spheres = a.has("--bed") ? 1 : protocol.n_bed;
-    const store::StoreLayoutSpec est = campaign::layout_of_tasks("task", in.material, {task}, {bs});
-    campaign::Resources res;
-    try {
-      res = campaign::estimate_resources(est);
-    } catch (const InputError& e) {
-      throw InputError("run: " + std::string(e.what()));
-    }
-    campaign::require_memory(res.worker_peak_bytes, 1,
-                             "run: --rods " + std::to_string(in.run.n_rods) + " with --t-end " +
-                                 a.str("--t-end", "200") + " (" +
-                                 std::to_string(res.largest_samples) + " samples per rod)",
-                             "lower --rods or --t-end, or raise --sample-dt");
-    store::require_space(out, res.store.total_bytes, res.store.total_bytes,
-                         "run: the store " + out);
+  app::RunRequest req;
+  req.task = std::move(task);
+  req.material = in.material;
+  if (a.has("--bed")) {
+    req.bed_file = a.str("--bed");
+    req.bed_id = a.str("--bed-id", "");
+    req.bed_check = bed_check_option(a);
   }
-  // The output gate: an existing --out only with --force (locked until replaced), never a
-  // campaign store nor the --bed file.
-  store::Hdf5Output tmp(OutputRequest{out,
-                                      "run",
-                                      "--out",
-                                      a.has("--force"),
-                                      {a.has("--bed") ? a.str("--bed") : std::string()},
-                                      {}});
+  req.t_end_text = a.str("--t-end", "200");
+  req.out = out;
+  req.force = a.has("--force");
 
-  // 2. The bed (unreadable file: runtime failure, exit 1).
-  ProgressReport report("rodperc run", quiet, a.str("--log", ""));
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto since = [&t0] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  if (!a.has("--bed")) {
-    report.line("building the bed of seed " + std::to_string(in.seed) + " (" +
-                std::to_string(protocol.n_bed) + " spheres; about a minute for 3000)");
-    bed = build_bed(task.bed.protocol, in.material, nullptr,
-                    [&](const char* stage, double phi, long steps) {
-                      char b[160];
-                      std::snprintf(b, sizeof b, "bed: %s, phi %.4f, %ld steps, %.0f s", stage, phi,
-                                    steps, since());
-                      report.update(b);
-                    });
-    report.line("bed built in " + std::to_string(static_cast<long>(since())) + " s");
-  }
-  // The id names the inputs and the bed actually used.
-  if (a.has("--bed")) task = on_given_bed(task, bed.id);
-  const std::string& id = task.id;
-  const BedStats stats = compute_bed_stats(bed);
+  // Opened once the run's checks have passed: a refused run leaves no --log behind.
+  std::optional<ProgressReport> report;
+  app::RunProgress progress;
+  progress.begin = [&] { report.emplace("rodperc run", quiet, a.str("--log", "")); };
+  progress.line = [&](const std::string& s) { report->line(s); };
+  progress.update = [&](const std::string& s) { report->update(s); };
+  const app::RunOutcome o = app::run_one_task(req, progress);
 
-  // 3. The store: the one-task campaign layout, the bed, the task (campaign::execute_task:
-  // a failed task is recorded with its reason and no data, as in a sweep).
-  const store::StoreLayoutSpec spec =
-      campaign::layout_of_tasks("task", in.material, {task}, {store::bed_slot(bed)});
-  store::StoreWriter w = store::StoreWriter::create(tmp.path(), spec);
-  // Its blocks are allocated now: a disk too small fails here, not after the run.
-  store::reserve_file(tmp.path(), std::filesystem::file_size(tmp.path()), "run: the store " + out);
-  w.write_bed(0, bed, stats);
-
-  const int n_rods = in.run.n_rods;
-  const double t_rods = since();
-  const campaign::Execution ex = campaign::execute_task(w, 0, bed, task.input, 0, [&](int done) {
-    const double el = since() - t_rods;
-    char b[128];
-    std::snprintf(b, sizeof b, "%d/%d rods, %.1f s, eta %.0f s", done, n_rods, el,
-                  done > 0 ? el / done * (n_rods - done) : 0.0);
-    if (done == n_rods)
-      report.line(b);
-    else
-      report.update(b);
-  });
-  const store::TaskStatus st = w.verify_task(0);
-  w.close();
-  if (st.state != store::TaskState::Done && st.state != store::TaskState::Failed)
-    throw RuntimeFailure("run: the store's task verifies as " +
-                         std::string(store::to_string(st.state)) +
-                         (st.detail.empty() ? "" : ": " + st.detail));
-  tmp.commit();
+  const campaign::Execution& ex = o.execution;
   if (!ex.done) {
     // Recorded in the store (status failed, its reason, no data); the exit code of a sweep
     // with a failed task, so that scripts notice.
-    std::fprintf(stderr, "rodperc: run: task %s failed (recorded in %s): %s\n", id.c_str(),
+    std::fprintf(stderr, "rodperc: run: task %s failed (recorded in %s): %s\n", o.task_id.c_str(),
                  out.c_str(), ex.failure.c_str());
     return kExitTaskFailed;
   }
   const TaskResult& res = ex.result;
   if (!quiet)
     std::printf("rodperc run: wrote %s: task %s, %d rods, %d trapped, %.2f s\n", out.c_str(),
-                id.c_str(), static_cast<int>(res.rods.size()), res.trapped_count(), res.wall_s);
+                o.task_id.c_str(), static_cast<int>(res.rods.size()), res.trapped_count(),
+                res.wall_s);
   return 0;
 }
 
