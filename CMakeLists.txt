@@ -146,8 +146,8 @@ if(NOT RODPERC_PHYSICS_ONLY)
   # One task of a store as VTK files (rodperc export).
   rodperc_library(rodperc_export GLOBS src/export/*.cpp DEPS rodperc_store)
 
-  # What each subcommand does, as one function the CLI calls (status, summary, index, plan, bed,
-  # pores).
+  # What each subcommand does, as one function the CLI calls (run, sweep's input, status, summary,
+  # index, plan, bed, pores).
   rodperc_library(rodperc_app GLOBS src/app/*.cpp
     DEPS rodperc_store rodperc_sweep rodperc_index rodperc_campaign rodperc_pores
     nlohmann_json::nlohmann_json)

@@ -4,15 +4,14 @@
 
 #include <cstdio>
 
+#include "app/campaign_input.hpp"
+#include "campaign/agreement.hpp"
 #include "campaign/campaign.hpp"
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/dem_path_option.hpp"
 #include "cli/mpi_session.hpp"
-#include "store/store.hpp"
-#include "sweep/manifest.hpp"
-#include "sweep/sweep_spec.hpp"
-#include "sweep/task_table.hpp"
+#include "core/error.hpp"
 
 namespace rodperc::cli {
 
@@ -66,58 +65,23 @@ int run(const std::vector<std::string>& argv, int rank) {
   opt.progress_tty = isatty(fileno(stderr)) != 0;
   opt.quiet = a.has("--quiet");
 
-  // The sweep (and manifest) text: from the files, or from the store on --resume. Rank 0
-  // reads, everyone parses the same text.
-  std::string sweep_text, manifest_text, source;
-  campaign::on_root_agreed(
-      MPI_COMM_WORLD,
-      [&] {
-        if (a.has("--resume")) {
-          store::StoreReader r(opt.store_path);
-          sweep_text = r.meta("sweep");
-          manifest_text = r.meta("manifest");
-          if (sweep_text.empty())
-            throw InputError("--resume " + opt.store_path +
-                             ": the store records no sweep (a single-task store?)");
-          source = opt.store_path + ":/meta/sweep";
-        } else if (a.has("--manifest")) {
-          std::FILE* f = std::fopen(a.str("--manifest").c_str(), "rb");
-          if (!f) throw InputError("--manifest " + a.str("--manifest") + ": cannot be read");
-          char buf[65536];
-          for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;)
-            manifest_text.append(buf, n);
-          std::fclose(f);
-          source = a.str("--manifest");
-          (void)parse_manifest(manifest_text, source);  // validates every entry
-        } else {
-          (void)SweepSpec::from_file(a.str("SWEEP"));  // validates with JSON paths
-          std::FILE* f = std::fopen(a.str("SWEEP").c_str(), "rb");
-          char buf[65536];
-          for (std::size_t n; f && (n = std::fread(buf, 1, sizeof buf, f)) > 0;)
-            sweep_text.append(buf, n);
-          if (f) std::fclose(f);
-          source = a.str("SWEEP");
-        }
-      },
-      "sweep: ");
-  campaign::bcast_string(sweep_text, MPI_COMM_WORLD);
-  campaign::bcast_string(manifest_text, MPI_COMM_WORLD);
-  campaign::bcast_string(source, MPI_COMM_WORLD);
-
-  SweepSpec spec;
-  TaskTable table;
-  if (!manifest_text.empty()) {
-    Manifest m = parse_manifest(manifest_text, source);
-    spec = m.sweep;
-    table = m.table;
-    opt.manifest_text = manifest_text;
+  // What runs: the sweep or manifest given, or the one the store records on --resume.
+  using From = app::CampaignInputRequest::From;
+  app::CampaignInputRequest req;
+  if (a.has("--resume")) {
+    req.from = From::Resume;
+    req.path = opt.store_path;
+  } else if (a.has("--manifest")) {
+    req.from = From::Manifest;
+    req.path = a.str("--manifest");
   } else {
-    spec = SweepSpec::parse(sweep_text, source);
-    table = expand(spec);
+    req.from = From::Sweep;
+    req.path = a.str("SWEEP");
   }
-  // Not a task input (bitwise the same results): it applies to this run, resumed or not.
-  for (Task& t : table.tasks) t.input.dem_path = dem_path;
-  const campaign::Outcome o = campaign::run_campaign(spec, table, opt, MPI_COMM_WORLD);
+  req.dem_path = dem_path;
+  const app::CampaignInput in = app::read_campaign_input(req, MPI_COMM_WORLD);
+  opt.manifest_text = in.manifest_text;
+  const campaign::Outcome o = campaign::run_campaign(in.spec, in.table, opt, MPI_COMM_WORLD);
   if (o.pending > 0) {
     if (rank == 0)
       std::fprintf(stderr,
