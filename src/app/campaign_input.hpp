@@ -26,8 +26,8 @@ struct CampaignInput {
 };
 
 // Collective on `comm`: rank 0 reads and validates the text, every rank parses the same text.
-// InputError on every rank (prefixed "sweep: ") for a file that cannot be read or is invalid,
-// or a store that records no sweep.
+// InputError on every rank: prefixed "sweep: " for a file that cannot be read or is invalid, or
+// a store that records no sweep; the expansion's own (an invalid grid combination) as it is.
 CampaignInput read_campaign_input(const CampaignInputRequest& req, MPI_Comm comm);
 
 }  // namespace rodperc::app
