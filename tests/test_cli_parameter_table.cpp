@@ -385,26 +385,31 @@ DocBlock find_block(const std::string& doc, const std::string& section) {
   return b;
 }
 
-// Each block of the doc is the generated table; with RODPERC_UPDATE_DOCS set, rewrites them.
+// Each block of the doc is the generated table. With RODPERC_UPDATE_DOCS set the blocks are
+// rewritten first (the file written, then read back), so the comparison holds either way.
 void expect_generated_blocks(const std::string& doc_name,
                              const std::vector<std::pair<std::string, std::string>>& blocks) {
   const fs::path path = fs::path(RODPERC_SOURCE_DIR) / "docs" / doc_name;
   std::string doc = rodperc::testing::slurp(path);
   ASSERT_FALSE(doc.empty()) << path;
-  const bool update = std::getenv("RODPERC_UPDATE_DOCS") != nullptr;
+  if (std::getenv("RODPERC_UPDATE_DOCS") != nullptr) {
+    for (const auto& [section, want] : blocks) {
+      const DocBlock b = find_block(doc, section);
+      if (b.begin != std::string::npos && b.end != std::string::npos)
+        doc.replace(b.begin, b.end - b.begin, want);
+    }
+    std::ofstream(path) << doc;
+    doc = rodperc::testing::slurp(path);
+  }
   for (const auto& [section, want] : blocks) {
     SCOPED_TRACE(doc_name + ": " + section);
     const DocBlock b = find_block(doc, section);
     ASSERT_NE(b.begin, std::string::npos) << "no <!-- parameters " << section << ": --> block";
     ASSERT_NE(b.end, std::string::npos) << "no <!-- end parameters --> after it";
-    if (update)
-      doc.replace(b.begin, b.end - b.begin, want);
-    else
-      EXPECT_EQ(doc.substr(b.begin, b.end - b.begin), want)
-          << "docs/" << doc_name << " differs from the parameter table; rewrite it with "
-          << "RODPERC_UPDATE_DOCS=1 build/tests/test_cli_parameter_table";
+    EXPECT_EQ(doc.substr(b.begin, b.end - b.begin), want)
+        << "docs/" << doc_name << " differs from the parameter table; rewrite it with "
+        << "RODPERC_UPDATE_DOCS=1 build/tests/test_cli_parameter_table";
   }
-  if (update) std::ofstream(path) << doc;
 }
 
 TEST(ParameterTable, DocsShowEachTableAsGenerated) {
@@ -412,7 +417,6 @@ TEST(ParameterTable, DocsShowEachTableAsGenerated) {
                                               {"bed", parameter_table_markdown("bed")},
                                               {"run", parameter_table_markdown("run")}});
   expect_generated_blocks("index.md", {{"index", index::index_parameter_markdown()}});
-  if (std::getenv("RODPERC_UPDATE_DOCS")) GTEST_SKIP() << "rewrote the docs";
 }
 
 TEST(ParameterTable, RodpercIndexHasAnOptionForEachIndexParameterWithOneAndRefusesEachEnd) {

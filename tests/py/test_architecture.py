@@ -7,7 +7,7 @@
    so the table never claims a dependency that is gone. `everything above` (cli) may use every
    row above it and its libraries.
 2. The recipes, every `## How to add ...` section (check_recipes): every path in backquotes
-   exists (a glob or a `<name>` placeholder matches a file), every `/dataset` is in
+   exists (a glob, or a `<name>` standing for any name, matches a file), every `/dataset` is in
    docs/store_layout.md, every `--option` is defined in src/, and every identifier (or word of a
    code token) occurs, as a word, in src/ or a file of the paths its paragraph names; in the
    observable and sweep-parameter recipes, in a file of the paths named in its own step.
@@ -196,12 +196,12 @@ def is_path(tok):
 
 
 def glob_of(tok):
-    """A path with placeholders (`src/cli/cmd_<name>.cpp`) as a glob."""
+    """A path with `<name>` parts (`src/cli/cmd_<name>.cpp`: any name there) as a glob."""
     return re.sub(r"<[^>]*>", "*", tok)
 
 
 def files_of(tok, root=None):
-    """The files a path token names (a folder: every file under it; a glob or a placeholder: its
+    """The files a path token names (a folder: every file under it; a glob or a `<name>` part: its
     matches)."""
     root = root or SRC
     pattern = glob_of(tok)
@@ -220,7 +220,7 @@ def files_of(tok, root=None):
 
 
 def word_pattern(word):
-    """A word of the code, its placeholders (`cmd_<name>`) matching any identifier part."""
+    """A word of the code, its `<name>` parts (`cmd_<name>`) matching any identifier part."""
     parts = re.split(r"<[^>]*>", word)
     return r"(?<![A-Za-z0-9_])%s(?![A-Za-z0-9_])" % r"[A-Za-z0-9_]+".join(re.escape(p) for p in parts)
 
@@ -244,7 +244,7 @@ def check_recipes(doc, root=None, layout=None, strict=STRICT_RECIPES):
     """Problems with the `## How to add` sections of `doc` and the number of tokens checked.
 
     Every backquoted token is checked: a path exists (a folder, a file or a glob's match:
-    `<name>` placeholders match anything); a `/dataset` is in docs/store_layout.md; an `--option`
+    `<name>` parts match any name); a `/dataset` is in docs/store_layout.md; an `--option`
     is a quoted string of src/; an identifier (`Name`, `Class::member`: every part in one file)
     occurs as a word in a file of the paths of its step (strict recipes) or, for the others, in
     such a file or anywhere in src/; a code token (a signature, an expression) has each of its
@@ -296,7 +296,7 @@ def check_recipes(doc, root=None, layout=None, strict=STRICT_RECIPES):
                     if not found(t):
                         problems.append("%s names `%s`, found in none of %s" % (where, t, searched))
                     continue
-                # A code token: its words, `<name>` placeholders kept inside a word, template
+                # A code token: its words, `<name>` parts kept inside a word, template
                 # arguments (`<std::string>`) dropped.
                 code = re.sub(r"<(?![A-Za-z_]+>)[^>]*>", " ", t)
                 words = [w for w in re.findall(CODE_WORD, code) if w not in CPP_WORDS]
