@@ -65,7 +65,7 @@ struct HookeLaw {
     return 0.5 * p.k_n * alpha * alpha;
   }
   template <class P>
-  static double tangential_scale(const P&, double, double) {
+  static double factor(const P&, double, double) {
     return 1.0;
   }
 };
@@ -89,10 +89,10 @@ struct HertzLaw {
   template <class P>
   static double potential(const P& p, double alpha, double reach) {
     // The integral of k_n scale(alpha) alpha, scale ~ alpha^(1/2): (2/5) k_n scale alpha^2.
-    return 0.4 * p.k_n * tangential_scale(p, alpha, reach) * alpha * alpha;
+    return 0.4 * p.k_n * factor(p, alpha, reach) * alpha * alpha;
   }
   template <class P>
-  static double tangential_scale(const P& p, double alpha, double reach) {
+  static double factor(const P& p, double alpha, double reach) {
     return std::sqrt(p.hertz_c * alpha * (reach - p.radius) / reach);
   }
 };

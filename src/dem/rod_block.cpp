@@ -246,7 +246,7 @@ void RodBlock::rebuild(void* ctx, int lane) {
 
 void RodBlock::start(int g, int lane, const RodState& s) {
   RodLanes& L = *groups_[g].lanes;
-  clear(g, lane);
+  reset_lane(g, lane);
   for (int a = 0; a < 3; ++a) {
     L.r[a][lane] = s.r[a];
     L.u[a][lane] = s.u[a];
@@ -260,6 +260,13 @@ void RodBlock::start(int g, int lane, const RodState& s) {
 }
 
 void RodBlock::clear(int g, int lane) {
+  reset_lane(g, lane);
+  if (lane < kernel_.width) cand_[holder_[g][lane]].clear();
+  saved_.clear();
+  write_slots(g, lane);
+}
+
+void RodBlock::reset_lane(int g, int lane) {
   RodLanes& L = *groups_[g].lanes;
   for (int a = 0; a < 3; ++a) {
     L.r[a][lane] = L.v[a][lane] = L.w[a][lane] = L.F[a][lane] = L.T[a][lane] = 0.0;
@@ -277,9 +284,6 @@ void RodBlock::clear(int g, int lane) {
   L.active[lane] = 0.0;
   L.bin_sum[lane] = L.entered[lane] = 0.0;
   L.entry_iter[lane] = 0;
-  if (lane < kernel_.width) cand_[holder_[g][lane]].clear();
-  saved_.clear();
-  write_slots(g, lane);
 }
 
 const RodView& RodBlock::sync(int g, int lane) {

@@ -93,6 +93,8 @@ class RodBlock {
     double x, y, z, xi[3];
   };
   static void rebuild(void* ctx, int lane);
+  // Every per-lane field to the empty lane's value (candidates and springs apart).
+  void reset_lane(int g, int lane);
   // The lane's candidates at its r, u (keep_springs: the springs of the pairs in contact move to
   // their new slots), and the holder's list into the lane's slots with fresh springs.
   void gather(int g, int lane, bool keep_springs);

@@ -64,7 +64,7 @@ double RodView::elastic_energy() const {
     const std::size_t h =
         (static_cast<std::size_t>(c.candidate) * P_->n + c.constituent) * kMaxLanes + lane_;
     if (L_->hstamp[h] != L_->eval[lane_]) return;
-    const double scale = hertz ? HertzLaw::tangential_scale(*P_, c.alpha, c.reach) : 1.0;
+    const double scale = hertz ? HertzLaw::factor(*P_, c.alpha, c.reach) : 1.0;
     e += 0.5 * P_->k_t * scale *
          (L_->hx[h] * L_->hx[h] + L_->hy[h] * L_->hy[h] + L_->hz[h] * L_->hz[h]);
   });
