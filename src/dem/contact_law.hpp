@@ -2,24 +2,19 @@
 // The contact laws as small policies (HOOMD-style evaluators) that the one rod step
 // (src/dem/rod_step.hpp) calls per contact, on any lane type. Units: reduced (m_L, d_L, T).
 // docs/physics.md section 3 (normal laws), 3.1 (tangential), 3.2 (Hertz).
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 namespace rodperc {
 
-// Linear spring-dashpot, docs/physics.md section 3: f = k_n alpha + gamma_n alpha_dot along n.
-// Unclipped by default: the slightly attractive tail at the end of a contact is what makes
+// The normal law's parameters (docs/physics.md section 3): the spring k_n and dashpot gamma_n of
+// f = k_n alpha + gamma_n alpha_dot along n (HookeLaw; HertzLaw scales both). Unclipped by
+// default: the slightly attractive tail at the end of a contact is what makes
 // e = exp(-gamma_n t_c / (2 m_eff)) exact for a head-on collision.
 struct LinearSpringDashpot {
   double k_n;      // m_L g / d_L
   double gamma_n;  // m_L / T
   bool clip_attractive = false;
-
-  double force(double alpha, double alpha_dot) const {
-    const double f = k_n * alpha + gamma_n * alpha_dot;
-    return clip_attractive ? std::max(f, 0.0) : f;
-  }
 };
 
 // Tangential linear spring-dashpot with a Coulomb limit and contact history (Cundall & Strack
